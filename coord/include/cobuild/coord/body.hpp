@@ -1,0 +1,59 @@
+#pragma once
+// The boundary between a coordination agent and its robot's body (any world backend).
+// Each step the body reports (sense) and the agent commands (decide); the agent sees nothing else.
+#include <cstdint>
+#include <vector>
+
+#include "cobuild/coord/types.hpp"
+
+namespace cobuild::coord {
+
+// What the body is doing for its current task.
+enum class BodyTaskState : std::uint8_t {
+  idle,        // no task
+  travelling,  // going to the task's place (search area, push pose)
+  searching,   // find: covering the search area
+  ready,       // push: at the push pose, waiting for the coalition to be synchronised
+  pushing,     // push: pushing with the coalition
+  done,        // the task's goal holds (object found, block in its slot)
+  stuck,       // cannot make progress (blocked, lost the object)
+};
+std::string_view body_task_state_name(BodyTaskState state);
+
+// The body's estimate of what a task would take it: energy to reach the task and do its share.
+struct TaskEstimate {
+  bool feasible = false;   // the body can reach and do the task at all
+  double reach = 0.0;      // m, path length to where the task starts
+  double work = 0.0;       // m-equivalent, effort of doing the robot's share of the task
+};
+
+struct ObjectSighting {
+  ObjectId object = kNone;
+  Vec2 position;  // m, estimated
+};
+
+struct BodyReport {
+  int step = 0;
+  Pose2 pose;
+  TaskId task = kNone;  // the task the body worked on in the last act
+  BodyTaskState task_state = BodyTaskState::idle;
+  bool has_object_estimate = false;  // find done: where the object is
+  Vec2 object_estimate;              // m
+  std::vector<TaskEstimate> estimates;     // indexed by task id, one per mission task
+  std::vector<ObjectSighting> sightings;   // objects the sensors recognised this step
+};
+
+enum class ExecutionRole : std::uint8_t { none, leader, member };
+
+struct Command {
+  TaskId task = kNone;  // kNone: stop and stay idle
+  ExecutionRole role = ExecutionRole::none;
+  // Push: the coalition is synchronised this step (leader sent / member received a sync),
+  // so the body may push; otherwise it goes to its push pose and waits.
+  bool push_enabled = false;
+  int coalition_size = 0;
+  // Objects the agent knows of (from its finds and from messages), for navigation and estimates.
+  std::vector<ObjectSighting> known_objects;
+};
+
+}  // namespace cobuild::coord

@@ -1,0 +1,86 @@
+#pragma once
+// One interface for every world backend (kinematic, box2d). The run loop senses, lets the agents
+// decide, then acts; backends never see messages or agents.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "cobuild/coord/body.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::physics {
+
+struct SonarReading {
+  double angle = 0.0;   // rad, in the robot frame
+  double range = 0.0;   // m, as measured (noise, dropouts)
+  bool hit = false;     // echo below max range
+};
+
+struct BlobDetection {
+  int channel = 0;      // 0 white, 1 gray, 2 black, 3 robot
+  int left = 0;         // px
+  int right = 0;        // px
+  int center = 0;       // px
+  double range = 0.0;   // m
+  double bearing = 0.0; // rad, robot frame
+};
+
+struct RobotSnapshot {
+  RobotId id = coord::kNone;
+  Pose2 pose;
+  bool alive = true;
+  coord::TaskId task = coord::kNone;
+  coord::BodyTaskState task_state = coord::BodyTaskState::idle;
+  std::vector<SonarReading> sonar;
+  std::vector<BlobDetection> blobs;
+};
+
+struct BlockSnapshot {
+  ObjectId id = coord::kNone;
+  Pose2 pose;
+  bool placed = false;
+  bool found = false;  // some robot has found it
+};
+
+struct WorldSnapshot {
+  double time = 0.0;  // s, simulated
+  std::vector<RobotSnapshot> robots;  // id order
+  std::vector<BlockSnapshot> blocks;  // id order
+};
+
+// Receives snapshots sampled inside one act(), for smooth video.
+class SubstepSink {
+ public:
+  virtual ~SubstepSink() = default;
+  virtual double sample_period() const = 0;  // s, simulated time between samples
+  virtual void on_substep(const WorldSnapshot& snapshot) = 0;
+};
+
+class WorldBackend {
+ public:
+  virtual ~WorldBackend() = default;
+  virtual std::string_view name() const = 0;
+  // Step 3: what robot `robot` can know now. Only called for live robots.
+  virtual coord::BodyReport sense(RobotId robot, int step) = 0;
+  // Step 5: advance one coordination step. commands[i] is robot i's (ignored when crashed).
+  virtual void act(std::span<const coord::Command> commands, SubstepSink* sink) = 0;
+  // Step 1: crash-stop; the body stays in the world as an obstacle.
+  virtual void crash(RobotId robot) = 0;
+  virtual WorldSnapshot snapshot() const = 0;
+  // Physical truth for metrics and invariants: done[t] when task t's goal holds in the world.
+  virtual std::vector<bool> tasks_done() const = 0;
+};
+
+std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel& world,
+                                                     const coord::Mission& mission,
+                                                     std::uint64_t seed);
+
+// Returns nullptr when cobuild was built without the box2d backend.
+std::unique_ptr<WorldBackend> make_box2d_backend(const WorldModel& world,
+                                                 const coord::Mission& mission,
+                                                 std::uint64_t seed);
+
+}  // namespace cobuild::physics

@@ -1,0 +1,2 @@
+// PLACEHOLDER (render helper replaces).
+namespace cobuild::render {}

@@ -1,0 +1,56 @@
+#pragma once
+// A scene file (TOML) loaded and validated: the world, the mission, the team and the run setup.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cobuild/coord/agent.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::sim {
+
+struct RadioParams {
+  double loss = 0.0;  // probability each receiver loses each message
+};
+
+struct FaultParams {
+  int failures = 0;    // robots crashed, picked at random from the seed
+  int fail_step = 25;  // step the crashes happen at (the paper's 25)
+};
+
+struct RunLimits {
+  int max_steps = 200;  // the paper's runs end at 200 steps
+};
+
+struct Scene {
+  std::string path;
+  std::string name;
+  physics::WorldModel world;
+  coord::Mission mission;
+  std::vector<coord::RobotSpec> team;  // team[i].id == i, caps as world.robots[i].caps
+  coord::AgentParams agent;
+  RadioParams radio;
+  FaultParams faults;
+  RunLimits limits;
+};
+
+// One clear error: "FILE:LINE: FIELD: what was wrong, what was expected".
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, std::string field, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string field_;
+};
+
+// Throws SceneError on the first problem found.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const std::string& text, const std::string& path_for_errors);
+
+}  // namespace cobuild::sim

@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# One GoogleTest executable per module: every *.cpp in tests/MODULE/.
+function(cobuild_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${module} PRIVATE
+    COBUILD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" COBUILD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  cobuild_aux_settings(test_${module})
+  gtest_discover_tests(test_${module} DISCOVERY_MODE PRE_TEST
+                       PROPERTIES ENVIRONMENT "COBUILD_BIN=$<TARGET_FILE:cobuild>")
+endfunction()
+
+cobuild_module_tests(coord cobuild::coord)
+cobuild_module_tests(physics cobuild::physics)
+cobuild_module_tests(sim cobuild::sim)
+cobuild_module_tests(render cobuild::sim cobuild::render)
