@@ -51,7 +51,8 @@ struct Command {
   // Push: the coalition is synchronised this step (leader sent / member received a sync),
   // so the body may push; otherwise it goes to its push pose and waits.
   bool push_enabled = false;
-  int coalition_size = 0;
+  int coalition_size = 0;  // robots the task requires
+  int coalition_rank = 0;  // 0 leader, 1.. members in id order: where to stand at the block
   // Objects the agent knows of (from its finds and from messages), for navigation and estimates.
   std::vector<ObjectSighting> known_objects;
 };
