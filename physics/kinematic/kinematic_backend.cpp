@@ -1,9 +1,567 @@
-// PLACEHOLDER (sim helper replaces): the kinematic backend.
+// The kinematic backend: the paper's abstract world. Point robots drive straight lines at a
+// bounded speed, a find is a coverage sweep of the object's search area until the object is in
+// sensor range, a push moves its block toward its slot only while enough synchronised live
+// robots stand at it. No collisions, no obstacles: the paper simulates "the message exchange and
+// execution of the missions", not bodies.
+//
+// Choices where the spec is silent (all documented here, see also the sim report):
+// - A step is simulated in internal sub-steps of at most kInternalDt; motion and pushing are
+//   resolved per sub-step, sub-step samples for video are linear interpolations inside one.
+// - Only robots whose capabilities cover a task's make progress on it; others report `stuck`.
+// - Sightings need the blob finder capability; estimates carry Gaussian noise of kEstimateNoise
+//   from the robot's own sensor stream (Stream::robot_sensors, robot id).
+// - Push pose: behind the block on the slot's far side, at block half size + robot radius,
+//   coalition ranks spread sideways by one robot diameter. A robot within sensor range of its
+//   block perceives the true position; one that reaches the believed pose without seeing the
+//   block reports `stuck`.
+// - A block whose soft dependencies are not placed stops one block half size plus the site
+//   tolerance short of its slot.
+// - Estimates: find reach = distance to the search area's centre, work = half the coverage sweep
+//   (expected search path); push reach = distance to the believed block position, work = the
+//   block's distance to its slot scaled by robot_speed / push_speed (the same time driving).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cobuild/coord/random.hpp"
 #include "cobuild/physics/backend.hpp"
 
 namespace cobuild::physics {
-std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel&, const coord::Mission&,
-                                                     std::uint64_t) {
-  return nullptr;
+namespace {
+
+using coord::BodyTaskState;
+using coord::Command;
+using coord::TaskId;
+using coord::TaskKind;
+
+constexpr double kInternalDt = 0.1;      // s, longest internal sub-step
+constexpr double kEstimateNoise = 0.05;  // m, stddev of reported object positions
+constexpr double kArrived = 1e-6;        // m, at a waypoint or push pose
+constexpr double kLaneOverlap = 0.75;    // lanes spaced at 2 * this * sensor range
+
+double distance(Vec2 a, Vec2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
 }
+
+struct Body {
+  Pose2 pose;
+  bool alive = true;
+  CapabilitySet caps;
+  double radius = 0.25;  // m
+  TaskId task = coord::kNone;
+  BodyTaskState state = BodyTaskState::idle;
+  bool push_enabled = false;
+  int coalition_size = 0;
+  int coalition_rank = 0;
+  std::vector<coord::ObjectSighting> known;  // from the last command
+  // find progress
+  std::size_t waypoint = 0;
+  bool reversed = false;
+  bool found = false;
+  Vec2 estimate;  // m
+  // push progress
+  bool at_block = false;
+  coord::Rng sensors;
+};
+
+struct Block {
+  Vec2 position;     // m
+  Vec2 half_extent;  // m
+  bool placed = false;
+};
+
+class KinematicBackend final : public WorldBackend {
+ public:
+  KinematicBackend(const WorldModel& world, const coord::Mission& mission, std::uint64_t seed)
+      : world_(world), mission_(mission) {
+    validate();
+    coord::Rng world_rng(coord::derive_seed(seed, coord::Stream::world));
+    for (const ObjectSpec& object : world_.objects) {
+      Block block;
+      const Rect& r = object.region;
+      block.position = {
+          world_rng.uniform(r.center.x - r.half_extent.x, r.center.x + r.half_extent.x),
+          world_rng.uniform(r.center.y - r.half_extent.y, r.center.y + r.half_extent.y)};
+      block.half_extent = world_.block_kinds[static_cast<int>(object.kind)].half_extent;
+      blocks_.push_back(block);
+    }
+    for (const RobotPlacement& placement : world_.robots) {
+      Body body;
+      body.pose = placement.start;
+      body.caps = placement.caps;
+      if (placement.kind >= 0 && placement.kind < static_cast<int>(world_.robot_kinds.size())) {
+        body.radius = world_.robot_kinds[placement.kind].radius;
+      }
+      body.sensors = coord::Rng(coord::derive_seed(seed, coord::Stream::robot_sensors,
+                                                   static_cast<std::uint64_t>(placement.id)));
+      bodies_.push_back(body);
+    }
+    find_done_.assign(mission_.tasks.size(), false);
+    sweeps_.resize(mission_.tasks.size());
+    for (const coord::Task& task : mission_.tasks) {
+      if (task.kind == TaskKind::find)
+        sweeps_[task.id] = make_sweep(world_.objects[task.object].region);
+    }
+  }
+
+  std::string_view name() const override { return "kinematic"; }
+
+  coord::BodyReport sense(RobotId robot, int step) override {
+    Body& body = bodies_.at(robot);
+    coord::BodyReport report;
+    report.step = step;
+    report.pose = body.pose;
+    report.task = body.task;
+    report.task_state = body.state;
+    if (body.found && body.task != coord::kNone &&
+        mission_.tasks[body.task].kind == TaskKind::find) {
+      report.has_object_estimate = true;
+      report.object_estimate = body.estimate;
+    }
+    report.estimates.reserve(mission_.tasks.size());
+    for (const coord::Task& task : mission_.tasks)
+      report.estimates.push_back(estimate(body, task));
+    if (body.caps.has(coord::Capability::blob_finder)) {
+      const Vec2 here{body.pose.x, body.pose.y};
+      for (std::size_t i = 0; i < blocks_.size(); ++i) {
+        if (distance(here, blocks_[i].position) > world_.params.sensor_range) continue;
+        report.sightings.push_back(
+            {static_cast<coord::ObjectId>(i), noisy(body, blocks_[i].position)});
+      }
+    }
+    return report;
+  }
+
+  void act(std::span<const Command> commands, SubstepSink* sink) override {
+    progress_.clear();
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      Body& body = bodies_[i];
+      if (!body.alive) continue;
+      const Command none;
+      const Command& command = i < commands.size() ? commands[i] : none;
+      if (command.task != body.task) start_task(body, command.task);
+      body.push_enabled = command.push_enabled;
+      body.coalition_size = std::max(1, command.coalition_size);
+      body.coalition_rank = command.coalition_rank;
+      body.known = command.known_objects;
+    }
+    const double step_duration = world_.params.step_duration;
+    const int substeps =
+        std::max(1, static_cast<int>(std::ceil(step_duration / kInternalDt - 1e-9)));
+    const double dt = step_duration / substeps;
+    const double step_start = static_cast<double>(steps_) * step_duration;
+    const double period = sink != nullptr ? sink->sample_period() : 0.0;
+    long next_sample = 0;
+    if (period > 0.0) next_sample = static_cast<long>(std::floor(step_start / period + 1e-9)) + 1;
+    for (int j = 0; j < substeps; ++j) {
+      const WorldSnapshot before =
+          period > 0.0 ? snapshot_at(step_start + j * dt) : WorldSnapshot{};
+      for (Body& body : bodies_) {
+        if (body.alive) advance_robot(body, world_.params.robot_speed * dt);
+      }
+      advance_blocks(dt);
+      if (period <= 0.0) continue;
+      const double t0 = step_start + j * dt;
+      const double t1 = step_start + (j + 1) * dt;
+      if (static_cast<double>(next_sample) * period > t1 + 1e-9) continue;
+      const WorldSnapshot after = snapshot_at(t1);
+      while (static_cast<double>(next_sample) * period <= t1 + 1e-9) {
+        const double t = static_cast<double>(next_sample) * period;
+        sink->on_substep(interpolate(before, after, std::clamp((t - t0) / dt, 0.0, 1.0), t));
+        ++next_sample;
+      }
+    }
+    ++steps_;
+  }
+
+  void crash(RobotId robot) override {
+    Body& body = bodies_.at(robot);
+    body.alive = false;
+    body.at_block = false;
+  }
+
+  WorldSnapshot snapshot() const override {
+    return snapshot_at(static_cast<double>(steps_) * world_.params.step_duration);
+  }
+
+  std::vector<bool> tasks_done() const override {
+    std::vector<bool> done(mission_.tasks.size(), false);
+    for (const coord::Task& task : mission_.tasks)
+      done[task.id] = task_done(task.id);
+    return done;
+  }
+
+  std::vector<PushProgress> last_push_progress() const override { return progress_; }
+  double distance_travelled() const override { return distance_; }
+
+ private:
+  void validate() const {
+    for (std::size_t i = 0; i < world_.robots.size(); ++i) {
+      if (world_.robots[i].id != static_cast<RobotId>(i)) {
+        throw std::invalid_argument("kinematic backend: robots[" + std::to_string(i) +
+                                    "].id must be " + std::to_string(i));
+      }
+    }
+    for (std::size_t i = 0; i < world_.objects.size(); ++i) {
+      const ObjectSpec& object = world_.objects[i];
+      if (object.id != static_cast<ObjectId>(i)) {
+        throw std::invalid_argument("kinematic backend: objects[" + std::to_string(i) +
+                                    "].id must be " + std::to_string(i));
+      }
+      if (object.slot < 0 || object.slot >= static_cast<int>(world_.site.slots.size())) {
+        throw std::invalid_argument("kinematic backend: object " + object.name + " names slot " +
+                                    std::to_string(object.slot) + ", which the site does not have");
+      }
+    }
+    for (const coord::Task& task : mission_.tasks) {
+      if (task.object < 0 || task.object >= static_cast<int>(world_.objects.size())) {
+        throw std::invalid_argument("kinematic backend: task " + task.name +
+                                    " names an unknown object " + std::to_string(task.object));
+      }
+    }
+    if (!(world_.params.robot_speed > 0.0) || !(world_.params.push_speed > 0.0) ||
+        !(world_.params.step_duration > 0.0) || !(world_.params.sensor_range > 0.0)) {
+      throw std::invalid_argument(
+          "kinematic backend: robot_speed, push_speed, step_duration and sensor_range must be > 0");
+    }
+  }
+
+  // Boustrophedon lanes along x, spaced so every point of the area is within sensor range.
+  std::vector<Vec2> make_sweep(const Rect& region) const {
+    const double range = world_.params.sensor_range;
+    const double x0 = region.center.x - region.half_extent.x;
+    const double x1 = region.center.x + region.half_extent.x;
+    const double y0 = region.center.y - region.half_extent.y;
+    const double y1 = region.center.y + region.half_extent.y;
+    const double spacing = 2.0 * kLaneOverlap * range;
+    const int lanes = std::max(1, static_cast<int>(std::ceil((y1 - y0) / spacing - 1e-9)));
+    std::vector<Vec2> points;
+    for (int lane = 0; lane < lanes; ++lane) {
+      const double y = lanes == 1 ? region.center.y : y0 + (y1 - y0) * (lane + 0.5) / lanes;
+      const bool forward = lane % 2 == 0;
+      points.push_back({forward ? x0 : x1, y});
+      points.push_back({forward ? x1 : x0, y});
+    }
+    return points;
+  }
+
+  double sweep_length(TaskId task) const {
+    const std::vector<Vec2>& points = sweeps_[task];
+    double length = 0.0;
+    for (std::size_t i = 1; i < points.size(); ++i)
+      length += distance(points[i - 1], points[i]);
+    return length;
+  }
+
+  Vec2 noisy(Body& body, Vec2 truth) const {
+    return {truth.x + body.sensors.normal(0.0, kEstimateNoise),
+            truth.y + body.sensors.normal(0.0, kEstimateNoise)};
+  }
+
+  const coord::ObjectSighting* known_object(const Body& body, ObjectId object) const {
+    for (const coord::ObjectSighting& sighting : body.known) {
+      if (sighting.object == object) return &sighting;
+    }
+    return nullptr;
+  }
+
+  coord::TaskEstimate estimate(const Body& body, const coord::Task& task) const {
+    coord::TaskEstimate out;
+    if (!body.caps.covers(task.required_caps)) return out;
+    const Vec2 here{body.pose.x, body.pose.y};
+    if (task.kind == TaskKind::find) {
+      out.feasible = true;
+      out.reach = distance(here, world_.objects[task.object].region.center);
+      out.work = 0.5 * sweep_length(task.id);
+      return out;
+    }
+    const coord::ObjectSighting* known = known_object(body, task.object);
+    if (known == nullptr) return out;
+    const Vec2 slot = slot_of(task.object);
+    out.feasible = true;
+    out.reach = distance(here, known->position);
+    out.work =
+        distance(known->position, slot) * world_.params.robot_speed / world_.params.push_speed;
+    return out;
+  }
+
+  Vec2 slot_of(ObjectId object) const {
+    return world_.site.slots[world_.objects[object].slot].position;
+  }
+
+  void start_task(Body& body, TaskId task) {
+    body.task = task;
+    body.found = false;
+    body.at_block = false;
+    body.waypoint = 0;
+    body.reversed = false;
+    body.state = task == coord::kNone ? BodyTaskState::idle : BodyTaskState::travelling;
+    if (task == coord::kNone || mission_.tasks[task].kind != TaskKind::find) return;
+    // Start the sweep at whichever end of it is nearer.
+    const std::vector<Vec2>& points = sweeps_[task];
+    const Vec2 here{body.pose.x, body.pose.y};
+    body.reversed = distance(here, points.back()) < distance(here, points.front());
+  }
+
+  // Moves toward `target` by at most `budget`; returns the budget left.
+  double move_toward(Body& body, Vec2 target, double budget) {
+    const double dx = target.x - body.pose.x;
+    const double dy = target.y - body.pose.y;
+    const double gap = std::hypot(dx, dy);
+    if (gap <= kArrived) return budget;
+    const double travel = std::min(gap, budget);
+    body.pose.theta = std::atan2(dy, dx);
+    if (travel >= gap) {
+      body.pose.x = target.x;
+      body.pose.y = target.y;
+    } else {
+      body.pose.x += dx / gap * travel;
+      body.pose.y += dy / gap * travel;
+    }
+    distance_ += travel;
+    return budget - travel;
+  }
+
+  void advance_robot(Body& body, double budget) {
+    if (body.task == coord::kNone) return;
+    const coord::Task& task = mission_.tasks[body.task];
+    if (!body.caps.covers(task.required_caps)) {
+      body.state = BodyTaskState::stuck;
+      return;
+    }
+    if (task.kind == TaskKind::find) {
+      advance_find(body, task, budget);
+    } else {
+      advance_push(body, task, budget);
+    }
+  }
+
+  void check_sighting(Body& body, const coord::Task& task) {
+    const Vec2 truth = blocks_[task.object].position;
+    if (distance({body.pose.x, body.pose.y}, truth) > world_.params.sensor_range) return;
+    body.found = true;
+    body.estimate = noisy(body, truth);
+    body.state = BodyTaskState::done;
+    find_done_[task.id] = true;
+  }
+
+  void advance_find(Body& body, const coord::Task& task, double budget) {
+    if (body.found) return;
+    check_sighting(body, task);
+    const std::vector<Vec2>& points = sweeps_[task.id];
+    const Rect& region = world_.objects[task.object].region;
+    // Bounded loop: every pass either reaches a waypoint or spends the whole budget.
+    for (std::size_t guard = 0; !body.found && budget > 0.0 && guard < 2 * points.size() + 2;
+         ++guard) {
+      const std::size_t index = body.reversed ? points.size() - 1 - body.waypoint : body.waypoint;
+      budget = move_toward(body, points[index], budget);
+      const bool inside = std::abs(body.pose.x - region.center.x) <= region.half_extent.x + 1e-9 &&
+                          std::abs(body.pose.y - region.center.y) <= region.half_extent.y + 1e-9;
+      if (inside || body.state == BodyTaskState::searching) body.state = BodyTaskState::searching;
+      check_sighting(body, task);
+      if (distance({body.pose.x, body.pose.y}, points[index]) <= kArrived) {
+        body.waypoint = (body.waypoint + 1) % points.size();  // sweep again if it was missed
+      }
+    }
+  }
+
+  Vec2 push_pose(const Body& body, ObjectId object, Vec2 block_position) const {
+    const Vec2 slot = slot_of(object);
+    double dx = slot.x - block_position.x;
+    double dy = slot.y - block_position.y;
+    const double norm = std::hypot(dx, dy);
+    if (norm > 1e-9) {
+      dx /= norm;
+      dy /= norm;
+    } else {
+      dx = 1.0;
+      dy = 0.0;
+    }
+    const Vec2 half = blocks_[object].half_extent;
+    const double back = std::max(half.x, half.y) + body.radius;
+    const double side = 2.0 * body.radius * (body.coalition_rank - 0.5 * (body.coalition_size - 1));
+    return {block_position.x - dx * back - dy * side, block_position.y - dy * back + dx * side};
+  }
+
+  void advance_push(Body& body, const coord::Task& task, double budget) {
+    const Block& block = blocks_[task.object];
+    if (block.placed) {
+      body.state = BodyTaskState::done;
+      body.at_block = false;
+      return;
+    }
+    const Vec2 here{body.pose.x, body.pose.y};
+    const bool sees_block = distance(here, block.position) <= world_.params.sensor_range;
+    Vec2 believed;
+    if (sees_block) {
+      believed = block.position;
+    } else if (const coord::ObjectSighting* known = known_object(body, task.object)) {
+      believed = known->position;
+    } else {
+      body.state = BodyTaskState::stuck;
+      body.at_block = false;
+      return;
+    }
+    const Vec2 pose = push_pose(body, task.object, believed);
+    move_toward(body, pose, budget);
+    const bool arrived = distance({body.pose.x, body.pose.y}, pose) <= kArrived;
+    if (!arrived) {
+      body.at_block = false;
+      body.state = BodyTaskState::travelling;
+      return;
+    }
+    const bool sees_now =
+        distance({body.pose.x, body.pose.y}, block.position) <= world_.params.sensor_range;
+    if (!sees_now) {
+      body.at_block = false;
+      body.state = BodyTaskState::stuck;  // the block is not where it was believed to be
+      return;
+    }
+    if (!sees_block) return;  // it now sees the block; it goes to the true pose next sub-step
+    body.at_block = true;
+    if (body.state != BodyTaskState::pushing) body.state = BodyTaskState::ready;
+  }
+
+  bool task_done(TaskId id) const {
+    const coord::Task& task = mission_.tasks[id];
+    return task.kind == TaskKind::find ? find_done_[id] : blocks_[task.object].placed;
+  }
+
+  bool soft_deps_done(const coord::Task& task) const {
+    return std::all_of(task.soft_deps.begin(), task.soft_deps.end(),
+                       [this](TaskId dep) { return task_done(dep); });
+  }
+
+  void advance_blocks(double dt) {
+    for (const coord::Task& task : mission_.tasks) {
+      if (task.kind != TaskKind::push) continue;
+      Block& block = blocks_[task.object];
+      if (block.placed) continue;
+      std::vector<RobotId> pushers;
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        const Body& body = bodies_[i];
+        if (body.alive && body.task == task.id && body.at_block && body.push_enabled) {
+          pushers.push_back(static_cast<RobotId>(i));
+        }
+      }
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        Body& body = bodies_[i];
+        if (body.alive && body.task == task.id && body.at_block) {
+          body.state = BodyTaskState::ready;
+        }
+      }
+      if (static_cast<int>(pushers.size()) < task.required_robots) continue;
+      for (RobotId id : pushers)
+        bodies_[id].state = BodyTaskState::pushing;
+      const Vec2 slot = slot_of(task.object);
+      const double gap = distance(block.position, slot);
+      const double hold =
+          soft_deps_done(task)
+              ? 0.0
+              : world_.site.tolerance + std::max(block.half_extent.x, block.half_extent.y);
+      const double travel = std::min(world_.params.push_speed * dt, std::max(0.0, gap - hold));
+      if (travel > 0.0 && gap > 1e-12) {
+        const double dx = (slot.x - block.position.x) / gap * travel;
+        const double dy = (slot.y - block.position.y) / gap * travel;
+        block.position.x += dx;
+        block.position.y += dy;
+        for (RobotId id : pushers) {
+          bodies_[id].pose.x += dx;
+          bodies_[id].pose.y += dy;
+          distance_ += travel;
+        }
+        record_progress(task.id, pushers);
+      }
+      if (hold == 0.0 && distance(block.position, slot) <= world_.site.tolerance) {
+        block.placed = true;
+        for (Body& body : bodies_) {
+          if (body.alive && body.task == task.id) {
+            body.state = BodyTaskState::done;
+            body.at_block = false;
+          }
+        }
+      }
+    }
+  }
+
+  void record_progress(TaskId task, const std::vector<RobotId>& pushers) {
+    for (PushProgress& progress : progress_) {
+      if (progress.task != task) continue;
+      for (RobotId id : pushers) {
+        if (std::find(progress.pushers.begin(), progress.pushers.end(), id) ==
+            progress.pushers.end()) {
+          progress.pushers.push_back(id);
+        }
+      }
+      std::sort(progress.pushers.begin(), progress.pushers.end());
+      return;
+    }
+    progress_.push_back({task, pushers});
+  }
+
+  WorldSnapshot snapshot_at(double time) const {
+    WorldSnapshot snap;
+    snap.time = time;
+    snap.robots.reserve(bodies_.size());
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const Body& body = bodies_[i];
+      RobotSnapshot robot;
+      robot.id = static_cast<RobotId>(i);
+      robot.pose = body.pose;
+      robot.alive = body.alive;
+      robot.task = body.task;
+      robot.task_state = body.state;
+      snap.robots.push_back(std::move(robot));
+    }
+    std::vector<bool> found(blocks_.size(), false);
+    for (const coord::Task& task : mission_.tasks) {
+      if (task.kind == TaskKind::find && find_done_[task.id]) found[task.object] = true;
+    }
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      BlockSnapshot block;
+      block.id = static_cast<ObjectId>(i);
+      block.pose = {blocks_[i].position.x, blocks_[i].position.y, 0.0};
+      block.placed = blocks_[i].placed;
+      block.found = found[i];
+      snap.blocks.push_back(block);
+    }
+    return snap;
+  }
+
+  static WorldSnapshot interpolate(const WorldSnapshot& a, const WorldSnapshot& b, double alpha,
+                                   double time) {
+    WorldSnapshot out = b;
+    out.time = time;
+    auto mix = [alpha](Pose2 p, Pose2 q) {
+      return Pose2{p.x + (q.x - p.x) * alpha, p.y + (q.y - p.y) * alpha, q.theta};
+    };
+    for (std::size_t i = 0; i < out.robots.size() && i < a.robots.size(); ++i) {
+      out.robots[i].pose = mix(a.robots[i].pose, b.robots[i].pose);
+    }
+    for (std::size_t i = 0; i < out.blocks.size() && i < a.blocks.size(); ++i) {
+      out.blocks[i].pose = mix(a.blocks[i].pose, b.blocks[i].pose);
+    }
+    return out;
+  }
+
+  WorldModel world_;
+  coord::Mission mission_;
+  std::vector<Body> bodies_;
+  std::vector<Block> blocks_;
+  std::vector<bool> find_done_;
+  std::vector<std::vector<Vec2>> sweeps_;
+  std::vector<PushProgress> progress_;
+  double distance_ = 0.0;  // m
+  long steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel& world,
+                                                     const coord::Mission& mission,
+                                                     std::uint64_t seed) {
+  return std::make_unique<KinematicBackend>(world, mission, seed);
+}
+
 }  // namespace cobuild::physics

@@ -59,6 +59,13 @@ class SubstepSink {
   virtual void on_substep(const WorldSnapshot& snapshot) = 0;
 };
 
+// A push whose block moved during the last act(), with the robots that pushed it (id order).
+// The run loop checks from it that a push only progresses with enough synchronised live members.
+struct PushProgress {
+  coord::TaskId task = coord::kNone;
+  std::vector<RobotId> pushers;
+};
+
 class WorldBackend {
  public:
   virtual ~WorldBackend() = default;
@@ -72,6 +79,11 @@ class WorldBackend {
   virtual WorldSnapshot snapshot() const = 0;
   // Physical truth for metrics and invariants: done[t] when task t's goal holds in the world.
   virtual std::vector<bool> tasks_done() const = 0;
+  // Pushes that progressed in the last act(), task id order; none when the backend cannot tell.
+  virtual std::vector<PushProgress> last_push_progress() const { return {}; }
+  // m, travelled by all robots so far; negative when the backend does not count it (the run loop
+  // then sums the step-to-step displacement of the snapshots).
+  virtual double distance_travelled() const { return -1.0; }
 };
 
 std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel& world,

@@ -1,6 +1,7 @@
 #pragma once
 // One run of a scene: the step loop of DESIGN.md (faults, medium, sense, decide, act, record).
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ struct RunConfig {
   std::uint64_t seed = 1;
   int max_steps = 200;
   bool check_invariants = false;  // tests and debug builds turn this on
+  std::optional<coord::ProtocolVariant> variant;  // unset: the scene's agent.variant
 };
 
 // Scene defaults (radio, faults, limits) as a RunConfig.
