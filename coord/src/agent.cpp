@@ -1,12 +1,147 @@
-// PLACEHOLDER (coord helper replaces): the agent.
-#include "cobuild/coord/agent.hpp"
+// The agent's step in the order of the paper's Fig. 3: update the world knowledge from the body
+// and the inbox, perform the routine duties of the robot's role, select an action, send queries.
+#include <algorithm>
+#include <cmath>
+
+#include "agent_internal.hpp"
 
 namespace cobuild::coord {
+
 AgentState make_agent_state(const AgentModel& model) {
-  AgentState s;
-  s.tasks.resize(model.mission.tasks.size());
-  s.robots.resize(model.team.size());
-  return s;
+  AgentState state;
+  state.tasks.resize(model.mission.tasks.size());
+  state.robots.resize(model.team.size());
+  int objects = 0;
+  for (const Task& task : model.mission.tasks)
+    objects = std::max(objects, task.object + 1);
+  state.objects.resize(static_cast<std::size_t>(objects));
+  state.rng = Rng(derive_seed(model.seed, Stream::robot_agent,
+                              static_cast<std::uint64_t>(std::max(model.self.id, 0))));
+  if (model.self.id >= 0 && model.self.id < static_cast<RobotId>(state.robots.size())) {
+    state.robots[static_cast<std::size_t>(model.self.id)].known = true;
+  }
+  return state;
 }
-StepOutput agent_step(const AgentModel&, AgentState&, const StepInput&) { return {}; }
+
+StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInput& input) {
+  StepOutput output;
+  detail::Agent agent(model, state, input, output);
+  agent.run();
+  return output;
+}
+
+namespace detail {
+
+void Agent::run() {
+  compute_timeouts();
+  absorb_body();
+  for (const Message& m : in_.inbox)
+    handle(m);
+  compute_timeouts();  // the inbox refined the loss estimate
+  expire_beliefs();
+
+  // Routine duties (Fig. 3).
+  if (st_.role == Role::auctioneer) auction_duties();
+  if (st_.role == Role::member) member_duties();
+  if (st_.role == Role::leader) leader_duties();
+  if (!executing_role()) select_action();
+  if (robust(ro().repeat_auction)) resend_open_bids();
+  send_queries();
+  send_announcements();
+  build_command();
+}
+
+Message Agent::make(MessageType type, TaskId task_id, RobotId receiver) const {
+  Message m;
+  m.type = type;
+  m.sender = self();
+  m.receiver = receiver;
+  m.task = task_id;
+  m.step = step_;
+  return m;
+}
+
+void Agent::send(Message message) {
+  if (message.receiver == kBroadcast) message.seq = st_.broadcast_seq++;
+  out_.outbox.push_back(std::move(message));
+}
+
+// Share of peers' broadcasts this robot missed, from the gaps in their sequence numbers, with a
+// weak prior so that the first steps do not swing the timeouts.
+double Agent::estimated_loss() const {
+  constexpr double kPriorMessages = 4.0;
+  constexpr double kPriorLoss = 0.3;
+  const double expected = static_cast<double>(st_.expected_broadcasts) + kPriorMessages;
+  const double missed = static_cast<double>(st_.expected_broadcasts - st_.heard_broadcasts) +
+                        kPriorMessages * kPriorLoss;
+  return std::clamp(missed / expected, 0.0, 0.99);
+}
+
+// Steps of silence after which a peer that sends every step is given up, so that a live one is
+// given up with probability at most `miss`.
+int Agent::steps_for_heartbeat(double miss) const {
+  const double loss = estimated_loss();
+  if (loss <= 1e-6) return 1;
+  const double steps = std::ceil(std::log(miss) / std::log(loss));
+  return std::clamp(static_cast<int>(steps), 1, ro().max_adaptive_steps);
+}
+
+void Agent::compute_timeouts() {
+  const AgentParams& p = model_.params;
+  to_.auction_duration = p.auction_duration;
+  to_.auction_timeout = p.auction_timeout;
+  to_.execution_timeout = p.execution_timeout;
+  to_.coalition_countdown = p.coalition_countdown;
+  to_.leader_countdown = p.leader_countdown;
+  to_.member_timeout = p.member_timeout;
+  to_.understaffed_timeout = p.understaffed_timeout;
+  to_.sync_window = robust(true) ? std::max(1, ro().sync_window) : 1;
+  if (!robust(ro().adaptive_timeouts)) return;
+  const int heartbeat = steps_for_heartbeat(ro().false_alarm);
+  // A bidder first hears one of the repeated announcements, then one of its repeated bids must
+  // arrive: P(miss by deadline d) = q^(d-1) (1 + (d-1) p) with q the loss rate, p = 1 - q.
+  const double q = estimated_loss();
+  int duration = std::max(2, p.auction_duration);
+  while (duration < ro().max_adaptive_steps &&
+         std::pow(q, duration - 1) * (1.0 + (duration - 1) * (1.0 - q)) > ro().auction_miss) {
+    ++duration;
+  }
+  to_.auction_duration = std::max(p.auction_duration, duration);
+  to_.auction_timeout = std::max(p.auction_timeout, to_.auction_duration + heartbeat);
+  to_.execution_timeout = std::max(p.execution_timeout, heartbeat + 1);
+  to_.coalition_countdown = std::max(p.coalition_countdown, heartbeat);
+  to_.leader_countdown = std::max(p.leader_countdown, heartbeat);
+  to_.member_timeout = std::max(p.member_timeout, heartbeat);
+  to_.understaffed_timeout = std::max(p.understaffed_timeout, 2 * heartbeat);
+  to_.sync_window = std::max(to_.sync_window, steps_for_heartbeat(ro().sync_miss));
+}
+
+// Events of the robot's own task: done (find: object found, push: block in its slot) completes
+// the task; stuck gives it up.
+void Agent::absorb_body() {
+  const BodyReport& body = in_.body;
+  for (const ObjectSighting& sighting : body.sightings) {
+    if (sighting.object >= 0 && sighting.object < static_cast<ObjectId>(st_.objects.size())) {
+      st_.objects[static_cast<std::size_t>(sighting.object)] = {true, sighting.position};
+    }
+  }
+  if (body.task == kNone || body.task != st_.executing || !valid_task(body.task)) return;
+  if (body.task_state == BodyTaskState::done) {
+    if (body.has_object_estimate) learn_object(body.task, true, body.object_estimate);
+    finish_own_task(body.task);
+  } else if (body.task_state == BodyTaskState::stuck) {
+    if (st_.role == Role::leader) cancel_coalition();
+    if (st_.role == Role::member) leave_coalition(true);
+  }
+}
+
+void Agent::finish_own_task(TaskId id) {
+  drop_role();
+  mark_completed(id);
+  TaskBelief& b = belief(id);
+  b.own_completion = true;
+  b.announce_left = robust(true) ? std::max(1, ro().completed_repeats) : 1;
+}
+
+}  // namespace detail
 }  // namespace cobuild::coord

@@ -9,8 +9,8 @@
 
 namespace cobuild::coord {
 namespace {
-constexpr std::array<std::string_view, kCapabilityCount> kCapabilityNames = {
-    "blob_finder", "sonar", "prod_ac", "prod_b"};
+constexpr std::array<std::string_view, kCapabilityCount> kCapabilityNames = {"blob_finder", "sonar",
+                                                                             "prod_ac", "prod_b"};
 }  // namespace
 
 std::string_view capability_name(Capability capability) {
@@ -41,10 +41,10 @@ std::string_view task_kind_name(TaskKind kind) {
 
 std::string_view message_type_name(MessageType type) {
   static constexpr std::array<std::string_view, kMessageTypeCount> names = {
-      "auction", "bid",       "auction_cancel", "offer",        "accept",
-      "warning", "execution", "sync",           "leave",        "leader_query",
-      "leader_reply", "max_cost", "join_request", "join_accept", "release",
-      "coalition_cancel", "completed", "query", "status_reply"};
+      "auction",          "bid",       "auction_cancel", "offer",       "accept",
+      "warning",          "execution", "sync",           "leave",       "leader_query",
+      "leader_reply",     "max_cost",  "join_request",   "join_accept", "release",
+      "coalition_cancel", "completed", "query",          "status_reply"};
   return names[static_cast<std::size_t>(type)];
 }
 

@@ -8,27 +8,84 @@
 #include "cobuild/coord/body.hpp"
 #include "cobuild/coord/message.hpp"
 #include "cobuild/coord/mission.hpp"
+#include "cobuild/coord/random.hpp"
 
 namespace cobuild::coord {
 
 // `paper`: the protocol as the paper writes it. `robust`: cobuild's improvements, measured side by
-// side with the paper's in bench/results (see docs in agent_params.hpp for what each changes).
+// side with the paper's in bench/results. Each improvement is its own switch in RobustOptions and
+// only acts under the robust variant; the paper variant ignores all of them.
 enum class ProtocolVariant : std::uint8_t { paper, robust };
 std::string_view protocol_variant_name(ProtocolVariant variant);
+
+// Differences of the robust variant from the paper (each can be switched off on its own):
+// - adaptive_timeouts: every robot estimates the loss rate from the gaps in its peers' broadcast
+//   sequence numbers; countdowns, heartbeat timeouts and auction deadlines grow so that a live
+//   peer is wrongly given up with probability below `false_alarm` (paper: fixed values).
+// - repeat_auction: the auctioneer re-announces every step until its deadline and bidders re-send
+//   their bid every step until the deadline (paper: one announcement, one bid).
+// - auction_extensions: an auction short of bids is extended this many times before it is
+//   cancelled (paper: cancelled at the first deadline).
+// - repeat_offers: an auctioneer not in the coalition re-sends its offer until the leader is heard
+//   executing, for at most offer_timeout steps (paper: one offer).
+// - sync_as_offer: a sync or max-cost message listing a robot as member is a standing offer, so a
+//   member that missed the offer or left too early re-joins a leader that is alive, and a leader
+//   that missed its offer adopts the coalition its members name (paper: only the offer counts).
+// - completed_repeats: completions are broadcast this many steps in a row, and every robot that
+//   knows a task is completed answers queries about it (paper: once, only the executor answers).
+// - sync_window: the leader synchronises when every member was heard within the last window
+//   steps, not only since the previous sync (paper: since the previous sync).
+// - leader_alive_resets_countdown: any message from the leader (sync, max cost, reply) keeps a
+//   member in the coalition; pushing still needs a recent sync (paper: only a sync resets it).
+// - yield_parallel: of two coalitions executing one task the one whose leader has the smaller id
+//   goes on and the other yields (paper: both cancel and the task is re-auctioned).
+// - open_slots: an understaffed coalition advertises an unbounded max cost, so any capable idle
+//   robot may join it (paper: only robots cheaper than the current max cost).
+// - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
+struct RobustOptions {
+  bool adaptive_timeouts = true;
+  double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
+  double auction_miss = 0.25;  // accepted chance a bidder's bid misses the deadline
+  double sync_miss = 0.1;      // accepted chance a live member falls out of the sync window
+  bool repeat_auction = true;
+  int auction_extensions = 3;
+  bool repeat_offers = true;
+  int offer_timeout = 8;  // steps an auctioneer keeps re-sending an unanswered offer
+  bool sync_as_offer = true;
+  int completed_repeats = 4;  // steps a completion is broadcast
+  bool answer_queries_with_completions = true;
+  int sync_window = 1;  // steps; 1 = heard this step; adaptive timeouts may widen it
+  bool leader_alive_resets_countdown = true;
+  bool yield_parallel = true;
+  bool open_slots = true;
+  bool busy_no_bid = true;
+  int max_adaptive_steps = 30;  // cap of any adapted timeout
+};
 
 // Timeouts are in steps (one step = one coordination period). The paper leaves their values open;
 // these are cobuild's choices, each a scene parameter.
 struct AgentParams {
   ProtocolVariant variant = ProtocolVariant::robust;
-  int auction_duration = 2;          // steps from announce to deadline
-  int execution_timeout = 10;        // no execution message this long: under_execution -> free
-  int auction_timeout = 6;           // no auction news this long: under_auction -> free
-  int coalition_countdown = 6;       // member: steps without sync before leaving
-  int leader_countdown = 6;          // leader: steps without every member's update before cancel
-  int leader_query_after = 2;        // member: steps of silence before a leader query
-  int understaffed_timeout = 8;      // leader: steps with too few members before cancelling
-  int recently_executing = 3;        // auctioneer skips bidders seen executing within this many steps
-  double exchange_cost = 5.0;        // cost units added to a task other than the current one
+  int auction_duration = 2;      // steps from announce to deadline
+  int execution_timeout = 10;    // no execution message this long: under_execution -> free
+  int auction_timeout = 6;       // no auction news this long: under_auction -> free
+  int coalition_countdown = 6;   // member: steps without sync before leaving
+  int leader_countdown = 6;      // leader: steps without every member's update before cancel
+  int leader_query_after = 2;    // member: steps of silence before a leader query
+  int understaffed_timeout = 8;  // leader: steps with too few members before cancelling
+  int recently_executing = 3;    // auctioneer skips bidders seen executing within this many steps
+  double exchange_cost = 5.0;    // cost units added to a task other than the current one
+  // Added by coord.
+  int member_timeout = 6;     // leader: a member silent this long has failed
+  int offer_validity = 3;     // steps a received offer stays a confirmed task
+  int query_period = 3;       // steps between two queries of one free task
+  double reach_weight = 1.0;  // cost units per m of path to the task
+  double work_weight = 1.0;   // cost units per m-equivalent of work
+  double busy_cost = 20.0;    // cost units added while locked in another coalition
+  // The paper is silent on retries; robots that start auctions in lockstep would pick each other
+  // for their coalitions forever, so a failed auction waits a random 0..this many steps.
+  int auction_retry_jitter = 3;
+  RobustOptions robust;
 };
 
 enum class Role : std::uint8_t { idle, auctioneer, leader, member };
@@ -37,19 +94,28 @@ std::string_view role_name(Role role);
 // One robot's model of one task (FSM of Fig. 2).
 struct TaskBelief {
   TaskStatus status = TaskStatus::free;
-  int since_step = 0;         // step of the last message or event supporting `status`
-  RobotId holder = kNone;     // auctioneer or leader the belief is about
-  double max_cost = 0.0;      // coalition max cost last broadcast by its leader
-  bool has_object = false;    // estimate of the task's object position
-  Vec2 object;                // m
+  int since_step = 0;       // step of the last message or event supporting `status`
+  RobotId holder = kNone;   // auctioneer or leader the belief is about
+  double max_cost = 0.0;    // coalition max cost last broadcast by its leader
+  bool has_object = false;  // estimate of the task's object position
+  Vec2 object;              // m
+  // Added by coord.
+  int max_cost_step = -1000;  // step of the last max cost / sync heard for the task
+  int announce_left = 0;      // steps the robot still broadcasts the task's completion
+  int last_query_step = -1000;
+  bool own_completion = false;  // this robot's body completed it
+  int left_step = -1000;        // step this robot last left or cancelled the task's coalition
 };
 
 // One robot's model of another robot.
 struct RobotBelief {
-  bool known = false;          // ever heard of (counts towards the robot-model number)
+  bool known = false;  // ever heard of (counts towards the robot-model number)
   int last_heard_step = -1;
-  TaskId executing = kNone;    // task it was last seen executing
+  TaskId executing = kNone;  // task it was last seen executing
   int executing_step = -1;
+  // Added by coord.
+  int last_seq = -1;          // last broadcast sequence number heard from it
+  int released_step = -1000;  // as leader: step this robot released it from its coalition
 };
 
 struct AgentModel {
@@ -57,6 +123,7 @@ struct AgentModel {
   Mission mission;
   std::vector<RobotSpec> team;
   AgentParams params;
+  std::uint64_t seed = 0;  // added by coord: master seed of the run (jitter of auction retries)
 };
 
 // Internal negotiation and coalition bookkeeping lives in AgentState too; its first fields are
@@ -73,36 +140,70 @@ struct Auction {
   int start_step = 0;
   int deadline_step = 0;
   std::vector<Bid> bids;
+  // Added by coord.
+  int extensions = 0;     // deadlines extended so far (robust)
+  bool offering = false;  // offer sent, re-sending it until the leader is heard
+  int offer_step = 0;
+  RobotId offered_leader = kNone;
+  std::vector<RobotId> offered;  // leader first, then members by rank
+};
+
+// A bid this robot has open at some auctioneer (re-sent every step by the robust variant).
+struct OpenBid {
+  TaskId task = kNone;
+  RobotId auctioneer = kNone;
+  int auction_id = 0;
+  int deadline_step = 0;
+  int last_sent_step = -1000;
+};
+
+struct ObjectBelief {
+  bool known = false;
+  Vec2 position;  // m, estimated
 };
 
 struct CoalitionMember {
   RobotId robot = kNone;
   double cost = 0.0;
   int last_update_step = 0;  // last execution/updated cost message from it
+  bool updated_since_sync = false;
 };
 
 struct AgentState {
   // Summary.
   Role role = Role::idle;
-  TaskId role_task = kNone;      // the task of the auctioneer / leader / member role
-  TaskId executing = kNone;      // the task the body is told to execute (kNone: idle)
-  RobotId leader = kNone;        // as member or leader: the coalition's leader
-  std::vector<RobotId> coalition;  // as leader: members including itself, in id order
-  bool synchronised = false;     // push_enabled of the last command
-  std::vector<TaskBelief> tasks;   // indexed by task id
-  std::vector<RobotBelief> robots; // indexed by robot id
-  std::vector<TaskId> bidding;     // tasks it has an open bid for, ascending
+  TaskId role_task = kNone;         // the task of the auctioneer / leader / member role
+  TaskId executing = kNone;         // the task the body is told to execute (kNone: idle)
+  RobotId leader = kNone;           // as member or leader: the coalition's leader
+  std::vector<RobotId> coalition;   // as leader: members including itself, in id order
+  bool synchronised = false;        // push_enabled of the last command
+  std::vector<TaskBelief> tasks;    // indexed by task id
+  std::vector<RobotBelief> robots;  // indexed by robot id
+  std::vector<TaskId> bidding;      // tasks it has an open bid for, ascending
 
   // Negotiation and coalition bookkeeping.
   int auction_counter = 0;
-  Auction auction;                          // valid while role == auctioneer
-  std::vector<CoalitionMember> members;     // as leader, id order
-  int countdown = 0;                        // coalition countdown (member or leader)
-  int last_leader_contact_step = 0;         // member: last message from the leader
-  int understaffed_steps = 0;               // leader: consecutive steps below required count
-  std::vector<Message> pending_offers;      // offers received and not yet decided
-  double current_cost = 0.0;                // its cost for the executing task
-  bool released = true;                     // free to leave its task for a better one
+  Auction auction;                       // valid while role == auctioneer
+  std::vector<CoalitionMember> members;  // as leader, id order
+  int countdown = 0;                     // coalition countdown (member or leader)
+  int last_leader_contact_step = 0;      // member: last message from the leader
+  int understaffed_steps = 0;            // leader: consecutive steps below required count
+  std::vector<Message> pending_offers;   // offers received and not yet decided
+  double current_cost = 0.0;             // its cost for the executing task
+  bool released = true;                  // free to leave its task for a better one
+  // Added by coord.
+  std::vector<ObjectBelief> objects;  // indexed by object id
+  std::vector<OpenBid> open_bids;
+  int last_sync_step = -1000;  // member: last sync from its leader
+  TaskId join_task = kNone;    // join request sent for this task
+  RobotId join_leader = kNone;
+  int join_step = -1000;
+  int broadcast_seq = 0;         // own broadcasts so far
+  long heard_broadcasts = 0;     // broadcasts received from peers
+  long expected_broadcasts = 0;  // broadcasts peers sent since first heard
+  int leader_since_step = 0;     // leader/member: step the role began
+  int auction_ready_step = 0;    // no new auction before this step (retry jitter)
+  Rng rng;                       // jitter of auction retries (Stream::robot_agent)
 };
 
 AgentState make_agent_state(const AgentModel& model);

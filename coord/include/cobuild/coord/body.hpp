@@ -22,9 +22,9 @@ std::string_view body_task_state_name(BodyTaskState state);
 
 // The body's estimate of what a task would take it: energy to reach the task and do its share.
 struct TaskEstimate {
-  bool feasible = false;   // the body can reach and do the task at all
-  double reach = 0.0;      // m, path length to where the task starts
-  double work = 0.0;       // m-equivalent, effort of doing the robot's share of the task
+  bool feasible = false;  // the body can reach and do the task at all
+  double reach = 0.0;     // m, path length to where the task starts
+  double work = 0.0;      // m-equivalent, effort of doing the robot's share of the task
 };
 
 struct ObjectSighting {
@@ -37,10 +37,10 @@ struct BodyReport {
   Pose2 pose;
   TaskId task = kNone;  // the task the body worked on in the last act
   BodyTaskState task_state = BodyTaskState::idle;
-  bool has_object_estimate = false;  // find done: where the object is
-  Vec2 object_estimate;              // m
-  std::vector<TaskEstimate> estimates;     // indexed by task id, one per mission task
-  std::vector<ObjectSighting> sightings;   // objects the sensors recognised this step
+  bool has_object_estimate = false;       // find done: where the object is
+  Vec2 object_estimate;                   // m
+  std::vector<TaskEstimate> estimates;    // indexed by task id, one per mission task
+  std::vector<ObjectSighting> sightings;  // objects the sensors recognised this step
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };

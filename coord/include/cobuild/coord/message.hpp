@@ -44,16 +44,19 @@ struct Message {
   RobotId sender = kNone;
   RobotId receiver = kBroadcast;
   TaskId task = kNone;
-  int step = 0;              // step the message was sent in
-  int auction_id = 0;        // auctioneer's own counter, tells auctions of one task apart
-  int deadline_step = 0;     // auction: last step bids are accepted
-  int robot_models = 0;      // auction: how many robot models the auctioneer knows
-  double cost = 0.0;         // bid, execution, max_cost, join_request (cost units, see cost.hpp)
-  RobotId leader = kNone;    // offer, execution, sync: the coalition's leader
-  std::vector<RobotId> members;  // offer, sync: the coalition (leader first)
+  int step = 0;            // step the message was sent in
+  int auction_id = 0;      // auctioneer's own counter, tells auctions of one task apart
+  int deadline_step = 0;   // auction: last step bids are accepted
+  int robot_models = 0;    // auction: how many robot models the auctioneer knows
+  double cost = 0.0;       // bid, execution, max_cost, join_request (cost units, see cost.hpp)
+  RobotId leader = kNone;  // offer, execution, sync: the coalition's leader
+  std::vector<RobotId> members;          // offer, sync: the coalition (leader first)
   TaskStatus status = TaskStatus::free;  // warning, status_reply
-  bool has_object = false;   // completed (find) and push messages: the object's estimate
-  Vec2 object;               // m
+  bool has_object = false;  // completed (find) and push messages: the object's estimate
+  Vec2 object;              // m
+  // Added by coord: the sender's running count of its broadcasts (-1 on unicast messages), so
+  // receivers can estimate the loss rate from the gaps (robust variant's adaptive timeouts).
+  int seq = -1;
 };
 
 }  // namespace cobuild::coord

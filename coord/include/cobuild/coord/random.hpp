@@ -35,7 +35,8 @@ inline std::uint64_t derive_seed(std::uint64_t master, Stream stream, std::uint6
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 0) {
-    for (auto& word : state_) word = splitmix64(seed);
+    for (auto& word : state_)
+      word = splitmix64(seed);
   }
   std::uint64_t next() {
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
@@ -54,10 +55,12 @@ class Rng {
   // Uniform integer in [0, n).
   std::uint64_t below(std::uint64_t n) { return n == 0 ? 0 : next() % n; }
   bool chance(double p) { return uniform() < p; }
-  // Standard normal by Box-Muller (one value per call, the pair's second is dropped for simplicity).
+  // Standard normal by Box-Muller (one value per call, the pair's second is dropped for
+  // simplicity).
   double normal() {
     double u1 = uniform();
-    while (u1 <= 0.0) u1 = uniform();
+    while (u1 <= 0.0)
+      u1 = uniform();
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
   }

@@ -1,0 +1,132 @@
+#pragma once
+// The agent's step, split by concern over several files:
+//   agent.cpp      step order (Fig. 3 routine duties), body events, sending, effective timeouts
+//   knowledge.cpp  world knowledge: task FSM of Fig. 2, robot models, message handling, precautions
+//   auction.cpp    auction negotiation of III.E (announce, bid, deadline, rank, offer, conflicts)
+//   coalition.cpp  coalition roles, synchronisation and coalition maintenance of III.F
+//   selection.cpp  action selection of Fig. 4, queries, completion announcements, the command
+#include <vector>
+
+#include "cobuild/coord/agent.hpp"
+#include "cobuild/coord/cost.hpp"
+
+namespace cobuild::coord::detail {
+
+// Timeouts in force this step: the parameters, widened by the loss estimate under the robust
+// variant's adaptive_timeouts.
+struct Timeouts {
+  int auction_duration = 2;
+  int auction_timeout = 6;
+  int execution_timeout = 10;
+  int coalition_countdown = 6;
+  int leader_countdown = 6;
+  int member_timeout = 6;
+  int understaffed_timeout = 8;
+  int sync_window = 1;
+};
+
+// Cost a leader advertises when its coalition has open slots (robust open_slots).
+inline constexpr double kOpenSlotCost = 1e9;
+
+class Agent {
+ public:
+  Agent(const AgentModel& model, AgentState& state, const StepInput& input, StepOutput& output)
+      : model_(model), st_(state), in_(input), out_(output), step_(input.step) {}
+  void run();
+
+ private:
+  // agent.cpp
+  bool robust(bool option) const {
+    return model_.params.variant == ProtocolVariant::robust && option;
+  }
+  const RobustOptions& ro() const { return model_.params.robust; }
+  const Task& task(TaskId id) const { return model_.mission.tasks[static_cast<std::size_t>(id)]; }
+  TaskBelief& belief(TaskId id) { return st_.tasks[static_cast<std::size_t>(id)]; }
+  const TaskBelief& belief(TaskId id) const { return st_.tasks[static_cast<std::size_t>(id)]; }
+  RobotBelief& robot(RobotId id) { return st_.robots[static_cast<std::size_t>(id)]; }
+  bool valid_task(TaskId id) const {
+    return id >= 0 && id < static_cast<TaskId>(model_.mission.tasks.size());
+  }
+  bool valid_robot(RobotId id) const {
+    return id >= 0 && id < static_cast<RobotId>(st_.robots.size());
+  }
+  RobotId self() const { return model_.self.id; }
+  Message make(MessageType type, TaskId task_id, RobotId receiver = kBroadcast) const;
+  void send(Message message);
+  double estimated_loss() const;
+  int steps_for_heartbeat(double miss) const;
+  void compute_timeouts();
+  void absorb_body();
+  void finish_own_task(TaskId id);
+  bool executing_role() const { return st_.role == Role::leader || st_.role == Role::member; }
+
+  // knowledge.cpp
+  void handle(const Message& m);
+  void note_sender(const Message& m);
+  void learn_object(TaskId id, bool has_object, Vec2 position);
+  void attach_object(Message& m, TaskId id) const;
+  void set_status(TaskId id, TaskStatus status, RobotId holder);
+  void mark_completed(TaskId id);
+  void infer_hard_deps(TaskId id);
+  void note_executor(RobotId robot_id, TaskId id);
+  void expire_beliefs();
+  bool hard_deps_done(TaskId id) const;
+  bool completed(TaskId id) const { return belief(id).status == TaskStatus::completed; }
+  int robot_models() const;
+  void on_execution_news(const Message& m);
+  void on_query(const Message& m);
+  void on_status_reply(const Message& m);
+  void on_warning(const Message& m);
+  void on_completed(const Message& m);
+  void resolve_parallel_execution(RobotId other_leader);
+
+  // auction.cpp
+  void start_auction(TaskId id);
+  void announce_auction();
+  void on_auction(const Message& m);
+  void on_bid(const Message& m);
+  void on_auction_cancel(const Message& m);
+  void on_offer(const Message& m);
+  void auction_duties();
+  void cancel_auction(bool broadcast);
+  void finish_auction();
+  void back_off();
+  void send_bid(TaskId id, RobotId auctioneer, int auction_id);
+  void resend_open_bids();
+  bool recently_executing_other(RobotId robot_id, TaskId id) const;
+
+  // coalition.cpp
+  void become_leader(TaskId id, const std::vector<RobotId>& coalition);
+  void become_member(TaskId id, RobotId leader, const std::vector<RobotId>& coalition);
+  void leader_duties();
+  void member_duties();
+  void cancel_coalition();
+  void leave_coalition(bool tell_leader);
+  void drop_role();
+  void release_member(std::size_t index);
+  void add_member(RobotId robot_id, double cost);
+  void on_coalition_message(const Message& m);
+  void adopt_standing_offer(const Message& m);
+  void refresh_coalition_summary();
+  double coalition_max_cost() const;
+
+  // selection.cpp
+  void select_action();
+  bool can_do(TaskId id) const;
+  double cost_for(TaskId id) const;
+  void send_queries();
+  void send_announcements();
+  void build_command();
+  const Message* valid_offer(TaskId id) const;
+
+  const AgentModel& model_;
+  AgentState& st_;
+  const StepInput& in_;
+  StepOutput& out_;
+  const int step_;
+  Timeouts to_;
+  bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
+  bool leader_heard_this_step_ = false;
+};
+
+}  // namespace cobuild::coord::detail

@@ -1,0 +1,388 @@
+// Coalition roles (III.B), synchronisation and failure detection (III.C), and coalition
+// maintenance (III.F). The leader synchronises its members, broadcasts the coalition's max cost
+// every execution step, adds robots that ask to join, releases the costliest surplus member and
+// failed members, and cancels the coalition when it stays understaffed; members follow the
+// leader's syncs with a countdown and query a silent leader.
+#include <algorithm>
+
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+namespace {
+
+bool contains(const std::vector<RobotId>& ids, RobotId id) {
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
+}  // namespace
+
+void Agent::become_leader(TaskId id, const std::vector<RobotId>& coalition) {
+  if (st_.role == Role::auctioneer) cancel_auction(st_.auction.task != id);
+  st_.role = Role::leader;
+  st_.role_task = id;
+  st_.executing = id;
+  st_.leader = self();
+  st_.released = false;
+  st_.members.clear();
+  for (RobotId r : coalition) {
+    if (r == self() || !valid_robot(r)) continue;
+    if (std::any_of(st_.members.begin(), st_.members.end(),
+                    [r](const CoalitionMember& c) { return c.robot == r; })) {
+      continue;
+    }
+    st_.members.push_back({r, 0.0, step_, false});
+  }
+  std::sort(st_.members.begin(), st_.members.end(),
+            [](const CoalitionMember& x, const CoalitionMember& y) { return x.robot < y.robot; });
+  st_.countdown = to_.leader_countdown;
+  st_.understaffed_steps = 0;
+  st_.leader_since_step = step_;
+  st_.join_task = kNone;
+  std::erase_if(st_.pending_offers, [id](const Message& o) { return o.task == id; });
+  set_status(id, TaskStatus::under_execution, self());
+  st_.current_cost = cost_for(id);
+  refresh_coalition_summary();
+}
+
+void Agent::become_member(TaskId id, RobotId leader, const std::vector<RobotId>& coalition) {
+  if (st_.role == Role::auctioneer) cancel_auction(st_.auction.task != id);
+  st_.role = Role::member;
+  st_.role_task = id;
+  st_.executing = id;
+  st_.leader = leader;
+  st_.released = false;
+  st_.members.clear();
+  st_.coalition = coalition;
+  if (!contains(st_.coalition, leader)) st_.coalition.push_back(leader);
+  if (!contains(st_.coalition, self())) st_.coalition.push_back(self());
+  std::sort(st_.coalition.begin(), st_.coalition.end());
+  st_.countdown = to_.coalition_countdown;
+  st_.last_leader_contact_step = step_;
+  st_.last_sync_step = -1000;
+  st_.leader_since_step = step_;
+  st_.join_task = kNone;
+  std::erase_if(st_.pending_offers, [id](const Message& o) { return o.task == id; });
+  set_status(id, TaskStatus::under_execution, leader);
+  st_.current_cost = cost_for(id);
+  Message accept = make(MessageType::accept, id, leader);
+  accept.leader = leader;
+  accept.cost = st_.current_cost;
+  accept.members = st_.coalition;
+  send(std::move(accept));
+}
+
+double Agent::coalition_max_cost() const {
+  double max_cost = st_.current_cost;
+  for (const CoalitionMember& c : st_.members)
+    max_cost = std::max(max_cost, c.cost);
+  return max_cost;
+}
+
+void Agent::refresh_coalition_summary() {
+  st_.coalition.clear();
+  st_.coalition.push_back(self());
+  for (const CoalitionMember& c : st_.members)
+    st_.coalition.push_back(c.robot);
+  std::sort(st_.coalition.begin(), st_.coalition.end());
+}
+
+void Agent::release_member(std::size_t index) {
+  const RobotId r = st_.members[index].robot;
+  send(make(MessageType::release, st_.role_task, r));
+  robot(r).released_step = step_;
+  st_.members.erase(st_.members.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
+// "The leader getting join request message, directly adds the robot to the coalition."
+void Agent::add_member(RobotId robot_id, double cost) {
+  if (robot_id == self()) return;
+  for (CoalitionMember& c : st_.members) {
+    if (c.robot != robot_id) continue;
+    c.cost = cost;
+    c.last_update_step = step_;
+    c.updated_since_sync = true;
+    return;
+  }
+  st_.members.push_back({robot_id, cost, step_, true});
+  std::sort(st_.members.begin(), st_.members.end(),
+            [](const CoalitionMember& x, const CoalitionMember& y) { return x.robot < y.robot; });
+  refresh_coalition_summary();
+}
+
+// Leader duties of Fig. 3 followed by the coalition maintenance process of III.F.
+void Agent::leader_duties() {
+  const TaskId id = st_.role_task;
+  const int required = std::max(1, task(id).required_robots);
+  st_.current_cost = cost_for(id);
+
+  // Failure detection: a member whose execution / updated cost messages stopped has failed.
+  // Paper: released "if there is enough number of members"; robust: always, its slot reopens.
+  for (std::size_t i = st_.members.size(); i-- > 0;) {
+    if (step_ - st_.members[i].last_update_step <= to_.member_timeout) continue;
+    const bool enough_without = static_cast<int>(st_.members.size()) >= required;
+    if (robust(true) || enough_without) release_member(i);
+  }
+  // Surplus: release the member with the maximum cost (the leader itself stays).
+  while (static_cast<int>(st_.members.size()) + 1 > required) {
+    std::size_t costliest = 0;
+    for (std::size_t i = 1; i < st_.members.size(); ++i) {
+      const CoalitionMember& c = st_.members[i];
+      const CoalitionMember& worst = st_.members[costliest];
+      if (c.cost > worst.cost || (c.cost == worst.cost && c.robot > worst.robot)) costliest = i;
+    }
+    release_member(costliest);
+  }
+  refresh_coalition_summary();
+
+  if (required == 1) {
+    Message heartbeat = make(MessageType::execution, id);
+    heartbeat.leader = self();
+    heartbeat.cost = st_.current_cost;
+    attach_object(heartbeat, id);
+    send(std::move(heartbeat));
+    st_.synchronised = true;
+    return;
+  }
+
+  const int size = static_cast<int>(st_.members.size()) + 1;
+  const bool all_updated =
+      !st_.members.empty() &&
+      std::all_of(st_.members.begin(), st_.members.end(), [&](const CoalitionMember& c) {
+        return robust(true) ? step_ - c.last_update_step < to_.sync_window : c.updated_since_sync;
+      });
+  const double advertised =
+      robust(ro().open_slots) && size < required ? kOpenSlotCost : coalition_max_cost();
+  Message news = make(all_updated ? MessageType::sync : MessageType::max_cost, id);
+  news.leader = self();
+  news.cost = advertised;
+  attach_object(news, id);
+  news.members.reserve(st_.members.size() + 1);
+  news.members.push_back(self());
+  for (const CoalitionMember& c : st_.members)
+    news.members.push_back(c.robot);
+  if (all_updated) {
+    st_.countdown = to_.leader_countdown;
+    for (CoalitionMember& c : st_.members)
+      c.updated_since_sync = false;
+    st_.synchronised = true;
+  } else {
+    st_.synchronised = false;
+    if (st_.countdown <= 0) {
+      cancel_coalition();
+      back_off();
+      return;
+    }
+    --st_.countdown;
+    if (!robust(ro().sync_as_offer)) news.members.clear();
+  }
+  send(std::move(news));
+
+  // Too few members for too long: the coalition is cancelled.
+  if (size < required) {
+    if (++st_.understaffed_steps > to_.understaffed_timeout) {
+      cancel_coalition();
+      back_off();
+    }
+  } else {
+    st_.understaffed_steps = 0;
+  }
+}
+
+// Member duties of Fig. 3.
+void Agent::member_duties() {
+  const TaskId id = st_.role_task;
+  st_.current_cost = cost_for(id);
+  const bool alive_news = robust(ro().leader_alive_resets_countdown) && leader_heard_this_step_;
+  if (synced_this_step_ || alive_news) {
+    st_.countdown = to_.coalition_countdown;
+  } else if (st_.countdown <= 0) {
+    leave_coalition(true);
+    return;
+  } else {
+    if (step_ - st_.last_leader_contact_step > model_.params.leader_query_after) {
+      Message query = make(MessageType::leader_query, id, st_.leader);
+      query.leader = st_.leader;
+      send(std::move(query));
+    }
+    --st_.countdown;
+  }
+  Message update = make(MessageType::execution, id);
+  update.leader = st_.leader;
+  update.cost = st_.current_cost;
+  attach_object(update, id);
+  send(std::move(update));
+  // Push only while synchronised: a sync arrived within the countdown.
+  st_.synchronised = step_ - st_.last_sync_step < to_.coalition_countdown;
+}
+
+void Agent::cancel_coalition() {
+  const TaskId id = st_.role_task;
+  send(make(MessageType::coalition_cancel, id));
+  drop_role();
+  set_status(id, TaskStatus::free, kNone);
+  belief(id).left_step = step_;
+}
+
+void Agent::leave_coalition(bool tell_leader) {
+  const TaskId id = st_.role_task;
+  if (tell_leader && st_.leader != kNone) {
+    Message leave = make(MessageType::leave, id, st_.leader);
+    leave.leader = st_.leader;
+    send(std::move(leave));
+  }
+  drop_role();
+  set_status(id, TaskStatus::free, kNone);
+  belief(id).left_step = step_;
+}
+
+void Agent::drop_role() {
+  if (st_.role == Role::auctioneer) st_.auction = Auction{};
+  st_.role = Role::idle;
+  st_.role_task = kNone;
+  st_.executing = kNone;
+  st_.leader = kNone;
+  st_.coalition.clear();
+  st_.members.clear();
+  st_.synchronised = false;
+  st_.released = true;
+  st_.countdown = 0;
+  st_.understaffed_steps = 0;
+}
+
+// Robust sync_as_offer: a leader's sync / max cost naming this robot, or a member's accept /
+// execution naming it leader, stands for the offer it missed.
+void Agent::adopt_standing_offer(const Message& m) {
+  const TaskId id = m.task;
+  if (executing_role() || completed(id) || !can_do(id) || !hard_deps_done(id)) return;
+  if (step_ - belief(id).left_step <= to_.coalition_countdown) return;
+  if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
+    if (m.sender != m.leader || !contains(m.members, self())) return;
+    if (step_ - robot(m.sender).released_step <= 2) return;
+    become_member(id, m.sender, m.members);
+    return;
+  }
+  if (m.leader != self()) return;
+  std::vector<RobotId> coalition = m.members;
+  if (!contains(coalition, m.sender)) coalition.push_back(m.sender);
+  become_leader(id, coalition);
+  add_member(m.sender, m.cost);
+}
+
+void Agent::on_coalition_message(const Message& m) {
+  const TaskId id = m.task;
+  const RobotId sender = m.sender;
+  const bool mine = executing_role() && st_.role_task == id;
+  switch (m.type) {
+    case MessageType::execution:
+    case MessageType::sync:
+    case MessageType::max_cost: {
+      on_execution_news(m);
+      if (st_.role == Role::auctioneer && st_.auction.offering && st_.auction.task == id &&
+          (sender == st_.auction.offered_leader || m.leader == st_.auction.offered_leader)) {
+        leader_heard_this_step_ = true;
+      }
+      if (!mine) {
+        if (robust(ro().sync_as_offer)) adopt_standing_offer(m);
+        return;
+      }
+      // Parallel execution: the message names another leader for our task. Robust: only the
+      // other leader's own messages count, a straggler of a dissolved coalition does not.
+      if (m.leader != kNone && m.leader != st_.leader) {
+        if (!robust(true) || sender == m.leader) resolve_parallel_execution(m.leader);
+        return;
+      }
+      if (st_.role == Role::leader && m.type == MessageType::execution) {
+        const bool member =
+            std::any_of(st_.members.begin(), st_.members.end(),
+                        [&](const CoalitionMember& c) { return c.robot == sender; });
+        if (member || (robust(ro().sync_as_offer) && step_ - robot(sender).released_step > 2)) {
+          add_member(sender, m.cost);
+        }
+      } else if (st_.role == Role::member && sender == st_.leader) {
+        leader_heard_this_step_ = true;
+        st_.last_leader_contact_step = step_;
+        if (m.type == MessageType::sync) {
+          if (robust(ro().sync_as_offer) && !contains(m.members, self())) {
+            drop_role();  // released, the release message was lost
+            return;
+          }
+          synced_this_step_ = true;
+          st_.last_sync_step = step_;
+          st_.coalition = m.members;
+          std::sort(st_.coalition.begin(), st_.coalition.end());
+        }
+      }
+      return;
+    }
+    case MessageType::accept:
+      if (mine && st_.role == Role::leader) {
+        add_member(sender, m.cost);
+      } else if (!mine && robust(ro().sync_as_offer)) {
+        adopt_standing_offer(m);
+      }
+      return;
+    case MessageType::leave:
+      if (mine && st_.role == Role::leader) {
+        std::erase_if(st_.members, [&](const CoalitionMember& c) { return c.robot == sender; });
+        refresh_coalition_summary();
+      }
+      robot(sender).executing = kNone;
+      return;
+    case MessageType::leader_query:
+      if (mine && st_.role == Role::leader) {
+        Message reply = make(MessageType::leader_reply, id, sender);
+        reply.leader = self();
+        send(std::move(reply));
+      } else if (robust(true) && !mine && m.leader == self()) {
+        send(make(MessageType::coalition_cancel, id, sender));  // "no": stop waiting for me
+      }
+      return;
+    case MessageType::leader_reply:
+      if (mine && st_.role == Role::member && sender == st_.leader) {
+        leader_heard_this_step_ = true;
+        st_.last_leader_contact_step = step_;
+      }
+      return;
+    case MessageType::join_request:
+      if (mine && st_.role == Role::leader) {
+        add_member(sender, m.cost);
+        Message accept = make(MessageType::join_accept, id, sender);
+        accept.leader = self();
+        accept.members = st_.coalition;
+        send(std::move(accept));
+      }
+      return;
+    case MessageType::join_accept:
+      if (!mine && st_.join_task == id && st_.join_leader == sender && !executing_role() &&
+          !completed(id) && can_do(id)) {
+        become_member(id, sender, m.members);
+      }
+      return;
+    case MessageType::release:
+      if (mine && st_.role == Role::member && sender == st_.leader) {
+        drop_role();
+        set_status(id, TaskStatus::under_execution, sender);
+        belief(id).max_cost = 0.0;
+        belief(id).left_step = step_;
+      }
+      return;
+    case MessageType::coalition_cancel: {
+      infer_hard_deps(id);
+      const TaskBelief& b = belief(id);
+      if (b.status == TaskStatus::under_execution && b.holder == sender) {
+        set_status(id, TaskStatus::free, kNone);
+      }
+      if (mine && st_.role == Role::member && sender == st_.leader) {
+        drop_role();
+        set_status(id, TaskStatus::free, kNone);
+        belief(id).left_step = step_;
+      }
+      robot(sender).executing = kNone;
+      return;
+    }
+    default:
+      return;
+  }
+}
+
+}  // namespace cobuild::coord::detail

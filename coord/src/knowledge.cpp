@@ -1,0 +1,266 @@
+// World knowledge (III.C): each robot's model of every task (the FSM of Fig. 2) and of every
+// robot, updated from the inbox, with the precautions that keep the models consistent.
+//
+// Task FSM (Fig. 2), as cobuild reads the figure:
+//   free            -> under_auction    auction announced (own or heard), status reply
+//   free/auction    -> under_execution  offer, execution / sync / max-cost heartbeat, warning
+//   under_auction   -> free             auction cancelled by its auctioneer, or no news of the
+//                                       auction for auction_timeout steps
+//   under_execution -> free             coalition cancelled by its leader, own coalition left,
+//                                       or no heartbeat for execution_timeout steps
+//   any             -> completed        completion (own body, message, warning, status reply) or
+//                                       inferred: a task being auctioned, offered, executed or
+//                                       cancelled has its hard dependencies completed
+//   completed is final.
+#include <algorithm>
+
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+
+void Agent::handle(const Message& m) {
+  if (!valid_robot(m.sender) || m.sender == self()) return;
+  if (m.receiver != kBroadcast && m.receiver != self()) return;
+  note_sender(m);
+  if (m.task == kNone || !valid_task(m.task)) return;
+  learn_object(m.task, m.has_object, m.object);
+  switch (m.type) {
+    case MessageType::auction:
+      on_auction(m);
+      break;
+    case MessageType::bid:
+      on_bid(m);
+      break;
+    case MessageType::auction_cancel:
+      on_auction_cancel(m);
+      break;
+    case MessageType::offer:
+      on_offer(m);
+      break;
+    case MessageType::warning:
+      on_warning(m);
+      break;
+    case MessageType::completed:
+      on_completed(m);
+      break;
+    case MessageType::query:
+      on_query(m);
+      break;
+    case MessageType::status_reply:
+      on_status_reply(m);
+      break;
+    case MessageType::accept:
+    case MessageType::execution:
+    case MessageType::sync:
+    case MessageType::leave:
+    case MessageType::leader_query:
+    case MessageType::leader_reply:
+    case MessageType::max_cost:
+    case MessageType::join_request:
+    case MessageType::join_accept:
+    case MessageType::release:
+    case MessageType::coalition_cancel:
+      on_coalition_message(m);
+      break;
+  }
+}
+
+// Robot models: every robot heard of is a model; broadcast sequence gaps feed the loss estimate.
+void Agent::note_sender(const Message& m) {
+  RobotBelief& r = robot(m.sender);
+  r.known = true;
+  r.last_heard_step = step_;
+  if (m.seq < 0) return;
+  if (r.last_seq < 0) {
+    st_.expected_broadcasts += 1;
+  } else if (m.seq > r.last_seq) {
+    st_.expected_broadcasts += m.seq - r.last_seq;
+  } else {
+    return;  // duplicate or reordered
+  }
+  st_.heard_broadcasts += 1;
+  r.last_seq = m.seq;
+}
+
+int Agent::robot_models() const {
+  int n = 0;
+  for (const RobotBelief& r : st_.robots)
+    n += r.known ? 1 : 0;
+  return n;
+}
+
+void Agent::learn_object(TaskId id, bool has_object, Vec2 position) {
+  if (!has_object) return;
+  const ObjectId object = task(id).object;
+  if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
+  ObjectBelief& o = st_.objects[static_cast<std::size_t>(object)];
+  if (o.known) return;  // the first estimate stands; the finder's own sightings refine it
+  o = {true, position};
+  for (const Task& t : model_.mission.tasks) {
+    if (t.object != object) continue;
+    belief(t.id).has_object = true;
+    belief(t.id).object = position;
+  }
+}
+
+void Agent::attach_object(Message& m, TaskId id) const {
+  const ObjectId object = task(id).object;
+  if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
+  const ObjectBelief& o = st_.objects[static_cast<std::size_t>(object)];
+  if (!o.known) return;
+  m.has_object = true;
+  m.object = o.position;
+}
+
+void Agent::set_status(TaskId id, TaskStatus status, RobotId holder) {
+  TaskBelief& b = belief(id);
+  if (b.status == TaskStatus::completed) return;
+  if (status == TaskStatus::completed) {
+    mark_completed(id);
+    return;
+  }
+  b.status = status;
+  b.holder = holder;
+  b.since_step = step_;
+}
+
+void Agent::mark_completed(TaskId id) {
+  TaskBelief& b = belief(id);
+  const bool was_completed = b.status == TaskStatus::completed;
+  b.status = TaskStatus::completed;
+  b.holder = kNone;
+  if (!was_completed) b.since_step = step_;
+  if (st_.role == Role::auctioneer && st_.auction.task == id) cancel_auction(false);
+  if (executing_role() && st_.role_task == id) drop_role();
+  std::erase_if(st_.open_bids, [id](const OpenBid& o) { return o.task == id; });
+  std::erase_if(st_.pending_offers, [id](const Message& o) { return o.task == id; });
+  if (st_.join_task == id) st_.join_task = kNone;
+  if (!was_completed) infer_hard_deps(id);
+}
+
+// Precaution: a task that is auctioned, offered, executed or cancelled cannot have started
+// before its hard dependencies completed, so they are completed (and so, recursively, theirs).
+void Agent::infer_hard_deps(TaskId id) {
+  for (TaskId dep : task(id).hard_deps) {
+    if (!completed(dep)) mark_completed(dep);
+  }
+}
+
+bool Agent::hard_deps_done(TaskId id) const {
+  for (TaskId dep : task(id).hard_deps) {
+    if (!completed(dep)) return false;
+  }
+  return true;
+}
+
+void Agent::note_executor(RobotId robot_id, TaskId id) {
+  RobotBelief& r = robot(robot_id);
+  r.executing = id;
+  r.executing_step = step_;
+}
+
+// Execution messages are heartbeats: the task stays under execution while they arrive.
+void Agent::on_execution_news(const Message& m) {
+  infer_hard_deps(m.task);
+  set_status(m.task, TaskStatus::under_execution, m.leader);
+  note_executor(m.sender, m.task);
+  if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
+    TaskBelief& b = belief(m.task);
+    b.max_cost = m.cost;
+    b.max_cost_step = step_;
+  }
+}
+
+// Timeouts of Fig. 2: stale auctions and executions turn free. Beliefs about the robot's own
+// auction or coalition are kept fresh by the robot itself.
+void Agent::expire_beliefs() {
+  for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
+    const auto id = static_cast<TaskId>(i);
+    TaskBelief& b = st_.tasks[i];
+    const bool own_auction = st_.role == Role::auctioneer && st_.auction.task == id;
+    const bool own_execution = executing_role() && st_.role_task == id;
+    if (own_auction || own_execution) {
+      b.since_step = step_;
+      continue;
+    }
+    if (b.status == TaskStatus::under_auction && step_ - b.since_step > to_.auction_timeout) {
+      b.status = TaskStatus::free;
+      b.holder = kNone;
+    } else if (b.status == TaskStatus::under_execution &&
+               step_ - b.since_step > to_.execution_timeout) {
+      b.status = TaskStatus::free;
+      b.holder = kNone;
+    }
+  }
+  const int validity = model_.params.offer_validity;
+  std::erase_if(st_.pending_offers,
+                [&](const Message& o) { return step_ - o.step > validity + 1; });
+  std::erase_if(st_.open_bids, [&](const OpenBid& o) { return o.deadline_step < step_; });
+  if (st_.join_task != kNone && step_ - st_.join_step > validity + 1) st_.join_task = kNone;
+}
+
+void Agent::on_warning(const Message& m) {
+  // Precaution: a misinformed auctioneer corrects its model and gives up its auction.
+  if (m.status == TaskStatus::completed) {
+    mark_completed(m.task);
+  } else if (m.status == TaskStatus::under_execution) {
+    if (st_.role == Role::auctioneer && st_.auction.task == m.task && !st_.auction.offering) {
+      cancel_auction(true);
+    }
+    set_status(m.task, TaskStatus::under_execution, m.leader);
+  }
+}
+
+void Agent::on_completed(const Message& m) {
+  mark_completed(m.task);
+}
+
+// "Send query messages for the tasks which are free": the robots that know better answer.
+void Agent::on_query(const Message& m) {
+  const TaskId id = m.task;
+  Message reply = make(MessageType::status_reply, id, m.sender);
+  if (st_.role == Role::auctioneer && st_.auction.task == id && !st_.auction.offering) {
+    reply.status = TaskStatus::under_auction;
+    reply.leader = self();
+  } else if (executing_role() && st_.role_task == id) {
+    reply.status = TaskStatus::under_execution;
+    reply.leader = st_.leader;
+  } else if (completed(id) &&
+             (belief(id).own_completion || robust(ro().answer_queries_with_completions))) {
+    reply.status = TaskStatus::completed;
+  } else {
+    return;
+  }
+  attach_object(reply, id);
+  send(std::move(reply));
+}
+
+void Agent::on_status_reply(const Message& m) {
+  if (m.status == TaskStatus::free) return;
+  infer_hard_deps(m.task);
+  if (m.status == TaskStatus::completed) {
+    mark_completed(m.task);
+  } else if (m.status == TaskStatus::under_execution) {
+    set_status(m.task, TaskStatus::under_execution, m.leader);
+  } else if (belief(m.task).status == TaskStatus::free) {
+    set_status(m.task, TaskStatus::under_auction, m.leader);
+  }
+}
+
+// Precaution (execution conflicts): two coalitions execute one task. Paper: every executor
+// cancels and the task is re-auctioned with everybody's costs. Robust yield_parallel: the
+// coalition whose leader has the smaller id goes on, the other yields.
+void Agent::resolve_parallel_execution(RobotId other_leader) {
+  const TaskId id = st_.role_task;
+  const RobotId mine = st_.leader;
+  const bool yield = robust(ro().yield_parallel);
+  if (yield && mine < other_leader) return;
+  if (st_.role == Role::leader) {
+    cancel_coalition();
+  } else {
+    leave_coalition(true);
+  }
+  if (yield) set_status(id, TaskStatus::under_execution, other_leader);
+}
+
+}  // namespace cobuild::coord::detail

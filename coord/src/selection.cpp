@@ -1,0 +1,161 @@
+// Action selection (III.D, Fig. 4), the query and completion duties of Fig. 3, and the command to
+// the body.
+//
+// Candidates are the tasks the robot can do (capabilities, the body's estimate feasible) whose hard
+// dependencies are completed in its model. Priorities, highest first:
+//   0. coalitions it may join: under execution, its cost below the coalition's max cost
+//   1. tasks confirmed by an auctioneer (offers naming it)
+//   2. free tasks (not under auction or execution in its model)
+// Within a priority: lower cost, then fewer soft dependencies, then fewer required robots, then
+// the smaller task id (determinism).
+#include <algorithm>
+#include <tuple>
+
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+
+bool Agent::can_do(TaskId id) const {
+  if (!model_.self.caps.covers(task(id).required_caps)) return false;
+  const auto& estimates = in_.body.estimates;
+  return static_cast<std::size_t>(id) < estimates.size() &&
+         estimates[static_cast<std::size_t>(id)].feasible;
+}
+
+double Agent::cost_for(TaskId id) const {
+  const auto& estimates = in_.body.estimates;
+  const TaskEstimate estimate = static_cast<std::size_t>(id) < estimates.size()
+                                    ? estimates[static_cast<std::size_t>(id)]
+                                    : TaskEstimate{};
+  const bool locked_elsewhere = executing_role() && st_.role_task != id;
+  return task_cost(model_.params, estimate, st_.executing == id, locked_elsewhere);
+}
+
+const Message* Agent::valid_offer(TaskId id) const {
+  for (const Message& offer : st_.pending_offers) {
+    if (offer.task == id && step_ - offer.step <= model_.params.offer_validity) return &offer;
+  }
+  return nullptr;
+}
+
+void Agent::select_action() {
+  if (executing_role()) return;  // locked until the leader releases it or the coalition ends
+  using Key = std::tuple<int, double, std::size_t, int, TaskId>;
+  bool found = false;
+  Key best{};
+  for (const Task& t : model_.mission.tasks) {
+    const TaskId id = t.id;
+    if (completed(id) || !can_do(id) || !hard_deps_done(id)) continue;
+    const TaskBelief& b = belief(id);
+    const double cost = cost_for(id);
+    int priority = -1;
+    if (t.required_robots > 1 && b.status == TaskStatus::under_execution && b.holder != kNone &&
+        b.holder != self() && step_ - b.max_cost_step <= to_.execution_timeout &&
+        cost < b.max_cost) {
+      priority = 0;
+    } else if (valid_offer(id) != nullptr) {
+      priority = 1;
+    } else if (b.status == TaskStatus::free && st_.role != Role::auctioneer &&
+               step_ >= st_.auction_ready_step) {
+      priority = 2;
+    }
+    if (priority < 0) continue;
+    const Key key{priority, cost, t.soft_deps.size(), t.required_robots, id};
+    if (!found || key < best) {
+      best = key;
+      found = true;
+    }
+  }
+  if (!found) return;
+  const int priority = std::get<0>(best);
+  const TaskId id = std::get<4>(best);
+  if (priority == 0) {
+    const RobotId leader = belief(id).holder;
+    if (st_.role == Role::auctioneer) cancel_auction(true);
+    Message join = make(MessageType::join_request, id, leader);
+    join.leader = leader;
+    join.cost = std::get<1>(best);
+    send(std::move(join));
+    st_.join_task = id;
+    st_.join_leader = leader;
+    st_.join_step = step_;
+  } else if (priority == 1) {
+    const Message* offer = valid_offer(id);
+    if (offer == nullptr) return;
+    const RobotId leader = offer->leader;
+    const std::vector<RobotId> coalition = offer->members;  // become_* edits pending_offers
+    if (leader == self()) {
+      become_leader(id, coalition);
+    } else {
+      become_member(id, leader, coalition);
+    }
+  } else {
+    start_auction(id);
+  }
+}
+
+void Agent::send_queries() {
+  const int period = std::max(1, model_.params.query_period);
+  for (const Task& t : model_.mission.tasks) {
+    TaskBelief& b = belief(t.id);
+    if (step_ - b.last_query_step < period) continue;
+    bool ask = b.status == TaskStatus::free && model_.self.caps.covers(t.required_caps);
+    // Robust: a find inferred completed without its object estimate is asked for it when the
+    // robot could push that object.
+    if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
+        t.kind == TaskKind::find && !b.has_object) {
+      for (const Task& push : model_.mission.tasks) {
+        if (push.object == t.object && push.kind == TaskKind::push && !completed(push.id) &&
+            model_.self.caps.covers(push.required_caps)) {
+          ask = true;
+        }
+      }
+    }
+    if (!ask) continue;
+    b.last_query_step = step_;
+    send(make(MessageType::query, t.id));
+  }
+}
+
+void Agent::send_announcements() {
+  for (const Task& t : model_.mission.tasks) {
+    TaskBelief& b = belief(t.id);
+    if (b.announce_left <= 0) continue;
+    --b.announce_left;
+    Message done = make(MessageType::completed, t.id);
+    done.status = TaskStatus::completed;
+    attach_object(done, t.id);
+    send(std::move(done));
+  }
+}
+
+void Agent::build_command() {
+  Command& c = out_.command;
+  c.task = st_.executing;
+  c.role = st_.role == Role::leader   ? ExecutionRole::leader
+           : st_.role == Role::member ? ExecutionRole::member
+                                      : ExecutionRole::none;
+  if (!executing_role()) st_.synchronised = false;
+  c.push_enabled = st_.synchronised;
+  c.coalition_size = c.task != kNone ? task(c.task).required_robots : 0;
+  c.coalition_rank = 0;
+  if (st_.role == Role::member) {
+    int rank = 1;
+    for (RobotId r : st_.coalition) {
+      if (r == self()) break;
+      if (r != st_.leader) ++rank;
+    }
+    c.coalition_rank = rank;
+  }
+  for (std::size_t i = 0; i < st_.objects.size(); ++i) {
+    if (!st_.objects[i].known) continue;
+    c.known_objects.push_back({static_cast<ObjectId>(i), st_.objects[i].position});
+  }
+  st_.bidding.clear();
+  for (const OpenBid& o : st_.open_bids)
+    st_.bidding.push_back(o.task);
+  std::sort(st_.bidding.begin(), st_.bidding.end());
+  st_.bidding.erase(std::unique(st_.bidding.begin(), st_.bidding.end()), st_.bidding.end());
+}
+
+}  // namespace cobuild::coord::detail
