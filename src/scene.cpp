@@ -1,12 +1,580 @@
-// PLACEHOLDER (scene helper replaces): scene loading.
+// Scene loading: the TOML scene format of scenes/*.toml (documented at the top of
+// scenes/construction.toml) into a validated Scene. Every problem is one SceneError with file,
+// line, field path and what was expected; the first problem found is the one reported.
 #include "cobuild/sim/scene.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "scene_internal.hpp"
+#include "scene_toml.hpp"
+
 namespace cobuild::sim {
-SceneError::SceneError(std::string file, int line, std::string field, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + field + ": " + message),
-      file_(std::move(file)), line_(line), field_(std::move(field)) {}
-Scene load_scene(const std::string& path) { throw SceneError(path, 0, "", "not implemented"); }
-Scene parse_scene(const std::string&, const std::string& path) {
-  throw SceneError(path, 0, "", "not implemented");
+
+namespace {
+
+std::string error_text(const std::string& file, int line, const std::string& field,
+                       const std::string& message) {
+  std::string text = file;
+  if (line > 0) text += ":" + std::to_string(line);
+  if (!field.empty()) text += ": " + field;
+  return text + ": " + message;
 }
+
+}  // namespace
+
+SceneError::SceneError(std::string file, int line, std::string field, std::string message)
+    : std::runtime_error(error_text(file, line, field, message)),
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)) {}
+
+namespace scene_detail {
+
+std::vector<Table> read_dense_entries(const Table& parent, std::string_view key,
+                                      std::string_view noun_plural, int limit,
+                                      std::initializer_list<std::string_view> known_keys) {
+  const std::string what = "an array of tables ([[" + std::string(key) + "]])";
+  const toml::array* array = parent.array(key, what);
+  if (array == nullptr) return {};
+  const Source& source = parent.source();
+  const auto count = static_cast<int>(array->size());
+  if (count > limit) {
+    source.fail(line_of((*array)[static_cast<std::size_t>(limit)]),
+                parent.field(key) + "[" + std::to_string(limit) + "]",
+                "too many " + std::string(noun_plural) + ": " + std::to_string(count) +
+                    ", cobuild's limit is " + std::to_string(limit));
+  }
+  std::vector<std::optional<Table>> by_id(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const std::string path = parent.field(key) + "[" + std::to_string(i) + "]";
+    Table entry = array_table(source, (*array)[static_cast<std::size_t>(i)], path, known_keys);
+    const int id = entry.required_integer("id");
+    if (id < 0 || id >= count) {
+      entry.fail("id", "id " + std::to_string(id) + " is out of range: the " +
+                           std::to_string(count) + " " + std::string(noun_plural) +
+                           " must have the dense ids 0.." + std::to_string(count - 1) +
+                           " (in any order)");
+    }
+    auto& slot = by_id[static_cast<std::size_t>(id)];
+    if (slot.has_value()) {
+      entry.fail("id", "duplicate id " + std::to_string(id) + " (" + slot->path() + " at line " +
+                           std::to_string(slot->line()) + " has it too)");
+    }
+    slot = entry;
+  }
+  // `count` distinct ids in 0..count-1 fill every slot.
+  std::vector<Table> tables;
+  tables.reserve(by_id.size());
+  for (auto& entry : by_id)
+    tables.push_back(*entry);
+  return tables;
+}
+
+coord::CapabilitySet read_capabilities(const Table& table, std::string_view key) {
+  const std::string what = "an array of capability names";
+  const toml::array* array = table.array(key, what);
+  if (array == nullptr) table.fail_missing(key, what + " like [\"blob_finder\", \"sonar\"]");
+  coord::CapabilitySet caps;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const std::string field = element_field(table, key, i);
+    const std::string name = read_string(table.source(), (*array)[i], field);
+    const auto capability = coord::capability_from_name(name);
+    if (!capability) {
+      std::string known;
+      for (int c = 0; c < coord::kCapabilityCount; ++c) {
+        if (!known.empty()) known += ", ";
+        known += coord::capability_name(static_cast<coord::Capability>(c));
+      }
+      table.source().fail(line_of((*array)[i]), field,
+                          "unknown capability '" + name + "'; known capabilities: " + known);
+    }
+    if (caps.has(*capability)) {
+      table.source().fail(line_of((*array)[i]), field, "capability '" + name + "' is listed twice");
+    }
+    caps.add(*capability);
+  }
+  return caps;
+}
+
+int element_line(const Table& table, std::string_view key, std::size_t index) {
+  const toml::node* node = table.find(key);
+  if (node == nullptr) return table.line();
+  const toml::array* array = node->as_array();
+  if (array == nullptr || index >= array->size()) return line_of(*node);
+  return line_of((*array)[index]);
+}
+
+std::string element_field(const Table& table, std::string_view key, std::size_t index) {
+  return table.field(key) + "[" + std::to_string(index) + "]";
+}
+
+}  // namespace scene_detail
+
+namespace {
+
+using namespace scene_detail;
+using coord::Vec2;
+using physics::Rect;
+using physics::WorldModel;
+
+constexpr double kGeometryTolerance = 1e-9;  // m
+
+std::string format_vec(Vec2 v) {
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a "literal" + std::string&& chain.
+  std::string text(1, '[');
+  text += format_number(v.x);
+  text += ", ";
+  text += format_number(v.y);
+  text += ']';
+  return text;
+}
+
+bool rect_inside(const Rect& inner, const Rect& outer) {
+  return inner.center.x - inner.half_extent.x >=
+             outer.center.x - outer.half_extent.x - kGeometryTolerance &&
+         inner.center.x + inner.half_extent.x <=
+             outer.center.x + outer.half_extent.x + kGeometryTolerance &&
+         inner.center.y - inner.half_extent.y >=
+             outer.center.y - outer.half_extent.y - kGeometryTolerance &&
+         inner.center.y + inner.half_extent.y <=
+             outer.center.y + outer.half_extent.y + kGeometryTolerance;
+}
+
+bool point_inside(Vec2 p, const Rect& rect) {
+  return std::abs(p.x - rect.center.x) <= rect.half_extent.x + kGeometryTolerance &&
+         std::abs(p.y - rect.center.y) <= rect.half_extent.y + kGeometryTolerance;
+}
+
+// Interiors overlap (touching edges is fine: walls are built from touching rectangles).
+bool rects_overlap(const Rect& a, const Rect& b) {
+  return std::abs(a.center.x - b.center.x) <
+             a.half_extent.x + b.half_extent.x - kGeometryTolerance &&
+         std::abs(a.center.y - b.center.y) < a.half_extent.y + b.half_extent.y - kGeometryTolerance;
+}
+
+bool disc_overlaps_rect(Vec2 center, double radius, const Rect& rect) {
+  const double dx = std::max(0.0, std::abs(center.x - rect.center.x) - rect.half_extent.x);
+  const double dy = std::max(0.0, std::abs(center.y - rect.center.y) - rect.half_extent.y);
+  return dx * dx + dy * dy < (radius - kGeometryTolerance) * (radius - kGeometryTolerance);
+}
+
+Rect arena_rect(const WorldModel& world) {
+  return {{world.width / 2, world.height / 2}, {world.width / 2, world.height / 2}};
+}
+
+std::string arena_text(const WorldModel& world) {
+  return "the arena [0, " + format_number(world.width) + "] x [0, " + format_number(world.height) +
+         "]";
+}
+
+std::string rect_text(const Rect& rect) {
+  return "x in [" + format_number(rect.center.x - rect.half_extent.x) + ", " +
+         format_number(rect.center.x + rect.half_extent.x) + "], y in [" +
+         format_number(rect.center.y - rect.half_extent.y) + ", " +
+         format_number(rect.center.y + rect.half_extent.y) + "]";
+}
+
+Rect read_rect(const Table& table) {
+  Rect rect;
+  rect.center = table.required_vec2("center");
+  rect.half_extent = table.required_vec2("half_extent", Bounds::positive());
+  return rect;
+}
+
+void fail_too_many(const Table& top, const toml::array& array, const std::string& field,
+                   std::string_view noun_plural, int limit) {
+  top.source().fail(line_of(array[static_cast<std::size_t>(limit)]),
+                    field + "[" + std::to_string(limit) + "]",
+                    "too many " + std::string(noun_plural) + ": " + std::to_string(array.size()) +
+                        ", cobuild's limit is " + std::to_string(limit));
+}
+
+void read_arena(const Table& top, WorldModel& world) {
+  const Table arena = top.required_table("arena", {"width", "height"});
+  const auto side = Bounds::open_closed(0.0, kMaxArenaSide);
+  world.width = arena.required_number("width", side);
+  world.height = arena.required_number("height", side);
+}
+
+void read_obstacles(const Table& top, WorldModel& world) {
+  const toml::array* array = top.array("obstacle", "an array of tables ([[obstacle]])");
+  if (array == nullptr) return;
+  if (array->size() > static_cast<std::size_t>(kMaxObstacles)) {
+    fail_too_many(top, *array, "obstacle", "obstacles", kMaxObstacles);
+  }
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const Table table =
+        array_table(top.source(), (*array)[i], "obstacle[" + std::to_string(i) + "]",
+                    {"center", "half_extent"});
+    const Rect rect = read_rect(table);
+    if (!rect_inside(rect, arena_rect(world))) {
+      table.fail("center", "obstacle " + rect_text(rect) + " must lie inside " + arena_text(world));
+    }
+    world.obstacles.push_back(rect);
+  }
+}
+
+void read_sonar(const Table& kind, physics::SonarSpec& sonar) {
+  const auto table = kind.table("sonar", {"transducers", "cone", "rays_per_cone", "min_range",
+                                          "max_range", "noise_stddev", "dropout"});
+  if (!table) return;
+  sonar.transducers =
+      table->integer("transducers", sonar.transducers, Bounds::closed(1, kMaxSonarTransducers));
+  sonar.cone = table->number("cone", sonar.cone, Bounds::open_closed(0.0, std::numbers::pi));
+  sonar.rays_per_cone =
+      table->integer("rays_per_cone", sonar.rays_per_cone, Bounds::closed(1, kMaxRaysPerCone));
+  sonar.min_range = table->number("min_range", sonar.min_range, Bounds::non_negative());
+  sonar.max_range = table->number("max_range", sonar.max_range, Bounds::positive());
+  if (sonar.max_range <= sonar.min_range) {
+    table->fail("max_range", "expected max_range > min_range (" + format_number(sonar.min_range) +
+                                 "), got " + format_number(sonar.max_range));
+  }
+  sonar.noise_stddev = table->number("noise_stddev", sonar.noise_stddev, Bounds::non_negative());
+  sonar.dropout = table->number("dropout", sonar.dropout, Bounds::closed(0.0, 1.0));
+}
+
+void read_camera(const Table& kind, physics::BlobFinderSpec& camera) {
+  const auto table = kind.table(
+      "camera", {"field_of_view", "max_range", "image_width", "noise_px", "range_noise"});
+  if (!table) return;
+  // A pinhole camera's field of view is below pi.
+  camera.field_of_view =
+      table->number("field_of_view", camera.field_of_view, Bounds::open(0.0, std::numbers::pi));
+  camera.max_range = table->number("max_range", camera.max_range, Bounds::positive());
+  camera.image_width =
+      table->integer("image_width", camera.image_width, Bounds::closed(1, kMaxImageWidth));
+  camera.noise_px = table->number("noise_px", camera.noise_px, Bounds::non_negative());
+  camera.range_noise = table->number("range_noise", camera.range_noise, Bounds::non_negative());
+}
+
+void read_robot_kinds(const Table& top, WorldModel& world) {
+  const toml::array* array = top.array("robot_kind", "an array of tables ([[robot_kind]])");
+  if (array == nullptr || array->empty()) {
+    top.fail_missing("robot_kind", "at least one [[robot_kind]] table");
+  }
+  if (array->size() > static_cast<std::size_t>(kMaxRobotKinds)) {
+    fail_too_many(top, *array, "robot_kind", "robot kinds", kMaxRobotKinds);
+  }
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const Table table =
+        array_table(top.source(), (*array)[i], "robot_kind[" + std::to_string(i) + "]",
+                    {"name", "radius", "mass", "wheel_base", "max_wheel_speed", "max_wheel_force",
+                     "lateral_grip", "sonar", "camera"});
+    physics::RobotKind kind;
+    kind.name = table.required_string("name");
+    if (kind.name.empty()) table.fail("name", "expected a non-empty name");
+    for (const auto& other : world.robot_kinds) {
+      if (other.name == kind.name) {
+        table.fail("name", "duplicate robot kind name '" + kind.name + "'");
+      }
+    }
+    kind.radius = table.number("radius", kind.radius, Bounds::positive());
+    kind.mass = table.number("mass", kind.mass, Bounds::positive());
+    kind.wheel_base = table.number("wheel_base", kind.wheel_base, Bounds::positive());
+    if (kind.wheel_base > 2 * kind.radius) {
+      table.fail("wheel_base", "expected a wheel base within the body's diameter (<= " +
+                                   format_number(2 * kind.radius) + "), got " +
+                                   format_number(kind.wheel_base));
+    }
+    kind.max_wheel_speed =
+        table.number("max_wheel_speed", kind.max_wheel_speed, Bounds::positive());
+    kind.max_wheel_force =
+        table.number("max_wheel_force", kind.max_wheel_force, Bounds::positive());
+    kind.lateral_grip = table.number("lateral_grip", kind.lateral_grip, Bounds::positive());
+    read_sonar(table, kind.sonar);
+    read_camera(table, kind.camera);
+    world.robot_kinds.push_back(std::move(kind));
+  }
+}
+
+void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSpec>& team) {
+  const auto tables = read_dense_entries(top, "robot", "robots", kMaxRobots,
+                                         {"id", "kind", "capabilities", "start"});
+  if (tables.empty()) top.fail_missing("robot", "at least one [[robot]] table");
+  for (std::size_t id = 0; id < tables.size(); ++id) {
+    const Table& table = tables[id];
+    physics::RobotPlacement robot;
+    robot.id = static_cast<int>(id);
+    const std::string kind_name = table.required_string("kind");
+    const auto kind = std::find_if(world.robot_kinds.begin(), world.robot_kinds.end(),
+                                   [&](const auto& k) { return k.name == kind_name; });
+    if (kind == world.robot_kinds.end()) {
+      std::string known;
+      for (const auto& k : world.robot_kinds) {
+        if (!known.empty()) known += ", ";
+        known += "'" + k.name + "'";
+      }
+      table.fail("kind", "unknown robot kind '" + kind_name +
+                             "'; the scene's [[robot_kind]] names are " + known);
+    }
+    robot.kind = static_cast<int>(kind - world.robot_kinds.begin());
+    robot.caps = read_capabilities(table, "capabilities");
+    const auto start =
+        read_numbers(table.source(), table.required("start", "an array [x, y, theta]"),
+                     table.field("start"), 3, "[x, y, theta]", Bounds::any());
+    robot.start = {start[0], start[1], start[2]};
+    const Vec2 position{robot.start.x, robot.start.y};
+    const double radius = kind->radius;
+    const Rect inner{{world.width / 2, world.height / 2},
+                     {world.width / 2 - radius, world.height / 2 - radius}};
+    if (inner.half_extent.x < 0 || inner.half_extent.y < 0 || !point_inside(position, inner)) {
+      table.fail("start", "robot " + std::to_string(id) + " at " + format_vec(position) +
+                              " (radius " + format_number(radius) + ") must lie inside " +
+                              arena_text(world));
+    }
+    for (std::size_t o = 0; o < world.obstacles.size(); ++o) {
+      if (disc_overlaps_rect(position, radius, world.obstacles[o])) {
+        table.fail("start", "robot " + std::to_string(id) + " at " + format_vec(position) +
+                                " overlaps obstacle[" + std::to_string(o) + "] (" +
+                                rect_text(world.obstacles[o]) + ")");
+      }
+    }
+    for (const auto& other : world.robots) {
+      const double other_radius = world.robot_kinds[static_cast<std::size_t>(other.kind)].radius;
+      const double dx = other.start.x - position.x;
+      const double dy = other.start.y - position.y;
+      if (std::hypot(dx, dy) < radius + other_radius - kGeometryTolerance) {
+        table.fail("start", "robot " + std::to_string(id) + " at " + format_vec(position) +
+                                " overlaps robot " + std::to_string(other.id) + " at " +
+                                format_vec({other.start.x, other.start.y}));
+      }
+    }
+    world.robots.push_back(robot);
+    team.push_back({robot.id, robot.caps});
+  }
+}
+
+void read_block_kinds(const Table& top, WorldModel& world) {
+  const auto table = top.table("block_kind", {"A", "B", "C"});
+  if (!table) return;
+  for (int k = 0; k < physics::kBlockKindCount; ++k) {
+    const auto kind_name = physics::block_kind_name(static_cast<physics::BlockKind>(k));
+    const auto kind = table->table(kind_name, {"half_extent", "mass", "friction", "robots_needed"});
+    if (!kind) continue;
+    auto& spec = world.block_kinds[k];
+    spec.half_extent = kind->vec2("half_extent", spec.half_extent, Bounds::positive());
+    spec.mass = kind->number("mass", spec.mass, Bounds::positive());
+    spec.friction = kind->number("friction", spec.friction, Bounds::non_negative());
+    spec.robots_needed =
+        kind->integer("robots_needed", spec.robots_needed, Bounds::closed(1, kMaxRobots));
+  }
+}
+
+void read_site(const Table& top, WorldModel& world) {
+  const Table site = top.required_table("site", {"area", "tolerance", "slot"});
+  const Table area = site.required_table("area", {"center", "half_extent"});
+  world.site.area = read_rect(area);
+  if (!rect_inside(world.site.area, arena_rect(world))) {
+    area.fail("center",
+              "site area " + rect_text(world.site.area) + " must lie inside " + arena_text(world));
+  }
+  world.site.tolerance = site.number("tolerance", world.site.tolerance, Bounds::positive());
+  const toml::array* slots = site.array("slot", "an array of tables ([[site.slot]])");
+  if (slots == nullptr) return;
+  if (slots->size() > static_cast<std::size_t>(kMaxSlots)) {
+    fail_too_many(top, *slots, "site.slot", "slots", kMaxSlots);
+  }
+  for (std::size_t i = 0; i < slots->size(); ++i) {
+    const Table table = array_table(top.source(), (*slots)[i],
+                                    "site.slot[" + std::to_string(i) + "]", {"position", "order"});
+    physics::SlotSpec slot;
+    slot.position = table.required_vec2("position");
+    if (!point_inside(slot.position, world.site.area)) {
+      table.fail("position", "slot " + format_vec(slot.position) +
+                                 " must lie inside the site area (" + rect_text(world.site.area) +
+                                 ")");
+    }
+    slot.order = table.integer("order", slot.order, Bounds::non_negative());
+    world.site.slots.push_back(slot);
+  }
+}
+
+std::optional<physics::BlockKind> block_kind_from_name(std::string_view name) {
+  for (int k = 0; k < physics::kBlockKindCount; ++k) {
+    const auto kind = static_cast<physics::BlockKind>(k);
+    if (physics::block_kind_name(kind) == name) return kind;
+  }
+  return std::nullopt;
+}
+
+// Where a block of `spec` may lie at its start: its region grown by the block's half extent.
+Rect block_footprint(const physics::ObjectSpec& object, const physics::BlockKindSpec& spec) {
+  return {object.region.center,
+          {object.region.half_extent.x + spec.half_extent.x,
+           object.region.half_extent.y + spec.half_extent.y}};
+}
+
+void read_objects(const Table& top, WorldModel& world) {
+  const auto tables = read_dense_entries(top, "object", "objects", kMaxObjects,
+                                         {"id", "name", "kind", "region", "slot"});
+  std::vector<int> slot_owner(world.site.slots.size(), coord::kNone);
+  for (std::size_t id = 0; id < tables.size(); ++id) {
+    const Table& table = tables[id];
+    physics::ObjectSpec object;
+    object.id = static_cast<int>(id);
+    const std::string kind_name = table.required_string("kind");
+    const auto kind = block_kind_from_name(kind_name);
+    if (!kind) {
+      table.fail("kind", "unknown object kind '" + kind_name + "'; expected \"A\", \"B\" or \"C\"");
+    }
+    object.kind = *kind;
+    object.name = table.string("name", kind_name + std::to_string(id));
+    if (object.name.empty()) table.fail("name", "expected a non-empty name");
+    const Table region = table.required_table("region", {"center", "half_extent"});
+    object.region.center = region.required_vec2("center");
+    // A zero half extent pins the start position.
+    object.region.half_extent = region.required_vec2("half_extent", Bounds::non_negative());
+    const auto& spec = world.block_kinds[static_cast<int>(object.kind)];
+    const Rect footprint = block_footprint(object, spec);
+    const std::string what =
+        "object " + std::to_string(id) + "'s region with its block (" + rect_text(footprint) + ")";
+    if (!rect_inside(footprint, arena_rect(world))) {
+      region.fail("center", what + " must lie inside " + arena_text(world));
+    }
+    for (std::size_t o = 0; o < world.obstacles.size(); ++o) {
+      if (rects_overlap(footprint, world.obstacles[o])) {
+        region.fail("center", what + " overlaps obstacle[" + std::to_string(o) + "] (" +
+                                  rect_text(world.obstacles[o]) + ")");
+      }
+    }
+    for (const auto& other : world.objects) {
+      const Rect other_footprint =
+          block_footprint(other, world.block_kinds[static_cast<int>(other.kind)]);
+      if (rects_overlap(footprint, other_footprint)) {
+        region.fail("center", what + " overlaps object " + std::to_string(other.id) + "'s (" +
+                                  rect_text(other_footprint) +
+                                  "): blocks could start on top of each other");
+      }
+    }
+    for (const auto& robot : world.robots) {
+      const double radius = world.robot_kinds[static_cast<std::size_t>(robot.kind)].radius;
+      if (disc_overlaps_rect({robot.start.x, robot.start.y}, radius, footprint)) {
+        region.fail("center", what + " overlaps robot " + std::to_string(robot.id) + "'s start");
+      }
+    }
+    const auto slot_count = static_cast<int>(world.site.slots.size());
+    object.slot = table.required_integer("slot");
+    if (object.slot < 0 || object.slot >= slot_count) {
+      table.fail("slot", "slot " + std::to_string(object.slot) + " is out of range: " +
+                             (slot_count == 0
+                                  ? std::string("the site has no [[site.slot]]")
+                                  : "the site's slots are 0.." + std::to_string(slot_count - 1)));
+    }
+    int& owner = slot_owner[static_cast<std::size_t>(object.slot)];
+    if (owner != coord::kNone) {
+      table.fail("slot", "slot " + std::to_string(object.slot) + " is already object " +
+                             std::to_string(owner) + "'s slot");
+    }
+    owner = object.id;
+    world.objects.push_back(std::move(object));
+  }
+}
+
+void read_world_params(const Table& top, physics::WorldParams& params) {
+  const auto table = top.table(
+      "world", {"step_duration", "physics_dt", "robot_speed", "push_speed", "sensor_range"});
+  if (!table) return;
+  params.step_duration = table->number("step_duration", params.step_duration, Bounds::positive());
+  params.physics_dt = table->number("physics_dt", params.physics_dt, Bounds::positive());
+  const double substeps = std::round(params.step_duration / params.physics_dt);
+  if (substeps < 1 ||
+      std::abs(substeps * params.physics_dt - params.step_duration) > kStepMultipleTolerance) {
+    table->fail("physics_dt", "expected step_duration (" + format_number(params.step_duration) +
+                                  " s) to be a whole multiple of physics_dt within 1e-9 s, got " +
+                                  format_number(params.physics_dt) + " s");
+  }
+  if (substeps > kMaxSubsteps) {
+    table->fail("physics_dt", "at most " + std::to_string(kMaxSubsteps) +
+                                  " physics sub-steps per step (cobuild's limit), got " +
+                                  format_number(substeps));
+  }
+  params.robot_speed = table->number("robot_speed", params.robot_speed, Bounds::positive());
+  params.push_speed = table->number("push_speed", params.push_speed, Bounds::positive());
+  params.sensor_range = table->number("sensor_range", params.sensor_range, Bounds::positive());
+}
+
+void read_run_setup(const Table& top, Scene& scene) {
+  if (const auto radio = top.table("radio", {"loss"})) {
+    scene.radio.loss = radio->number("loss", scene.radio.loss, Bounds::closed(0.0, 1.0));
+  }
+  if (const auto faults = top.table("faults", {"failures", "fail_step"})) {
+    const int robots = static_cast<int>(scene.team.size());
+    scene.faults.failures =
+        faults->integer("failures", scene.faults.failures, Bounds::non_negative());
+    if (scene.faults.failures > robots) {
+      faults->fail("failures", "expected at most the team's " + std::to_string(robots) +
+                                   " robots, got " + std::to_string(scene.faults.failures));
+    }
+    scene.faults.fail_step =
+        faults->integer("fail_step", scene.faults.fail_step, Bounds::closed(0, kMaxSteps));
+  }
+  if (const auto run = top.table("run", {"max_steps"})) {
+    // cobuild's limit: at most 100000 steps per run.
+    scene.limits.max_steps =
+        run->integer("max_steps", scene.limits.max_steps, Bounds::closed(1, kMaxSteps));
+  }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path_for_errors);
+  } catch (const toml::parse_error& error) {
+    throw SceneError(path_for_errors, static_cast<int>(error.source().begin.line), "toml",
+                     "malformed TOML: " + std::string(error.description()));
+  }
+  const Source source(path_for_errors);
+  const Table top(source, root, "",
+                  {"name", "arena", "obstacle", "robot_kind", "robot", "block_kind", "object",
+                   "site", "task", "radio", "faults", "run", "world", "agent"});
+  Scene scene;
+  scene.path = path_for_errors;
+  scene.name = top.required_string("name");
+  if (scene.name.empty()) top.fail("name", "expected a non-empty scene name");
+
+  read_arena(top, scene.world);
+  read_obstacles(top, scene.world);
+  read_robot_kinds(top, scene.world);
+  read_robots(top, scene.world, scene.team);
+  read_block_kinds(top, scene.world);
+  read_site(top, scene.world);
+  read_objects(top, scene.world);
+  scene.mission = read_mission(top, scene.world, scene.team);
+  read_world_params(top, scene.world.params);
+  read_agent(top, scene.agent);
+  read_run_setup(top, scene);
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::error_code status_error;
+  if (std::filesystem::is_directory(path, status_error)) {
+    throw SceneError(path, 0, "", "is a directory, expected a scene file (.toml)");
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw SceneError(path, 0, "",
+                     std::string("cannot open the scene file: ") + std::strerror(errno));
+  }
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  std::string text = std::move(contents).str();
+  if (file.bad()) throw SceneError(path, 0, "", "cannot read the scene file");
+  if (text.size() > kMaxFileBytes) {
+    throw SceneError(path, 0, "",
+                     "the scene file is " + std::to_string(text.size()) +
+                         " bytes; cobuild's limit is " + std::to_string(kMaxFileBytes) + " bytes");
+  }
+  return parse_scene(text, path);
+}
+
 }  // namespace cobuild::sim

@@ -1,0 +1,126 @@
+// The [agent] table: every field of coord::AgentParams (timeouts in steps, cost weights), and
+// [agent.robust] for coord::RobustOptions. Omitted fields keep coord's defaults.
+#include <span>
+#include <variant>
+
+#include "scene_internal.hpp"
+
+namespace cobuild::sim::scene_detail {
+
+namespace {
+
+template <class Params>
+struct Field {
+  std::string_view key;
+  std::variant<int Params::*, double Params::*, bool Params::*> member;
+  Bounds bounds = Bounds::any();
+};
+
+using AgentField = Field<coord::AgentParams>;
+using RobustField = Field<coord::RobustOptions>;
+using coord::AgentParams;
+using coord::RobustOptions;
+
+// A timeout of 0 steps would fire at once, so timeouts are at least 1 step; counts of repeats,
+// extensions and jitter may be 0.
+const Bounds kSteps = Bounds::closed(1, kMaxSteps);
+const Bounds kStepsOrNone = Bounds::closed(0, kMaxSteps);
+const Bounds kProbability = Bounds::open(0.0, 1.0);
+
+const AgentField kAgentFields[] = {
+    {"auction_duration", &AgentParams::auction_duration, kSteps},
+    {"execution_timeout", &AgentParams::execution_timeout, kSteps},
+    {"auction_timeout", &AgentParams::auction_timeout, kSteps},
+    {"coalition_countdown", &AgentParams::coalition_countdown, kSteps},
+    {"leader_countdown", &AgentParams::leader_countdown, kSteps},
+    {"leader_query_after", &AgentParams::leader_query_after, kSteps},
+    {"understaffed_timeout", &AgentParams::understaffed_timeout, kSteps},
+    {"recently_executing", &AgentParams::recently_executing, kStepsOrNone},
+    {"exchange_cost", &AgentParams::exchange_cost, Bounds::non_negative()},
+    {"member_timeout", &AgentParams::member_timeout, kSteps},
+    {"offer_validity", &AgentParams::offer_validity, kSteps},
+    {"query_period", &AgentParams::query_period, kSteps},
+    {"reach_weight", &AgentParams::reach_weight, Bounds::non_negative()},
+    {"work_weight", &AgentParams::work_weight, Bounds::non_negative()},
+    {"busy_cost", &AgentParams::busy_cost, Bounds::non_negative()},
+    {"auction_retry_jitter", &AgentParams::auction_retry_jitter, kStepsOrNone},
+};
+
+const RobustField kRobustFields[] = {
+    {"adaptive_timeouts", &RobustOptions::adaptive_timeouts},
+    {"false_alarm", &RobustOptions::false_alarm, kProbability},
+    {"auction_miss", &RobustOptions::auction_miss, kProbability},
+    {"sync_miss", &RobustOptions::sync_miss, kProbability},
+    {"repeat_auction", &RobustOptions::repeat_auction},
+    {"auction_extensions", &RobustOptions::auction_extensions, kStepsOrNone},
+    {"repeat_offers", &RobustOptions::repeat_offers},
+    {"offer_timeout", &RobustOptions::offer_timeout, kSteps},
+    {"sync_as_offer", &RobustOptions::sync_as_offer},
+    {"completed_repeats", &RobustOptions::completed_repeats, kSteps},
+    {"answer_queries_with_completions", &RobustOptions::answer_queries_with_completions},
+    {"sync_window", &RobustOptions::sync_window, kSteps},
+    {"leader_alive_resets_countdown", &RobustOptions::leader_alive_resets_countdown},
+    {"yield_parallel", &RobustOptions::yield_parallel},
+    {"open_slots", &RobustOptions::open_slots},
+    {"busy_no_bid", &RobustOptions::busy_no_bid},
+    {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
+};
+
+template <class Params>
+std::vector<std::string_view> field_keys(std::span<const Field<Params>> fields,
+                                         std::initializer_list<std::string_view> extra) {
+  std::vector<std::string_view> keys(extra);
+  for (const auto& field : fields)
+    keys.push_back(field.key);
+  return keys;
+}
+
+template <class Params>
+void read_fields(const Table& table, std::span<const Field<Params>> fields, Params& params) {
+  for (const auto& field : fields) {
+    if (const auto* as_int = std::get_if<int Params::*>(&field.member)) {
+      params.** as_int = table.integer(field.key, params.**as_int, field.bounds);
+    } else if (const auto* as_double = std::get_if<double Params::*>(&field.member)) {
+      params.** as_double = table.number(field.key, params.**as_double, field.bounds);
+    } else {
+      const auto member = std::get<bool Params::*>(field.member);
+      params.*member = table.boolean(field.key, params.*member);
+    }
+  }
+}
+
+const toml::table* sub_table(const Table& parent, std::string_view key) {
+  const toml::node* node = parent.find(key);
+  if (node == nullptr) return nullptr;
+  const auto* table = node->as_table();
+  if (table == nullptr) parent.fail(key, "expected a table, got " + type_phrase(*node));
+  return table;
+}
+
+}  // namespace
+
+void read_agent(const Table& top, coord::AgentParams& params) {
+  const toml::table* raw = sub_table(top, "agent");
+  if (raw == nullptr) return;
+  const Table agent(top.source(), *raw, "agent",
+                    field_keys<AgentParams>(kAgentFields, {"variant", "robust"}));
+  if (agent.has("variant")) {
+    const std::string variant = agent.required_string("variant");
+    if (variant == coord::protocol_variant_name(coord::ProtocolVariant::paper)) {
+      params.variant = coord::ProtocolVariant::paper;
+    } else if (variant == coord::protocol_variant_name(coord::ProtocolVariant::robust)) {
+      params.variant = coord::ProtocolVariant::robust;
+    } else {
+      agent.fail("variant",
+                 "unknown protocol variant '" + variant + "'; expected \"paper\" or \"robust\"");
+    }
+  }
+  read_fields<AgentParams>(agent, kAgentFields, params);
+  if (const toml::table* robust_raw = sub_table(agent, "robust")) {
+    const Table robust(top.source(), *robust_raw, "agent.robust",
+                       field_keys<RobustOptions>(kRobustFields, {}));
+    read_fields<RobustOptions>(robust, kRobustFields, params.robust);
+  }
+}
+
+}  // namespace cobuild::sim::scene_detail

@@ -1,0 +1,53 @@
+#pragma once
+// Internal to the scene loader: limits, shared readers and the mission section.
+#include <initializer_list>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "cobuild/coord/agent.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/world_model.hpp"
+#include "scene_toml.hpp"
+
+namespace cobuild::sim::scene_detail {
+
+// Explicit limits: sizes beyond these are errors, never silent truncation or runaway runs.
+inline constexpr int kMaxRobots = 64;
+inline constexpr int kMaxRobotKinds = 16;
+inline constexpr int kMaxTasks = 256;
+inline constexpr int kMaxObjects = 256;
+inline constexpr int kMaxObstacles = 1024;
+inline constexpr int kMaxSlots = 256;
+inline constexpr int kMaxSteps = 100000;
+inline constexpr int kMaxSubsteps = 10000;       // physics sub-steps per coordination step
+inline constexpr double kMaxArenaSide = 1000.0;  // m
+inline constexpr int kMaxSonarTransducers = 64;
+inline constexpr int kMaxRaysPerCone = 32;
+inline constexpr int kMaxImageWidth = 8192;             // px
+inline constexpr double kStepMultipleTolerance = 1e-9;  // s
+inline constexpr std::size_t kMaxFileBytes = 4u << 20;
+
+// An array of tables `[[key]]` whose elements carry dense ids 0..n-1 in any order, with at most
+// `limit` elements. Returns the element tables indexed by id; each table's path is its position
+// in the file ("robot[2]"). An absent array gives an empty vector.
+std::vector<Table> read_dense_entries(const Table& parent, std::string_view key,
+                                      std::string_view noun_plural, int limit,
+                                      std::initializer_list<std::string_view> known_keys);
+
+// An array of capability names ("blob_finder", ...), each known and listed once.
+coord::CapabilitySet read_capabilities(const Table& table, std::string_view key);
+
+// Line and field of element `index` of the array `key` in `table`.
+int element_line(const Table& table, std::string_view key, std::size_t index);
+std::string element_field(const Table& table, std::string_view key, std::size_t index);
+
+// The [[task]] array: reads and validates the mission against the world and the team.
+coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
+                            std::span<const coord::RobotSpec> team);
+
+// The [agent] table: coord::AgentParams, its robust options in [agent.robust].
+void read_agent(const Table& top, coord::AgentParams& params);
+
+}  // namespace cobuild::sim::scene_detail
