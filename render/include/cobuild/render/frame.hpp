@@ -1,0 +1,112 @@
+#pragma once
+// One frame of a run, drawn from plain data only: the immutable world model, a snapshot of the
+// world, and summaries of the agents, tasks and messages of the step. Never a live backend.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "cobuild/coord/agent.hpp"
+#include "cobuild/coord/message.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/backend.hpp"
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::render {
+
+struct RobotView {
+  coord::RobotId id = coord::kNone;
+  bool alive = true;
+  coord::CapabilitySet caps;
+  coord::Role role = coord::Role::idle;
+  coord::TaskId role_task = coord::kNone;  // task of the auctioneer / leader / member role
+  coord::TaskId executing = coord::kNone;
+  coord::RobotId leader = coord::kNone;
+  std::vector<coord::RobotId> coalition;  // as leader: members including itself
+};
+
+struct TaskView {
+  coord::TaskId id = coord::kNone;
+  std::string name;
+  // The true state: completed from the world's physics; otherwise what live robots actually do
+  // (someone executes it, someone auctions it) or free.
+  coord::TaskStatus truth = coord::TaskStatus::free;
+  std::array<int, coord::kTaskStatusCount> believers{};  // live robots believing each status
+};
+
+// One delivery attempt of one message to one receiver.
+struct MessageView {
+  coord::RobotId sender = coord::kNone;
+  coord::RobotId receiver = coord::kNone;
+  coord::MessageType type = coord::MessageType::query;
+  bool delivered = false;  // false: lost on the radio
+};
+
+struct HudView {
+  std::string title;  // scene and backend
+  int step = 0;
+  int max_steps = 0;
+  double time = 0.0;  // s, simulated
+  double loss = 0.0;  // probability of losing each message per receiver
+  int failures = 0;   // crashes scheduled
+  int crashed = 0;    // crashes so far
+  long messages = 0;  // sent so far
+  long delivered = 0;
+  long lost = 0;
+  int tasks_done = 0;
+  int task_count = 0;
+};
+
+struct FrameInput {
+  const physics::WorldModel* world = nullptr;  // required
+  physics::WorldSnapshot snapshot;
+  std::vector<RobotView> robots;  // id order, same length as snapshot.robots
+  std::vector<TaskView> tasks;    // id order
+  std::vector<MessageView> messages;
+  HudView hud;
+};
+
+struct DrawOptions {
+  cv::Size size{1280, 720};  // px
+  bool sonar = true;
+  bool camera = true;
+  bool messages = true;
+  bool coalitions = true;
+};
+
+// Where things land in a frame: a HUD bar on top, the task panel on the right, the arena scaled
+// to fit the rest with y pointing up.
+struct FrameLayout {
+  cv::Size size;
+  cv::Rect hud;
+  cv::Rect arena;  // the arena's pixels
+  cv::Rect panel;
+  double scale = 1.0;  // px per m
+  cv::Point2d origin;  // px, where the world's (0, 0) lands
+  cv::Point2d to_pixel(coord::Vec2 world) const;
+  cv::Point2d to_pixel(double x, double y) const { return to_pixel(coord::Vec2{x, y}); }
+};
+
+FrameLayout frame_layout(const physics::WorldModel& world, cv::Size size);
+
+// Throws std::invalid_argument on an input it cannot draw (no world, size too small, robot views
+// not matching the snapshot).
+cv::Mat draw_frame(const FrameInput& input, const DrawOptions& options);
+
+// Draws frame after frame of one world, keeping the static layer (arena, walls, obstacles, site)
+// so each frame only copies it. Produces exactly the pixels of draw_frame.
+class FrameRenderer {
+ public:
+  explicit FrameRenderer(DrawOptions options) : options_(options) {}
+  const cv::Mat& draw(const FrameInput& input);
+  const DrawOptions& options() const { return options_; }
+
+ private:
+  DrawOptions options_;
+  const physics::WorldModel* static_world_ = nullptr;
+  cv::Mat static_layer_;
+  cv::Mat frame_;
+};
+
+}  // namespace cobuild::render

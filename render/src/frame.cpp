@@ -1,0 +1,501 @@
+#include "cobuild/render/frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cobuild/render/palette.hpp"
+#include "draw.hpp"
+
+namespace cobuild::render {
+
+namespace {
+
+using coord::Role;
+using coord::TaskStatus;
+
+constexpr int kMinWidth = 320;   // px
+constexpr int kMinHeight = 200;  // px
+
+// Everything scales with the frame so 640x360 and 1920x1080 look alike.
+double ui_scale(cv::Size size) {
+  return std::min(size.width / 1280.0, size.height / 720.0);
+}
+
+draw::Font font(cv::Size size, double base) {
+  return {std::max(0.3, base * ui_scale(size)), 1};
+}
+
+int px(double v) {
+  return static_cast<int>(std::lround(v));
+}
+
+__attribute__((format(printf, 1, 2))) std::string format(const char* pattern, ...) {
+  char buffer[320];
+  va_list arguments;
+  va_start(arguments, pattern);
+  std::vsnprintf(buffer, sizeof buffer, pattern, arguments);
+  va_end(arguments);
+  return buffer;
+}
+
+cv::Point2d heading_point(cv::Point2d centre, double theta, double length_px) {
+  // Pixels have y down, the world y up.
+  return {centre.x + length_px * std::cos(theta), centre.y - length_px * std::sin(theta)};
+}
+
+const physics::RobotKind& robot_kind(const physics::WorldModel& world, std::size_t robot) {
+  static const physics::RobotKind fallback{};
+  if (robot >= world.robots.size()) return fallback;
+  const int kind = world.robots[robot].kind;
+  if (kind < 0 || static_cast<std::size_t>(kind) >= world.robot_kinds.size()) return fallback;
+  return world.robot_kinds[static_cast<std::size_t>(kind)];
+}
+
+std::string capability_letters(coord::CapabilitySet caps) {
+  static constexpr char letters[coord::kCapabilityCount] = {'B', 'S', 'a', 'b'};
+  std::string out;
+  for (int i = 0; i < coord::kCapabilityCount; ++i) {
+    out += caps.has(static_cast<coord::Capability>(i)) ? letters[i] : '-';
+  }
+  return out;
+}
+
+std::string task_label(const FrameInput& input, coord::TaskId task) {
+  if (task >= 0 && static_cast<std::size_t>(task) < input.tasks.size() &&
+      !input.tasks[static_cast<std::size_t>(task)].name.empty()) {
+    return input.tasks[static_cast<std::size_t>(task)].name;
+  }
+  return format("T%d", task);
+}
+
+std::string role_line(const FrameInput& input, const RobotView& robot) {
+  if (!robot.alive) return "CRASHED";
+  switch (robot.role) {
+    case Role::idle:
+      return robot.executing == coord::kNone ? "idle"
+                                             : "idle " + task_label(input, robot.executing);
+    case Role::auctioneer:
+      return "auct " + task_label(input, robot.role_task);
+    case Role::leader:
+      return "lead " + task_label(input, robot.role_task);
+    case Role::member:
+      return "memb " + task_label(input, robot.role_task);
+  }
+  return "";
+}
+
+// ---- static layer -----------------------------------------------------------------------------
+
+cv::Point2d block_half_extent_px(const physics::WorldModel& world, physics::BlockKind kind,
+                                 double scale) {
+  const auto& spec = world.block_kinds[static_cast<int>(kind)];
+  return {spec.half_extent.x * scale, spec.half_extent.y * scale};
+}
+
+void draw_rect_world(cv::Mat& image, const FrameLayout& layout, const physics::Rect& rect,
+                     const cv::Scalar& colour, int thickness) {
+  const cv::Point2d a =
+      layout.to_pixel(rect.center.x - rect.half_extent.x, rect.center.y + rect.half_extent.y);
+  const cv::Point2d b =
+      layout.to_pixel(rect.center.x + rect.half_extent.x, rect.center.y - rect.half_extent.y);
+  cv::rectangle(image, draw::fixed(a), draw::fixed(b), colour, thickness, cv::LINE_AA,
+                draw::kShift);
+}
+
+void draw_dashed_box(cv::Mat& image, cv::Point2d centre, cv::Point2d half,
+                     const cv::Scalar& colour) {
+  const cv::Point2d corners[4] = {{centre.x - half.x, centre.y - half.y},
+                                  {centre.x + half.x, centre.y - half.y},
+                                  {centre.x + half.x, centre.y + half.y},
+                                  {centre.x - half.x, centre.y + half.y}};
+  for (int i = 0; i < 4; ++i) {
+    draw::dashed_line(image, corners[i], corners[(i + 1) % 4], colour, 1, 4.0, 3.0);
+  }
+}
+
+void draw_legend(cv::Mat& image, const FrameLayout& layout) {
+  const draw::Font small = font(layout.size, 0.4);
+  const double k = ui_scale(layout.size);
+  const int line_height = std::max(11, px(17 * k));
+  struct Entry {
+    const char* name;
+    cv::Scalar colour;
+  };
+  const Entry roles[] = {{"idle", palette::kRobotIdle},
+                         {"auctioneer", palette::kRobotAuctioneer},
+                         {"leader", palette::kRobotLeader},
+                         {"member", palette::kRobotMember}};
+  const int x = layout.panel.x + px(10 * k);
+  const int column = layout.panel.width / 2;
+  int y = layout.panel.y + layout.panel.height - 4 * line_height;
+  const double r = 5.0 * std::max(0.7, k);
+  for (int i = 0; i < 4; ++i) {
+    const cv::Point2d centre(x + (i % 2) * column + r, y + (i / 2) * line_height - r);
+    draw::circle(image, centre, r, roles[i].colour, cv::FILLED);
+    draw::text(image, roles[i].name, cv::Point(px(centre.x + 2 * r), y + (i / 2) * line_height),
+               small, palette::kText);
+  }
+  y += 2 * line_height;
+  {
+    const cv::Point2d centre(x + r, y - r);
+    draw::circle(image, centre, r, palette::kRobotCrashedFill, cv::FILLED);
+    draw::line(image, centre + cv::Point2d(-r, -r), centre + cv::Point2d(r, r), palette::kCrash, 2);
+    draw::line(image, centre + cv::Point2d(-r, r), centre + cv::Point2d(r, -r), palette::kCrash, 2);
+    draw::text(image, "crashed", cv::Point(px(centre.x + 2 * r), y), small, palette::kText);
+    const cv::Point2d a(x + column, y - r);
+    draw::line(image, a, a + cv::Point2d(3 * r, 0), palette::kCoalition, 3);
+    draw::text(image, "coalition", cv::Point(px(a.x + 4 * r), y), small, palette::kText);
+  }
+  y += line_height;
+  {
+    const cv::Point2d a(x, y - r);
+    draw::line(image, a, a + cv::Point2d(3 * r, 0), palette::kDelivered, 1);
+    draw::text(image, "delivered", cv::Point(px(a.x + 4 * r), y), small, palette::kText);
+    const cv::Point2d b(x + column, y - r);
+    draw::dashed_line(image, b, b + cv::Point2d(3 * r, 0), palette::kLost, 1, 4, 3);
+    draw::text(image, "lost", cv::Point(px(b.x + 4 * r), y), small, palette::kText);
+  }
+}
+
+void draw_static_layer(cv::Mat& image, const physics::WorldModel& world,
+                       const FrameLayout& layout) {
+  image.setTo(palette::kBackground);
+  cv::rectangle(image, layout.arena, palette::kFloor, cv::FILLED);
+
+  // Construction site and its slots with their construction order.
+  draw_rect_world(image, layout, world.site.area, palette::kSite, cv::FILLED);
+  draw_rect_world(image, layout, world.site.area, palette::kSlot, 1);
+  const draw::Font slot_font = font(layout.size, 0.4);
+  for (std::size_t s = 0; s < world.site.slots.size(); ++s) {
+    const auto& slot = world.site.slots[s];
+    physics::BlockKind kind = physics::BlockKind::A;
+    for (const auto& object : world.objects) {
+      if (object.slot == static_cast<int>(s)) kind = object.kind;
+    }
+    const cv::Point2d centre = layout.to_pixel(slot.position);
+    draw_dashed_box(image, centre, block_half_extent_px(world, kind, layout.scale), palette::kSlot);
+    draw::centred_text(image, std::to_string(slot.order), centre, slot_font, palette::kSlot);
+  }
+
+  for (const auto& obstacle : world.obstacles) {
+    draw_rect_world(image, layout, obstacle, palette::kObstacle, cv::FILLED);
+  }
+  // Walls around the arena.
+  const int wall = std::max(2, px(0.12 * layout.scale));
+  cv::rectangle(image, layout.arena - cv::Point(wall / 2, wall / 2) + cv::Size(wall, wall),
+                palette::kWall, wall);
+
+  cv::rectangle(image, layout.hud, cv::Scalar(20, 20, 20), cv::FILLED);
+  draw_legend(image, layout);
+}
+
+// ---- dynamic layers ---------------------------------------------------------------------------
+
+cv::Point2d robot_pixel(const FrameInput& input, const FrameLayout& layout, coord::RobotId id) {
+  const auto& pose = input.snapshot.robots[static_cast<std::size_t>(id)].pose;
+  return layout.to_pixel(pose.x, pose.y);
+}
+
+bool valid_robot(const FrameInput& input, coord::RobotId id) {
+  return id >= 0 && static_cast<std::size_t>(id) < input.snapshot.robots.size();
+}
+
+void draw_sonar(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  // Cones translucent over the floor: filled on a copy of the arena, then blended in.
+  cv::Mat arena = image(layout.arena);
+  cv::Mat overlay;
+  bool any = false;
+  const cv::Point2d offset(layout.arena.x, layout.arena.y);
+  std::vector<cv::Point2d> hits;
+  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
+    const auto& robot = input.snapshot.robots[i];
+    if (!robot.alive || robot.sonar.empty()) continue;
+    if (!any) {
+      overlay = arena.clone();
+      any = true;
+    }
+    const double half_cone = robot_kind(*input.world, i).sonar.cone / 2.0;
+    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y) - offset;
+    for (const auto& reading : robot.sonar) {
+      const double range_px = reading.range * layout.scale;
+      const double angle = robot.pose.theta + reading.angle;
+      const cv::Point2d cone[4] = {centre, heading_point(centre, angle - half_cone, range_px),
+                                   heading_point(centre, angle, range_px),
+                                   heading_point(centre, angle + half_cone, range_px)};
+      draw::polygon(overlay, cone, 4, palette::kSonarCone);
+      if (reading.hit) hits.push_back(heading_point(centre, angle, range_px) + offset);
+    }
+  }
+  if (!any) return;
+  cv::addWeighted(overlay, 0.45, arena, 0.55, 0.0, arena);
+  const double r = std::max(1.5, 2.0 * ui_scale(layout.size));
+  for (const auto& hit : hits)
+    draw::circle(image, hit, r, palette::kSonarHit, cv::FILLED);
+}
+
+void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  static const cv::Scalar channel_colours[4] = {palette::kBlockA, palette::kBlockB,
+                                                palette::kBlockC, palette::kDetectionRobot};
+  constexpr int kArcPoints = 9;
+  const double marker = std::max(2.5, 4.0 * ui_scale(layout.size));
+  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
+    const auto& robot = input.snapshot.robots[i];
+    if (!robot.alive || !input.robots[i].caps.has(coord::Capability::blob_finder)) continue;
+    const auto& camera = robot_kind(*input.world, i).camera;
+    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y);
+    const double range_px = camera.max_range * layout.scale;
+    cv::Point2d wedge[kArcPoints + 1];
+    wedge[0] = centre;
+    for (int p = 0; p < kArcPoints; ++p) {
+      const double angle = robot.pose.theta - camera.field_of_view / 2.0 +
+                           camera.field_of_view * p / (kArcPoints - 1);
+      wedge[p + 1] = heading_point(centre, angle, range_px);
+    }
+    draw::polyline(image, wedge, kArcPoints + 1, true, palette::kCameraFov, 1);
+    for (const auto& blob : robot.blobs) {
+      const cv::Point2d at =
+          heading_point(centre, robot.pose.theta + blob.bearing, blob.range * layout.scale);
+      draw::line(image, centre, at, palette::kCameraFov, 1);
+      draw::circle(image, at, marker, channel_colours[std::clamp(blob.channel, 0, 3)], cv::FILLED);
+      draw::circle(image, at, marker, palette::kCameraFov, 1);
+    }
+  }
+}
+
+void draw_blocks(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  const auto& world = *input.world;
+  const draw::Font block_font = font(layout.size, 0.38);
+  for (const auto& block : input.snapshot.blocks) {
+    if (block.id < 0 || static_cast<std::size_t>(block.id) >= world.objects.size()) continue;
+    const auto& object = world.objects[static_cast<std::size_t>(block.id)];
+    const auto& half = world.block_kinds[static_cast<int>(object.kind)].half_extent;
+    const double c = std::cos(block.pose.theta);
+    const double s = std::sin(block.pose.theta);
+    cv::Point2d corners[4];
+    const double signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int k = 0; k < 4; ++k) {
+      const double lx = signs[k][0] * half.x;
+      const double ly = signs[k][1] * half.y;
+      corners[k] = layout.to_pixel(block.pose.x + c * lx - s * ly, block.pose.y + s * lx + c * ly);
+    }
+    draw::polygon(image, corners, 4, palette::block_colour(object.kind));
+    draw::polyline(image, corners, 4, true,
+                   block.placed ? palette::kPlaced : palette::block_outline(object.kind),
+                   block.placed ? 3 : 1);
+    const cv::Scalar text_colour =
+        object.kind == physics::BlockKind::A ? palette::kDarkText : palette::kText;
+    const std::string name = object.name.empty() ? format("O%d", block.id) : object.name;
+    draw::centred_text(image, name, layout.to_pixel(block.pose.x, block.pose.y), block_font,
+                       text_colour);
+  }
+}
+
+void draw_coalitions(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  for (const auto& robot : input.robots) {
+    if (!robot.alive || robot.role != Role::leader) continue;
+    const cv::Point2d from = robot_pixel(input, layout, robot.id);
+    for (const coord::RobotId member : robot.coalition) {
+      if (member == robot.id || !valid_robot(input, member)) continue;
+      draw::line(image, from, robot_pixel(input, layout, member), palette::kCoalition, 3);
+    }
+  }
+}
+
+void draw_messages(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  const double head = std::max(4.0, 7.0 * ui_scale(layout.size));
+  for (const auto& message : input.messages) {
+    if (!valid_robot(input, message.sender) || !valid_robot(input, message.receiver) ||
+        message.sender == message.receiver) {
+      continue;
+    }
+    const cv::Point2d a = robot_pixel(input, layout, message.sender);
+    const cv::Point2d b = robot_pixel(input, layout, message.receiver);
+    const cv::Point2d d = b - a;
+    const double length = std::hypot(d.x, d.y);
+    // Stop at the receiver's body so the head stays visible.
+    const double body_px =
+        robot_kind(*input.world, static_cast<std::size_t>(message.receiver)).radius * layout.scale;
+    if (length <= body_px * 2.0) continue;
+    const cv::Point2d tip = b - d * (body_px / length);
+    if (message.delivered) {
+      draw::line(image, a, tip, palette::kDelivered, 1);
+      draw::arrow_head(image, a, tip, palette::kDelivered, head, 1);
+    } else {
+      draw::dashed_line(image, a, tip, palette::kLost, 1, 8.0, 6.0);
+      draw::arrow_head(image, a, tip, palette::kLost, head, 1);
+    }
+  }
+}
+
+void draw_robots(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  const draw::Font label_font = font(layout.size, 0.36);
+  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
+    const auto& snapshot = input.snapshot.robots[i];
+    const RobotView& view = input.robots[i];
+    const bool alive = snapshot.alive && view.alive;
+    const double r = std::max(3.0, robot_kind(*input.world, i).radius * layout.scale);
+    const cv::Point2d centre = layout.to_pixel(snapshot.pose.x, snapshot.pose.y);
+    if (alive) {
+      draw::circle(image, centre, r, palette::role_colour(view.role), cv::FILLED);
+      draw::circle(image, centre, r, cv::Scalar(15, 15, 15), 1);
+      // Heading as a nose from the rim inwards, leaving the centre in the role colour.
+      draw::line(image, heading_point(centre, snapshot.pose.theta, 0.4 * r),
+                 heading_point(centre, snapshot.pose.theta, 1.25 * r), cv::Scalar(15, 15, 15),
+                 std::max(2, px(r / 5)));
+    } else {
+      draw::circle(image, centre, r, palette::kRobotCrashedFill, cv::FILLED);
+      draw::circle(image, centre, r, palette::kCrash, 2);
+      const double d = 0.8 * r;
+      const int thickness = std::max(2, px(r / 3));
+      draw::line(image, centre + cv::Point2d(-d, -d), centre + cv::Point2d(d, d), palette::kCrash,
+                 thickness);
+      draw::line(image, centre + cv::Point2d(-d, d), centre + cv::Point2d(d, -d), palette::kCrash,
+                 thickness);
+    }
+  }
+  // Labels last so no body hides them.
+  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
+    const auto& snapshot = input.snapshot.robots[i];
+    const RobotView& view = input.robots[i];
+    const double r = std::max(3.0, robot_kind(*input.world, i).radius * layout.scale);
+    const cv::Point2d centre = layout.to_pixel(snapshot.pose.x, snapshot.pose.y);
+    const int line_height = draw::text_size("R", label_font).height + 4;
+    const cv::Point origin(px(centre.x + 0.8 * r), px(centre.y - 0.8 * r));
+    const bool alive = snapshot.alive && view.alive;
+    draw::label(image, format("R%d %s", view.id, capability_letters(view.caps).c_str()), origin,
+                label_font, palette::kText, cv::Scalar(30, 30, 30));
+    draw::label(image, role_line(input, view), origin + cv::Point(0, line_height), label_font,
+                alive ? palette::kText : cv::Scalar(255, 255, 255),
+                alive ? palette::role_colour(view.role) * 0.6 : palette::kCrash);
+  }
+}
+
+void draw_hud(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  const HudView& hud = input.hud;
+  const std::string line = format(
+      "%s  |  step %d/%d  t %.1f s  |  loss %.0f%%  |  failures %d, crashed %d  |  messages %ld "
+      "(delivered %ld, lost %ld)  |  tasks %d/%d",
+      hud.title.c_str(), hud.step, hud.max_steps, hud.time, hud.loss * 100.0, hud.failures,
+      hud.crashed, hud.messages, hud.delivered, hud.lost, hud.tasks_done, hud.task_count);
+  const draw::Font hud_font = font(layout.size, 0.48);
+  const cv::Size size = draw::text_size(line, hud_font);
+  draw::text(image, line,
+             cv::Point(layout.hud.x + px(8 * ui_scale(layout.size)),
+                       layout.hud.y + (layout.hud.height + size.height) / 2),
+             hud_font, palette::kText);
+}
+
+void draw_task_panel(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
+  const double k = ui_scale(layout.size);
+  const draw::Font header_font = font(layout.size, 0.42);
+  const draw::Font row_font = font(layout.size, 0.38);
+  const int x0 = layout.panel.x + px(10 * k);
+  const int count_width = px(28 * k);
+  const int counts_x = layout.panel.x + layout.panel.width - 4 * count_width - px(4 * k);
+  int y = layout.panel.y + px(18 * k);
+  draw::text(image, "task (true state)", cv::Point(x0, y), header_font, palette::kText);
+  static const char* status_letters[coord::kTaskStatusCount] = {"F", "A", "E", "C"};
+  for (int s = 0; s < coord::kTaskStatusCount; ++s) {
+    draw::text(image, status_letters[s], cv::Point(counts_x + s * count_width + px(6 * k), y),
+               header_font, palette::status_colour(static_cast<TaskStatus>(s)));
+  }
+  y += px(6 * k);
+  const int legend_top = layout.panel.y + layout.panel.height - px(5 * 17 * k) - px(8 * k);
+  const int available = legend_top - y;
+  const int count = static_cast<int>(input.tasks.size());
+  if (count == 0) return;
+  const int row = std::clamp(available / count, 6, px(22 * k));
+  const draw::Font fitted{std::min(row_font.scale, std::max(0.25, row * 0.024)), 1};
+  for (const TaskView& task : input.tasks) {
+    const cv::Rect chip(x0, y + 2, std::max(4, px(10 * k)), std::max(3, row - 4));
+    cv::rectangle(image, chip, palette::status_colour(task.truth), cv::FILLED);
+    const int text_y = y + row - std::max(1, row / 4);
+    draw::text(image, task.name.empty() ? format("T%d", task.id) : task.name,
+               cv::Point(chip.x + chip.width + px(6 * k), text_y), fitted, palette::kText);
+    for (int s = 0; s < coord::kTaskStatusCount; ++s) {
+      const int believers = task.believers[static_cast<std::size_t>(s)];
+      const cv::Scalar colour = believers > 0 ? palette::status_colour(static_cast<TaskStatus>(s))
+                                              : cv::Scalar(90, 90, 90);
+      draw::text(image, std::to_string(believers),
+                 cv::Point(counts_x + s * count_width + px(6 * k), text_y), fitted, colour);
+    }
+    y += row;
+  }
+}
+
+void check_input(const FrameInput& input, const DrawOptions& options) {
+  if (input.world == nullptr) throw std::invalid_argument("draw_frame: FrameInput.world is null");
+  if (options.size.width < kMinWidth || options.size.height < kMinHeight) {
+    throw std::invalid_argument(format("draw_frame: frame size %dx%d is below the minimum %dx%d",
+                                       options.size.width, options.size.height, kMinWidth,
+                                       kMinHeight));
+  }
+  if (input.robots.size() != input.snapshot.robots.size()) {
+    throw std::invalid_argument(format("draw_frame: %zu robot views for %zu robots in the snapshot",
+                                       input.robots.size(), input.snapshot.robots.size()));
+  }
+}
+
+}  // namespace
+
+cv::Point2d FrameLayout::to_pixel(coord::Vec2 world) const {
+  return {origin.x + world.x * scale, origin.y - world.y * scale};
+}
+
+FrameLayout frame_layout(const physics::WorldModel& world, cv::Size size) {
+  FrameLayout layout;
+  layout.size = size;
+  const double k = ui_scale(size);
+  const int hud_height = std::max(16, px(28 * k));
+  const int panel_width = std::max(150, px(size.width * 0.25));
+  const int margin = std::max(6, px(14 * k));
+  layout.hud = cv::Rect(0, 0, size.width, hud_height);
+  layout.panel =
+      cv::Rect(size.width - panel_width, hud_height, panel_width, size.height - hud_height);
+  const double available_width = size.width - panel_width - 2.0 * margin;
+  const double available_height = size.height - hud_height - 2.0 * margin;
+  const double world_width = std::max(world.width, 1e-3);
+  const double world_height = std::max(world.height, 1e-3);
+  layout.scale =
+      std::max(1e-3, std::min(available_width / world_width, available_height / world_height));
+  const double arena_width = world_width * layout.scale;
+  const double arena_height = world_height * layout.scale;
+  const double left = margin + (available_width - arena_width) / 2.0;
+  const double top = hud_height + margin + (available_height - arena_height) / 2.0;
+  layout.origin = cv::Point2d(left, top + arena_height);
+  layout.arena = cv::Rect(px(left), px(top), px(arena_width), px(arena_height));
+  return layout;
+}
+
+const cv::Mat& FrameRenderer::draw(const FrameInput& input) {
+  check_input(input, options_);
+  const FrameLayout layout = frame_layout(*input.world, options_.size);
+  if (static_world_ != input.world || static_layer_.empty()) {
+    static_layer_.create(options_.size, CV_8UC3);
+    draw_static_layer(static_layer_, *input.world, layout);
+    static_world_ = input.world;
+  }
+  static_layer_.copyTo(frame_);
+  if (options_.sonar) draw_sonar(frame_, input, layout);
+  if (options_.camera) draw_camera(frame_, input, layout);
+  draw_blocks(frame_, input, layout);
+  if (options_.coalitions) draw_coalitions(frame_, input, layout);
+  if (options_.messages) draw_messages(frame_, input, layout);
+  draw_robots(frame_, input, layout);
+  draw_hud(frame_, input, layout);
+  draw_task_panel(frame_, input, layout);
+  return frame_;
+}
+
+cv::Mat draw_frame(const FrameInput& input, const DrawOptions& options) {
+  FrameRenderer renderer(options);
+  return renderer.draw(input).clone();
+}
+
+}  // namespace cobuild::render

@@ -1,2 +1,0 @@
-// PLACEHOLDER (render helper replaces).
-namespace cobuild::render {}
