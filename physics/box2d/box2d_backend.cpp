@@ -1,9 +1,321 @@
-// PLACEHOLDER (box2d helper replaces): the box2d backend.
+// The box2d world backend: real bodies, wheels with bounded forces, sonar and blob finder, and
+// task behaviours closing their loops at the physics rate (see behaviours.hpp).
+#include <algorithm>
+#include <cmath>
+
+#include "box2d/behaviours.hpp"
+#include "box2d/box2d_world.hpp"
+#include "box2d/site.hpp"
 #include "cobuild/physics/backend.hpp"
 
 namespace cobuild::physics {
-std::unique_ptr<WorldBackend> make_box2d_backend(const WorldModel&, const coord::Mission&,
-                                                 std::uint64_t) {
-  return nullptr;
+namespace {
+
+using namespace box2d;
+
+constexpr int kVelocityIterations = 6;
+constexpr int kPositionIterations = 2;
+constexpr double kCostResolution = 0.2;  // m, grid of the cost distance fields
+
+class Box2dBackend final : public WorldBackend {
+ public:
+  Box2dBackend(const WorldModel& world, const coord::Mission& mission, std::uint64_t seed)
+      : model_(world),
+        mission_(mission),
+        physics_(build_world(model_, draw_block_starts(model_, seed))),
+        costs_(model_, kCostResolution),
+        plans_(mission_.tasks.size()),
+        found_(model_.objects.size(), false) {
+    for (const RobotKind& kind : model_.robot_kinds) {
+      robot_maps_.emplace_back(model_, 0.1, kind.radius + 0.05);
+    }
+    for (const BlockKindSpec& kind : model_.block_kinds)
+      block_maps_.push_back(block_map(model_, kind));
+    for (const RobotPlacement& placement : model_.robots) {
+      RobotRuntime robot;
+      robot.id = placement.id;
+      robot.kind_index = placement.kind;
+      robot.kind = &model_.robot_kinds[placement.kind];
+      robot.body = physics_.robots[placement.id].body;
+      robot.rng = coord::Rng(coord::derive_seed(seed, coord::Stream::robot_sensors,
+                                                static_cast<std::uint64_t>(placement.id)));
+      robot.last_position = Vec2{placement.start.x, placement.start.y};
+      robots_.push_back(robot);
+    }
+    for (std::size_t i = 0; i < model_.objects.size(); ++i) {
+      const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(model_.objects[i].kind)];
+      camera_targets_.push_back(
+          CameraTarget{physics_.blocks[i], BodyTag::block, static_cast<int>(i),
+                       static_cast<int>(model_.objects[i].kind), spec.half_extent, false});
+    }
+    for (const RobotRuntime& robot : robots_) {
+      camera_targets_.push_back(CameraTarget{
+          robot.body, BodyTag::robot, robot.id, 3, {robot.kind->radius, robot.kind->radius}, true});
+    }
+    dt_ = model_.params.physics_dt;
+    substeps_ = std::max(1, static_cast<int>(std::lround(model_.params.step_duration / dt_)));
+    BehaviourContext ctx = context();
+    for (RobotRuntime& robot : robots_)
+      sense_all(ctx, robot);
+    update_truth();
+  }
+
+  std::string_view name() const override { return "box2d"; }
+
+  coord::BodyReport sense(RobotId id, int step) override {
+    RobotRuntime& robot = robots_[id];
+    coord::BodyReport report;
+    report.step = step;
+    const b2Vec2 p = robot.body->GetPosition();
+    report.pose = Pose2{p.x, p.y, robot.body->GetAngle()};
+    report.task = robot.task;
+    report.task_state = robot.state;
+    report.has_object_estimate = robot.has_estimate;
+    report.object_estimate = robot.estimate;
+    report.estimates = estimates(robot);
+    report.sightings = sightings(robot);
+    return report;
+  }
+
+  void act(std::span<const coord::Command> commands, SubstepSink* sink) override {
+    BehaviourContext ctx = context();
+    for (RobotRuntime& robot : robots_) {
+      if (!robot.alive || static_cast<std::size_t>(robot.id) >= commands.size()) continue;
+      const coord::Command& command = commands[robot.id];
+      const bool new_task = command.task != robot.task;
+      robot.command = command;
+      if (new_task) start_task(ctx, robot);
+    }
+    const double sample = sink != nullptr ? sink->sample_period() : 0.0;
+    for (int sub = 0; sub < substeps_; ++sub) {
+      ctx.time = time_;
+      for (RobotRuntime& robot : robots_) {
+        if (!robot.alive) continue;
+        const DriveCommand drive = step_behaviour(ctx, robot);
+        apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
+      }
+      physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
+      ++substep_count_;
+      time_ = static_cast<double>(substep_count_) * dt_;
+      for (RobotRuntime& robot : robots_) {
+        const Vec2 p = from_b2(robot.body->GetPosition());
+        robot.distance += std::hypot(p.x - robot.last_position.x, p.y - robot.last_position.y);
+        robot.last_position = p;
+      }
+      if (sink != nullptr && sample > 0.0 && time_ + 1e-9 >= next_sample_) {
+        next_sample_ = time_ + sample;
+        sink->on_substep(snapshot());
+      }
+    }
+    ctx.time = time_;
+    for (RobotRuntime& robot : robots_) {
+      if (!robot.alive) continue;
+      sense_all(ctx, robot);
+      if (robot.task != coord::kNone && robot.has_estimate &&
+          mission_.tasks[robot.task].kind == coord::TaskKind::find) {
+        found_[mission_.tasks[robot.task].object] = true;
+      }
+    }
+    update_truth();
+  }
+
+  void crash(RobotId id) override {
+    RobotRuntime& robot = robots_[id];
+    if (!robot.alive) return;
+    robot.alive = false;
+    robot.task = coord::kNone;
+    robot.state = coord::BodyTaskState::idle;
+    robot.sonar.clear();
+    robot.sightings.clear();
+    // Crash-stop: the motors die with the wheels locked, so the body drags like a dead weight.
+    robot.body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+    robot.body->SetAngularVelocity(0.0f);
+    b2FrictionJoint* joint = physics_.robots[id].ground_joint;
+    joint->SetMaxForce(static_cast<float>(robot.kind->lateral_grip));
+    joint->SetMaxTorque(static_cast<float>(robot.kind->lateral_grip * robot.kind->radius));
+  }
+
+  WorldSnapshot snapshot() const override {
+    WorldSnapshot snap;
+    snap.time = time_;
+    for (const RobotRuntime& robot : robots_) {
+      RobotSnapshot r;
+      r.id = robot.id;
+      const b2Vec2 p = robot.body->GetPosition();
+      r.pose = Pose2{p.x, p.y, robot.body->GetAngle()};
+      r.alive = robot.alive;
+      r.task = robot.task;
+      r.task_state = robot.state;
+      r.sonar = robot.sonar;
+      for (const Sighting& s : robot.sightings)
+        r.blobs.push_back(s.blob);
+      snap.robots.push_back(std::move(r));
+    }
+    for (std::size_t i = 0; i < physics_.blocks.size(); ++i) {
+      BlockSnapshot b;
+      b.id = static_cast<ObjectId>(i);
+      const b2Vec2 p = physics_.blocks[i]->GetPosition();
+      b.pose = Pose2{p.x, p.y, physics_.blocks[i]->GetAngle()};
+      b.placed = placed_slot_[i] >= 0;
+      b.found = found_block_[i];
+      snap.blocks.push_back(b);
+    }
+    return snap;
+  }
+
+  std::vector<bool> tasks_done() const override { return done_; }
+
+ private:
+  BehaviourContext context() {
+    BehaviourContext ctx{model_,  mission_,        physics_, robot_maps_, block_maps_, plans_,
+                         robots_, camera_targets_, time_,    dt_,         {},          {},
+                         {}};
+    ctx.soft_deps_filled = [this](coord::TaskId task) { return soft_deps_filled(task); };
+    ctx.block_placed_for = [this](coord::TaskId task, int block) {
+      const ObjectSpec& object = model_.objects[mission_.tasks[task].object];
+      return resting_in_slot(*physics_.blocks[block], model_.site.slots[object.slot],
+                             model_.site.tolerance) &&
+             model_.objects[block].kind == object.kind;
+    };
+    ctx.block_in_site = [this](int block) { return in_any_slot(block) >= 0; };
+    return ctx;
+  }
+
+  int in_any_slot(int block) const {
+    for (std::size_t s = 0; s < model_.site.slots.size(); ++s) {
+      if (resting_in_slot(*physics_.blocks[block], model_.site.slots[s], model_.site.tolerance)) {
+        return static_cast<int>(s);
+      }
+    }
+    return -1;
+  }
+
+  bool slot_filled(const ObjectSpec& object) const {
+    for (std::size_t b = 0; b < physics_.blocks.size(); ++b) {
+      if (model_.objects[b].kind == object.kind &&
+          resting_in_slot(*physics_.blocks[b], model_.site.slots[object.slot],
+                          model_.site.tolerance)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool soft_deps_filled(coord::TaskId task) const {
+    for (coord::TaskId dep : mission_.tasks[task].soft_deps) {
+      const coord::Task& t = mission_.tasks[dep];
+      if (t.kind == coord::TaskKind::push ? !slot_filled(model_.objects[t.object])
+                                          : !found_[t.object]) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void update_truth() {
+    placed_slot_.assign(physics_.blocks.size(), -1);
+    found_block_.assign(physics_.blocks.size(), false);
+    for (std::size_t b = 0; b < physics_.blocks.size(); ++b) {
+      placed_slot_[b] = in_any_slot(static_cast<int>(b));
+    }
+    for (std::size_t o = 0; o < found_.size(); ++o) {
+      if (found_[o]) found_block_[o] = true;
+    }
+    done_.assign(mission_.tasks.size(), false);
+    for (const coord::Task& task : mission_.tasks) {
+      const ObjectSpec& object = model_.objects[task.object];
+      done_[task.id] =
+          task.kind == coord::TaskKind::find ? bool(found_[task.object]) : slot_filled(object);
+    }
+  }
+
+  std::vector<coord::TaskEstimate> estimates(RobotRuntime& robot) {
+    std::vector<coord::TaskEstimate> out(mission_.tasks.size());
+    const Vec2 p = from_b2(robot.body->GetPosition());
+    const CapabilitySet caps = model_.robots[robot.id].caps;
+    const BehaviourContext ctx = context();
+    for (const coord::Task& task : mission_.tasks) {
+      coord::TaskEstimate& e = out[task.id];
+      const ObjectSpec& object = model_.objects[task.object];
+      if (!caps.covers(task.required_caps)) continue;
+      if (task.kind == coord::TaskKind::find) {
+        const Rect& r = object.region;
+        const bool inside = std::abs(p.x - r.center.x) <= r.half_extent.x &&
+                            std::abs(p.y - r.center.y) <= r.half_extent.y;
+        e.reach = inside ? 0.0 : costs_.robot_path(robot.kind_index, p, r.center);
+        // Work: the sweep of the region (m driven).
+        const double spacing = std::max(1.5, robot.kind->camera.max_range * 0.8);
+        e.work = polyline_length(sweep_waypoints(r, spacing, 0.5, p));
+        e.feasible = e.reach >= 0.0;
+      } else {
+        const Vec2 at = believed_object_position(ctx, robot, task.object);
+        const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(object.kind)];
+        e.reach = costs_.robot_path(robot.kind_index, p, at);
+        const double haul = costs_.block_path(static_cast<int>(object.kind), object.slot, at);
+        // Work in m-equivalent: the friction work of the robot's share of the haul
+        // (mu m g * haul / robots, in J) over the robot's full drive force (2 wheels, in N),
+        // i.e. how far the robot could drive at full force on the same energy.
+        const double friction = spec.friction * spec.mass * kGravity;
+        e.work = friction * std::max(0.0, haul) / std::max(1, task.required_robots) /
+                 (2.0 * robot.kind->max_wheel_force);
+        e.feasible = e.reach >= 0.0 && haul >= 0.0;
+      }
+    }
+    return out;
+  }
+
+  std::vector<coord::ObjectSighting> sightings(RobotRuntime& robot) const {
+    std::vector<coord::ObjectSighting> out;
+    if (robot.has_estimate && robot.task != coord::kNone) {
+      out.push_back(coord::ObjectSighting{mission_.tasks[robot.task].object, robot.estimate});
+    }
+    // Blocks the camera sees that match an object the agent knows: its updated position.
+    for (const Sighting& s : robot.sightings) {
+      if (s.tag != BodyTag::block) continue;
+      const BlockKindSpec& spec = model_.block_kinds[s.blob.channel];
+      const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob,
+                                        std::min(spec.half_extent.x, spec.half_extent.y));
+      coord::ObjectId best = coord::kNone;
+      double best_d = 1.2;
+      for (const coord::ObjectSighting& known : robot.command.known_objects) {
+        if (static_cast<int>(model_.objects[known.object].kind) != s.blob.channel) continue;
+        const double d = std::hypot(known.position.x - at.x, known.position.y - at.y);
+        if (d < best_d) {
+          best_d = d;
+          best = known.object;
+        }
+      }
+      if (best != coord::kNone) out.push_back(coord::ObjectSighting{best, at});
+    }
+    return out;
+  }
+
+  WorldModel model_;
+  coord::Mission mission_;
+  PhysicsWorld physics_;
+  CostFields costs_;
+  std::vector<GridMap> robot_maps_;
+  std::vector<GridMap> block_maps_;
+  std::vector<PushPlan> plans_;
+  std::vector<RobotRuntime> robots_;
+  std::vector<CameraTarget> camera_targets_;
+  std::vector<bool> found_;        // per object: some robot's find located it
+  std::vector<int> placed_slot_;   // per block: slot it rests in, -1 none
+  std::vector<bool> found_block_;  // per block, for the renderer
+  std::vector<bool> done_;
+  double dt_ = 1.0 / 60.0;
+  int substeps_ = 60;
+  long substep_count_ = 0;
+  double time_ = 0.0;
+  double next_sample_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<WorldBackend> make_box2d_backend(const WorldModel& world,
+                                                 const coord::Mission& mission,
+                                                 std::uint64_t seed) {
+  return std::make_unique<Box2dBackend>(world, mission, seed);
 }
+
 }  // namespace cobuild::physics

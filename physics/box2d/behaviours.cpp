@@ -1,0 +1,515 @@
+#include "box2d/behaviours.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace cobuild::physics::box2d {
+namespace {
+
+using coord::BodyTaskState;
+
+// Behaviour tuning (shared by every robot kind; speeds are fractions of the kind's top speed).
+constexpr double kTravelSpeed = 0.9;       // of max_wheel_speed
+constexpr double kPushSpeed = 0.7;         // of max_wheel_speed
+constexpr double kHeadingGain = 3.0;       // 1/s, yaw rate per radian of heading error
+constexpr double kWaypointReach = 0.3;     // m
+constexpr double kAvoidRange = 0.55;       // m, sonar echo closer than this bends the path
+constexpr double kFrontSonarPeriod = 0.2;  // s, forward transducers while travelling
+constexpr double kCameraPeriod = 0.2;      // s, camera while searching
+constexpr double kJamTime = 3.0;           // s without 0.15 m of progress: a jam
+constexpr double kStallTime = 3.0;         // s of pushing that must move the block 0.1 m
+constexpr int kStallsBeforeStuck = 3;
+constexpr double kReadyGap = 0.3;    // m between bumper and block while waiting for sync
+constexpr double kKnownMatch = 1.2;  // m, a seen block this close to a known object is that one
+constexpr double kSpinRate = 1.5;    // rad/s, looking around on the spot
+
+double dist(Vec2 a, Vec2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+double wrap(double a) {
+  while (a > std::numbers::pi)
+    a -= 2.0 * std::numbers::pi;
+  while (a < -std::numbers::pi)
+    a += 2.0 * std::numbers::pi;
+  return a;
+}
+Vec2 position(const RobotRuntime& r) {
+  return from_b2(r.body->GetPosition());
+}
+double heading(const RobotRuntime& r) {
+  return r.body->GetAngle();
+}
+Vec2 block_position(const BehaviourContext& ctx, int block) {
+  return from_b2(ctx.physics.blocks[block]->GetPosition());
+}
+const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
+  return ctx.model.block_kinds[static_cast<int>(ctx.model.objects[object].kind)];
+}
+
+// Turn towards `target` and drive at up to `speed`, slowing for large heading errors.
+DriveCommand steer_to(const RobotRuntime& robot, Vec2 target, double speed) {
+  const Vec2 p = position(robot);
+  const double error = wrap(std::atan2(target.y - p.y, target.x - p.x) - heading(robot));
+  const double align = std::max(0.0, std::cos(error));
+  DriveCommand command;
+  command.forward = speed * align * align * align;
+  command.turn =
+      std::clamp(kHeadingGain * error, -max_turn_rate(*robot.kind), max_turn_rate(*robot.kind));
+  return command;
+}
+
+DriveCommand face(const RobotRuntime& robot, double direction) {
+  const double error = wrap(direction - heading(robot));
+  return DriveCommand{0.0, std::clamp(kHeadingGain * error, -max_turn_rate(*robot.kind),
+                                      max_turn_rate(*robot.kind))};
+}
+
+// Bends a drive command away from close sonar echoes in front of the robot.
+void avoid(BehaviourContext& ctx, RobotRuntime& robot, DriveCommand& command) {
+  if (ctx.time >= robot.next_front_sonar) {
+    robot.next_front_sonar = ctx.time + kFrontSonarPeriod;
+    robot.sonar.clear();
+    for (double bearing : sonar_bearings(robot.kind->sonar.transducers)) {
+      if (std::abs(bearing) > 1.0) continue;
+      robot.sonar.push_back(
+          read_transducer(*ctx.physics.world, *robot.body, *robot.kind, bearing, robot.rng));
+    }
+  }
+  double push_turn = 0.0;
+  double slow = 1.0;
+  for (const SonarReading& reading : robot.sonar) {
+    if (!reading.hit || std::abs(reading.angle) > 1.0 || reading.range >= kAvoidRange) continue;
+    const double closeness = (kAvoidRange - reading.range) / kAvoidRange;
+    push_turn += (reading.angle >= 0.0 ? -1.0 : 1.0) * closeness * 2.0;
+    if (std::abs(reading.angle) < 0.6) slow = std::min(slow, 1.0 - closeness);
+  }
+  command.forward *= std::max(0.15, slow);
+  command.turn =
+      std::clamp(command.turn + push_turn, -max_turn_rate(*robot.kind), max_turn_rate(*robot.kind));
+}
+
+// The robot's map for a new plan: known map, the target block, blocks the camera saw lately.
+GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
+                       bool with_robots) {
+  GridMap map = ctx.robot_maps[robot.kind_index];
+  const double margin = robot.kind->radius + 0.08;
+  for (const Sighting& s : robot.sightings) {
+    if (s.tag != BodyTag::block || s.index == target_block) continue;
+    const Vec2 p = estimate_position(*robot.body, *robot.kind, s.blob, 0.0);
+    const BlockKindSpec& spec = block_spec(ctx, s.index);
+    map.block_rect(Rect{p, spec.half_extent}, margin);
+  }
+  if (target_block >= 0) {
+    const b2AABB box = ctx.physics.blocks[target_block]->GetFixtureList()->GetAABB(0);
+    const b2Vec2 c = box.GetCenter();
+    const b2Vec2 e = box.GetExtents();
+    map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
+  }
+  if (with_robots) {
+    // After a jam: robots the sonar has been running into count as obstacles for this plan.
+    const Vec2 me = position(robot);
+    for (const RobotRuntime& other : ctx.robots) {
+      if (other.id == robot.id) continue;
+      const Vec2 p = position(other);
+      if (dist(p, me) < 3.0) map.block_disc(p, other.kind->radius + margin);
+    }
+  }
+  return map;
+}
+
+// Follows a planned path to `goal`; replans when the goal moves or after a jam.
+// Returns true once within `tolerance` of the goal.
+bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
+              int target_block, DriveCommand& out) {
+  Navigation& nav = robot.nav;
+  const Vec2 p = position(robot);
+  const double to_goal = dist(p, goal);
+  if (to_goal <= tolerance) {
+    out = DriveCommand{};
+    return true;
+  }
+  if (nav.backoff_until > ctx.time) {
+    out = DriveCommand{-0.5 * robot.kind->max_wheel_speed, nav.backoff_turn};
+    return false;
+  }
+  const bool replan_after_jam = nav.active && nav.path.empty();
+  if (!nav.active || dist(nav.goal, goal) > 0.4 || replan_after_jam) {
+    const GridMap map = navigation_map(ctx, robot, target_block, nav.jams > 0);
+    const auto path = map.plan(p, goal);
+    nav.active = true;
+    nav.goal = goal;
+    nav.path = path ? *path : std::vector<Vec2>{p, goal};
+    nav.next = 1;
+    nav.best_distance = to_goal;
+    nav.best_time = ctx.time;
+  }
+  while (nav.next + 1 < nav.path.size() && dist(p, nav.path[nav.next]) < kWaypointReach) {
+    ++nav.next;
+  }
+  const Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
+  const double speed = std::min(kTravelSpeed * robot.kind->max_wheel_speed, 0.8 * to_goal + 0.08);
+  out = steer_to(robot, carrot, speed);
+  if (to_goal > 1.0) avoid(ctx, robot, out);
+
+  if (to_goal < nav.best_distance - 0.15) {
+    nav.best_distance = to_goal;
+    nav.best_time = ctx.time;
+  } else if (ctx.time - nav.best_time > kJamTime) {
+    // Jammed (another robot, an unseen block): back off with a random turn, then replan.
+    ++nav.jams;
+    nav.backoff_until = ctx.time + 1.0;
+    nav.backoff_turn = robot.rng.uniform(-1.5, 1.5);
+    nav.path.clear();
+    nav.best_distance = to_goal;
+    nav.best_time = ctx.time + 1.0;
+  }
+  return false;
+}
+
+void reset_navigation(RobotRuntime& robot) {
+  const int jams = robot.nav.jams;
+  robot.nav = Navigation{};
+  robot.nav.jams = std::min(jams, 1);
+}
+
+// ---- find -------------------------------------------------------------------------------------
+
+bool known_near(const RobotRuntime& robot, Vec2 p) {
+  for (const coord::ObjectSighting& known : robot.command.known_objects) {
+    if (dist(known.position, p) < kKnownMatch) return true;
+  }
+  return false;
+}
+
+void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  if (ctx.time < robot.next_camera) return;
+  robot.next_camera = ctx.time + kCameraPeriod;
+  robot.sightings =
+      look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
+  const BlockKind wanted = ctx.model.objects[task.object].kind;
+  const int channel = static_cast<int>(wanted);
+  for (const Sighting& s : robot.sightings) {
+    if (s.tag != BodyTag::block || s.blob.channel != channel) continue;
+    const BlockKindSpec& spec = ctx.model.block_kinds[channel];
+    const Vec2 estimate = estimate_position(*robot.body, *robot.kind, s.blob,
+                                            std::min(spec.half_extent.x, spec.half_extent.y));
+    // Blocks already in the site are built, not found; known ones belong to other finds.
+    const Rect& site = ctx.model.site.area;
+    const bool in_site = std::abs(estimate.x - site.center.x) <= site.half_extent.x &&
+                         std::abs(estimate.y - site.center.y) <= site.half_extent.y;
+    if (in_site || known_near(robot, estimate)) continue;
+    robot.has_estimate = true;
+    robot.estimate = estimate;
+    robot.state = BodyTaskState::done;
+    return;
+  }
+}
+
+DriveCommand step_find(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  if (robot.state == BodyTaskState::done) return DriveCommand{};
+  look_for_object(ctx, robot, task);
+  if (robot.state == BodyTaskState::done) return DriveCommand{};
+  if (robot.spin_left > 0.0) {
+    robot.spin_left -= kSpinRate * ctx.dt;
+    return DriveCommand{0.0, kSpinRate};
+  }
+  if (robot.explore_next >= robot.explore.size()) {
+    // Region and arena swept without a sighting: sweep the arena again, lanes shifted.
+    const Rect arena{{ctx.model.width / 2, ctx.model.height / 2},
+                     {ctx.model.width / 2, ctx.model.height / 2}};
+    robot.explore = sweep_waypoints(arena, 3.0, 1.0 + robot.rng.uniform(0.0, 1.5), position(robot));
+    robot.explore_next = 0;
+  }
+  DriveCommand out;
+  if (navigate(ctx, robot, robot.explore[robot.explore_next], 0.4, -1, out)) {
+    if (!robot.spun) {
+      robot.spun = true;
+      robot.spin_left = 2.0 * std::numbers::pi;
+      robot.state = BodyTaskState::searching;
+    }
+    ++robot.explore_next;
+    reset_navigation(robot);
+  } else if (robot.nav.jams > 4) {
+    // Waypoint unreachable in practice: skip it.
+    ++robot.explore_next;
+    reset_navigation(robot);
+    robot.nav.jams = 0;
+  }
+  return out;
+}
+
+// ---- push -------------------------------------------------------------------------------------
+
+// Picks the physical block the task moves: of the object's kind, not built into the site, not
+// moved by another task, nearest to where the object is believed to be.
+void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  PushPlan& plan = ctx.plans[task.id];
+  const ObjectSpec& object = ctx.model.objects[task.object];
+  if (plan.block >= 0 &&
+      !(ctx.block_in_site(plan.block) && !ctx.block_placed_for(task.id, plan.block))) {
+    return;
+  }
+  const Vec2 believed = believed_object_position(ctx, robot, task.object);
+  plan = PushPlan{};
+  double best = 1e18;
+  for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
+    if (ctx.model.objects[b].kind != object.kind) continue;
+    const int block = static_cast<int>(b);
+    if (ctx.block_in_site(block) && !ctx.block_placed_for(task.id, block)) continue;
+    bool taken = false;
+    for (std::size_t t = 0; t < ctx.plans.size(); ++t) {
+      if (static_cast<int>(t) != task.id && ctx.plans[t].block == block) taken = true;
+    }
+    if (taken) continue;
+    const double d = dist(block_position(ctx, block), believed);
+    if (d < best) {
+      best = d;
+      plan.block = block;
+    }
+  }
+  if (plan.block < 0) return;
+  const BlockKindSpec& spec = block_spec(ctx, plan.block);
+  plan.route =
+      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, spec,
+                       block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position);
+}
+
+struct PushGeometry {
+  Vec2 block;
+  Vec2 direction;  // unit, where the block should go now
+  Vec2 contact;    // robot centre touching the block's rear face at its lane
+  Vec2 ready;      // waiting pose, kReadyGap behind the contact pose
+  bool at_staging = false;
+};
+
+PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
+                           const coord::Task& task, const PushPlan& plan) {
+  PushGeometry g;
+  const b2Body& block = *ctx.physics.blocks[plan.block];
+  g.block = from_b2(block.GetPosition());
+  const Vec2 slot = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
+  const bool deps_filled = ctx.soft_deps_filled(task.id);
+  const double staging_to_slot = dist(plan.route.staging, slot);
+  g.at_staging = !deps_filled && dist(g.block, slot) < staging_to_slot + 0.15;
+  Vec2 carrot = route_carrot(plan.route.points, g.block, 1.0);
+  if (dist(g.block, slot) < 1.0) carrot = slot;
+  double dx = carrot.x - g.block.x;
+  double dy = carrot.y - g.block.y;
+  double length = std::hypot(dx, dy);
+  if (length < 1e-6) {
+    dx = slot.x - g.block.x;
+    dy = slot.y - g.block.y;
+    length = std::max(1e-6, std::hypot(dx, dy));
+  }
+  g.direction = Vec2{dx / length, dy / length};
+  const BlockKindSpec& spec = block_spec(ctx, plan.block);
+  const double angle = block.GetAngle();
+  const double phi = std::atan2(g.direction.y, g.direction.x) - angle;
+  // Half-size of the block along the push direction.
+  const double along =
+      std::abs(spec.half_extent.x * std::cos(phi)) + std::abs(spec.half_extent.y * std::sin(phi));
+  const int size = std::max(1, robot.command.coalition_size);
+  const int rank = std::clamp(robot.command.coalition_rank, 0, size - 1);
+  const double lane = 2.0 * robot.kind->radius + 0.04;
+  const double offset = (rank - (size - 1) / 2.0) * lane;
+  const Vec2 normal{-g.direction.y, g.direction.x};
+  const double back = along + robot.kind->radius + 0.02;
+  g.contact = Vec2{g.block.x - g.direction.x * back + normal.x * offset,
+                   g.block.y - g.direction.y * back + normal.y * offset};
+  g.ready = Vec2{g.contact.x - g.direction.x * kReadyGap, g.contact.y - g.direction.y * kReadyGap};
+  return g;
+}
+
+// The front bumper: the robot's body is in contact with `other`.
+bool bumper_touches(b2Body& robot, const b2Body* other) {
+  for (b2ContactEdge* edge = robot.GetContactList(); edge != nullptr; edge = edge->next) {
+    if (edge->other == other && edge->contact->IsTouching()) return true;
+  }
+  return false;
+}
+
+DriveCommand back_off(const RobotRuntime& robot) {
+  return DriveCommand{-0.5 * robot.kind->max_wheel_speed, 0.0};
+}
+
+DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  ensure_plan(ctx, robot, task);
+  PushPlan& plan = ctx.plans[task.id];
+  if (plan.block < 0 || !plan.route.valid) {
+    robot.state = BodyTaskState::stuck;
+    return DriveCommand{};
+  }
+  if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done) {
+    robot.phase = PushPhase::done;
+    robot.phase_until = ctx.time + 1.0;
+  }
+  if (robot.phase == PushPhase::done) {
+    robot.state = BodyTaskState::done;
+    return ctx.time < robot.phase_until ? back_off(robot) : DriveCommand{};
+  }
+  const PushGeometry g = push_geometry(ctx, robot, task, plan);
+  const Vec2 p = position(robot);
+  const Vec2 normal{-g.direction.y, g.direction.x};
+  const double lateral_error =
+      std::abs((p.x - g.contact.x) * normal.x + (p.y - g.contact.y) * normal.y);
+  const double behind = (p.x - g.block.x) * g.direction.x + (p.y - g.block.y) * g.direction.y;
+  const double push_heading = std::atan2(g.direction.y, g.direction.x);
+  const bool stalled_out = robot.stalls >= kStallsBeforeStuck;
+  const auto set_state = [&](BodyTaskState state) {
+    robot.state = stalled_out && state != BodyTaskState::ready ? BodyTaskState::stuck : state;
+  };
+  // Blocks moving near the slot: the route may have drifted; replan when far from it.
+  if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0) {
+    plan.route =
+        plan_block_route(ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)],
+                         ctx.model.site, block_spec(ctx, plan.block), g.block,
+                         ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
+  }
+
+  switch (robot.phase) {
+    case PushPhase::approach: {
+      set_state(BodyTaskState::travelling);
+      DriveCommand out;
+      if (navigate(ctx, robot, g.ready, 0.25, plan.block, out)) {
+        robot.phase = PushPhase::align;
+        reset_navigation(robot);
+      }
+      return out;
+    }
+    case PushPhase::align: {
+      set_state(BodyTaskState::travelling);
+      if (dist(p, g.ready) > 0.6) {
+        robot.phase = PushPhase::approach;
+        return DriveCommand{};
+      }
+      const double error = wrap(push_heading - heading(robot));
+      if (std::abs(error) < 0.15) {
+        robot.phase = PushPhase::ready;
+        return DriveCommand{};
+      }
+      return face(robot, push_heading);
+    }
+    case PushPhase::ready:
+    case PushPhase::hold: {
+      const bool waiting_for_sync = !robot.command.push_enabled;
+      set_state(waiting_for_sync ? BodyTaskState::ready : BodyTaskState::pushing);
+      if (dist(p, g.ready) > 0.8 || behind > 0.0) {
+        robot.phase = PushPhase::approach;
+        return DriveCommand{};
+      }
+      if (robot.command.push_enabled && !g.at_staging) {
+        robot.phase = PushPhase::push;
+        robot.in_contact = false;
+        robot.progress_time = ctx.time;
+        robot.progress_block = g.block;
+        return DriveCommand{};
+      }
+      // Keep station at the waiting pose, facing the push direction.
+      if (dist(p, g.ready) > 0.12) {
+        DriveCommand out = steer_to(robot, g.ready, 0.25);
+        const double to_pose = std::atan2(g.ready.y - p.y, g.ready.x - p.x) - heading(robot);
+        if (std::cos(to_pose) < 0.0) out = DriveCommand{-0.15, 0.0};
+        return out;
+      }
+      return face(robot, push_heading);
+    }
+    case PushPhase::push: {
+      set_state(BodyTaskState::pushing);
+      if (!robot.command.push_enabled) {
+        robot.phase = PushPhase::ready;
+        return DriveCommand{};
+      }
+      if (g.at_staging) {
+        robot.phase = PushPhase::hold;
+        return DriveCommand{};
+      }
+      if (lateral_error > 0.35 || behind > -0.05) {
+        robot.phase = PushPhase::back_off;
+        robot.phase_until = ctx.time + 0.6;
+        return DriveCommand{};
+      }
+      if (ctx.time - robot.progress_time > kStallTime) {
+        if (dist(g.block, robot.progress_block) < 0.1) {
+          ++robot.stalls;
+          robot.phase = PushPhase::back_off;
+          robot.phase_until = ctx.time + 0.8;
+          return DriveCommand{};
+        }
+        robot.stalls = 0;
+        robot.progress_time = ctx.time;
+        robot.progress_block = g.block;
+      }
+      // Aim a little ahead of the contact point so lateral drift from the lane is corrected.
+      const Vec2 aim{g.contact.x + g.direction.x * 0.6, g.contact.y + g.direction.y * 0.6};
+      // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
+      const double gap =
+          std::max(0.0, (g.contact.x - p.x) * g.direction.x + (g.contact.y - p.y) * g.direction.y);
+      if (bumper_touches(*robot.body, ctx.physics.blocks[plan.block])) robot.in_contact = true;
+      const double full = kPushSpeed * robot.kind->max_wheel_speed;
+      const double speed = robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap);
+      return steer_to(robot, aim, speed);
+    }
+    case PushPhase::back_off: {
+      set_state(BodyTaskState::travelling);
+      if (ctx.time >= robot.phase_until) {
+        robot.phase = PushPhase::approach;
+        reset_navigation(robot);
+      }
+      return back_off(robot);
+    }
+    case PushPhase::done:
+      break;
+  }
+  return DriveCommand{};
+}
+
+}  // namespace
+
+Vec2 believed_object_position(const BehaviourContext& ctx, const RobotRuntime& robot,
+                              coord::ObjectId object) {
+  for (const coord::ObjectSighting& known : robot.command.known_objects) {
+    if (known.object == object) return known.position;
+  }
+  return ctx.model.objects[object].region.center;
+}
+
+void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
+  robot.task = robot.command.task;
+  robot.task_start = ctx.time;
+  robot.state = robot.task == coord::kNone ? BodyTaskState::idle : BodyTaskState::travelling;
+  robot.has_estimate = false;
+  robot.explore.clear();
+  robot.explore_next = 0;
+  robot.spin_left = 0.0;
+  robot.spun = false;
+  robot.phase = PushPhase::approach;
+  robot.stalls = 0;
+  robot.nav = Navigation{};
+  if (robot.task == coord::kNone) return;
+  const coord::Task& task = ctx.mission.tasks[robot.task];
+  if (task.kind == coord::TaskKind::find) {
+    // The declared search region first (centre, then a sweep), then the arena.
+    const Rect& region = ctx.model.objects[task.object].region;
+    robot.explore.push_back(region.center);
+    const double spacing = std::max(1.5, robot.kind->camera.max_range * 0.8);
+    for (const Vec2& w : sweep_waypoints(region, spacing, 0.5, position(robot))) {
+      robot.explore.push_back(w);
+    }
+  }
+}
+
+DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot) {
+  if (robot.task == coord::kNone) return DriveCommand{};
+  const coord::Task& task = ctx.mission.tasks[robot.task];
+  return task.kind == coord::TaskKind::find ? step_find(ctx, robot, task)
+                                            : step_push(ctx, robot, task);
+}
+
+void sense_all(BehaviourContext& ctx, RobotRuntime& robot) {
+  robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
+  robot.sightings =
+      look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
+}
+
+}  // namespace cobuild::physics::box2d

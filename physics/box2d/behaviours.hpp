@@ -1,0 +1,114 @@
+#pragma once
+// Task behaviours run at the physics rate: explore (find), navigate (grid path + sonar
+// avoidance + stuck recovery), cooperative push (push poses by coalition rank, wait for the
+// coalition's synchronisation, push along the block's route, hold at the site's mouth until the
+// slots of the task's soft dependencies are filled, re-approach when stalled).
+#include <functional>
+#include <vector>
+
+#include "box2d/box2d_world.hpp"
+#include "box2d/drive.hpp"
+#include "box2d/grid_planner.hpp"
+#include "box2d/sensors.hpp"
+#include "box2d/site.hpp"
+#include "cobuild/coord/body.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/coord/random.hpp"
+
+namespace cobuild::physics::box2d {
+
+struct Navigation {
+  bool active = false;
+  Vec2 goal;
+  std::vector<Vec2> path;
+  std::size_t next = 0;
+  double best_distance = 0.0;   // m, closest to the goal since the last progress
+  double best_time = 0.0;       // s, when that was
+  double backoff_until = -1.0;  // s, reversing out of a jam until then
+  double backoff_turn = 0.0;    // rad/s while reversing
+  int jams = 0;
+};
+
+enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, back_off, done };
+
+// Where the coalition pushes its block: shared by every robot on the task.
+struct PushPlan {
+  int block = -1;  // physical block (object index) the task moves
+  BlockRoute route;
+};
+
+struct RobotRuntime {
+  RobotId id = coord::kNone;
+  int kind_index = 0;
+  const RobotKind* kind = nullptr;
+  b2Body* body = nullptr;
+  bool alive = true;
+  coord::Rng rng;  // sensor noise and jam recovery: derive_seed(seed, robot_sensors, id)
+  coord::Command command;
+  coord::TaskId task = coord::kNone;
+  coord::BodyTaskState state = coord::BodyTaskState::idle;
+  double task_start = 0.0;  // s
+
+  // find
+  bool has_estimate = false;
+  Vec2 estimate;
+  std::vector<Vec2> explore;
+  std::size_t explore_next = 0;
+  double spin_left = 0.0;  // rad still to turn on the spot to look around
+  bool spun = false;
+
+  // push
+  PushPhase phase = PushPhase::approach;
+  double phase_until = 0.0;    // s, end of a timed phase (back-off)
+  double progress_time = 0.0;  // s, last progress check
+  Vec2 progress_block;         // block position at that check
+  int stalls = 0;
+  bool in_contact = false;  // touched the block since the push phase began
+
+  Navigation nav;
+  DriveState drive;
+
+  // sensors (sonar ring and camera at their own rates; last readings kept for sense/snapshot)
+  std::vector<SonarReading> sonar;
+  std::vector<Sighting> sightings;
+  double next_front_sonar = 0.0;  // s
+  double next_camera = 0.0;       // s
+  Vec2 last_position;
+  double distance = 0.0;  // m travelled
+};
+
+// Everything a behaviour may read or share.
+struct BehaviourContext {
+  const WorldModel& model;
+  const coord::Mission& mission;
+  PhysicsWorld& physics;
+  const std::vector<GridMap>& robot_maps;  // per robot kind
+  const std::vector<GridMap>& block_maps;  // per block kind
+  std::vector<PushPlan>& plans;            // per task
+  std::vector<RobotRuntime>& robots;
+  std::vector<CameraTarget>& camera_targets;
+  double time = 0.0;  // s
+  double dt = 0.0;    // s
+  // Slots physically filled for every soft dependency of `task` (seen from the site's mouth).
+  std::function<bool(coord::TaskId)> soft_deps_filled;
+  // The block rests in the slot of the task's object.
+  std::function<bool(coord::TaskId, int block)> block_placed_for;
+  // A block rests in any slot of the site.
+  std::function<bool(int block)> block_in_site;
+};
+
+// Sets up a robot for a newly commanded task (or none).
+void start_task(BehaviourContext& ctx, RobotRuntime& robot);
+
+// One physics step of the robot's current task: the drive command to apply.
+DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot);
+
+// Full-rate sensing: the sonar ring and the camera (for sense and the renderer).
+void sense_all(BehaviourContext& ctx, RobotRuntime& robot);
+
+// Where a push task's object is believed to be: the command's known objects, the robot's own
+// find result, else the object's declared region.
+Vec2 believed_object_position(const BehaviourContext& ctx, const RobotRuntime& robot,
+                              coord::ObjectId object);
+
+}  // namespace cobuild::physics::box2d

@@ -1,0 +1,215 @@
+#include "box2d/box2d_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "cobuild/coord/random.hpp"
+
+namespace cobuild::physics::box2d {
+namespace {
+
+std::uintptr_t encode(BodyTag tag, int index) {
+  return (static_cast<std::uintptr_t>(tag) << 24) | static_cast<std::uintptr_t>(index + 1);
+}
+
+b2Body* add_static_box(b2World& world, const Rect& rect, BodyTag tag, int index) {
+  b2BodyDef def;
+  def.type = b2_staticBody;
+  def.position = to_b2(rect.center);
+  def.userData.pointer = encode(tag, index);
+  b2Body* body = world.CreateBody(&def);
+  b2PolygonShape shape;
+  shape.SetAsBox(static_cast<float>(rect.half_extent.x), static_cast<float>(rect.half_extent.y));
+  b2FixtureDef fixture;
+  fixture.shape = &shape;
+  fixture.friction = static_cast<float>(kContactFriction);
+  body->CreateFixture(&fixture);
+  return body;
+}
+
+b2FrictionJoint* add_ground_friction(b2World& world, b2Body* ground, b2Body* body, double force,
+                                     double torque) {
+  b2FrictionJointDef def;
+  def.Initialize(ground, body, body->GetWorldCenter());
+  def.maxForce = static_cast<float>(force);
+  def.maxTorque = static_cast<float>(torque);
+  return static_cast<b2FrictionJoint*>(world.CreateJoint(&def));
+}
+
+bool overlaps_rect(Vec2 p, double radius, const Rect& r) {
+  const double dx = std::max(0.0, std::abs(p.x - r.center.x) - r.half_extent.x);
+  const double dy = std::max(0.0, std::abs(p.y - r.center.y) - r.half_extent.y);
+  return dx * dx + dy * dy < radius * radius;
+}
+
+}  // namespace
+
+BodyRef body_ref(b2Body* body) {
+  const std::uintptr_t data = body->GetUserData().pointer;
+  if (data == 0) return {};
+  return BodyRef{static_cast<BodyTag>(data >> 24), static_cast<int>(data & 0xFFFFFF) - 1};
+}
+
+double mean_lever_arm(Vec2 half_extent) {
+  // Midpoint rule on a 16 x 16 grid: exact enough for a friction torque bound.
+  constexpr int n = 16;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double x = (2.0 * (i + 0.5) / n - 1.0) * half_extent.x;
+      const double y = (2.0 * (j + 0.5) / n - 1.0) * half_extent.y;
+      sum += std::sqrt(x * x + y * y);
+    }
+  }
+  return sum / (n * n);
+}
+
+std::vector<Vec2> draw_block_starts(const WorldModel& model, std::uint64_t seed) {
+  coord::Rng rng(coord::derive_seed(seed, coord::Stream::world));
+  std::vector<Vec2> starts;
+  constexpr double kClearance = 0.3;  // m, free gap kept around a block so robots can get behind it
+  constexpr int kAttempts = 500;
+  for (const ObjectSpec& object : model.objects) {
+    const BlockKindSpec& kind = model.block_kinds[static_cast<int>(object.kind)];
+    // The region holds the block's centre (the scene loader checks that the region grown by
+    // the block's size is clear); a free gap around earlier blocks is preferred, not required.
+    const Rect& region = object.region;
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+      const double clearance = attempt < kAttempts / 2 ? kClearance : 0.0;
+      const Vec2 p{rng.uniform(region.center.x - region.half_extent.x,
+                               region.center.x + region.half_extent.x),
+                   rng.uniform(region.center.y - region.half_extent.y,
+                               region.center.y + region.half_extent.y)};
+      const Vec2 h = kind.half_extent;
+      bool ok = p.x - h.x >= 0.0 && p.y - h.y >= 0.0 && p.x + h.x <= model.width &&
+                p.y + h.y <= model.height;
+      const Rect footprint{p, kind.half_extent};
+      for (std::size_t i = 0; ok && i < starts.size(); ++i) {
+        const Vec2 other = model.block_kinds[static_cast<int>(model.objects[i].kind)].half_extent;
+        ok = std::abs(p.x - starts[i].x) > kind.half_extent.x + other.x + clearance ||
+             std::abs(p.y - starts[i].y) > kind.half_extent.y + other.y + clearance;
+      }
+      for (const RobotPlacement& robot : model.robots) {
+        const double r = model.robot_kinds[robot.kind].radius;
+        ok = ok && !overlaps_rect(Vec2{robot.start.x, robot.start.y}, r + clearance, footprint);
+      }
+      for (const Rect& obstacle : model.obstacles) {
+        ok = ok &&
+             (std::abs(p.x - obstacle.center.x) > kind.half_extent.x + obstacle.half_extent.x ||
+              std::abs(p.y - obstacle.center.y) > kind.half_extent.y + obstacle.half_extent.y);
+      }
+      if (ok) {
+        starts.push_back(p);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      throw std::runtime_error("objects." + object.name +
+                               ".region: no room for the block (region too small or covered by "
+                               "obstacles, robots, the site or other blocks)");
+    }
+  }
+  return starts;
+}
+
+PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block_starts) {
+  PhysicsWorld pw;
+  pw.world = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  b2World& world = *pw.world;
+  b2BodyDef ground_def;
+  pw.ground = world.CreateBody(&ground_def);
+
+  constexpr double kWall = 0.5;  // m, wall thickness outside the arena
+  const double w = model.width;
+  const double h = model.height;
+  add_static_box(world, Rect{{w / 2, -kWall / 2}, {w / 2 + kWall, kWall / 2}}, BodyTag::wall, 0);
+  add_static_box(world, Rect{{w / 2, h + kWall / 2}, {w / 2 + kWall, kWall / 2}}, BodyTag::wall, 1);
+  add_static_box(world, Rect{{-kWall / 2, h / 2}, {kWall / 2, h / 2}}, BodyTag::wall, 2);
+  add_static_box(world, Rect{{w + kWall / 2, h / 2}, {kWall / 2, h / 2}}, BodyTag::wall, 3);
+  for (std::size_t i = 0; i < model.obstacles.size(); ++i) {
+    add_static_box(world, model.obstacles[i], BodyTag::obstacle, static_cast<int>(i));
+  }
+
+  for (const RobotPlacement& placement : model.robots) {
+    const RobotKind& kind = model.robot_kinds[placement.kind];
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position =
+        b2Vec2(static_cast<float>(placement.start.x), static_cast<float>(placement.start.y));
+    def.angle = static_cast<float>(placement.start.theta);
+    def.userData.pointer = encode(BodyTag::robot, placement.id);
+    b2Body* body = world.CreateBody(&def);
+    b2CircleShape shape;
+    shape.m_radius = static_cast<float>(kind.radius);
+    b2FixtureDef fixture;
+    fixture.shape = &shape;
+    fixture.density =
+        static_cast<float>(kind.mass / (std::numbers::pi * kind.radius * kind.radius));
+    fixture.friction = static_cast<float>(kContactFriction);
+    body->CreateFixture(&fixture);
+    const double rolling = kRollingResistance * kind.mass * kGravity;
+    RobotBody robot;
+    robot.body = body;
+    robot.ground_joint =
+        add_ground_friction(world, pw.ground, body, rolling, rolling * kind.radius * 0.5);
+    pw.robots.push_back(robot);
+  }
+
+  for (std::size_t i = 0; i < model.objects.size(); ++i) {
+    const BlockKindSpec& kind = model.block_kinds[static_cast<int>(model.objects[i].kind)];
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position = to_b2(block_starts[i]);
+    def.userData.pointer = encode(BodyTag::block, static_cast<int>(i));
+    b2Body* body = world.CreateBody(&def);
+    b2PolygonShape shape;
+    shape.SetAsBox(static_cast<float>(kind.half_extent.x), static_cast<float>(kind.half_extent.y));
+    b2FixtureDef fixture;
+    fixture.shape = &shape;
+    fixture.density =
+        static_cast<float>(kind.mass / (4.0 * kind.half_extent.x * kind.half_extent.y));
+    fixture.friction = static_cast<float>(kContactFriction);
+    body->CreateFixture(&fixture);
+    // Coulomb ground friction: force mu m g, torque mu m g times the mean lever arm.
+    const double force = kind.friction * kind.mass * kGravity;
+    add_ground_friction(world, pw.ground, body, force, force * mean_lever_arm(kind.half_extent));
+    pw.blocks.push_back(body);
+  }
+  return pw;
+}
+
+namespace {
+class ClosestRay final : public b2RayCastCallback {
+ public:
+  explicit ClosestRay(const b2Body* ignore) : ignore_(ignore) {}
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
+    if (fixture->GetBody() == ignore_) return -1.0f;  // filter: continue as if not there
+    body_ = fixture->GetBody();
+    fraction_ = fraction;
+    return fraction;  // clip the ray to find the closest hit
+  }
+  b2Body* body_ = nullptr;
+  float fraction_ = 1.0f;
+
+ private:
+  const b2Body* ignore_;
+};
+}  // namespace
+
+RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore) {
+  ClosestRay callback(ignore);
+  world.RayCast(&callback, from, to);
+  RayHit hit;
+  if (callback.body_ == nullptr) return hit;
+  hit.hit = true;
+  hit.distance =
+      static_cast<double>(callback.fraction_) * static_cast<double>((to - from).Length());
+  hit.what = body_ref(callback.body_);
+  return hit;
+}
+
+}  // namespace cobuild::physics::box2d

@@ -1,0 +1,69 @@
+#pragma once
+// Building the Box2D world from a WorldModel: arena walls, obstacles, ground friction, robots,
+// blocks. Internal to the box2d backend (no public header includes Box2D).
+#include <box2d/box2d.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::physics::box2d {
+
+inline constexpr double kGravity = 9.81;  // m/s^2, for ground friction forces only (top-down world)
+
+enum class BodyTag : std::uint8_t { none = 0, wall = 1, obstacle = 2, robot = 3, block = 4 };
+
+struct BodyRef {
+  BodyTag tag = BodyTag::none;
+  int index = -1;  // robot id or object id
+};
+
+// Kept in b2BodyUserData::pointer so ray casts know what they hit.
+BodyRef body_ref(b2Body* body);
+
+struct RobotBody {
+  b2Body* body = nullptr;
+  b2FrictionJoint* ground_joint = nullptr;  // rolling resistance; wheel lock once crashed
+};
+
+struct PhysicsWorld {
+  std::unique_ptr<b2World> world;
+  b2Body* ground = nullptr;
+  std::vector<RobotBody> robots;  // robot id order
+  std::vector<b2Body*> blocks;    // object id order
+};
+
+// Rolling resistance of a robot's wheels: a small Coulomb-like drag through its friction joint.
+inline constexpr double kRollingResistance = 0.02;  // coefficient (force / weight)
+// Friction between touching bodies (robot bumper on block, block on block, block on wall).
+inline constexpr double kContactFriction = 0.3;
+
+// Start positions of the blocks: uniform inside each object's region, drawn from
+// derive_seed(seed, Stream::world), rejecting overlaps with earlier blocks, robots and obstacles.
+// Throws std::runtime_error naming the object when its region has no room.
+std::vector<Vec2> draw_block_starts(const WorldModel& model, std::uint64_t seed);
+
+PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block_starts);
+
+// Mean distance of a uniform rectangle's points from its centre: the lever arm that turns the
+// Coulomb ground force into the friction torque resisting rotation.
+double mean_lever_arm(Vec2 half_extent);  // m
+
+// First body a ray from `from` to `to` hits, skipping `ignore`.
+struct RayHit {
+  bool hit = false;
+  double distance = 0.0;  // m from `from`
+  BodyRef what;
+};
+RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore);
+
+inline b2Vec2 to_b2(Vec2 v) {
+  return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y));
+}
+inline Vec2 from_b2(b2Vec2 v) {
+  return Vec2{v.x, v.y};
+}
+
+}  // namespace cobuild::physics::box2d

@@ -1,0 +1,214 @@
+#include "box2d/grid_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+namespace cobuild::physics::box2d {
+namespace {
+constexpr double kDiagonal = 1.4142135623730951;
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+struct Open {
+  float priority;
+  int cell;
+  // Ties by cell index keep the search order independent of the heap implementation.
+  bool operator>(const Open& o) const {
+    return priority > o.priority || (priority == o.priority && cell > o.cell);
+  }
+};
+using OpenQueue = std::priority_queue<Open, std::vector<Open>, std::greater<Open>>;
+}  // namespace
+
+GridMap::GridMap(const WorldModel& model, double resolution, double inflation)
+    : resolution_(resolution),
+      nx_(std::max(1, static_cast<int>(std::ceil(model.width / resolution)))),
+      ny_(std::max(1, static_cast<int>(std::ceil(model.height / resolution)))),
+      blocked_(static_cast<std::size_t>(nx_) * ny_, 0) {
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const Vec2 c = cell_centre(index(x, y));
+      if (c.x < inflation || c.y < inflation || c.x > model.width - inflation ||
+          c.y > model.height - inflation) {
+        blocked_[index(x, y)] = 1;
+      }
+    }
+  }
+  for (const Rect& obstacle : model.obstacles)
+    block_rect(obstacle, inflation);
+}
+
+int GridMap::cell_x(double x) const {
+  return std::clamp(static_cast<int>(std::floor(x / resolution_)), 0, nx_ - 1);
+}
+int GridMap::cell_y(double y) const {
+  return std::clamp(static_cast<int>(std::floor(y / resolution_)), 0, ny_ - 1);
+}
+Vec2 GridMap::cell_centre(int i) const {
+  return Vec2{(i % nx_ + 0.5) * resolution_, (i / nx_ + 0.5) * resolution_};
+}
+
+void GridMap::block_rect(const Rect& rect, double inflation) {
+  const int x0 = cell_x(rect.center.x - rect.half_extent.x - inflation);
+  const int x1 = cell_x(rect.center.x + rect.half_extent.x + inflation);
+  const int y0 = cell_y(rect.center.y - rect.half_extent.y - inflation);
+  const int y1 = cell_y(rect.center.y + rect.half_extent.y + inflation);
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const Vec2 c = cell_centre(index(x, y));
+      const double dx = std::max(0.0, std::abs(c.x - rect.center.x) - rect.half_extent.x);
+      const double dy = std::max(0.0, std::abs(c.y - rect.center.y) - rect.half_extent.y);
+      if (dx * dx + dy * dy < inflation * inflation) blocked_[index(x, y)] = 1;
+    }
+  }
+}
+
+void GridMap::block_disc(Vec2 centre, double radius) {
+  block_rect(Rect{centre, {0.0, 0.0}}, radius);
+}
+
+bool GridMap::free_at(Vec2 p) const {
+  if (p.x < 0 || p.y < 0 || p.x >= nx_ * resolution_ || p.y >= ny_ * resolution_) return false;
+  return blocked_[index(cell_x(p.x), cell_y(p.y))] == 0;
+}
+
+int GridMap::nearest_free(int start) const {
+  if (!blocked_[start]) return start;
+  // Breadth-first ring search outwards.
+  std::vector<char> seen(blocked_.size(), 0);
+  std::queue<int> frontier;
+  frontier.push(start);
+  seen[start] = 1;
+  while (!frontier.empty()) {
+    const int c = frontier.front();
+    frontier.pop();
+    if (!blocked_[c]) return c;
+    const int x = c % nx_;
+    const int y = c / nx_;
+    for (int k = 0; k < 4; ++k) {
+      const int ax = x + kDx[k];
+      const int ay = y + kDy[k];
+      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+      const int n = index(ax, ay);
+      if (!seen[n]) {
+        seen[n] = 1;
+        frontier.push(n);
+      }
+    }
+  }
+  return -1;
+}
+
+bool GridMap::line_free(Vec2 a, Vec2 b) const {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / (resolution_ * 0.5))));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    if (!free_at(Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return false;
+  }
+  return true;
+}
+
+std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
+  const int start = nearest_free(index(cell_x(from.x), cell_y(from.y)));
+  const int goal = nearest_free(index(cell_x(to.x), cell_y(to.y)));
+  if (start < 0 || goal < 0) return std::nullopt;
+  const Vec2 goal_centre = cell_centre(goal);
+  const auto heuristic = [&](int c) {
+    const Vec2 p = cell_centre(c);
+    const double dx = std::abs(p.x - goal_centre.x);
+    const double dy = std::abs(p.y - goal_centre.y);
+    return static_cast<float>(std::max(dx, dy) + (kDiagonal - 1.0) * std::min(dx, dy));
+  };
+  std::vector<float> cost(blocked_.size(), -1.0f);
+  std::vector<int> parent(blocked_.size(), -1);
+  std::vector<char> closed(blocked_.size(), 0);
+  OpenQueue open;
+  cost[start] = 0.0f;
+  open.push({heuristic(start), start});
+  bool reached = false;
+  while (!open.empty()) {
+    const int c = open.top().cell;
+    open.pop();
+    if (closed[c]) continue;
+    closed[c] = 1;
+    if (c == goal) {
+      reached = true;
+      break;
+    }
+    const int x = c % nx_;
+    const int y = c / nx_;
+    for (int k = 0; k < 8; ++k) {
+      const int ax = x + kDx[k];
+      const int ay = y + kDy[k];
+      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+      const int n = index(ax, ay);
+      if (blocked_[n] || closed[n]) continue;
+      if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
+      const float step = static_cast<float>(resolution_ * (k >= 4 ? kDiagonal : 1.0));
+      const float g = cost[c] + step;
+      if (cost[n] < 0.0f || g < cost[n]) {
+        cost[n] = g;
+        parent[n] = c;
+        open.push({g + heuristic(n), n});
+      }
+    }
+  }
+  if (!reached) return std::nullopt;
+  std::vector<Vec2> cells;
+  for (int c = goal; c != -1; c = parent[c])
+    cells.push_back(cell_centre(c));
+  std::reverse(cells.begin(), cells.end());
+  cells.front() = free_at(from) ? from : cells.front();
+  cells.back() = free_at(to) ? to : cells.back();
+  // Shorten by line of sight: from each kept point jump to the farthest visible one.
+  std::vector<Vec2> path{cells.front()};
+  std::size_t i = 0;
+  while (i + 1 < cells.size()) {
+    std::size_t j = cells.size() - 1;
+    while (j > i + 1 && !line_free(cells[i], cells[j]))
+      --j;
+    path.push_back(cells[j]);
+    i = j;
+  }
+  return path;
+}
+
+std::vector<float> GridMap::distance_field(Vec2 target) const {
+  std::vector<float> dist(blocked_.size(), -1.0f);
+  const int goal = nearest_free(index(cell_x(target.x), cell_y(target.y)));
+  if (goal < 0) return dist;
+  OpenQueue open;
+  dist[goal] = 0.0f;
+  open.push({0.0f, goal});
+  while (!open.empty()) {
+    const auto [d, c] = open.top();
+    open.pop();
+    if (d > dist[c]) continue;
+    const int x = c % nx_;
+    const int y = c / nx_;
+    for (int k = 0; k < 8; ++k) {
+      const int ax = x + kDx[k];
+      const int ay = y + kDy[k];
+      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+      const int n = index(ax, ay);
+      if (blocked_[n]) continue;
+      if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
+      const float nd = d + static_cast<float>(resolution_ * (k >= 4 ? kDiagonal : 1.0));
+      if (dist[n] < 0.0f || nd < dist[n]) {
+        dist[n] = nd;
+        open.push({nd, n});
+      }
+    }
+  }
+  return dist;
+}
+
+double GridMap::field_length(const std::vector<float>& field, Vec2 from) const {
+  const int c = nearest_free(index(cell_x(from.x), cell_y(from.y)));
+  if (c < 0) return -1.0;
+  return field[c];
+}
+
+}  // namespace cobuild::physics::box2d

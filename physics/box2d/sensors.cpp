@@ -1,0 +1,182 @@
+#include "box2d/sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace cobuild::physics::box2d {
+namespace {
+
+double wrap_angle(double a) {
+  while (a > std::numbers::pi)
+    a -= 2.0 * std::numbers::pi;
+  while (a < -std::numbers::pi)
+    a += 2.0 * std::numbers::pi;
+  return a;
+}
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+}  // namespace
+
+std::vector<double> sonar_bearings(int transducers) {
+  static const double front[8] = {90, 50, 30, 10, -10, -30, -50, -90};
+  std::vector<double> bearings;
+  if (transducers == 8 || transducers == 16) {
+    for (double a : front)
+      bearings.push_back(a * kDeg);
+    if (transducers == 16) {
+      for (double a : front)
+        bearings.push_back(wrap_angle((180.0 - a) * kDeg));
+    }
+    return bearings;
+  }
+  for (int i = 0; i < transducers; ++i) {
+    bearings.push_back(wrap_angle(2.0 * std::numbers::pi * i / transducers));
+  }
+  return bearings;
+}
+
+SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
+                             double bearing, coord::Rng& rng) {
+  const SonarSpec& spec = kind.sonar;
+  const double heading = body.GetAngle() + bearing;
+  const b2Vec2 centre = body.GetPosition();
+  const b2Vec2 mount = centre + b2Vec2(static_cast<float>(kind.radius * std::cos(heading)),
+                                       static_cast<float>(kind.radius * std::sin(heading)));
+  double nearest = spec.max_range;
+  bool echo = false;
+  const int rays = std::max(1, spec.rays_per_cone);
+  for (int i = 0; i < rays; ++i) {
+    const double offset = rays == 1 ? 0.0 : spec.cone * (static_cast<double>(i) / (rays - 1) - 0.5);
+    const double a = heading + offset;
+    const b2Vec2 end = mount + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
+                                      static_cast<float>(spec.max_range * std::sin(a)));
+    const RayHit hit = cast_ray(world, mount, end, &body);
+    if (hit.hit && hit.distance < nearest) {
+      nearest = hit.distance;
+      echo = true;
+    }
+  }
+  SonarReading reading;
+  reading.angle = bearing;
+  // Draw both numbers every time so the stream's position does not depend on the scene.
+  const double noise = rng.normal(0.0, spec.noise_stddev);
+  const bool dropout = rng.chance(spec.dropout);
+  if (!echo || dropout) {
+    reading.range = spec.max_range;
+    reading.hit = false;
+    return reading;
+  }
+  reading.range = std::clamp(nearest + noise, spec.min_range, spec.max_range);
+  reading.hit = reading.range < spec.max_range;
+  return reading;
+}
+
+std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
+                                     const RobotKind& kind, coord::Rng& rng) {
+  std::vector<SonarReading> ring;
+  for (double bearing : sonar_bearings(kind.sonar.transducers)) {
+    ring.push_back(read_transducer(world, body, kind, bearing, rng));
+  }
+  return ring;
+}
+
+std::vector<Sighting> look(const b2World& world, const b2Body& body, const RobotKind& kind,
+                           const std::vector<CameraTarget>& targets, coord::Rng& rng) {
+  const BlobFinderSpec& spec = kind.camera;
+  const double heading = body.GetAngle();
+  const b2Vec2 eye =
+      body.GetPosition() + b2Vec2(static_cast<float>(kind.radius * std::cos(heading)),
+                                  static_cast<float>(kind.radius * std::sin(heading)));
+  const double half_fov = spec.field_of_view / 2.0;
+  const auto column = [&](double bearing) {
+    return (0.5 - bearing / spec.field_of_view) * spec.image_width;
+  };
+  std::vector<Sighting> seen;
+  for (const CameraTarget& target : targets) {
+    if (target.body == &body) continue;
+    const b2Vec2 c = target.body->GetPosition();
+    const double dx = c.x - eye.x;
+    const double dy = c.y - eye.y;
+    const double extent = target.circle ? target.half_extent.x
+                                        : std::hypot(target.half_extent.x, target.half_extent.y);
+    if (std::hypot(dx, dy) - extent > spec.max_range) continue;
+    // Angular extent from the outline (corners of a box, tangent points of a circle).
+    std::vector<b2Vec2> outline;
+    if (target.circle) {
+      const double base = std::atan2(dy, dx) + std::numbers::pi / 2.0;
+      for (double side : {1.0, -1.0}) {
+        const double r = target.half_extent.x * 0.95;
+        outline.push_back(c + b2Vec2(static_cast<float>(side * r * std::cos(base)),
+                                     static_cast<float>(side * r * std::sin(base))));
+      }
+    } else {
+      const float hx = static_cast<float>(target.half_extent.x * 0.95);
+      const float hy = static_cast<float>(target.half_extent.y * 0.95);
+      for (const b2Vec2 corner :
+           {b2Vec2(hx, hy), b2Vec2(-hx, hy), b2Vec2(-hx, -hy), b2Vec2(hx, -hy)}) {
+        outline.push_back(target.body->GetWorldPoint(corner));
+      }
+    }
+    const double centre_bearing = wrap_angle(std::atan2(dy, dx) - heading);
+    double lo = centre_bearing;
+    double hi = centre_bearing;
+    for (const b2Vec2& p : outline) {
+      const double b = wrap_angle(std::atan2(p.y - eye.y, p.x - eye.x) - heading);
+      // Bearings relative to the centre's, so an object behind the robot does not wrap.
+      const double rel = wrap_angle(b - centre_bearing);
+      lo = std::min(lo, centre_bearing + rel);
+      hi = std::max(hi, centre_bearing + rel);
+    }
+    if (hi < -half_fov || lo > half_fov || std::abs(centre_bearing) > std::numbers::pi / 2.0)
+      continue;
+    // Occlusion: rays to the centre and the outline points (clipped to the view); visible when
+    // any ray's first hit is the target itself.
+    std::vector<double> probes{std::clamp(centre_bearing, -half_fov, half_fov)};
+    probes.push_back(std::clamp(lo + 0.1 * (hi - lo), -half_fov, half_fov));
+    probes.push_back(std::clamp(hi - 0.1 * (hi - lo), -half_fov, half_fov));
+    double range = -1.0;
+    for (double b : probes) {
+      const double a = heading + b;
+      const b2Vec2 end = eye + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
+                                      static_cast<float>(spec.max_range * std::sin(a)));
+      const RayHit hit = cast_ray(world, eye, end, &body);
+      if (hit.hit && hit.what.tag == target.tag && hit.what.index == target.index) {
+        if (range < 0.0 || hit.distance < range) range = hit.distance;
+      }
+    }
+    if (range < 0.0) continue;
+    Sighting sighting;
+    sighting.tag = target.tag;
+    sighting.index = target.index;
+    BlobDetection& blob = sighting.blob;
+    blob.channel = target.channel;
+    const double noise = rng.normal(0.0, spec.noise_px);
+    const double right_px =
+        std::clamp(column(std::max(lo, -half_fov)), 0.0, spec.image_width - 1.0);
+    const double left_px = std::clamp(column(std::min(hi, half_fov)), 0.0, spec.image_width - 1.0);
+    blob.left =
+        static_cast<int>(std::lround(std::clamp(left_px + noise, 0.0, spec.image_width - 1.0)));
+    blob.right =
+        static_cast<int>(std::lround(std::clamp(right_px + noise, 0.0, spec.image_width - 1.0)));
+    blob.center = (blob.left + blob.right) / 2;
+    blob.bearing = (0.5 - (blob.center + 0.5) / spec.image_width) * spec.field_of_view;
+    blob.range = std::max(0.0, range + rng.normal(0.0, spec.range_noise));
+    seen.push_back(sighting);
+  }
+  return seen;
+}
+
+Vec2 estimate_position(const b2Body& camera_body, const RobotKind& kind, const BlobDetection& blob,
+                       double half_size) {
+  const double heading = camera_body.GetAngle();
+  const b2Vec2 p = camera_body.GetPosition();
+  const double eye_x = p.x + kind.radius * std::cos(heading);
+  const double eye_y = p.y + kind.radius * std::sin(heading);
+  const double a = heading + blob.bearing;
+  const double r = blob.range + half_size;
+  return Vec2{eye_x + r * std::cos(a), eye_y + r * std::sin(a)};
+}
+
+}  // namespace cobuild::physics::box2d

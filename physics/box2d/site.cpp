@@ -1,0 +1,162 @@
+#include "box2d/site.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cobuild::physics::box2d {
+namespace {
+double dist(Vec2 a, Vec2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+bool inside(const Rect& r, Vec2 p, double grow) {
+  return std::abs(p.x - r.center.x) <= r.half_extent.x + grow &&
+         std::abs(p.y - r.center.y) <= r.half_extent.y + grow;
+}
+}  // namespace
+
+bool resting_in_slot(const b2Body& block, const SlotSpec& slot, double tolerance) {
+  const b2Vec2 p = block.GetPosition();
+  return std::hypot(p.x - slot.position.x, p.y - slot.position.y) <= tolerance &&
+         block.GetLinearVelocity().Length() < kRestingSpeed;
+}
+
+GridMap block_map(const WorldModel& model, const BlockKindSpec& kind) {
+  // A little more than the half size: the pushers' slight lateral wobble must not graze walls.
+  return GridMap(model, 0.1, std::max(kind.half_extent.x, kind.half_extent.y) + 0.08);
+}
+
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, const BlockKindSpec& kind,
+                            Vec2 from, Vec2 slot) {
+  BlockRoute route;
+  const auto path = map.plan(from, slot);
+  if (!path) return route;
+  route.points = *path;
+  route.points.back() = slot;
+  const double grow = std::max(kind.half_extent.x, kind.half_extent.y) + 0.6;
+  // Walk back from the slot along the route until outside the grown site area.
+  route.staging = route.points.front();
+  bool found = false;
+  std::vector<Vec2> kept;
+  for (std::size_t i = route.points.size() - 1; i > 0 && !found; --i) {
+    const Vec2 a = route.points[i];
+    const Vec2 b = route.points[i - 1];
+    const double length = dist(a, b);
+    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.05)));
+    for (int s = 1; s <= samples; ++s) {
+      const double t = static_cast<double>(s) / samples;
+      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+      if (!inside(site.area, p, grow)) {
+        route.staging = p;
+        // Route: everything up to segment i-1, then staging, then the rest to the slot.
+        kept.assign(route.points.begin(), route.points.begin() + static_cast<long>(i));
+        kept.push_back(p);
+        kept.insert(kept.end(), route.points.begin() + static_cast<long>(i), route.points.end());
+        found = true;
+        break;
+      }
+    }
+  }
+  if (found) {
+    route.points = kept;
+  } else if (!inside(site.area, from, grow)) {
+    route.staging = from;
+  }
+  route.valid = true;
+  return route;
+}
+
+Vec2 route_carrot(const std::vector<Vec2>& route, Vec2 p, double lookahead) {
+  if (route.size() < 2) return route.empty() ? p : route.back();
+  // Projection onto the nearest segment.
+  std::size_t best_segment = 0;
+  double best_t = 0.0;
+  double best_d = 1e18;
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    const Vec2 a = route[i];
+    const Vec2 b = route[i + 1];
+    const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
+    double t = len2 > 0 ? ((p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y)) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    const Vec2 q{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    const double d = dist(p, q);
+    if (d < best_d - 1e-9) {
+      best_d = d;
+      best_segment = i;
+      best_t = t;
+    }
+  }
+  double remaining = lookahead;
+  Vec2 a = route[best_segment];
+  Vec2 b = route[best_segment + 1];
+  Vec2 q{a.x + best_t * (b.x - a.x), a.y + best_t * (b.y - a.y)};
+  for (std::size_t i = best_segment; i + 1 < route.size(); ++i) {
+    b = route[i + 1];
+    const double left = dist(q, b);
+    if (left >= remaining) {
+      const double t = remaining / left;
+      return Vec2{q.x + t * (b.x - q.x), q.y + t * (b.y - q.y)};
+    }
+    remaining -= left;
+    q = b;
+  }
+  return route.back();
+}
+
+CostFields::CostFields(const WorldModel& model, double resolution)
+    : model_(model), resolution_(resolution) {
+  for (const RobotKind& kind : model.robot_kinds) {
+    robot_maps_.emplace_back(model, resolution, kind.radius + 0.05);
+  }
+  robot_fields_.resize(model.robot_kinds.size());
+  for (const BlockKindSpec& kind : model.block_kinds)
+    block_maps_.push_back(block_map(model, kind));
+}
+
+double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
+  const long key = static_cast<long>(std::floor(to.y / resolution_)) * 100000L +
+                   static_cast<long>(std::floor(to.x / resolution_));
+  auto& fields = robot_fields_[kind];
+  auto it = fields.find(key);
+  if (it == fields.end()) it = fields.emplace(key, robot_maps_[kind].distance_field(to)).first;
+  return robot_maps_[kind].field_length(it->second, from);
+}
+
+double CostFields::block_path(int block_kind, int slot, Vec2 from) {
+  const long key = static_cast<long>(block_kind) * 10000L + slot;
+  auto it = block_fields_.find(key);
+  if (it == block_fields_.end()) {
+    it = block_fields_
+             .emplace(key, block_maps_[block_kind].distance_field(model_.site.slots[slot].position))
+             .first;
+  }
+  return block_maps_[block_kind].field_length(it->second, from);
+}
+
+std::vector<Vec2> sweep_waypoints(const Rect& area, double spacing, double margin, Vec2 start) {
+  const double x0 = area.center.x - area.half_extent.x + margin;
+  const double x1 = area.center.x + area.half_extent.x - margin;
+  const double y0 = area.center.y - area.half_extent.y + margin;
+  const double y1 = area.center.y + area.half_extent.y - margin;
+  if (x1 < x0 || y1 < y0) return {area.center};
+  const int lanes = std::max(1, static_cast<int>(std::ceil((y1 - y0) / spacing)) + 1);
+  const bool from_top = std::abs(start.y - y1) < std::abs(start.y - y0);
+  const bool from_right = std::abs(start.x - x1) < std::abs(start.x - x0);
+  std::vector<Vec2> points;
+  for (int lane = 0; lane < lanes; ++lane) {
+    const double f = lanes == 1 ? 0.5 : static_cast<double>(lane) / (lanes - 1);
+    const double y = from_top ? y1 - f * (y1 - y0) : y0 + f * (y1 - y0);
+    const bool rightwards = (lane % 2 == 0) != from_right;
+    points.push_back(Vec2{rightwards ? x0 : x1, y});
+    points.push_back(Vec2{rightwards ? x1 : x0, y});
+  }
+  return points;
+}
+
+double polyline_length(const std::vector<Vec2>& points) {
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    length += dist(points[i], points[i + 1]);
+  return length;
+}
+
+}  // namespace cobuild::physics::box2d

@@ -1,0 +1,61 @@
+#pragma once
+// The construction site: when a block counts as placed, the route a block is pushed along into
+// its slot (with the staging point at the site's mouth where it waits for earlier slots), and
+// the task cost estimates the body reports.
+#include <box2d/box2d.h>
+
+#include <map>
+#include <vector>
+
+#include "box2d/grid_planner.hpp"
+#include "cobuild/coord/body.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::physics::box2d {
+
+// A block rests (below this speed) within the site's tolerance of a slot.
+inline constexpr double kRestingSpeed = 0.05;  // m/s
+bool resting_in_slot(const b2Body& block, const SlotSpec& slot, double tolerance);
+
+// Free space a block of `kind` may be pushed through (walls and obstacles inflated by its size).
+GridMap block_map(const WorldModel& model, const BlockKindSpec& kind);
+
+struct BlockRoute {
+  std::vector<Vec2> points;  // from the block's start to the slot; the last is the slot
+  Vec2 staging;              // last point before the block enters the site
+  bool valid = false;
+};
+// The route of a block from `from` into `slot`. Staging is where the route crosses the site area
+// grown by the block's size and a margin; the route passes through it.
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, const BlockKindSpec& kind,
+                            Vec2 from, Vec2 slot);
+
+// Point on the polyline `lookahead` metres past the projection of `p` onto it.
+Vec2 route_carrot(const std::vector<Vec2>& route, Vec2 p, double lookahead);
+
+// Lazily computed, cached path-length fields for the cost estimates. Keys are grid cells, so
+// lookups are in a deterministic order and bounded by the grid size.
+class CostFields {
+ public:
+  CostFields(const WorldModel& model, double resolution);
+  // Path length on the robot map of `kind` from `from` to `to` (negative: unreachable).
+  double robot_path(int kind, Vec2 from, Vec2 to);
+  // Path length a block of `block_kind` travels from `from` to slot `slot` (negative: none).
+  double block_path(int block_kind, int slot, Vec2 from);
+
+ private:
+  const WorldModel& model_;
+  double resolution_;
+  std::vector<GridMap> robot_maps_;
+  std::vector<GridMap> block_maps_;
+  std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
+  std::map<long, std::vector<float>> block_fields_;               // by kind * slots + slot
+};
+
+// Lawnmower sweep of a rectangle with the given lane spacing (serpentine, starting at the corner
+// nearest `start`).
+std::vector<Vec2> sweep_waypoints(const Rect& area, double spacing, double margin, Vec2 start);
+double polyline_length(const std::vector<Vec2>& points);
+
+}  // namespace cobuild::physics::box2d

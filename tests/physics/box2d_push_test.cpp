@@ -1,0 +1,123 @@
+// Push thresholds of the block kinds: a block needing k robots does not move for k - 1 robots
+// pushing at full wheel force and does move for k (issue 3, "Blocks and site").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "box2d_test_world.hpp"
+
+namespace cobuild::physics {
+namespace {
+
+using testing::add_block;
+using testing::add_robot;
+using testing::distance;
+using testing::open_world;
+using testing::push_command;
+
+struct PushOutcome {
+  double block_moved = 0.0;     // m
+  double closer_to_slot = 0.0;  // m
+  double robots_moved = 0.0;    // m, largest single robot displacement after contact
+  double closest_gap = 1e9;     // m, smallest robot-to-block-face gap along the push, any sample
+  bool reported_stuck = false;
+};
+
+// Samples every sub-step window: how close any robot centre came to the block's rear face.
+class GapSink final : public SubstepSink {
+ public:
+  GapSink(double half_x, double radius) : half_x_(half_x), radius_(radius) {}
+  double sample_period() const override { return 1.0 / 60.0; }
+  void on_substep(const WorldSnapshot& s) override {
+    for (const RobotSnapshot& r : s.robots) {
+      gap = std::min(gap, r.pose.x - s.blocks[0].pose.x - half_x_ - radius_);
+    }
+  }
+  double gap = 1e9;
+
+ private:
+  double half_x_;
+  double radius_;
+};
+
+// `pushers` robots of a coalition of `required` stand behind a block of `kind` (slot 6 m to the
+// left) and push with the coalition synchronised for `steps` steps.
+PushOutcome push_block(BlockKind kind, int pushers, int steps) {
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  const Vec2 slot{3.0, 6.0};
+  add_block(world, kind, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  const int required = spec.robots_needed;
+  const double lane = 0.54;
+  for (int rank = 0; rank < pushers; ++rank) {
+    const double offset = (rank - (required - 1) / 2.0) * lane;
+    // Facing -x, just behind the block's +x face (the push goes towards -x).
+    add_robot(world,
+              Pose2{block.x + spec.half_extent.x + 0.55, block.y - offset, std::numbers::pi});
+  }
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 7);
+  std::vector<coord::Command> commands;
+  for (int rank = 0; rank < pushers; ++rank) {
+    commands.push_back(push_command(1, required, rank, 0, block));
+  }
+  std::vector<Pose2> after_contact;
+  GapSink sink(spec.half_extent.x, world.robot_kinds[0].radius);
+  bool stuck = false;
+  for (int step = 0; step < steps; ++step) {
+    backend->act(commands, &sink);
+    for (const RobotSnapshot& r : backend->snapshot().robots) {
+      stuck = stuck || r.task_state == coord::BodyTaskState::stuck;
+    }
+    if (step == 2) {
+      for (const RobotSnapshot& r : backend->snapshot().robots)
+        after_contact.push_back(r.pose);
+    }
+  }
+  const WorldSnapshot end = backend->snapshot();
+  PushOutcome outcome;
+  outcome.closest_gap = sink.gap;
+  outcome.reported_stuck = stuck;
+  outcome.block_moved = distance(block, end.blocks[0].pose);
+  outcome.closer_to_slot =
+      distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose);
+  for (std::size_t i = 0; i < end.robots.size(); ++i) {
+    outcome.robots_moved =
+        std::max(outcome.robots_moved, distance(after_contact[i], end.robots[i].pose));
+  }
+  return outcome;
+}
+
+TEST(Box2dPush, BlockNeedingKRobotsMovesWithKRobotsForEveryKind) {
+  for (BlockKind kind : {BlockKind::A, BlockKind::B, BlockKind::C}) {
+    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+    const PushOutcome outcome = push_block(kind, k, 12);
+    EXPECT_GT(outcome.closer_to_slot, 2.0) << "kind " << block_kind_name(kind) << " with " << k;
+  }
+}
+
+TEST(Box2dPush, BlockNeedingKRobotsStaysForKMinusOneRobotsAtFullForce) {
+  for (BlockKind kind : {BlockKind::A, BlockKind::B, BlockKind::C}) {
+    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+    const PushOutcome outcome = push_block(kind, k - 1, 12);
+    EXPECT_LT(outcome.block_moved, 0.03) << "kind " << block_kind_name(kind) << " with " << k - 1;
+  }
+}
+
+TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
+  // One robot against a B (needs two) and two against a C (needs three): the wheels are at
+  // their force bound, the block holds, the robots neither pass into it nor shove it, and the
+  // stalled push is reported as stuck after its re-approaches.
+  for (BlockKind kind : {BlockKind::B, BlockKind::C}) {
+    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+    const PushOutcome outcome = push_block(kind, k - 1, 15);
+    EXPECT_LT(outcome.block_moved, 0.01) << block_kind_name(kind);
+    EXPECT_GT(outcome.closest_gap, -0.02) << block_kind_name(kind);
+    EXPECT_TRUE(outcome.reported_stuck) << block_kind_name(kind);
+  }
+}
+
+}  // namespace
+}  // namespace cobuild::physics

@@ -1,0 +1,104 @@
+#pragma once
+// Small hand-built worlds for the box2d backend tests: an open arena, Pioneer-like robots and the
+// construction scene's block kinds (friction force about (k - 1/2) x one robot's drive force).
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cobuild/coord/body.hpp"
+#include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/backend.hpp"
+#include "cobuild/physics/world_model.hpp"
+
+namespace cobuild::physics::testing {
+
+inline RobotKind pioneer() {
+  RobotKind kind;
+  kind.name = "pioneer";
+  kind.radius = 0.25;
+  kind.mass = 9.0;
+  kind.wheel_base = 0.33;
+  kind.max_wheel_speed = 0.6;
+  kind.max_wheel_force = 25.0;
+  kind.lateral_grip = 60.0;
+  return kind;
+}
+
+inline WorldModel open_world(double width = 16.0, double height = 12.0) {
+  WorldModel world;
+  world.width = width;
+  world.height = height;
+  world.robot_kinds.push_back(pioneer());
+  world.block_kinds[0] = BlockKindSpec{{0.3, 0.3}, 5.0, 0.5, 1};
+  world.block_kinds[1] = BlockKindSpec{{0.4, 0.4}, 15.0, 0.5, 2};
+  world.block_kinds[2] = BlockKindSpec{{0.4, 0.8}, 25.0, 0.5, 3};
+  world.site.area = Rect{{1.0, height / 2}, {0.8, 2.0}};
+  world.site.tolerance = 0.25;
+  return world;
+}
+
+inline void add_robot(WorldModel& world, Pose2 start) {
+  RobotPlacement robot;
+  robot.id = static_cast<RobotId>(world.robots.size());
+  robot.kind = 0;
+  robot.caps.add(coord::Capability::blob_finder);
+  robot.caps.add(coord::Capability::sonar);
+  robot.caps.add(coord::Capability::prod_ac);
+  robot.caps.add(coord::Capability::prod_b);
+  robot.start = start;
+  world.robots.push_back(robot);
+}
+
+// A block pinned at `at` (region of zero size) with its own slot at `slot`.
+inline void add_block(WorldModel& world, BlockKind kind, Vec2 at, Vec2 slot) {
+  ObjectSpec object;
+  object.id = static_cast<ObjectId>(world.objects.size());
+  object.name = std::string(block_kind_name(kind)) + std::to_string(object.id);
+  object.kind = kind;
+  object.region = Rect{at, {0.0, 0.0}};
+  object.slot = static_cast<int>(world.site.slots.size());
+  world.site.slots.push_back(SlotSpec{slot, object.slot});
+  world.objects.push_back(object);
+}
+
+// One find and one push task per object: find i = task 2i, push i = task 2i + 1.
+inline coord::Mission find_and_push_mission(const WorldModel& world) {
+  coord::Mission mission;
+  for (const ObjectSpec& object : world.objects) {
+    coord::Task find;
+    find.id = static_cast<coord::TaskId>(mission.tasks.size());
+    find.kind = coord::TaskKind::find;
+    find.object = object.id;
+    mission.tasks.push_back(find);
+    coord::Task push;
+    push.id = find.id + 1;
+    push.kind = coord::TaskKind::push;
+    push.object = object.id;
+    push.hard_deps = {find.id};
+    push.required_robots = world.block_kinds[static_cast<int>(object.kind)].robots_needed;
+    mission.tasks.push_back(push);
+  }
+  return mission;
+}
+
+inline coord::Command push_command(coord::TaskId task, int size, int rank, coord::ObjectId object,
+                                   Vec2 believed) {
+  coord::Command command;
+  command.task = task;
+  command.role = rank == 0 ? coord::ExecutionRole::leader : coord::ExecutionRole::member;
+  command.push_enabled = true;
+  command.coalition_size = size;
+  command.coalition_rank = rank;
+  command.known_objects.push_back(coord::ObjectSighting{object, believed});
+  return command;
+}
+
+inline double distance(Vec2 a, Pose2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+inline double distance(Pose2 a, Pose2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+}  // namespace cobuild::physics::testing
