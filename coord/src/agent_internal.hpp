@@ -78,6 +78,7 @@ class Agent {
   void on_status_reply(const Message& m);
   void on_warning(const Message& m);
   void on_completed(const Message& m);
+  void second_hand_execution(const Message& m);
   void resolve_parallel_execution(RobotId other_leader);
 
   // auction.cpp

@@ -24,11 +24,13 @@ void Agent::start_auction(TaskId id) {
 }
 
 void Agent::announce_auction() {
-  const Auction& a = st_.auction;
+  Auction& a = st_.auction;
+  a.robot_models = robot_models();
+  belief(a.task).holder_models = a.robot_models;
   Message m = make(MessageType::auction, a.task);
   m.auction_id = a.auction_id;
   m.deadline_step = a.deadline_step;
-  m.robot_models = robot_models();
+  m.robot_models = a.robot_models;
   attach_object(m, a.task);
   send(std::move(m));
 }
@@ -48,23 +50,34 @@ void Agent::on_auction(const Message& m) {
   if (executing_role() && st_.role_task == id) {
     warning.status = TaskStatus::under_execution;
     warning.leader = st_.leader;
+    warning.evidence_step = step_;
     send(std::move(warning));
     return;
   }
   if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != m.sender) {
     warning.status = TaskStatus::under_execution;
     warning.leader = b.holder;
+    warning.evidence_step = b.since_step;
     send(std::move(warning));
     return;
   }
+  // Concurrent auctions of one task: the auctioneer that announced more robot models wins, then
+  // the smaller id. Receivers keep the winner as the auction's holder (and bid to both).
+  const auto wins = [](int models_a, RobotId a, int models_b, RobotId robot_b) {
+    return models_a > models_b || (models_a == models_b && a < robot_b);
+  };
   if (st_.role == Role::auctioneer && st_.auction.task == id) {
     if (st_.auction.offering) return;
-    const int mine = robot_models();
-    const bool other_wins = m.robot_models > mine || (m.robot_models == mine && m.sender < self());
-    if (!other_wins) return;
+    if (!wins(m.robot_models, m.sender, st_.auction.robot_models, self())) return;
     cancel_auction(true);
   }
-  set_status(id, TaskStatus::under_auction, m.sender);
+  if (b.status == TaskStatus::under_auction && b.holder != kNone && b.holder != m.sender &&
+      wins(b.holder_models, b.holder, m.robot_models, m.sender)) {
+    belief(id).since_step = step_;
+  } else {
+    set_status(id, TaskStatus::under_auction, m.sender);
+    belief(id).holder_models = m.robot_models;
+  }
   if (!can_do(id)) return;
   if (executing_role() && robust(ro().busy_no_bid)) return;
   OpenBid* open = nullptr;

@@ -165,6 +165,8 @@ void Agent::leader_duties() {
     for (CoalitionMember& c : st_.members)
       c.updated_since_sync = false;
     st_.synchronised = true;
+  } else if (st_.members.empty()) {
+    st_.synchronised = false;  // |C| = 1: nothing to synchronise (Fig. 3), only maintenance
   } else {
     st_.synchronised = false;
     if (st_.countdown <= 0) {
@@ -226,7 +228,8 @@ void Agent::cancel_coalition() {
 void Agent::leave_coalition(bool tell_leader) {
   const TaskId id = st_.role_task;
   if (tell_leader && st_.leader != kNone) {
-    Message leave = make(MessageType::leave, id, st_.leader);
+    // Robust: broadcast, so robots that also lost the leader drop the execution from their models.
+    Message leave = make(MessageType::leave, id, robust(true) ? kBroadcast : st_.leader);
     leave.leader = st_.leader;
     send(std::move(leave));
   }
@@ -322,9 +325,15 @@ void Agent::on_coalition_message(const Message& m) {
       }
       return;
     case MessageType::leave:
-      if (mine && st_.role == Role::leader) {
+      if (mine && st_.role == Role::leader && m.leader == self()) {
         std::erase_if(st_.members, [&](const CoalitionMember& c) { return c.robot == sender; });
         refresh_coalition_summary();
+      } else if (!mine && valid_robot(m.leader)) {
+        TaskBelief& b = belief(id);
+        if (b.status == TaskStatus::under_execution && b.holder == m.leader &&
+            step_ - robot(m.leader).last_heard_step > to_.coalition_countdown) {
+          set_status(id, TaskStatus::free, kNone);  // nobody hears that leader any more
+        }
       }
       robot(sender).executing = kNone;
       return;

@@ -207,8 +207,19 @@ void Agent::on_warning(const Message& m) {
     if (st_.role == Role::auctioneer && st_.auction.task == m.task && !st_.auction.offering) {
       cancel_auction(true);
     }
-    set_status(m.task, TaskStatus::under_execution, m.leader);
+    second_hand_execution(m);
   }
+}
+
+// A belief reported by another robot ages from its evidence step, so that gossip does not keep
+// a stale execution alive forever.
+void Agent::second_hand_execution(const Message& m) {
+  TaskBelief& b = belief(m.task);
+  if (b.status == TaskStatus::completed) return;
+  if (b.status == TaskStatus::under_execution && b.since_step >= m.evidence_step) return;
+  b.status = TaskStatus::under_execution;
+  b.holder = m.leader;
+  b.since_step = std::min(step_, m.evidence_step);
 }
 
 void Agent::on_completed(const Message& m) {
@@ -225,6 +236,7 @@ void Agent::on_query(const Message& m) {
   } else if (executing_role() && st_.role_task == id) {
     reply.status = TaskStatus::under_execution;
     reply.leader = st_.leader;
+    reply.evidence_step = step_;
   } else if (completed(id) &&
              (belief(id).own_completion || robust(ro().answer_queries_with_completions))) {
     reply.status = TaskStatus::completed;
@@ -241,7 +253,7 @@ void Agent::on_status_reply(const Message& m) {
   if (m.status == TaskStatus::completed) {
     mark_completed(m.task);
   } else if (m.status == TaskStatus::under_execution) {
-    set_status(m.task, TaskStatus::under_execution, m.leader);
+    second_hand_execution(m);
   } else if (belief(m.task).status == TaskStatus::free) {
     set_status(m.task, TaskStatus::under_auction, m.leader);
   }

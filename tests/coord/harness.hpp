@@ -74,11 +74,12 @@ inline BodyReport idle_body(const std::vector<double>& reach, int step = 0) {
   return body;
 }
 
-inline std::vector<const Message*> of_type(const std::vector<Message>& messages, MessageType type,
-                                           TaskId task = kNone) {
-  std::vector<const Message*> out;
+// Copies (not pointers): tests often filter the outbox of a temporary StepOutput.
+inline std::vector<Message> of_type(const std::vector<Message>& messages, MessageType type,
+                                    TaskId task = kNone) {
+  std::vector<Message> out;
   for (const Message& m : messages) {
-    if (m.type == type && (task == kNone || m.task == task)) out.push_back(&m);
+    if (m.type == type && (task == kNone || m.task == task)) out.push_back(m);
   }
   return out;
 }

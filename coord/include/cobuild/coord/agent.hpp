@@ -105,6 +105,7 @@ struct TaskBelief {
   int last_query_step = -1000;
   bool own_completion = false;  // this robot's body completed it
   int left_step = -1000;        // step this robot last left or cancelled the task's coalition
+  int holder_models = 0;        // under_auction: robot models its auctioneer announced
 };
 
 // One robot's model of another robot.
@@ -141,6 +142,7 @@ struct Auction {
   int deadline_step = 0;
   std::vector<Bid> bids;
   // Added by coord.
+  int robot_models = 0;   // robot models it announced (concurrent auctions compare these)
   int extensions = 0;     // deadlines extended so far (robust)
   bool offering = false;  // offer sent, re-sending it until the leader is heard
   int offer_step = 0;

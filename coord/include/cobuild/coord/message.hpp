@@ -57,6 +57,9 @@ struct Message {
   // Added by coord: the sender's running count of its broadcasts (-1 on unicast messages), so
   // receivers can estimate the loss rate from the gaps (robust variant's adaptive timeouts).
   int seq = -1;
+  // Added by coord: warning / status_reply: the step of the evidence behind `status`, so a
+  // second-hand belief ages from when it was first-hand instead of being refreshed by gossip.
+  int evidence_step = 0;
 };
 
 }  // namespace cobuild::coord
