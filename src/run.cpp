@@ -1,19 +1,305 @@
-// PLACEHOLDER (sim helper replaces): the run loop.
+// The run loop: DESIGN.md's step, in its one fixed order (faults, medium, sense, decide, act,
+// record). Steps are numbered from 1; a run that completes in step k has steps = k.
 #include "cobuild/sim/run.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cobuild/sim/faults.hpp"
+#include "cobuild/sim/invariants.hpp"
+#include "cobuild/sim/medium.hpp"
+#include "cobuild/sim/trace.hpp"
+
 namespace cobuild::sim {
+
 std::string_view backend_name(BackendKind kind) {
   return kind == BackendKind::kinematic ? "kinematic" : "box2d";
 }
+
 RunConfig default_config(const Scene& scene) {
-  RunConfig c;
-  c.loss = scene.radio.loss;
-  c.failures = scene.faults.failures;
-  c.fail_step = scene.faults.fail_step;
-  c.max_steps = scene.limits.max_steps;
-  return c;
+  RunConfig config;
+  config.loss = scene.radio.loss;
+  config.failures = scene.faults.failures;
+  config.fail_step = scene.faults.fail_step;
+  config.max_steps = scene.limits.max_steps;
+#ifndef NDEBUG
+  config.check_invariants = true;
+#endif
+  return config;
 }
-RunMetrics run_mission(const Scene&, const RunConfig&, RunObserver*, std::vector<std::string>*) {
-  return {};
+
+namespace {
+
+// Contiguous bools (std::vector<bool> cannot be viewed as a span).
+class Flags {
+ public:
+  explicit Flags(std::size_t size, bool value = false)
+      : data_(std::make_unique<bool[]>(size)), size_(size) {
+    for (std::size_t i = 0; i < size; ++i)
+      data_[i] = value;
+  }
+  bool& operator[](std::size_t i) { return data_[i]; }
+  bool operator[](std::size_t i) const { return data_[i]; }
+  std::span<const bool> view() const { return {data_.get(), size_}; }
+  void assign(const std::vector<bool>& values) {
+    for (std::size_t i = 0; i < size_ && i < values.size(); ++i)
+      data_[i] = values[i];
+  }
+
+ private:
+  std::unique_ptr<bool[]> data_;
+  std::size_t size_;
+};
+
+void validate_config(const Scene& scene, const RunConfig& config) {
+  const int robots = static_cast<int>(scene.team.size());
+  if (!(config.loss >= 0.0 && config.loss <= 1.0)) {
+    throw std::invalid_argument("loss must be a probability in [0, 1], got " +
+                                std::to_string(config.loss));
+  }
+  if (config.failures < 0 || config.failures > robots) {
+    throw std::invalid_argument("failures must be in [0, " + std::to_string(robots) +
+                                "] (the team's size), got " + std::to_string(config.failures));
+  }
+  if (config.fail_step < 1) {
+    throw std::invalid_argument("fail step must be >= 1 (steps count from 1), got " +
+                                std::to_string(config.fail_step));
+  }
+  if (config.max_steps < 1) {
+    throw std::invalid_argument("max steps must be >= 1, got " + std::to_string(config.max_steps));
+  }
+  if (scene.world.robots.size() != scene.team.size()) {
+    throw std::invalid_argument("scene: the world has " +
+                                std::to_string(scene.world.robots.size()) +
+                                " robots but the team " + std::to_string(scene.team.size()));
+  }
 }
+
+std::unique_ptr<physics::WorldBackend> make_backend(const Scene& scene, const RunConfig& config) {
+  const std::uint64_t seed = config.seed;
+  if (config.backend == BackendKind::kinematic) {
+    return physics::make_kinematic_backend(scene.world, scene.mission, seed);
+  }
+  auto backend = physics::make_box2d_backend(scene.world, scene.mission, seed);
+  if (!backend) throw std::runtime_error("this cobuild was built without the box2d backend");
+  return backend;
+}
+
+std::string role_text(const coord::AgentState& agent) {
+  std::string out(coord::role_name(agent.role));
+  if (agent.role_task != coord::kNone) out += " of task " + std::to_string(agent.role_task);
+  return out;
+}
+
+void trace_state_changes(int step, coord::RobotId robot, const coord::AgentState& before,
+                         const coord::AgentState& after, std::vector<std::string>& trace) {
+  const std::string prefix = std::to_string(step) + " robot " + std::to_string(robot) + ' ';
+  if (before.role != after.role || before.role_task != after.role_task) {
+    trace.push_back(prefix + "role " + role_text(before) + " -> " + role_text(after));
+  }
+  if (before.executing != after.executing) {
+    trace.push_back(prefix + "executes task " + std::to_string(before.executing) + " -> " +
+                    std::to_string(after.executing));
+  }
+  for (std::size_t t = 0; t < after.tasks.size(); ++t) {
+    const coord::TaskStatus old_status =
+        t < before.tasks.size() ? before.tasks[t].status : coord::TaskStatus::free;
+    if (old_status == after.tasks[t].status) continue;
+    trace.push_back(prefix + "believes task " + std::to_string(t) + ' ' +
+                    std::string(coord::task_status_name(old_status)) + " -> " +
+                    std::string(coord::task_status_name(after.tasks[t].status)));
+  }
+}
+
+}  // namespace
+
+RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver* observer,
+                       std::vector<std::string>* trace) {
+  validate_config(scene, config);
+  const int robots = static_cast<int>(scene.team.size());
+  const int tasks = static_cast<int>(scene.mission.tasks.size());
+  auto world = make_backend(scene, config);
+
+  coord::AgentParams params = scene.agent;
+  if (config.variant) params.variant = *config.variant;
+  std::vector<coord::AgentModel> models;
+  std::vector<coord::AgentState> agents;
+  models.reserve(robots);
+  agents.reserve(robots);
+  for (const coord::RobotSpec& self : scene.team) {
+    models.push_back({self, scene.mission, scene.team, params, config.seed});
+    agents.push_back(coord::make_agent_state(models.back()));
+  }
+
+  Medium medium(robots, std::make_unique<IndependentLoss>(config.loss), config.seed);
+  const std::vector<coord::RobotId> doomed = pick_crashes(config.seed, robots, config.failures);
+  InvariantChecker checker(scene.mission);
+  TraceHasher hasher;
+
+  RunMetrics metrics;
+  metrics.task_completed_step.assign(tasks, -1);
+  Flags alive(robots, true);
+  Flags done_before(tasks);
+  Flags done_after(tasks);
+  done_after.assign(world->tasks_done());
+  std::vector<coord::Command> commands(robots);
+  std::vector<coord::Message> sent;
+  physics::WorldSnapshot snapshot = world->snapshot();
+  double snapshot_distance = 0.0;  // m, used when the backend does not count distance
+
+  if (observer) observer->on_start(scene, config, snapshot);
+  physics::SubstepSink* sink = observer ? observer->substep_sink() : nullptr;
+
+  auto all_done = [&] {
+    for (int t = 0; t < tasks; ++t) {
+      if (!done_after[t]) return false;
+    }
+    return true;
+  };
+
+  for (int step = 1; step <= config.max_steps && !all_done(); ++step) {
+    // 1. Faults.
+    if (step == config.fail_step && !doomed.empty()) {
+      for (coord::RobotId robot : doomed) {
+        if (agents[robot].role == coord::Role::leader) metrics.failed_leader = true;
+        if (trace) {
+          trace->push_back(std::to_string(step) + " robot " + std::to_string(robot) +
+                           " crashes as " + role_text(agents[robot]));
+        }
+        alive[robot] = false;
+        world->crash(robot);
+        metrics.crashed.push_back(robot);
+      }
+      std::vector<coord::RobotSpec> survivors;
+      for (const coord::RobotSpec& spec : scene.team) {
+        if (alive[spec.id]) survivors.push_back(spec);
+      }
+      metrics.feasible = coord::mission_feasible(scene.mission, survivors, world->tasks_done());
+    }
+
+    // 2. Medium.
+    medium.deliver(step, alive.view());
+    const MediumCounters& delivery = medium.last_step();
+    hasher.add_int(step);
+    for (const Reception& reception : medium.receptions()) {
+      hasher.add_int(reception.message);
+      hasher.add_int(reception.receiver);
+      hasher.add(reception.delivered ? 1u : 0u);
+    }
+    if (trace && delivery.receptions > 0) {
+      trace->push_back(std::to_string(step) + " medium " + std::to_string(delivery.delivered) +
+                       " delivered, " + std::to_string(delivery.lost) + " lost of " +
+                       std::to_string(delivery.receptions) + " receptions");
+    }
+
+    // 3. Sense and 4. Decide, robot by robot in id order (agents see only their own inputs).
+    sent.clear();
+    for (coord::RobotId robot = 0; robot < robots; ++robot) {
+      if (!alive[robot]) {
+        commands[robot] = coord::Command{};
+        continue;
+      }
+      coord::StepInput input;
+      input.step = step;
+      input.inbox = medium.inbox(robot);
+      input.body = world->sense(robot, step);
+      coord::AgentState before;
+      if (trace) before = agents[robot];
+      coord::StepOutput output = coord::agent_step(models[robot], agents[robot], input);
+      if (trace) trace_state_changes(step, robot, before, agents[robot], *trace);
+      for (coord::Message& message : output.outbox) {
+        // The radio knows who transmitted and when, whatever the agent wrote.
+        message.sender = robot;
+        message.step = step;
+        sent.push_back(std::move(message));
+      }
+      commands[robot] = std::move(output.command);
+    }
+    medium.send(step, sent);
+    for (const coord::Message& message : sent) {
+      hasher.add_message(message);
+      if (trace) trace->push_back(std::to_string(step) + " send " + describe_message(message));
+    }
+
+    // 5. Act.
+    for (int t = 0; t < tasks; ++t)
+      done_before[t] = done_after[t];
+    world->act(commands, sink);
+
+    // 6. Record.
+    done_after.assign(world->tasks_done());
+    const physics::WorldSnapshot previous = std::move(snapshot);
+    snapshot = world->snapshot();
+    for (coord::RobotId robot = 0; robot < robots; ++robot) {
+      hasher.add_command(commands[robot]);
+      const coord::Pose2& pose = snapshot.robots[robot].pose;
+      hasher.add_length(pose.x);
+      hasher.add_length(pose.y);
+      hasher.add_length(pose.theta);
+      if (alive[robot] && commands[robot].task != coord::kNone) ++metrics.active_time;
+      snapshot_distance += std::hypot(pose.x - previous.robots[robot].pose.x,
+                                      pose.y - previous.robots[robot].pose.y);
+    }
+    for (int t = 0; t < tasks; ++t) {
+      if (done_after[t] && !done_before[t]) {
+        if (metrics.task_completed_step[t] < 0) metrics.task_completed_step[t] = step;
+        if (trace) {
+          trace->push_back(std::to_string(step) + " task " + std::to_string(t) + " (" +
+                           scene.mission.tasks[t].name + ") done");
+        }
+      }
+    }
+    metrics.steps = step;
+    metrics.messages = medium.totals().sent;
+    metrics.receptions = medium.totals().receptions;
+    metrics.delivered = medium.totals().delivered;
+    metrics.lost = medium.totals().lost;
+    const double counted = world->distance_travelled();
+    metrics.distance = counted >= 0.0 ? counted : snapshot_distance;
+    metrics.completed = all_done();
+
+    const std::vector<physics::PushProgress> pushes = world->last_push_progress();
+    if (config.check_invariants) {
+      StepFacts facts;
+      facts.step = step;
+      facts.agents = agents;
+      facts.alive = alive.view();
+      facts.commands = commands;
+      facts.done_before = done_before.view();
+      facts.done_after = done_after.view();
+      facts.pushes = pushes;
+      facts.receptions = delivery.receptions;
+      facts.delivered = delivery.delivered;
+      facts.lost = delivery.lost;
+      for (InvariantViolation& violation : checker.check(facts)) {
+        if (trace) trace->push_back(std::to_string(step) + " VIOLATION " + violation.what);
+        metrics.violations.push_back(std::move(violation));
+      }
+    }
+    metrics.trace_hash = hasher.value();
+
+    if (observer) {
+      StepView view;
+      view.step = step;
+      view.time = snapshot.time;
+      view.world = &snapshot;
+      view.agents = agents;
+      view.alive = alive.view();
+      view.sent = sent;
+      view.receptions = medium.receptions();
+      view.delivered_messages = medium.delivered_messages();
+      view.truth_done = done_after.view();
+      view.metrics = &metrics;
+      observer->on_step(view);
+    }
+  }
+  metrics.completed = all_done();
+  metrics.trace_hash = hasher.value();
+  if (observer) observer->on_end(metrics);
+  return metrics;
+}
+
 }  // namespace cobuild::sim

@@ -1,0 +1,38 @@
+#pragma once
+// The run's trace: readable event lines and a 64-bit FNV-1a hash over a canonical byte stream of
+// every step (messages, receptions, commands, quantised poses). The hash depends only on what
+// happened, never on thread count, timing or rendering.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "cobuild/coord/body.hpp"
+#include "cobuild/coord/message.hpp"
+
+namespace cobuild::sim {
+
+class TraceHasher {
+ public:
+  void add(std::uint64_t value) {
+    for (int i = 0; i < 8; ++i) {
+      hash_ ^= (value >> (8 * i)) & 0xFFu;
+      hash_ *= 0x100000001B3ull;
+    }
+  }
+  void add_int(long long value) { add(static_cast<std::uint64_t>(value)); }
+  // Quantised so the hash names the trajectory, not the last bits of its arithmetic.
+  void add_length(double metres) { add_int(std::llround(metres * 1e4)); }
+  void add_message(const coord::Message& message);
+  void add_command(const coord::Command& command);
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xCBF29CE484222325ull;
+};
+
+// "auction 3->all task 5 id 2 deadline 14 models 9", for trace files.
+std::string describe_message(const coord::Message& message);
+
+std::string hex64(std::uint64_t value);
+
+}  // namespace cobuild::sim

@@ -1,0 +1,98 @@
+// The cobuild executable's command line (COBUILD_BIN): help on every command, and bad flags or
+// values give one error line naming the flag with exit code 2.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result cobuild(const std::string& args) {
+  const char* bin = std::getenv("COBUILD_BIN");
+  Result result;
+  if (bin == nullptr) return result;
+  const std::string command = std::string(bin) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0)
+    result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+int lines(const std::string& text) {
+  int count = 0;
+  for (char c : text)
+    count += c == '\n' ? 1 : 0;
+  return count;
+}
+
+void expect_usage_error(const std::string& args, const std::string& names) {
+  const Result r = cobuild(args);
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+  EXPECT_EQ(lines(r.output), 1) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(names), std::string::npos) << args << "\n" << r.output;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::getenv("COBUILD_BIN") == nullptr) GTEST_SKIP() << "COBUILD_BIN not set";
+  }
+};
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  const char* const commands[] = {"--help", "run --help", "sweep --help"};
+  const char* const mentions[] = {"cobuild sweep SCENE", "--check-invariants", "--videos-of"};
+  for (int i = 0; i < 3; ++i) {
+    const Result r = cobuild(commands[i]);
+    EXPECT_EQ(r.code, 0) << commands[i];
+    EXPECT_NE(r.output.find("usage: cobuild"), std::string::npos) << commands[i];
+    EXPECT_NE(r.output.find(mentions[i]), std::string::npos) << commands[i];
+  }
+}
+
+TEST_F(Cli, NoCommandOrAnUnknownOneIsAUsageError) {
+  EXPECT_EQ(cobuild("").code, 2);
+  expect_usage_error("frobnicate", "unknown command 'frobnicate'");
+}
+
+TEST_F(Cli, RunRejectsBadFlagsAndValues) {
+  expect_usage_error("run s.toml --loss 1.5", "--loss: expected a probability in [0, 1]");
+  expect_usage_error("run s.toml --loss abc", "--loss");
+  expect_usage_error("run s.toml --failures -1", "--failures: expected a whole number");
+  expect_usage_error("run s.toml --seed x", "--seed");
+  expect_usage_error("run s.toml --fail-step", "--fail-step: expected a value");
+  expect_usage_error("run s.toml --backend ode", "--backend: expected kinematic or box2d");
+  expect_usage_error("run s.toml --bogus", "unknown flag '--bogus'");
+  expect_usage_error("run", "missing SCENE");
+}
+
+TEST_F(Cli, SweepRejectsBadRangesAndCounts) {
+  expect_usage_error("sweep s.toml --out d --loss 0:1", "--loss: expected START:STOP:STEP");
+  expect_usage_error("sweep s.toml --out d --loss 0:1:0", "--loss: expected a positive STEP");
+  expect_usage_error("sweep s.toml --out d --failures 0,x", "--failures");
+  expect_usage_error("sweep s.toml --out d --jobs 0", "--jobs");
+  expect_usage_error("sweep s.toml --out d --videos-of some", "--videos-of");
+  expect_usage_error("sweep s.toml", "--out");
+}
+
+TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
+  const Result r = cobuild("run /nonexistent/scene.toml");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/scene.toml"), std::string::npos) << r.output;
+}
+
+}  // namespace

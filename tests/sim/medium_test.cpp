@@ -1,0 +1,96 @@
+// The radio medium: next-step delivery, broadcast and unicast, independent loss, counters.
+#include <gtest/gtest.h>
+
+#include "cobuild/sim/medium.hpp"
+
+namespace cobuild::sim {
+namespace {
+
+coord::Message message(coord::RobotId sender, coord::RobotId receiver = coord::kBroadcast) {
+  coord::Message m;
+  m.type = coord::MessageType::query;
+  m.sender = sender;
+  m.receiver = receiver;
+  return m;
+}
+
+const bool kAllAlive[4] = {true, true, true, true};
+
+TEST(Medium, MessagesSentInOneStepAreDeliveredInTheNext) {
+  Medium medium(4, std::make_unique<IndependentLoss>(0.0), 1);
+  const coord::Message sent[] = {message(0)};
+  medium.send(3, sent);
+  medium.deliver(3, kAllAlive);
+  EXPECT_TRUE(medium.receptions().empty());
+  medium.deliver(4, kAllAlive);
+  EXPECT_EQ(medium.receptions().size(), 3u);  // broadcast: everyone but the sender
+  EXPECT_TRUE(medium.inbox(0).empty());
+  for (coord::RobotId r = 1; r < 4; ++r)
+    EXPECT_EQ(medium.inbox(r).size(), 1u);
+  medium.deliver(5, kAllAlive);
+  EXPECT_TRUE(medium.receptions().empty());
+}
+
+TEST(Medium, UnicastReachesOnlyItsReceiver) {
+  Medium medium(4, std::make_unique<IndependentLoss>(0.0), 1);
+  const coord::Message sent[] = {message(1, 2)};
+  medium.send(1, sent);
+  medium.deliver(2, kAllAlive);
+  ASSERT_EQ(medium.receptions().size(), 1u);
+  EXPECT_EQ(medium.receptions()[0].receiver, 2);
+  EXPECT_EQ(medium.inbox(2).size(), 1u);
+  EXPECT_TRUE(medium.inbox(3).empty());
+}
+
+TEST(Medium, CrashedRobotsReceiveNothingAndAreNotCountedAsReceptions) {
+  Medium medium(4, std::make_unique<IndependentLoss>(0.0), 1);
+  const coord::Message sent[] = {message(0), message(0, 3)};
+  medium.send(1, sent);
+  const bool alive[4] = {true, true, false, false};
+  medium.deliver(2, alive);
+  EXPECT_EQ(medium.last_step().receptions, 1);  // only robot 1, for the broadcast
+  EXPECT_TRUE(medium.inbox(2).empty());
+  EXPECT_TRUE(medium.inbox(3).empty());
+}
+
+MediumCounters run_loss(double loss, int steps) {
+  Medium medium(4, std::make_unique<IndependentLoss>(loss), 42);
+  const coord::Message sent[] = {message(0), message(1), message(2, 3)};
+  for (int step = 1; step <= steps; ++step) {
+    medium.deliver(step, kAllAlive);
+    medium.send(step, sent);
+  }
+  medium.deliver(steps + 1, kAllAlive);
+  return medium.totals();
+}
+
+TEST(Medium, LossZeroDeliversEveryReception) {
+  const MediumCounters c = run_loss(0.0, 100);
+  EXPECT_EQ(c.sent, 300);
+  EXPECT_EQ(c.receptions, 700);
+  EXPECT_EQ(c.delivered, 700);
+  EXPECT_EQ(c.lost, 0);
+}
+
+TEST(Medium, LossOneDeliversNothing) {
+  const MediumCounters c = run_loss(1.0, 100);
+  EXPECT_EQ(c.receptions, 700);
+  EXPECT_EQ(c.delivered, 0);
+  EXPECT_EQ(c.lost, 700);
+}
+
+TEST(Medium, EachReceiverLosesEachMessageIndependentlyWithTheLossRate) {
+  const MediumCounters c = run_loss(0.3, 2000);  // 14000 receptions
+  EXPECT_EQ(c.receptions, c.delivered + c.lost);
+  const double rate = static_cast<double>(c.lost) / static_cast<double>(c.receptions);
+  EXPECT_NEAR(rate, 0.3, 0.015);  // > 3.5 standard deviations
+}
+
+TEST(Medium, LossesAreTheSameForTheSameSeed) {
+  const MediumCounters a = run_loss(0.5, 50);
+  const MediumCounters b = run_loss(0.5, 50);
+  EXPECT_EQ(a.lost, b.lost);
+}
+
+}  // namespace
+}  // namespace cobuild::sim

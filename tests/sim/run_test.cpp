@@ -1,0 +1,147 @@
+// The run loop with the paper's mission built in code: determinism of the trace hash, faults,
+// metrics bookkeeping, observers and sweeps that do not depend on the number of jobs.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "cobuild/sim/run.hpp"
+#include "cobuild/sim/sweep.hpp"
+#include "paper_scene.hpp"
+
+namespace cobuild::sim {
+namespace {
+
+RunConfig config_with(double loss, int failures, std::uint64_t seed) {
+  RunConfig config = default_config(testing::paper_scene());
+  config.loss = loss;
+  config.failures = failures;
+  config.seed = seed;
+  config.check_invariants = true;
+  return config;
+}
+
+TEST(RunLoop, TraceHashIsTheSameOnEveryRepetition) {
+  const Scene scene = testing::paper_scene();
+  const RunConfig config = config_with(0.3, 1, 17);
+  const RunMetrics a = run_mission(scene, config);
+  const RunMetrics b = run_mission(scene, config);
+  EXPECT_EQ(a.trace_hash, b.trace_hash);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.messages, b.messages);
+  EXPECT_EQ(a.crashed, b.crashed);
+}
+
+TEST(RunLoop, FaultsCrashExactlyFailuresRobotsAtTheFailStep) {
+  const Scene scene = testing::paper_scene();
+  RunConfig config = config_with(0.0, 2, 5);
+  config.fail_step = 3;
+  std::vector<std::string> trace;
+  const RunMetrics m = run_mission(scene, config, nullptr, &trace);
+  ASSERT_EQ(m.crashed.size(), 2u);
+  int crash_lines = 0;
+  for (const std::string& line : trace) {
+    if (line.find(" crashes as ") != std::string::npos) {
+      ++crash_lines;
+      EXPECT_EQ(line.rfind("3 robot", 0), 0u) << line;
+    }
+  }
+  EXPECT_EQ(crash_lines, 2);
+}
+
+TEST(RunLoop, MediumCountersAddUp) {
+  const RunMetrics m = run_mission(testing::paper_scene(), config_with(0.4, 0, 3));
+  EXPECT_EQ(m.receptions, m.delivered + m.lost);
+  EXPECT_TRUE(m.violations.empty()) << m.violations[0].what;
+}
+
+TEST(RunLoop, RejectsBadConfigurations) {
+  const Scene scene = testing::paper_scene();
+  RunConfig config = config_with(1.5, 0, 1);
+  EXPECT_THROW(run_mission(scene, config), std::invalid_argument);
+  config = config_with(0.0, 10, 1);
+  EXPECT_THROW(run_mission(scene, config), std::invalid_argument);
+  config = config_with(0.0, 0, 1);
+  config.max_steps = 0;
+  EXPECT_THROW(run_mission(scene, config), std::invalid_argument);
+}
+
+class CountingObserver final : public RunObserver {
+ public:
+  void on_start(const Scene&, const RunConfig&, const physics::WorldSnapshot& initial) override {
+    started = true;
+    robots = initial.robots.size();
+  }
+  void on_step(const StepView& view) override {
+    ++steps;
+    last_step = view.step;
+    EXPECT_EQ(view.agents.size(), robots);
+    EXPECT_EQ(view.alive.size(), robots);
+    EXPECT_NE(view.world, nullptr);
+    EXPECT_NE(view.metrics, nullptr);
+  }
+  void on_end(const RunMetrics& metrics) override { end_steps = metrics.steps; }
+  bool started = false;
+  std::size_t robots = 0;
+  int steps = 0, last_step = 0, end_steps = -1;
+};
+
+TEST(RunLoop, ObserverSeesEveryStepAndDoesNotChangeTheRun) {
+  const Scene scene = testing::paper_scene();
+  RunConfig config = config_with(0.2, 1, 9);
+  config.max_steps = 60;
+  CountingObserver observer;
+  const RunMetrics with = run_mission(scene, config, &observer);
+  const RunMetrics without = run_mission(scene, config);
+  EXPECT_TRUE(observer.started);
+  EXPECT_EQ(observer.steps, with.steps);
+  EXPECT_EQ(observer.last_step, with.steps);
+  EXPECT_EQ(observer.end_steps, with.steps);
+  EXPECT_EQ(with.trace_hash, without.trace_hash);
+}
+
+std::string sweep_csv(int jobs) {
+  const Scene scene = testing::paper_scene();
+  SweepConfig sweep;
+  sweep.losses = {0.0, 0.5};
+  sweep.failures = {0, 2};
+  sweep.runs = 3;
+  sweep.jobs = jobs;
+  sweep.base = config_with(0.0, 0, 1);
+  sweep.base.max_steps = 80;
+  std::ostringstream out;
+  write_runs_csv(out, scene, sweep, run_sweep(scene, sweep));
+  return out.str();
+}
+
+TEST(Sweep, RunsCsvIsIdenticalForOneAndTwoJobs) {
+  const std::string one = sweep_csv(1);
+  const std::string two = sweep_csv(2);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 13);  // header + 2 x 2 x 3 runs
+}
+
+TEST(Sweep, Table3HasARowPerLossRateAndTheFigureData) {
+  const Scene scene = testing::paper_scene();
+  SweepConfig sweep;
+  sweep.losses = {0.0, 0.1};
+  sweep.failures = {0, 1};
+  sweep.runs = 2;
+  sweep.base = config_with(0.0, 0, 1);
+  sweep.base.max_steps = 30;
+  std::ostringstream out;
+  write_table3(out, scene, sweep, run_sweep(scene, sweep));
+  const std::string table = out.str();
+  EXPECT_NE(table.find("| 0 |"), std::string::npos);
+  EXPECT_NE(table.find("| 10 |"), std::string::npos);
+  EXPECT_NE(table.find("#CL"), std::string::npos);
+  EXPECT_NE(table.find("active time"), std::string::npos);
+}
+
+TEST(Sweep, MeanAndStandardDeviation) {
+  const MeanStd s = mean_std({2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0});
+  EXPECT_DOUBLE_EQ(s.mean, 5.0);
+  EXPECT_DOUBLE_EQ(s.stddev, 2.0);
+}
+
+}  // namespace
+}  // namespace cobuild::sim
