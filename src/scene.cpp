@@ -24,7 +24,20 @@ std::string error_text(const std::string& file, int line, const std::string& fie
   std::string text = file;
   if (line > 0) text += ":" + std::to_string(line);
   if (!field.empty()) text += ": " + field;
-  return text + ": " + message;
+  text += ": ";
+  text += message;
+  // One line, whatever the file's keys and strings contain.
+  std::string one_line;
+  for (const char c : text) {
+    if (c == '\n') {
+      one_line += "\\n";
+    } else if (c == '\r') {
+      one_line += "\\r";
+    } else {
+      one_line += c;
+    }
+  }
+  return one_line;
 }
 
 }  // namespace
