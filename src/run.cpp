@@ -149,6 +149,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   std::vector<coord::Message> sent;
   physics::WorldSnapshot snapshot = world->snapshot();
   double snapshot_distance = 0.0;  // m, used when the backend does not count distance
+  const bool backend_counts_distance = world->distance_travelled() >= 0.0;
 
   if (observer) observer->on_start(scene, config, snapshot);
   physics::SubstepSink* sink = observer ? observer->substep_sink() : nullptr;
@@ -240,8 +241,11 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       hasher.add_length(pose.y);
       hasher.add_length(pose.theta);
       if (alive[robot] && commands[robot].task != coord::kNone) ++metrics.active_time;
-      snapshot_distance += std::hypot(pose.x - previous.robots[robot].pose.x,
-                                      pose.y - previous.robots[robot].pose.y);
+      if (!backend_counts_distance) {
+        const double dx = pose.x - previous.robots[robot].pose.x;
+        const double dy = pose.y - previous.robots[robot].pose.y;
+        snapshot_distance += std::sqrt(dx * dx + dy * dy);
+      }
     }
     for (int t = 0; t < tasks; ++t) {
       if (done_after[t] && !done_before[t]) {

@@ -41,7 +41,9 @@ constexpr double kArrived = 1e-6;        // m, at a waypoint or push pose
 constexpr double kLaneOverlap = 0.75;    // lanes spaced at 2 * this * sensor range
 
 double distance(Vec2 a, Vec2 b) {
-  return std::hypot(a.x - b.x, a.y - b.y);
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);  // not hypot: several times faster, precise enough here
 }
 
 struct Body {
@@ -308,7 +310,7 @@ class KinematicBackend final : public WorldBackend {
   double move_toward(Body& body, Vec2 target, double budget) {
     const double dx = target.x - body.pose.x;
     const double dy = target.y - body.pose.y;
-    const double gap = std::hypot(dx, dy);
+    const double gap = std::sqrt(dx * dx + dy * dy);
     if (gap <= kArrived) return budget;
     const double travel = std::min(gap, budget);
     body.pose.theta = std::atan2(dy, dx);
@@ -370,7 +372,7 @@ class KinematicBackend final : public WorldBackend {
     const Vec2 slot = slot_of(object);
     double dx = slot.x - block_position.x;
     double dy = slot.y - block_position.y;
-    const double norm = std::hypot(dx, dy);
+    const double norm = std::sqrt(dx * dx + dy * dy);
     if (norm > 1e-9) {
       dx /= norm;
       dy /= norm;

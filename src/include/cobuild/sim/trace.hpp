@@ -1,6 +1,6 @@
 #pragma once
-// The run's trace: readable event lines and a 64-bit FNV-1a hash over a canonical byte stream of
-// every step (messages, receptions, commands, quantised poses). The hash depends only on what
+// The run's trace: readable event lines and a 64-bit FNV-1a-style hash over a canonical byte stream
+// of every step (messages, receptions, commands, quantised poses). The hash depends only on what
 // happened, never on thread count, timing or rendering.
 #include <cmath>
 #include <cstdint>
@@ -13,11 +13,12 @@ namespace cobuild::sim {
 
 class TraceHasher {
  public:
+  // FNV-1a over 64-bit words (one multiply per word instead of eight), with a final xor-shift
+  // per word so high input bits reach the low bits of the state.
   void add(std::uint64_t value) {
-    for (int i = 0; i < 8; ++i) {
-      hash_ ^= (value >> (8 * i)) & 0xFFu;
-      hash_ *= 0x100000001B3ull;
-    }
+    hash_ ^= value;
+    hash_ *= 0x100000001B3ull;
+    hash_ ^= hash_ >> 29;
   }
   void add_int(long long value) { add(static_cast<std::uint64_t>(value)); }
   // Quantised so the hash names the trajectory, not the last bits of its arithmetic.
