@@ -121,13 +121,13 @@ void Agent::compute_timeouts() {
 void Agent::absorb_body() {
   const BodyReport& body = in_.body;
   for (const ObjectSighting& sighting : body.sightings) {
-    if (sighting.object >= 0 && sighting.object < static_cast<ObjectId>(st_.objects.size())) {
-      st_.objects[static_cast<std::size_t>(sighting.object)] = {true, sighting.position};
-    }
+    learn_object_position(sighting.object, sighting.position, step_);
   }
   if (body.task == kNone || body.task != st_.executing || !valid_task(body.task)) return;
   if (body.task_state == BodyTaskState::done) {
-    if (body.has_object_estimate) learn_object(body.task, true, body.object_estimate);
+    if (body.has_object_estimate) {
+      learn_object_position(task(body.task).object, body.object_estimate, step_);
+    }
     finish_own_task(body.task);
   } else if (body.task_state == BodyTaskState::stuck) {
     if (st_.role == Role::leader) cancel_coalition();

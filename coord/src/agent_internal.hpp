@@ -63,8 +63,13 @@ class Agent {
   // knowledge.cpp
   void handle(const Message& m);
   void note_sender(const Message& m);
-  void learn_object(TaskId id, bool has_object, Vec2 position);
+  void learn_object(const Message& m);
+  void learn_object_position(ObjectId object, Vec2 position, int sensed_step);
   void attach_object(Message& m, TaskId id) const;
+  bool object_known(ObjectId object) const {
+    return object >= 0 && object < static_cast<ObjectId>(st_.objects.size()) &&
+           st_.objects[static_cast<std::size_t>(object)].known;
+  }
   void set_status(TaskId id, TaskStatus status, RobotId holder);
   void mark_completed(TaskId id);
   void infer_hard_deps(TaskId id);
@@ -110,6 +115,8 @@ class Agent {
   void adopt_standing_offer(const Message& m);
   void refresh_coalition_summary();
   double coalition_max_cost() const;
+  bool release_for_blocking_dependency();
+  TaskId free_blocking_dependency(TaskId id) const;
 
   // selection.cpp
   void select_action();

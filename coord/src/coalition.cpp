@@ -133,6 +133,7 @@ void Agent::leader_duties() {
     release_member(costliest);
   }
   refresh_coalition_summary();
+  if (release_for_blocking_dependency()) return;
 
   if (required == 1) {
     Message heartbeat = make(MessageType::execution, id);
@@ -188,6 +189,53 @@ void Agent::leader_duties() {
   } else {
     st_.understaffed_steps = 0;
   }
+}
+
+// "While selecting the action, the robot considers ... the soft dependencies of the current
+// task": a coalition waits in vain while a task it transitively depends on (soft or hard, not
+// completed) is free and nobody takes it. The leader then releases the member that can do it, so
+// it auctions that task; if only the leader can, the coalition is cancelled. Returns true when
+// the leader gave up its role.
+bool Agent::release_for_blocking_dependency() {
+  const TaskId id = st_.role_task;
+  if (step_ - st_.dependency_release_step <= to_.auction_timeout) return false;
+  const TaskId blocking = free_blocking_dependency(id);
+  if (blocking == kNone) return false;
+  const CapabilitySet needed = task(blocking).required_caps;
+  for (std::size_t i = 0; i < st_.members.size(); ++i) {
+    const RobotId r = st_.members[i].robot;
+    if (valid_robot(r) && static_cast<std::size_t>(r) < model_.team.size() &&
+        model_.team[static_cast<std::size_t>(r)].caps.covers(needed)) {
+      release_member(i);
+      refresh_coalition_summary();
+      st_.dependency_release_step = step_;
+      return false;
+    }
+  }
+  if (can_do(blocking)) {
+    cancel_coalition();
+    return true;
+  }
+  return false;
+}
+
+// A dependency (transitively, over hard and soft dependencies) of `id` that is not completed,
+// free in this robot's model and startable (its hard dependencies completed); kNone if none.
+TaskId Agent::free_blocking_dependency(TaskId id) const {
+  const std::size_t n = model_.mission.tasks.size();
+  std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
+  std::vector<bool> seen(n, false);
+  while (!stack.empty()) {
+    const TaskId dep = stack.back();
+    stack.pop_back();
+    if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
+    seen[static_cast<std::size_t>(dep)] = true;
+    if (belief(dep).status == TaskStatus::free && hard_deps_done(dep)) return dep;
+    const Task& t = task(dep);
+    stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
+    stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
+  }
+  return kNone;
 }
 
 // Member duties of Fig. 3.

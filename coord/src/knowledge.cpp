@@ -23,7 +23,7 @@ void Agent::handle(const Message& m) {
   if (m.receiver != kBroadcast && m.receiver != self()) return;
   note_sender(m);
   if (m.task == kNone || !valid_task(m.task)) return;
-  learn_object(m.task, m.has_object, m.object);
+  learn_object(m);
   switch (m.type) {
     case MessageType::auction:
       on_auction(m);
@@ -89,13 +89,17 @@ int Agent::robot_models() const {
   return n;
 }
 
-void Agent::learn_object(TaskId id, bool has_object, Vec2 position) {
-  if (!has_object) return;
-  const ObjectId object = task(id).object;
+void Agent::learn_object(const Message& m) {
+  if (m.has_object) learn_object_position(task(m.task).object, m.object, m.object_step);
+}
+
+// Object estimates travel with the messages of their tasks; the most recently sensed one wins,
+// so a robot joining a push late goes to where the block is now, not where it was found.
+void Agent::learn_object_position(ObjectId object, Vec2 position, int sensed_step) {
   if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
   ObjectBelief& o = st_.objects[static_cast<std::size_t>(object)];
-  if (o.known) return;  // the first estimate stands; the finder's own sightings refine it
-  o = {true, position};
+  if (o.known && o.step >= sensed_step) return;
+  o = {true, position, sensed_step};
   for (const Task& t : model_.mission.tasks) {
     if (t.object != object) continue;
     belief(t.id).has_object = true;
@@ -110,6 +114,7 @@ void Agent::attach_object(Message& m, TaskId id) const {
   if (!o.known) return;
   m.has_object = true;
   m.object = o.position;
+  m.object_step = o.step;
 }
 
 void Agent::set_status(TaskId id, TaskStatus status, RobotId holder) {

@@ -3,7 +3,8 @@
 //
 // Candidates are the tasks the robot can do (capabilities, the body's estimate feasible) whose hard
 // dependencies are completed in its model. Priorities, highest first:
-//   0. coalitions it may join: under execution, its cost below the coalition's max cost
+//   0. coalitions it may join: under execution, its cost below the coalition's max cost (not
+//      one it just left or was released from)
 //   1. tasks confirmed by an auctioneer (offers naming it)
 //   2. free tasks (not under auction or execution in its model)
 // Within a priority: lower cost, then fewer soft dependencies, then fewer required robots, then
@@ -51,7 +52,7 @@ void Agent::select_action() {
     int priority = -1;
     if (t.required_robots > 1 && b.status == TaskStatus::under_execution && b.holder != kNone &&
         b.holder != self() && step_ - b.max_cost_step <= to_.execution_timeout &&
-        cost < b.max_cost) {
+        cost < b.max_cost && step_ - b.left_step > to_.coalition_countdown) {
       priority = 0;
     } else if (valid_offer(id) != nullptr) {
       priority = 1;
@@ -103,7 +104,7 @@ void Agent::send_queries() {
     // Robust: a find inferred completed without its object estimate is asked for it when the
     // robot could push that object.
     if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
-        t.kind == TaskKind::find && !b.has_object) {
+        t.kind == TaskKind::find && !object_known(t.object)) {
       for (const Task& push : model_.mission.tasks) {
         if (push.object == t.object && push.kind == TaskKind::push && !completed(push.id) &&
             model_.self.caps.covers(push.required_caps)) {

@@ -162,6 +162,7 @@ struct OpenBid {
 struct ObjectBelief {
   bool known = false;
   Vec2 position;  // m, estimated
+  int step = -1;  // step the estimate was sensed (by this robot or the one it came from)
 };
 
 struct CoalitionMember {
@@ -200,12 +201,13 @@ struct AgentState {
   TaskId join_task = kNone;    // join request sent for this task
   RobotId join_leader = kNone;
   int join_step = -1000;
-  int broadcast_seq = 0;         // own broadcasts so far
-  long heard_broadcasts = 0;     // broadcasts received from peers
-  long expected_broadcasts = 0;  // broadcasts peers sent since first heard
-  int leader_since_step = 0;     // leader/member: step the role began
-  int auction_ready_step = 0;    // no new auction before this step (retry jitter)
-  Rng rng;                       // jitter of auction retries (Stream::robot_agent)
+  int broadcast_seq = 0;                // own broadcasts so far
+  long heard_broadcasts = 0;            // broadcasts received from peers
+  long expected_broadcasts = 0;         // broadcasts peers sent since first heard
+  int leader_since_step = 0;            // leader/member: step the role began
+  int dependency_release_step = -1000;  // leader: last release for a blocking dependency
+  int auction_ready_step = 0;           // no new auction before this step (retry jitter)
+  Rng rng;                              // jitter of auction retries (Stream::robot_agent)
 };
 
 AgentState make_agent_state(const AgentModel& model);

@@ -60,6 +60,7 @@ struct Message {
   // Added by coord: warning / status_reply: the step of the evidence behind `status`, so a
   // second-hand belief ages from when it was first-hand instead of being refreshed by gossip.
   int evidence_step = 0;
+  int object_step = 0;  // added by coord: step the object estimate was sensed (newest wins)
 };
 
 }  // namespace cobuild::coord
