@@ -35,7 +35,7 @@ using coord::Command;
 using coord::TaskId;
 using coord::TaskKind;
 
-constexpr double kInternalDt = 0.1;      // s, longest internal sub-step
+constexpr double kInternalDt = 0.25;     // s, longest internal sub-step
 constexpr double kEstimateNoise = 0.05;  // m, stddev of reported object positions
 constexpr double kArrived = 1e-6;        // m, at a waypoint or push pose
 constexpr double kLaneOverlap = 0.75;    // lanes spaced at 2 * this * sensor range
