@@ -117,6 +117,7 @@ class Agent {
   double coalition_max_cost() const;
   bool release_for_blocking_dependency();
   TaskId free_blocking_dependency(TaskId id) const;
+  bool coalition_can_do(TaskId id) const;
 
   // selection.cpp
   void select_action();

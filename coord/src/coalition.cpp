@@ -220,7 +220,8 @@ bool Agent::release_for_blocking_dependency() {
 }
 
 // A dependency (transitively, over hard and soft dependencies) of `id` that is not completed,
-// free in this robot's model and startable (its hard dependencies completed); kNone if none.
+// free in this robot's model, startable (its hard dependencies completed) and doable by a robot
+// of the coalition; kNone if none.
 TaskId Agent::free_blocking_dependency(TaskId id) const {
   const std::size_t n = model_.mission.tasks.size();
   std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
@@ -230,12 +231,23 @@ TaskId Agent::free_blocking_dependency(TaskId id) const {
     stack.pop_back();
     if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
     seen[static_cast<std::size_t>(dep)] = true;
-    if (belief(dep).status == TaskStatus::free && hard_deps_done(dep)) return dep;
+    if (belief(dep).status == TaskStatus::free && hard_deps_done(dep) && coalition_can_do(dep)) {
+      return dep;
+    }
     const Task& t = task(dep);
     stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
     stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
   }
   return kNone;
+}
+
+bool Agent::coalition_can_do(TaskId id) const {
+  if (can_do(id)) return true;
+  const CapabilitySet needed = task(id).required_caps;
+  return std::any_of(st_.members.begin(), st_.members.end(), [&](const CoalitionMember& c) {
+    return static_cast<std::size_t>(c.robot) < model_.team.size() &&
+           model_.team[static_cast<std::size_t>(c.robot)].caps.covers(needed);
+  });
 }
 
 // Member duties of Fig. 3.
