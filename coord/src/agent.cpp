@@ -130,8 +130,23 @@ void Agent::absorb_body() {
     }
     finish_own_task(body.task);
   } else if (body.task_state == BodyTaskState::stuck) {
+    const TaskId stuck_task = body.task;
     if (st_.role == Role::leader) cancel_coalition();
     if (st_.role == Role::member) leave_coalition(true);
+    if (task(stuck_task).kind == TaskKind::push) distrust_object(task(stuck_task).object);
+  }
+}
+
+// A push got stuck: the block is not where this robot believed. Its estimate is demoted so that
+// any estimate from another robot replaces it, and the finders are asked for theirs.
+void Agent::distrust_object(ObjectId object) {
+  if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
+  st_.objects[static_cast<std::size_t>(object)].step = -1;
+  for (const Task& t : model_.mission.tasks) {
+    if (t.kind == TaskKind::find && t.object == object) {
+      belief(t.id).last_query_step = step_;
+      send(make(MessageType::query, t.id));
+    }
   }
 }
 

@@ -58,6 +58,7 @@ class Agent {
   void compute_timeouts();
   void absorb_body();
   void finish_own_task(TaskId id);
+  void distrust_object(ObjectId object);
   bool executing_role() const { return st_.role == Role::leader || st_.role == Role::member; }
 
   // knowledge.cpp

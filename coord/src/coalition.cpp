@@ -320,7 +320,6 @@ void Agent::adopt_standing_offer(const Message& m) {
   if (step_ - belief(id).left_step <= to_.coalition_countdown) return;
   if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
     if (m.sender != m.leader || !contains(m.members, self())) return;
-    if (step_ - robot(m.sender).released_step <= 2) return;
     become_member(id, m.sender, m.members);
     return;
   }
@@ -358,7 +357,8 @@ void Agent::on_coalition_message(const Message& m) {
         const bool member =
             std::any_of(st_.members.begin(), st_.members.end(),
                         [&](const CoalitionMember& c) { return c.robot == sender; });
-        if (member || (robust(ro().sync_as_offer) && step_ - robot(sender).released_step > 2)) {
+        // A message sent before the member got its release is stale: it does not re-add it.
+        if (member || (robust(ro().sync_as_offer) && m.step > robot(sender).released_step)) {
           add_member(sender, m.cost);
         }
       } else if (st_.role == Role::member && sender == st_.leader) {
@@ -378,7 +378,7 @@ void Agent::on_coalition_message(const Message& m) {
       return;
     }
     case MessageType::accept:
-      if (mine && st_.role == Role::leader) {
+      if (mine && st_.role == Role::leader && m.step > robot(sender).released_step) {
         add_member(sender, m.cost);
       } else if (!mine && robust(ro().sync_as_offer)) {
         adopt_standing_offer(m);
