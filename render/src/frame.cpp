@@ -66,28 +66,32 @@ std::string capability_letters(coord::CapabilitySet caps) {
   return out;
 }
 
-std::string task_label(const FrameInput& input, coord::TaskId task) {
-  if (task >= 0 && static_cast<std::size_t>(task) < input.tasks.size() &&
-      !input.tasks[static_cast<std::size_t>(task)].name.empty()) {
-    return input.tasks[static_cast<std::size_t>(task)].name;
-  }
+// Robot labels name tasks by id; the task panel maps ids to names.
+std::string task_label(coord::TaskId task) {
   return format("T%d", task);
 }
 
-std::string role_line(const FrameInput& input, const RobotView& robot) {
+std::string role_line(const RobotView& robot) {
   if (!robot.alive) return "CRASHED";
   switch (robot.role) {
     case Role::idle:
-      return robot.executing == coord::kNone ? "idle"
-                                             : "idle " + task_label(input, robot.executing);
+      return robot.executing == coord::kNone ? "idle" : "idle " + task_label(robot.executing);
     case Role::auctioneer:
-      return "auct " + task_label(input, robot.role_task);
+      return "auct " + task_label(robot.role_task);
     case Role::leader:
-      return "lead " + task_label(input, robot.role_task);
+      return "lead " + task_label(robot.role_task);
     case Role::member:
-      return "memb " + task_label(input, robot.role_task);
+      return "memb " + task_label(robot.role_task);
   }
   return "";
+}
+
+// `text`, cut with ".." to fit `width` px.
+std::string fit_text(std::string text, const draw::Font& font, int width) {
+  if (draw::text_size(text, font).width <= width) return text;
+  while (text.size() > 1 && draw::text_size(text + "..", font).width > width)
+    text.pop_back();
+  return text + "..";
 }
 
 // ---- static layer -----------------------------------------------------------------------------
@@ -133,7 +137,8 @@ void draw_legend(cv::Mat& image, const FrameLayout& layout) {
                          {"member", palette::kRobotMember}};
   const int x = layout.panel.x + px(10 * k);
   const int column = layout.panel.width / 2;
-  int y = layout.panel.y + layout.panel.height - 4 * line_height;
+  // Four legend lines, the last one clear of the frame's bottom edge.
+  int y = layout.panel.y + layout.panel.height - px(3.4 * line_height);
   const double r = 5.0 * std::max(0.7, k);
   for (int i = 0; i < 4; ++i) {
     const cv::Point2d centre(x + (i % 2) * column + r, y + (i / 2) * line_height - r);
@@ -207,33 +212,50 @@ bool valid_robot(const FrameInput& input, coord::RobotId id) {
 }
 
 void draw_sonar(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
-  // Cones translucent over the floor: filled on a copy of the arena, then blended in.
-  cv::Mat arena = image(layout.arena);
-  cv::Mat overlay;
-  bool any = false;
-  const cv::Point2d offset(layout.arena.x, layout.arena.y);
+  // Cones translucent over the floor: filled on a copy of the region they cover, blended back.
+  struct Cone {
+    cv::Point2d points[4];
+  };
+  std::vector<Cone> cones;
   std::vector<cv::Point2d> hits;
+  cv::Rect2d bounds;
   for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
     const auto& robot = input.snapshot.robots[i];
     if (!robot.alive || robot.sonar.empty()) continue;
-    if (!any) {
-      overlay = arena.clone();
-      any = true;
-    }
     const double half_cone = robot_kind(*input.world, i).sonar.cone / 2.0;
-    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y) - offset;
+    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y);
     for (const auto& reading : robot.sonar) {
       const double range_px = reading.range * layout.scale;
       const double angle = robot.pose.theta + reading.angle;
-      const cv::Point2d cone[4] = {centre, heading_point(centre, angle - half_cone, range_px),
-                                   heading_point(centre, angle, range_px),
-                                   heading_point(centre, angle + half_cone, range_px)};
-      draw::polygon(overlay, cone, 4, palette::kSonarCone);
-      if (reading.hit) hits.push_back(heading_point(centre, angle, range_px) + offset);
+      Cone cone{{centre, heading_point(centre, angle - half_cone, range_px),
+                 heading_point(centre, angle, range_px),
+                 heading_point(centre, angle + half_cone, range_px)}};
+      for (const auto& p : cone.points) {
+        bounds = bounds.area() > 0 ? bounds | cv::Rect2d(p, cv::Size2d(1, 1))
+                                   : cv::Rect2d(p, cv::Size2d(1, 1));
+      }
+      cones.push_back(cone);
+      if (reading.hit) hits.push_back(heading_point(centre, angle, range_px));
     }
   }
-  if (!any) return;
-  cv::addWeighted(overlay, 0.45, arena, 0.55, 0.0, arena);
+  if (cones.empty()) return;
+  const cv::Rect region =
+      cv::Rect(static_cast<int>(std::floor(bounds.x)), static_cast<int>(std::floor(bounds.y)),
+               static_cast<int>(std::ceil(bounds.width)) + 2,
+               static_cast<int>(std::ceil(bounds.height)) + 2) &
+      layout.arena;
+  if (region.area() <= 0) return;
+  cv::Mat target = image(region);
+  cv::Mat overlay = target.clone();
+  const cv::Point2d offset(region.x, region.y);
+  std::vector<cv::Point> fixed_points(4);
+  for (const Cone& cone : cones) {
+    for (int k = 0; k < 4; ++k)
+      fixed_points[k] = draw::fixed(cone.points[k] - offset);
+    // Blended anyway: plain edges are enough and cheaper than anti-aliased ones.
+    cv::fillConvexPoly(overlay, fixed_points, palette::kSonarCone, cv::LINE_8, draw::kShift);
+  }
+  cv::addWeighted(overlay, 0.45, target, 0.55, 0.0, target);
   const double r = std::max(1.5, 2.0 * ui_scale(layout.size));
   for (const auto& hit : hits)
     draw::circle(image, hit, r, palette::kSonarHit, cv::FILLED);
@@ -257,7 +279,7 @@ void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
                            camera.field_of_view * p / (kArcPoints - 1);
       wedge[p + 1] = heading_point(centre, angle, range_px);
     }
-    draw::polyline(image, wedge, kArcPoints + 1, true, palette::kCameraFov, 1);
+    draw::polyline(image, wedge, kArcPoints + 1, true, palette::kCameraFovEdge, 1);
     for (const auto& blob : robot.blobs) {
       const cv::Point2d at =
           heading_point(centre, robot.pose.theta + blob.bearing, blob.range * layout.scale);
@@ -370,7 +392,7 @@ void draw_robots(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
     const bool alive = snapshot.alive && view.alive;
     draw::label(image, format("R%d %s", view.id, capability_letters(view.caps).c_str()), origin,
                 label_font, palette::kText, cv::Scalar(30, 30, 30));
-    draw::label(image, role_line(input, view), origin + cv::Point(0, line_height), label_font,
+    draw::label(image, role_line(view), origin + cv::Point(0, line_height), label_font,
                 alive ? palette::kText : cv::Scalar(255, 255, 255),
                 alive ? palette::role_colour(view.role) * 0.6 : palette::kCrash);
   }
@@ -416,8 +438,11 @@ void draw_task_panel(cv::Mat& image, const FrameInput& input, const FrameLayout&
     const cv::Rect chip(x0, y + 2, std::max(4, px(10 * k)), std::max(3, row - 4));
     cv::rectangle(image, chip, palette::status_colour(task.truth), cv::FILLED);
     const int text_y = y + row - std::max(1, row / 4);
-    draw::text(image, task.name.empty() ? format("T%d", task.id) : task.name,
-               cv::Point(chip.x + chip.width + px(6 * k), text_y), fitted, palette::kText);
+    const int name_x = chip.x + chip.width + px(6 * k);
+    draw::text(image,
+               fit_text(format("%d %s", task.id, task.name.c_str()), fitted,
+                        counts_x - name_x - px(4 * k)),
+               cv::Point(name_x, text_y), fitted, palette::kText);
     for (int s = 0; s < coord::kTaskStatusCount; ++s) {
       const int believers = task.believers[static_cast<std::size_t>(s)];
       const cv::Scalar colour = believers > 0 ? palette::status_colour(static_cast<TaskStatus>(s))
@@ -439,6 +464,20 @@ void check_input(const FrameInput& input, const DrawOptions& options) {
   if (input.robots.size() != input.snapshot.robots.size()) {
     throw std::invalid_argument(format("draw_frame: %zu robot views for %zu robots in the snapshot",
                                        input.robots.size(), input.snapshot.robots.size()));
+  }
+}
+
+void restore_outside(cv::Mat& frame, const cv::Mat& static_layer, const cv::Rect& arena) {
+  const cv::Rect whole(0, 0, frame.cols, frame.rows);
+  const cv::Rect inner = arena & whole;
+  const cv::Rect strips[4] = {
+      cv::Rect(0, 0, frame.cols, inner.y),                                       // above
+      cv::Rect(0, inner.br().y, frame.cols, frame.rows - inner.br().y),          // below
+      cv::Rect(0, inner.y, inner.x, inner.height),                               // left
+      cv::Rect(inner.br().x, inner.y, frame.cols - inner.br().x, inner.height),  // right
+  };
+  for (const cv::Rect& strip : strips) {
+    if (strip.area() > 0) static_layer(strip).copyTo(frame(strip));
   }
 }
 
@@ -488,6 +527,9 @@ const cv::Mat& FrameRenderer::draw(const FrameInput& input) {
   if (options_.coalitions) draw_coalitions(frame_, input, layout);
   if (options_.messages) draw_messages(frame_, input, layout);
   draw_robots(frame_, input, layout);
+  // The world stays inside its arena: whatever reached past it (long sensor wedges, labels at
+  // the edge) is covered again by the static margins, HUD and panel.
+  restore_outside(frame_, static_layer_, layout.arena);
   draw_hud(frame_, input, layout);
   draw_task_panel(frame_, input, layout);
   return frame_;

@@ -50,19 +50,20 @@ cv::Scalar status_colour(coord::TaskStatus status) {
 }
 
 cv::Scalar task_colour(coord::TaskId task) {
+  // Kept apart from the role colours (steel blue, orange, purple, teal) drawn beneath them.
   static const std::array<cv::Scalar, 12> colours = {{
-      {75, 25, 230},
-      {75, 180, 60},
-      {25, 225, 255},
-      {200, 130, 0},
-      {48, 130, 245},
-      {180, 30, 145},
-      {240, 240, 70},
-      {230, 50, 240},
-      {60, 245, 210},
-      {212, 190, 250},
-      {128, 128, 0},
-      {40, 110, 170},
+      {75, 25, 230},    // red
+      {75, 180, 60},    // green
+      {25, 225, 255},   // yellow
+      {128, 0, 0},      // navy
+      {60, 245, 210},   // lime
+      {212, 190, 250},  // pink
+      {240, 240, 70},   // cyan
+      {40, 110, 170},   // brown
+      {0, 128, 128},    // olive
+      {0, 0, 128},      // maroon
+      {170, 255, 195},  // mint
+      {255, 190, 220},  // lavender
   }};
   if (task < 0) return kFloor;
   return colours[static_cast<std::size_t>(task) % colours.size()];

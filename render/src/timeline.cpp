@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,12 @@ draw::Font font(int width, double base) {
   return {base * ui_scale(width), 1};
 }
 
+std::string completion_label(std::size_t task) {
+  char label[24];
+  std::snprintf(label, sizeof label, "T%zu", task);
+  return label;
+}
+
 struct LegendEntry {
   std::string name;
   cv::Scalar colour;
@@ -40,9 +47,14 @@ struct LegendEntry {
 std::vector<LegendEntry> legend_entries(const TimelineInput& input) {
   std::vector<LegendEntry> entries;
   for (std::size_t t = 0; t < input.task_names.size(); ++t) {
-    entries.push_back({input.task_names[t], palette::task_colour(static_cast<coord::TaskId>(t))});
+    std::string name = completion_label(t);
+    name += ' ';
+    name += input.task_names[t];
+    entries.push_back({name, palette::task_colour(static_cast<coord::TaskId>(t))});
   }
-  for (const Role role : {Role::idle, Role::auctioneer, Role::leader, Role::member}) {
+  // Idle leaves the role band empty.
+  entries.push_back({"role idle", palette::kTimelineRow});
+  for (const Role role : {Role::auctioneer, Role::leader, Role::member}) {
     std::string name = "role ";
     name += coord::role_name(role);
     entries.push_back({name, palette::role_colour(role)});
@@ -80,8 +92,39 @@ LegendPlacement place_legend(const std::vector<LegendEntry>& entries, int left, 
   return placement;
 }
 
-int label_band_lines() {
-  return 2;
+// Completion labels above the rows: each goes on the first line where it overlaps no label
+// placed before it (tasks in completion order). line[t] is -1 for tasks never completed.
+struct CompletionPlacement {
+  std::vector<int> line;
+  int lines = 1;
+};
+
+CompletionPlacement place_completions(const TimelineInput& input, const TimelineLayout& layout,
+                                      int width) {
+  const draw::Font small = font(width, 0.4);
+  const double k = ui_scale(width);
+  CompletionPlacement placement;
+  placement.line.assign(input.task_completed_step.size(), -1);
+  std::vector<std::size_t> order;
+  for (std::size_t t = 0; t < input.task_completed_step.size(); ++t) {
+    if (input.task_completed_step[t] >= input.first_step) order.push_back(t);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return input.task_completed_step[a] < input.task_completed_step[b];
+  });
+  std::vector<int> line_end;  // px, right edge of the last label on each line
+  for (const std::size_t t : order) {
+    const int x = layout.step_x(input.task_completed_step[t] + 1) - px(3 * k);
+    const int right = x + px(9 * k) + draw::text_size(completion_label(t), small).width + px(4 * k);
+    std::size_t line = 0;
+    while (line < line_end.size() && line_end[line] > x)
+      ++line;
+    if (line == line_end.size()) line_end.push_back(right);
+    line_end[line] = right;
+    placement.line[t] = static_cast<int>(line);
+  }
+  placement.lines = std::max<int>(1, static_cast<int>(line_end.size()));
+  return placement;
 }
 
 }  // namespace
@@ -122,11 +165,12 @@ TimelineLayout timeline_layout(const TimelineInput& input, int width) {
   layout.label_width = px(110 * k);
   const int margin = px(12 * k);
   const int title_height = px(30 * k);
-  const int completion_band = label_band_lines() * px(15 * k);
   const int axis_height = px(26 * k);
   const int robots = static_cast<int>(input.robots.size());
-  layout.plot = cv::Rect(layout.label_width, title_height + completion_band,
-                         width - layout.label_width - margin, robots * layout.row_height);
+  layout.plot = cv::Rect(layout.label_width, title_height, width - layout.label_width - margin,
+                         robots * layout.row_height);
+  // The completion labels' lines sit between the title and the rows.
+  layout.plot.y += place_completions(input, layout, width).lines * px(15 * k) + px(4 * k);
   const auto entries = legend_entries(input);
   const LegendPlacement placement = place_legend(entries, margin, width - margin, width);
   const int legend_line = px(20 * k);
@@ -232,24 +276,16 @@ cv::Mat draw_timeline(const TimelineInput& input, int width) {
 
   // Task completions: a line at the end of the completing step, the task's name above the rows.
   const int band_line = px(15 * k);
-  int stagger = 0;
+  const CompletionPlacement completions = place_completions(input, layout, width);
   for (std::size_t t = 0; t < input.task_completed_step.size(); ++t) {
-    const int step = input.task_completed_step[t];
-    if (step < input.first_step) continue;
-    const int x = layout.step_x(step + 1);
+    if (completions.line[t] < 0) continue;
+    const int x = layout.step_x(input.task_completed_step[t] + 1);
     const cv::Scalar colour = palette::task_colour(static_cast<coord::TaskId>(t));
-    draw::dashed_line(image, cv::Point2d(x, layout.plot.y - 2), cv::Point2d(x, axis_y), kInk, 1, 4,
-                      3);
-    const int y = layout.plot.y - 4 - (stagger % label_band_lines()) * band_line;
-    std::string name = "T";
-    if (t < input.task_names.size()) {
-      name = input.task_names[t];
-    } else {
-      name += std::to_string(t);
-    }
-    cv::rectangle(image, cv::Rect(x - 3, y - px(9 * k), px(7 * k), px(9 * k)), colour, cv::FILLED);
-    draw::text(image, name, cv::Point(x + px(6 * k), y), small, kInk);
-    ++stagger;
+    const int y = layout.plot.y - px(6 * k) - completions.line[t] * band_line;
+    draw::dashed_line(image, cv::Point2d(x, y - px(4 * k)), cv::Point2d(x, axis_y), kInk, 1, 4, 3);
+    cv::rectangle(image, cv::Rect(x - px(3 * k), y - px(9 * k), px(7 * k), px(9 * k)), colour,
+                  cv::FILLED);
+    draw::text(image, completion_label(t), cv::Point(x + px(6 * k), y), small, kInk);
   }
 
   // Legend.

@@ -19,7 +19,8 @@ std::string size_text(cv::Size size) {
 
 }  // namespace
 
-VideoFile::VideoFile(std::string path, cv::Size size, double fps)
+VideoFile::VideoFile(std::string path, cv::Size size, double fps,
+                     const std::vector<std::string>& codecs)
     : path_(std::move(path)), size_(size) {
   if (size.width <= 0 || size.height <= 0 || size.width % 2 != 0 || size.height % 2 != 0) {
     // H.264 and MPEG-4 in yuv420p need even dimensions.
@@ -34,15 +35,22 @@ VideoFile::VideoFile(std::string path, cv::Size size, double fps)
     throw std::runtime_error("video " + path_ + ": directory " + parent.string() +
                              " does not exist");
   }
-  for (const char* codec : {"avc1", "mp4v"}) {
+  std::string tried;
+  for (const std::string& codec : codecs) {
+    if (codec.size() != 4) {
+      throw std::runtime_error("video " + path_ + ": codec '" + codec +
+                               "' is not a four-character code");
+    }
+    tried += tried.empty() ? codec : " nor " + codec;
     const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
     if (writer_.open(path_, cv::CAP_FFMPEG, fourcc, fps, size_, true) && writer_.isOpened()) {
       codec_ = codec;
       return;
     }
   }
-  throw std::runtime_error("video " + path_ + ": OpenCV's FFmpeg backend opens neither avc1 nor " +
-                           "mp4v for " + size_text(size) + " (is the path writable?)");
+  throw std::runtime_error("video " + path_ + ": OpenCV's FFmpeg backend opens " +
+                           (codecs.size() > 1 ? "neither " : "") + tried + " for " +
+                           size_text(size) + " (is the path writable?)");
 }
 
 VideoFile::~VideoFile() {

@@ -185,8 +185,8 @@ TEST_F(FrameTest, SonarAndCameraLayersAreSwitchable) {
   int camera_on = 0, camera_off = 0;
   for (int y = 0; y < on.rows; ++y) {
     for (int x = 0; x < on.cols; ++x) {
-      camera_on += near(on.at<cv::Vec3b>(y, x), palette::kCameraFov, 40) ? 1 : 0;
-      camera_off += near(off.at<cv::Vec3b>(y, x), palette::kCameraFov, 40) ? 1 : 0;
+      camera_on += near(on.at<cv::Vec3b>(y, x), palette::kCameraFovEdge, 30) ? 1 : 0;
+      camera_off += near(off.at<cv::Vec3b>(y, x), palette::kCameraFovEdge, 30) ? 1 : 0;
     }
   }
   EXPECT_GT(camera_on, camera_off + 200);

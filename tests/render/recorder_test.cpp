@@ -25,13 +25,25 @@ namespace {
 namespace fs = std::filesystem;
 using render::palette::kCrash;
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("cobuild_recorder_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// A fresh directory under the system's temp dir, removed again when the test ends.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("cobuild_recorder_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& child) const { return path_ / child; }
+
+ private:
+  fs::path path_;
+};
 
 constexpr int kSteps = 4;
 constexpr coord::TaskId kPushedTask = 1;
@@ -151,7 +163,7 @@ class RecorderTest : public ::testing::Test {
 };
 
 TEST_F(RecorderTest, VideoHasOneFramePerSampleTimeAtTheRequestedSize) {
-  const fs::path dir = scratch_dir("video");
+  const ScratchDir dir("video");
   RecordOptions options;
   options.video_path = (dir / "run.mp4").string();
   options.width = 640;
@@ -197,7 +209,7 @@ TEST_F(RecorderTest, FramesComeFromSubstepSamplesOrInterpolateBetweenSteps) {
   const Scene scene = recorder_scene();
   const render::FrameLayout layout = render::frame_layout(scene.world, cv::Size(640, 360));
   for (const bool substeps : {true, false}) {
-    const fs::path dir = scratch_dir(substeps ? "with_substeps" : "without_substeps");
+    const ScratchDir dir(substeps ? "with_substeps" : "without_substeps");
     RecordOptions options;
     options.frames_dir = (dir / "frames").string();
     options.width = 640;
@@ -220,9 +232,11 @@ TEST_F(RecorderTest, FramesComeFromSubstepSamplesOrInterpolateBetweenSteps) {
 }
 
 TEST_F(RecorderTest, SameRunGivesByteIdenticalPngFrames) {
+  const ScratchDir first("identical_first");
+  const ScratchDir second("identical_second");
   std::vector<fs::path> dirs;
-  for (const char* name : {"first", "second"}) {
-    const fs::path dir = scratch_dir(std::string("identical_") + name);
+  for (const ScratchDir* dir_ptr : {&first, &second}) {
+    const ScratchDir& dir = *dir_ptr;
     RecordOptions options;
     options.frames_dir = (dir / "frames").string();
     options.width = 640;
@@ -240,7 +254,7 @@ TEST_F(RecorderTest, SameRunGivesByteIdenticalPngFrames) {
 }
 
 TEST_F(RecorderTest, TimelineHasOneRowPerRobotWithTaskRoleAndCrashSpans) {
-  const fs::path dir = scratch_dir("timeline");
+  const ScratchDir dir("timeline");
   RecordOptions options;
   options.timeline_path = (dir / "who_did_what.png").string();
   options.width = 960;
@@ -286,7 +300,8 @@ TEST_F(RecorderTest, TimelineHasOneRowPerRobotWithTaskRoleAndCrashSpans) {
 
 TEST_F(RecorderTest, BadOptionsFailWithAClearMessage) {
   RecordOptions options;
-  options.frames_dir = (scratch_dir("bad") / "frames").string();
+  const ScratchDir dir("bad");
+  options.frames_dir = (dir / "frames").string();
   options.width = 101;
   EXPECT_THROW(make_recorder(options), std::runtime_error);
   options.width = 640;

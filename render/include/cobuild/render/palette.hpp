@@ -32,7 +32,8 @@ inline const cv::Scalar kPlaced{0, 200, 0};      // outline of a block resting i
 
 inline const cv::Scalar kSonarCone{214, 190, 150};
 inline const cv::Scalar kSonarHit{140, 60, 0};
-inline const cv::Scalar kCameraFov{0, 210, 240};
+inline const cv::Scalar kCameraFov{0, 210, 240};       // detections
+inline const cv::Scalar kCameraFovEdge{90, 175, 200};  // field-of-view wedge, muted: it is large
 inline const cv::Scalar kDetectionRobot{255, 120, 0};
 
 inline const cv::Scalar kDelivered{0, 170, 0};  // solid

@@ -1,18 +1,20 @@
 #pragma once
 // Writing frames out: an MP4 through OpenCV's FFmpeg backend and numbered PNG dumps.
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
 namespace cobuild::render {
 
-// H.264 ('avc1') where the FFmpeg backend opens it, MPEG-4 part 2 ('mp4v') otherwise. Every frame
-// must be exactly `size` and 8-bit BGR. Throws std::runtime_error naming the file when it cannot
-// open or a frame does not fit.
+// H.264 ('avc1') where the FFmpeg backend opens it, MPEG-4 part 2 ('mp4v') otherwise: the first
+// of `codecs` (fourcc strings) that opens. Every frame must be exactly `size` and 8-bit BGR.
+// Throws std::runtime_error naming the file when it cannot open or a frame does not fit.
 class VideoFile {
  public:
-  VideoFile(std::string path, cv::Size size, double fps);
+  VideoFile(std::string path, cv::Size size, double fps,
+            const std::vector<std::string>& codecs = {"avc1", "mp4v"});
   VideoFile(const VideoFile&) = delete;
   VideoFile& operator=(const VideoFile&) = delete;
   ~VideoFile();
