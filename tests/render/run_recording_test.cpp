@@ -1,0 +1,91 @@
+// Recording real runs: it never changes the run (same trace hash with and without the recorder),
+// on both backends, and the frames come at the requested simulated rate. DISPLAY unset.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "cobuild/render/video.hpp"
+#include "cobuild/sim/recording.hpp"
+#include "cobuild/sim/run.hpp"
+#include "cobuild/sim/scene.hpp"
+
+namespace cobuild::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("cobuild_run_recording_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  fs::path operator/(const std::string& child) const { return path_ / child; }
+
+ private:
+  fs::path path_;
+};
+
+class RunRecordingTest : public ::testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override { unsetenv("DISPLAY"); }
+};
+
+TEST_P(RunRecordingTest, RecordingDoesNotChangeTheTraceHash) {
+  const Scene scene = load_scene(COBUILD_SOURCE_DIR "/scenes/small.toml");
+  RunConfig config = default_config(scene);
+  config.backend = GetParam();
+  config.loss = 0.3;
+  config.failures = 1;
+  config.fail_step = 10;
+  config.seed = 11;
+  config.max_steps = 30;
+
+  const RunMetrics plain = run_mission(scene, config);
+
+  const ScratchDir dir(std::string(backend_name(GetParam())));
+  RecordOptions options;
+  options.video_path = (dir / "run.mp4").string();
+  options.frames_dir = (dir / "frames").string();
+  options.width = 320;
+  options.height = 200;
+  options.frames_per_sim_second = 2.0;
+  const auto recorder = make_recorder(options);
+  const RunMetrics recorded = run_mission(scene, config, recorder.get());
+
+  EXPECT_EQ(recorded.trace_hash, plain.trace_hash);
+  EXPECT_EQ(recorded.steps, plain.steps);
+  EXPECT_EQ(recorded.completed, plain.completed);
+  EXPECT_EQ(recorded.messages, plain.messages);
+  EXPECT_EQ(recorded.task_completed_step, plain.task_completed_step);
+
+  // One frame per half simulated second, from t = 0 to the last step's end.
+  const double end_time = recorded.steps * scene.world.params.step_duration;
+  const int expected_frames = static_cast<int>(end_time * 2.0 + 1e-6) + 1;
+  cv::VideoCapture capture(options.video_path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(capture.isOpened());
+  int frames = 0;
+  for (cv::Mat frame; capture.read(frame); ++frames)
+    ASSERT_EQ(frame.size(), cv::Size(320, 200));
+  EXPECT_EQ(frames, expected_frames);
+  EXPECT_TRUE(fs::exists(render::frame_png_path(options.frames_dir, expected_frames - 1)));
+  EXPECT_FALSE(fs::exists(render::frame_png_path(options.frames_dir, expected_frames)));
+  EXPECT_TRUE(fs::exists(dir / "run.timeline.png"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, RunRecordingTest,
+                         ::testing::Values(BackendKind::kinematic, BackendKind::box2d),
+                         [](const auto& info) { return std::string(backend_name(info.param)); });
+
+}  // namespace
+}  // namespace cobuild::sim
