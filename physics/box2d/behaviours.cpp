@@ -18,11 +18,21 @@ constexpr double kAvoidRange = 0.55;       // m, sonar echo closer than this ben
 constexpr double kFrontSonarPeriod = 0.2;  // s, forward transducers while travelling
 constexpr double kCameraPeriod = 0.2;      // s, camera while searching
 constexpr double kJamTime = 3.0;           // s without 0.15 m of progress: a jam
-constexpr double kStallTime = 3.0;         // s of pushing that must move the block 0.1 m
+constexpr double kStallTime = 4.0;         // s of pushing that must move the block 0.1 m
+constexpr double kPartnerWait = 6.0;       // s synchronised at the push pose before pushing alone
 constexpr int kStallsBeforeStuck = 3;
 constexpr double kReadyGap = 0.3;    // m between bumper and block while waiting for sync
 constexpr double kKnownMatch = 1.2;  // m, a seen block this close to a known object is that one
-constexpr double kSpinRate = 1.5;    // rad/s, looking around on the spot
+constexpr double kIdleSonarPeriod = 0.5;  // s, full ring while idle
+constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoes closer than this
+constexpr double kArrived = 0.08;         // m from the slot: stop pushing
+constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
+constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
+constexpr double kTurnShift = 0.6;        // m of formation shift per radian the block must turn
+constexpr double kCarrot = 0.8;           // m, how far ahead on its route a block is steered to
+constexpr double kLaneSlip = 0.3;         // m off its lane before a pusher re-approaches
+constexpr double kSiteKeepOut = 1.0;      // m around the site that idle robots leave
+constexpr double kSpinRate = 1.5;         // rad/s, looking around on the spot
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -46,6 +56,8 @@ Vec2 block_position(const BehaviourContext& ctx, int block) {
 const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
   return ctx.model.block_kinds[static_cast<int>(ctx.model.objects[object].kind)];
 }
+
+DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
 
 // Turn towards `target` and drive at up to `speed`, slowing for large heading errors.
 DriveCommand steer_to(const RobotRuntime& robot, Vec2 target, double speed) {
@@ -207,7 +219,7 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
 }
 
 DriveCommand step_find(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
-  if (robot.state == BodyTaskState::done) return DriveCommand{};
+  if (robot.state == BodyTaskState::done) return keep_clear(ctx, robot);
   look_for_object(ctx, robot, task);
   if (robot.state == BodyTaskState::done) return DriveCommand{};
   if (robot.spin_left > 0.0) {
@@ -269,10 +281,31 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     }
   }
   if (plan.block < 0) return;
-  const BlockKindSpec& spec = block_spec(ctx, plan.block);
   plan.route =
-      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, spec,
+      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
                        block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position);
+}
+
+constexpr double kNoTouch = 1e9;
+
+// How far a robot of radius `r` can drive from `from` along the unit vector `d` before its body
+// touches `block` (kNoTouch: it would pass by): parallel rays across its width, each shortened
+// by the circle's profile, so the bumper meets a face or a corner.
+double sweep_to_block(const b2Body& block, Vec2 from, Vec2 d, double r) {
+  constexpr double kRange = 10.0;  // m
+  const Vec2 n{-d.y, d.x};
+  double travel = kNoTouch;
+  for (int i = -3; i <= 3; ++i) {
+    const double o = r * 0.95 * i / 3.0;
+    b2RayCastInput ray;
+    ray.p1 = to_b2(Vec2{from.x + n.x * o, from.y + n.y * o});
+    ray.p2 = to_b2(Vec2{from.x + n.x * o + d.x * kRange, from.y + n.y * o + d.y * kRange});
+    ray.maxFraction = 1.0f;
+    b2RayCastOutput hit;
+    if (!block.GetFixtureList()->RayCast(&hit, ray, 0)) continue;
+    travel = std::min(travel, hit.fraction * kRange - std::sqrt(r * r - o * o));
+  }
+  return travel;
 }
 
 struct PushGeometry {
@@ -280,19 +313,20 @@ struct PushGeometry {
   Vec2 direction;  // unit, where the block should go now
   Vec2 contact;    // robot centre touching the block's rear face at its lane
   Vec2 ready;      // waiting pose, kReadyGap behind the contact pose
-  bool at_staging = false;
+  bool wait_for_deps = false;
 };
 
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
-                           const coord::Task& task, const PushPlan& plan) {
+                           const coord::Task& task, PushPlan& plan) {
   PushGeometry g;
   const b2Body& block = *ctx.physics.blocks[plan.block];
   g.block = from_b2(block.GetPosition());
   const Vec2 slot = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
   const bool deps_filled = ctx.soft_deps_filled(task.id);
-  const double staging_to_slot = dist(plan.route.staging, slot);
-  g.at_staging = !deps_filled && dist(g.block, slot) < staging_to_slot + 0.15;
-  Vec2 carrot = route_carrot(plan.route.points, g.block, 1.0);
+  // Soft dependencies are physical: while an earlier slot is empty the way in is not free, so the
+  // block waits where it is (parked near the mouth it would stand in the earlier blocks' way).
+  g.wait_for_deps = !deps_filled;
+  Vec2 carrot = route_carrot(plan.route.points, g.block, kCarrot);
   if (dist(g.block, slot) < 1.0) carrot = slot;
   double dx = carrot.x - g.block.x;
   double dy = carrot.y - g.block.y;
@@ -302,23 +336,61 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
     dy = slot.y - g.block.y;
     length = std::max(1e-6, std::hypot(dx, dy));
   }
-  g.direction = Vec2{dx / length, dy / length};
+  const Vec2 wanted{dx / length, dy / length};
+  // Push on the rear face: the one whose outward normal points most against the wanted motion.
+  // A pushed box moves along that face's normal, so the block is steered by turning it: the
+  // formation shifts along the face, right of centre to turn the block left and vice versa.
   const BlockKindSpec& spec = block_spec(ctx, plan.block);
   const double angle = block.GetAngle();
-  const double phi = std::atan2(g.direction.y, g.direction.x) - angle;
-  // Half-size of the block along the push direction.
-  const double along =
-      std::abs(spec.half_extent.x * std::cos(phi)) + std::abs(spec.half_extent.y * std::sin(phi));
+  const Vec2 ex{std::cos(angle), std::sin(angle)};
+  const Vec2 ey{-std::sin(angle), std::cos(angle)};
+  const Vec2 outward_normals[4] = {ex, {-ex.x, -ex.y}, ey, {-ey.x, -ey.y}};
+  const double depths[4] = {spec.half_extent.x, spec.half_extent.x, spec.half_extent.y,
+                            spec.half_extent.y};
+  const double widths[4] = {spec.half_extent.y, spec.half_extent.y, spec.half_extent.x,
+                            spec.half_extent.x};
+  const auto against = [&](int k) {
+    return -(outward_normals[k].x * wanted.x + outward_normals[k].y * wanted.y);
+  };
+  int face = 0;
+  for (int i = 1; i < 4; ++i) {
+    if (against(i) > against(face)) face = i;
+  }
+  // The coalition keeps its face until another is clearly better (no flipping on diagonals).
+  if (plan.face >= 0 && against(plan.face) > against(face) - kFaceHysteresis) face = plan.face;
+  plan.face = face;
+  const Vec2 out = outward_normals[face];
+  g.direction = Vec2{-out.x, -out.y};
+  const Vec2 normal{-g.direction.y, g.direction.x};  // left of the push direction
+  const double turn =
+      wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
   const int size = std::max(1, robot.command.coalition_size);
   const int rank = std::clamp(robot.command.coalition_rank, 0, size - 1);
-  const double lane = 2.0 * robot.kind->radius + 0.04;
-  const double offset = (rank - (size - 1) / 2.0) * lane;
-  const Vec2 normal{-g.direction.y, g.direction.x};
-  const double back = along + robot.kind->radius + 0.02;
-  g.contact = Vec2{g.block.x - g.direction.x * back + normal.x * offset,
-                   g.block.y - g.direction.y * back + normal.y * offset};
+  const double lane = 2.0 * robot.kind->radius + 0.06;
+  const double formation_half = (size - 1) / 2.0 * lane + 0.5 * robot.kind->radius;
+  const double room = std::max(0.0, widths[face] - formation_half);
+  const double shift = std::clamp(-kTurnShift * turn, -room, room);
+  const double offset = shift + (rank - (size - 1) / 2.0) * lane;
+  const double back = depths[face] + robot.kind->radius + 0.02;
+  g.contact = Vec2{g.block.x + out.x * back + normal.x * offset,
+                   g.block.y + out.y * back + normal.y * offset};
   g.ready = Vec2{g.contact.x - g.direction.x * kReadyGap, g.contact.y - g.direction.y * kReadyGap};
   return g;
+}
+
+// Every robot the coalition needs is at the block, waiting or pushing: the robots stand side by
+// side, so each sees its partners there (modelled from their bodies' states).
+bool coalition_in_place(const BehaviourContext& ctx, const RobotRuntime& robot,
+                        const coord::Task& task) {
+  int in_place = 0;
+  for (const RobotRuntime& other : ctx.robots) {
+    if (!other.alive || other.task != task.id) continue;
+    if (other.phase == PushPhase::ready || other.phase == PushPhase::push ||
+        other.phase == PushPhase::hold) {
+      ++in_place;
+    }
+  }
+  return in_place >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
 // The front bumper: the robot's body is in contact with `other`.
@@ -346,7 +418,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
   if (robot.phase == PushPhase::done) {
     robot.state = BodyTaskState::done;
-    return ctx.time < robot.phase_until ? back_off(robot) : DriveCommand{};
+    return ctx.time < robot.phase_until ? back_off(robot) : keep_clear(ctx, robot);
   }
   const PushGeometry g = push_geometry(ctx, robot, task, plan);
   const Vec2 p = position(robot);
@@ -361,10 +433,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   };
   // Blocks moving near the slot: the route may have drifted; replan when far from it.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0) {
-    plan.route =
-        plan_block_route(ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)],
-                         ctx.model.site, block_spec(ctx, plan.block), g.block,
-                         ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
+    plan.route = plan_block_route(
+        ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)], ctx.model.site,
+        g.block, ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
   }
 
   switch (robot.phase) {
@@ -386,6 +457,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       const double error = wrap(push_heading - heading(robot));
       if (std::abs(error) < 0.15) {
         robot.phase = PushPhase::ready;
+        robot.ready_since = ctx.time;
         return DriveCommand{};
       }
       return face(robot, push_heading);
@@ -398,8 +470,13 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase = PushPhase::approach;
         return DriveCommand{};
       }
-      if (robot.command.push_enabled && !g.at_staging) {
+      if (!robot.command.push_enabled || robot.phase == PushPhase::hold)
+        robot.ready_since = ctx.time;
+      const bool partners_in_place =
+          coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
+      if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place) {
         robot.phase = PushPhase::push;
+        robot.push_started = ctx.time + ctx.dt * 0.5;
         robot.in_contact = false;
         robot.progress_time = ctx.time;
         robot.progress_block = g.block;
@@ -418,20 +495,29 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       set_state(BodyTaskState::pushing);
       if (!robot.command.push_enabled) {
         robot.phase = PushPhase::ready;
+        robot.ready_since = ctx.time;
         return DriveCommand{};
       }
-      if (g.at_staging) {
+      if (g.wait_for_deps) {
         robot.phase = PushPhase::hold;
         return DriveCommand{};
       }
-      if (lateral_error > 0.35 || behind > -0.05) {
+      // Off its lane (the route turned, the block slewed): the coalition re-grips together. A
+      // partner stepping back is plain to see, so the others stop and re-take their poses too.
+      if (lateral_error > kLaneSlip || behind > -0.05) plan.regrip_at = ctx.time;
+      if (plan.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
-        robot.phase_until = ctx.time + 0.6;
+        robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
       }
+      const bool touching = bumper_touches(*robot.body, ctx.physics.blocks[plan.block]);
       if (ctx.time - robot.progress_time > kStallTime) {
+        // No progress: either pressing without moving it (too few pushers in contact) or not
+        // pressing at all (slid off its lane); both re-approach.
         if (dist(g.block, robot.progress_block) < 0.1) {
-          ++robot.stalls;
+          // Stuck only when the whole coalition was there and still could not move it; a
+          // missing partner is the coordination's business, not a physical dead end.
+          if (coalition_in_place(ctx, robot, task)) ++robot.stalls;
           robot.phase = PushPhase::back_off;
           robot.phase_until = ctx.time + 0.8;
           return DriveCommand{};
@@ -444,11 +530,30 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       const Vec2 aim{g.contact.x + g.direction.x * 0.6, g.contact.y + g.direction.y * 0.6};
       // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
       const double gap =
-          std::max(0.0, (g.contact.x - p.x) * g.direction.x + (g.contact.y - p.y) * g.direction.y);
-      if (bumper_touches(*robot.body, ctx.physics.blocks[plan.block])) robot.in_contact = true;
+          sweep_to_block(*ctx.physics.blocks[plan.block], p, g.direction, robot.kind->radius);
+      if (gap >= kNoTouch) plan.regrip_at = ctx.time;  // it would slide past the block
+      if (touching) robot.in_contact = true;
       const double full = kPushSpeed * robot.kind->max_wheel_speed;
-      const double speed = robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap);
+      // Ease off towards the slot so the block stops in it instead of sliding past.
+      const double to_slot =
+          dist(g.block, ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
+      if (to_slot < kArrived) {
+        robot.phase = PushPhase::settle;
+        robot.phase_until = ctx.time + kSettleTime;
+        return DriveCommand{};
+      }
+      const double speed = std::min(robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap),
+                                    0.08 + 0.6 * to_slot);
       return steer_to(robot, aim, speed);
+    }
+    case PushPhase::settle: {
+      // The block is at its slot: stand still and let it come to rest (then it is placed).
+      set_state(BodyTaskState::pushing);
+      if (ctx.time >= robot.phase_until) {
+        robot.phase = PushPhase::back_off;
+        robot.phase_until = ctx.time + 0.6;
+      }
+      return DriveCommand{};
     }
     case PushPhase::back_off: {
       set_state(BodyTaskState::travelling);
@@ -462,6 +567,54 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       break;
   }
   return DriveCommand{};
+}
+
+// Idle robots keep clear: anything closing in on the sonar ring pushes them away, so a robot
+// that finished its task does not stand in the way of a block being pushed.
+DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot) {
+  // Out of the site first, to the side of it rather than into the mouth in front of it.
+  const Rect& site = ctx.model.site.area;
+  const Vec2 p = position(robot);
+  if (std::abs(p.x - site.center.x) < site.half_extent.x + kSiteKeepOut &&
+      std::abs(p.y - site.center.y) < site.half_extent.y + kSiteKeepOut) {
+    const double gx = site.half_extent.x + kSiteKeepOut + 0.5;
+    const double gy = site.half_extent.y + kSiteKeepOut + 0.5;
+    Vec2 exit = p;
+    double best = 1e18;
+    for (const Vec2 corner : {Vec2{site.center.x + gx, site.center.y + gy},
+                              Vec2{site.center.x + gx, site.center.y - gy},
+                              Vec2{site.center.x - gx, site.center.y + gy},
+                              Vec2{site.center.x - gx, site.center.y - gy}}) {
+      if (!ctx.robot_maps[robot.kind_index].free_at(corner)) continue;
+      if (dist(corner, p) < best) {
+        best = dist(corner, p);
+        exit = corner;
+      }
+    }
+    DriveCommand out;
+    if (best < 1e17 && !navigate(ctx, robot, exit, 0.3, -1, out)) return out;
+  }
+  if (ctx.time >= robot.next_front_sonar) {
+    robot.next_front_sonar = ctx.time + kIdleSonarPeriod;
+    robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
+  }
+  double away_x = 0.0;
+  double away_y = 0.0;
+  for (const SonarReading& reading : robot.sonar) {
+    if (!reading.hit || reading.range > kKeepClear) continue;
+    const double weight = (kKeepClear - reading.range) / kKeepClear;
+    away_x -= weight * std::cos(reading.angle);
+    away_y -= weight * std::sin(reading.angle);
+  }
+  if (std::hypot(away_x, away_y) < 0.05) return DriveCommand{};
+  // Robot frame: drive forwards or backwards, whichever is closer to `away`, turning towards it.
+  const double bearing = std::atan2(away_y, away_x);
+  const bool forwards = std::cos(bearing) >= 0.0;
+  const double turn_error = forwards ? bearing : wrap(bearing - std::numbers::pi);
+  const double speed = 0.5 * robot.kind->max_wheel_speed * std::abs(std::cos(bearing));
+  return DriveCommand{forwards ? speed : -speed,
+                      std::clamp(kHeadingGain * turn_error, -max_turn_rate(*robot.kind),
+                                 max_turn_rate(*robot.kind))};
 }
 
 }  // namespace
@@ -500,7 +653,7 @@ void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
 }
 
 DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot) {
-  if (robot.task == coord::kNone) return DriveCommand{};
+  if (robot.task == coord::kNone) return keep_clear(ctx, robot);
   const coord::Task& task = ctx.mission.tasks[robot.task];
   return task.kind == coord::TaskKind::find ? step_find(ctx, robot, task)
                                             : step_push(ctx, robot, task);

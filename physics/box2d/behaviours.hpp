@@ -29,12 +29,14 @@ struct Navigation {
   int jams = 0;
 };
 
-enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, back_off, done };
+enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, settle, back_off, done };
 
 // Where the coalition pushes its block: shared by every robot on the task.
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
+  int face = -1;            // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
+  double regrip_at = -1.0;  // s, last time a pusher left its lane: everyone re-grips
 };
 
 struct RobotRuntime {
@@ -63,7 +65,9 @@ struct RobotRuntime {
   double progress_time = 0.0;  // s, last progress check
   Vec2 progress_block;         // block position at that check
   int stalls = 0;
-  bool in_contact = false;  // touched the block since the push phase began
+  bool in_contact = false;    // touched the block since the push phase began
+  double push_started = 0.0;  // s
+  double ready_since = 0.0;   // s, synchronised at the push pose since
 
   Navigation nav;
   DriveState drive;

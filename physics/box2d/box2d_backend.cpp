@@ -86,6 +86,10 @@ class Box2dBackend final : public WorldBackend {
       robot.command = command;
       if (new_task) start_task(ctx, robot);
     }
+    std::vector<Vec2> blocks_before;
+    for (const b2Body* block : physics_.blocks)
+      blocks_before.push_back(from_b2(block->GetPosition()));
+    std::vector<bool> touched(robots_.size(), false);
     const double sample = sink != nullptr ? sink->sample_period() : 0.0;
     for (int sub = 0; sub < substeps_; ++sub) {
       ctx.time = time_;
@@ -95,6 +99,12 @@ class Box2dBackend final : public WorldBackend {
         apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
       }
       physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
+      for (const RobotRuntime& robot : robots_) {
+        if (robot.alive && robot.task != coord::kNone && plans_[robot.task].block >= 0 &&
+            touches(*robot.body, physics_.blocks[plans_[robot.task].block])) {
+          touched[robot.id] = true;
+        }
+      }
       ++substep_count_;
       time_ = static_cast<double>(substep_count_) * dt_;
       for (RobotRuntime& robot : robots_) {
@@ -117,6 +127,16 @@ class Box2dBackend final : public WorldBackend {
       }
     }
     update_truth();
+    record_push_progress(blocks_before, touched);
+  }
+
+  std::vector<PushProgress> last_push_progress() const override { return push_progress_; }
+
+  double distance_travelled() const override {
+    double total = 0.0;
+    for (const RobotRuntime& robot : robots_)
+      total += robot.distance;
+    return total;
   }
 
   void crash(RobotId id) override {
@@ -179,6 +199,34 @@ class Box2dBackend final : public WorldBackend {
     };
     ctx.block_in_site = [this](int block) { return in_any_slot(block) >= 0; };
     return ctx;
+  }
+
+  static bool touches(b2Body& robot, const b2Body* block) {
+    for (b2ContactEdge* edge = robot.GetContactList(); edge != nullptr; edge = edge->next) {
+      if (edge->other == block && edge->contact->IsTouching()) return true;
+    }
+    return false;
+  }
+
+  // A task's block that moved more than a nudge during the act, with the robots of that task
+  // that were in contact with it (the backend cannot attribute pushes by anyone else).
+  void record_push_progress(const std::vector<Vec2>& blocks_before,
+                            const std::vector<bool>& touched) {
+    constexpr double kProgress = 0.05;  // m per step; coasting after a stop stays below this
+    push_progress_.clear();
+    for (const coord::Task& task : mission_.tasks) {
+      const int block = plans_[task.id].block;
+      if (task.kind != coord::TaskKind::push || block < 0) continue;
+      const Vec2 now = from_b2(physics_.blocks[block]->GetPosition());
+      const Vec2 before = blocks_before[block];
+      if (std::hypot(now.x - before.x, now.y - before.y) < kProgress) continue;
+      PushProgress progress;
+      progress.task = task.id;
+      for (const RobotRuntime& robot : robots_) {
+        if (touched[robot.id] && robot.task == task.id) progress.pushers.push_back(robot.id);
+      }
+      if (!progress.pushers.empty()) push_progress_.push_back(progress);
+    }
   }
 
   int in_any_slot(int block) const {
@@ -303,6 +351,7 @@ class Box2dBackend final : public WorldBackend {
   std::vector<int> placed_slot_;   // per block: slot it rests in, -1 none
   std::vector<bool> found_block_;  // per block, for the renderer
   std::vector<bool> done_;
+  std::vector<PushProgress> push_progress_;
   double dt_ = 1.0 / 60.0;
   int substeps_ = 60;
   long substep_count_ = 0;

@@ -25,7 +25,7 @@ b2Body* add_static_box(b2World& world, const Rect& rect, BodyTag tag, int index)
   shape.SetAsBox(static_cast<float>(rect.half_extent.x), static_cast<float>(rect.half_extent.y));
   b2FixtureDef fixture;
   fixture.shape = &shape;
-  fixture.friction = static_cast<float>(kContactFriction);
+  fixture.friction = static_cast<float>(kSurfaceFriction);
   body->CreateFixture(&fixture);
   return body;
 }
@@ -149,7 +149,7 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
     fixture.shape = &shape;
     fixture.density =
         static_cast<float>(kind.mass / (std::numbers::pi * kind.radius * kind.radius));
-    fixture.friction = static_cast<float>(kContactFriction);
+    fixture.friction = static_cast<float>(kBumperFriction);
     body->CreateFixture(&fixture);
     const double rolling = kRollingResistance * kind.mass * kGravity;
     RobotBody robot;
@@ -172,7 +172,7 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
     fixture.shape = &shape;
     fixture.density =
         static_cast<float>(kind.mass / (4.0 * kind.half_extent.x * kind.half_extent.y));
-    fixture.friction = static_cast<float>(kContactFriction);
+    fixture.friction = static_cast<float>(kSurfaceFriction);
     body->CreateFixture(&fixture);
     // Coulomb ground friction: force mu m g, torque mu m g times the mean lever arm.
     const double force = kind.friction * kind.mass * kGravity;

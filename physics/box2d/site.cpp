@@ -8,10 +8,6 @@ namespace {
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
-bool inside(const Rect& r, Vec2 p, double grow) {
-  return std::abs(p.x - r.center.x) <= r.half_extent.x + grow &&
-         std::abs(p.y - r.center.y) <= r.half_extent.y + grow;
-}
 }  // namespace
 
 bool resting_in_slot(const b2Body& block, const SlotSpec& slot, double tolerance) {
@@ -25,41 +21,44 @@ GridMap block_map(const WorldModel& model, const BlockKindSpec& kind) {
   return GridMap(model, 0.1, std::max(kind.half_extent.x, kind.half_extent.y) + 0.08);
 }
 
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, const BlockKindSpec& kind,
-                            Vec2 from, Vec2 slot) {
-  BlockRoute route;
-  const auto path = map.plan(from, slot);
-  if (!path) return route;
-  route.points = *path;
-  route.points.back() = slot;
-  const double grow = std::max(kind.half_extent.x, kind.half_extent.y) + 0.6;
-  // Walk back from the slot along the route until outside the grown site area.
-  route.staging = route.points.front();
-  bool found = false;
-  std::vector<Vec2> kept;
-  for (std::size_t i = route.points.size() - 1; i > 0 && !found; --i) {
-    const Vec2 a = route.points[i];
-    const Vec2 b = route.points[i - 1];
-    const double length = dist(a, b);
-    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.05)));
-    for (int s = 1; s <= samples; ++s) {
-      const double t = static_cast<double>(s) / samples;
-      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-      if (!inside(site.area, p, grow)) {
-        route.staging = p;
-        // Route: everything up to segment i-1, then staging, then the rest to the slot.
-        kept.assign(route.points.begin(), route.points.begin() + static_cast<long>(i));
-        kept.push_back(p);
-        kept.insert(kept.end(), route.points.begin() + static_cast<long>(i), route.points.end());
-        found = true;
-        break;
-      }
+Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
+  // The axis along which a block slides straight out of the site with the least travel.
+  const Vec2 axes[4] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
+  Vec2 best_axis = axes[0];
+  double best = 1e18;
+  for (const Vec2 axis : axes) {
+    const double to_x =
+        axis.x != 0.0 ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x) : 1e18;
+    const double to_y =
+        axis.y != 0.0 ? site.area.half_extent.y - axis.y * (slot.y - site.area.center.y) : 1e18;
+    const double out = std::min(to_x, to_y) + kEntryRunUp;
+    const Vec2 end{slot.x + axis.x * out, slot.y + axis.y * out};
+    if (out < best && map.line_free(slot, end)) {
+      best = out;
+      best_axis = axis;
     }
   }
-  if (found) {
-    route.points = kept;
-  } else if (!inside(site.area, from, grow)) {
-    route.staging = from;
+  return best_axis;
+}
+
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot) {
+  BlockRoute route;
+  const Vec2 axis = slot_entry_direction(map, site, slot);
+  const double out =
+      (axis.x != 0.0 ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x)
+                     : site.area.half_extent.y - axis.y * (slot.y - site.area.center.y)) +
+      kEntryRunUp;
+  // Straight in along the entry lane: the pushers stay behind the block all the way.
+  const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
+  const bool in_lane = std::abs((from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x) < 0.1 &&
+                       (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y <= out;
+  if (in_lane) {
+    route.points = {from, slot};
+  } else {
+    const auto path = map.plan(from, lane_start);
+    if (!path) return route;
+    route.points = *path;
+    route.points.push_back(slot);
   }
   route.valid = true;
   return route;

@@ -1,7 +1,6 @@
 #pragma once
 // The construction site: when a block counts as placed, the route a block is pushed along into
-// its slot (with the staging point at the site's mouth where it waits for earlier slots), and
-// the task cost estimates the body reports.
+// its slot, and the task cost estimates the body reports.
 #include <box2d/box2d.h>
 
 #include <map>
@@ -23,13 +22,16 @@ GridMap block_map(const WorldModel& model, const BlockKindSpec& kind);
 
 struct BlockRoute {
   std::vector<Vec2> points;  // from the block's start to the slot; the last is the slot
-  Vec2 staging;              // last point before the block enters the site
   bool valid = false;
 };
-// The route of a block from `from` into `slot`. Staging is where the route crosses the site area
-// grown by the block's size and a margin; the route passes through it.
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, const BlockKindSpec& kind,
-                            Vec2 from, Vec2 slot);
+// Blocks enter their slot straight along an axis of the site (the one with the shortest free
+// run out of it), starting this far outside the site.
+inline constexpr double kEntryRunUp = 2.5;  // m
+Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
+
+// The route of a block from `from` into `slot` through the free space of `map`: a path to the
+// start of the slot's entry lane, then straight in.
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot);
 
 // Point on the polyline `lookahead` metres past the projection of `p` onto it.
 Vec2 route_carrot(const std::vector<Vec2>& route, Vec2 p, double lookahead);

@@ -29,7 +29,8 @@ double expected_wall_range(const RobotKind& kind, Pose2 pose, double bearing) {
 
 TEST(Box2dSonar, RangeToWallAtKnownDistanceWithinNoiseBound) {
   WorldModel world = open_world(10.0, 10.0);
-  const Pose2 pose{2.0, 5.0, std::numbers::pi};  // facing the wall x = 0, 2 m away
+  world.site.area = Rect{{8.0, 8.0}, {1.0, 1.0}};  // away from the robot: it stays put
+  const Pose2 pose{2.0, 5.0, std::numbers::pi};    // facing the wall x = 0, 2 m away
   add_robot(world, pose);
   const coord::Mission mission;
   auto backend = make_box2d_backend(world, mission, 11);

@@ -33,7 +33,8 @@ inline WorldModel open_world(double width = 16.0, double height = 12.0) {
   world.block_kinds[0] = BlockKindSpec{{0.3, 0.3}, 5.0, 0.5, 1};
   world.block_kinds[1] = BlockKindSpec{{0.4, 0.4}, 15.0, 0.5, 2};
   world.block_kinds[2] = BlockKindSpec{{0.4, 0.8}, 25.0, 0.5, 3};
-  world.site.area = Rect{{1.0, height / 2}, {0.8, 2.0}};
+  // The site holds the tests' slots on the left; idle robots keep out of it (x < 4 m).
+  world.site.area = Rect{{2.0, height / 2}, {1.0, 2.0}};
   world.site.tolerance = 0.25;
   return world;
 }
