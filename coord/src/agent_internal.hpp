@@ -119,6 +119,7 @@ class Agent {
   bool release_for_blocking_dependency();
   TaskId free_blocking_dependency(TaskId id) const;
   bool coalition_can_do(TaskId id) const;
+  bool merge_into_understaffed();
 
   // selection.cpp
   void select_action();

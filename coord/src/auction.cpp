@@ -79,6 +79,13 @@ void Agent::on_auction(const Message& m) {
     belief(id).holder_models = m.robot_models;
   }
   if (!can_do(id)) return;
+  if (robust(ro().yield_concurrent_auctions) && st_.role == Role::auctioneer &&
+      st_.auction.task != id && !st_.auction.offering &&
+      task(st_.auction.task).required_robots > 1 &&
+      wins(m.robot_models, m.sender, st_.auction.robot_models, self())) {
+    cancel_auction(true);
+    back_off();
+  }
   if (executing_role() && robust(ro().busy_no_bid)) return;
   OpenBid* open = nullptr;
   for (OpenBid& o : st_.open_bids) {

@@ -181,6 +181,7 @@ void Agent::leader_duties() {
   send(std::move(news));
 
   // Too few members for too long: the coalition is cancelled.
+  if (size < required && robust(ro().merge_understaffed) && merge_into_understaffed()) return;
   if (size < required) {
     if (++st_.understaffed_steps > to_.understaffed_timeout) {
       cancel_coalition();
@@ -239,6 +240,22 @@ TaskId Agent::free_blocking_dependency(TaskId id) const {
     stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
   }
   return kNone;
+}
+
+// Robust merge_understaffed: two understaffed coalitions wait for each other's robots; the one
+// with the larger leader id gives up and its robots join the other. Returns true when cancelled.
+bool Agent::merge_into_understaffed() {
+  for (const Task& t : model_.mission.tasks) {
+    if (t.id == st_.role_task || t.required_robots < 2 || completed(t.id)) continue;
+    const TaskBelief& b = belief(t.id);
+    if (b.status != TaskStatus::under_execution || b.holder == kNone || b.holder >= self())
+      continue;
+    if (b.max_cost < kOpenSlotCost || step_ - b.max_cost_step > 1) continue;
+    if (!can_do(t.id) || !hard_deps_done(t.id)) continue;
+    cancel_coalition();
+    return true;
+  }
+  return false;
 }
 
 bool Agent::coalition_can_do(TaskId id) const {

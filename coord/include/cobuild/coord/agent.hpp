@@ -42,6 +42,13 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - open_slots: an understaffed coalition advertises an unbounded max cost, so any capable idle
 //   robot may join it (paper: only robots cheaper than the current max cost).
 // - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
+// - yield_concurrent_auctions: an auctioneer of a multi-robot task that hears a winning (more
+//   robot models, then smaller id) auction of another task it can bid on gives its own up, so two
+//   auctions do not split the same scarce robots between them (paper: only auctions of one task
+//   are resolved).
+// - merge_understaffed: the leader of an understaffed coalition that hears another understaffed
+//   coalition (open slots) of a task it can do, led by a smaller id, cancels its own and joins
+//   that one (paper: both wait for the understaffed timeout).
 struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
@@ -59,6 +66,8 @@ struct RobustOptions {
   bool yield_parallel = true;
   bool open_slots = true;
   bool busy_no_bid = true;
+  bool yield_concurrent_auctions = true;
+  bool merge_understaffed = true;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 };
 
