@@ -19,15 +19,21 @@ std::string_view backend_name(BackendKind kind) {
   return kind == BackendKind::kinematic ? "kinematic" : "box2d";
 }
 
+namespace {
+#ifdef NDEBUG
+constexpr bool kDebugBuild = false;
+#else
+constexpr bool kDebugBuild = true;  // invariants are always checked in debug builds
+#endif
+}  // namespace
+
 RunConfig default_config(const Scene& scene) {
   RunConfig config;
   config.loss = scene.radio.loss;
   config.failures = scene.faults.failures;
   config.fail_step = scene.faults.fail_step;
   config.max_steps = scene.limits.max_steps;
-#ifndef NDEBUG
-  config.check_invariants = true;
-#endif
+  config.check_invariants = kDebugBuild;
   return config;
 }
 
@@ -266,7 +272,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     metrics.completed = all_done();
 
     const std::vector<physics::PushProgress> pushes = world->last_push_progress();
-    if (config.check_invariants) {
+    if (config.check_invariants || kDebugBuild) {
       StepFacts facts;
       facts.step = step;
       facts.agents = agents;

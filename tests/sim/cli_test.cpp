@@ -95,4 +95,33 @@ TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
   EXPECT_NE(r.output.find("/nonexistent/scene.toml"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
+  const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
+  const std::string trace = ::testing::TempDir() + "cobuild_cli_trace.txt";
+  const Result r =
+      cobuild("run " + scene + " --json --loss 0.2 --seed 3 --check-invariants --trace " + trace);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_EQ(r.output.front(), '{');
+  for (const char* key :
+       {"\"completed\":", "\"steps\":", "\"active_time\":", "\"messages\":", "\"feasible\":",
+        "\"failed_leader\":", "\"step_duration_s\":", "\"trace_hash\":", "\"violations\":[]"}) {
+    EXPECT_NE(r.output.find(key), std::string::npos) << key;
+  }
+  FILE* file = std::fopen(trace.c_str(), "r");
+  ASSERT_NE(file, nullptr);
+  char line[512];
+  int count = 0;
+  while (std::fgets(line, sizeof line, file) != nullptr)
+    ++count;
+  std::fclose(file);
+  EXPECT_GT(count, 0);
+  std::remove(trace.c_str());
+  // Same run, same hash: the readable summary names it too.
+  const Result again = cobuild("run " + scene + " --loss 0.2 --seed 3");
+  const std::size_t at = r.output.find("\"trace_hash\":\"") + 14;
+  EXPECT_NE(again.output.find("trace hash   " + r.output.substr(at, 16)), std::string::npos)
+      << again.output;
+}
+
 }  // namespace
