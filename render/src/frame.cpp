@@ -255,7 +255,7 @@ void draw_sonar(cv::Mat& image, const FrameInput& input, const FrameLayout& layo
     // Blended anyway: plain edges are enough and cheaper than anti-aliased ones.
     cv::fillConvexPoly(overlay, fixed_points, palette::kSonarCone, cv::LINE_8, draw::kShift);
   }
-  cv::addWeighted(overlay, 0.45, target, 0.55, 0.0, target);
+  cv::addWeighted(overlay, 0.35, target, 0.65, 0.0, target);
   const double r = std::max(1.5, 2.0 * ui_scale(layout.size));
   for (const auto& hit : hits)
     draw::circle(image, hit, r, palette::kSonarHit, cv::FILLED);
