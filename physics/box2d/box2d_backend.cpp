@@ -15,7 +15,7 @@ using namespace box2d;
 
 constexpr int kVelocityIterations = 6;
 constexpr int kPositionIterations = 2;
-constexpr double kCostResolution = 0.2;  // m, grid of the cost distance fields
+constexpr double kCostResolution = 0.25;  // m, grid of the cost distance fields
 
 class Box2dBackend final : public WorldBackend {
  public:

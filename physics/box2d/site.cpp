@@ -112,11 +112,19 @@ CostFields::CostFields(const WorldModel& model, double resolution)
 }
 
 double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
-  const long key = static_cast<long>(std::floor(to.y / resolution_)) * 100000L +
-                   static_cast<long>(std::floor(to.x / resolution_));
+  // Targets are camera estimates that jitter from step to step: one field per target cell of
+  // kTargetCell serves them all (the error is under a cell, small beside the path lengths).
+  const long cx = static_cast<long>(std::floor(to.x / kTargetCell));
+  const long cy = static_cast<long>(std::floor(to.y / kTargetCell));
+  const long key = cy * 100000L + cx;
   auto& fields = robot_fields_[kind];
   auto it = fields.find(key);
-  if (it == fields.end()) it = fields.emplace(key, robot_maps_[kind].distance_field(to)).first;
+  if (it == fields.end()) {
+    if (fields.size() >= kMaxFields) fields.clear();  // bounded memory, deterministic
+    const Vec2 centre{(static_cast<double>(cx) + 0.5) * kTargetCell,
+                      (static_cast<double>(cy) + 0.5) * kTargetCell};
+    it = fields.emplace(key, robot_maps_[kind].distance_field(centre)).first;
+  }
   return robot_maps_[kind].field_length(it->second, from);
 }
 

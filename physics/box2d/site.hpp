@@ -47,6 +47,8 @@ class CostFields {
   double block_path(int block_kind, int slot, Vec2 from);
 
  private:
+  static constexpr double kTargetCell = 0.5;  // m
+  static constexpr std::size_t kMaxFields = 256;
   const WorldModel& model_;
   double resolution_;
   std::vector<GridMap> robot_maps_;
