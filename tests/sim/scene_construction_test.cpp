@@ -1,6 +1,8 @@
 // scenes/construction.toml is exactly the paper's Table 1 (tasks) and Table 2 (robots), and the
 // shipped scenes load cleanly with the documented layout and defaults.
 #include <gmock/gmock.h>
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,8 +108,11 @@ TEST(SceneConstruction, RunSetupIsThePapersExperiment) {
 TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
   const Scene scene = load_scene(scene_path("construction.toml"));
   const auto& world = scene.world;
-  EXPECT_EQ(world.width, 16.0);
-  EXPECT_EQ(world.height, 12.0);
+  EXPECT_EQ(world.width, 12.0);
+  EXPECT_EQ(world.height, 10.0);
+  double start_column = 0.0;
+  for (const auto& robot : world.robots)
+    start_column = std::max(start_column, robot.start.x);
   ASSERT_EQ(world.objects.size(), 5u);
   const std::vector<std::string> names = {"A", "B1", "B2", "B3", "C"};
   const std::vector<physics::BlockKind> kinds = {physics::BlockKind::A, physics::BlockKind::B,
@@ -117,7 +122,8 @@ TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
     EXPECT_EQ(world.objects[i].id, static_cast<int>(i));
     EXPECT_EQ(world.objects[i].name, names[i]);
     EXPECT_EQ(world.objects[i].kind, kinds[i]);
-    EXPECT_GE(world.objects[i].region.center.x, 9.0) << "object regions are on the right half";
+    EXPECT_GT(world.objects[i].region.center.x, start_column)
+        << "object regions lie beyond the robots' start column, away from the site";
   }
   // Slots deepen from the mouth: A behind the B row, the B row behind C.
   const auto slot_x = [&](int object) {
