@@ -54,10 +54,8 @@ TEST(EndToEnd, CompletedMissionsFollowTable1sDependencies) {
   EXPECT_GT(completed, 0);
 }
 
-// Issue 2 asks for 100/100 completions without loss or failures. Disabled while the agent
-// livelocks in some seeds (repeated concurrent auctions of one task that nobody bids for, e.g.
-// robust seed 5 task 6 from step 53, paper seed 8 task 2); enable it when coord fixes that.
-TEST(EndToEnd, DISABLED_PaperMissionCompletesWithoutLossOrFailuresInEveryVariant) {
+// Issue 2 asks for 100/100 completions without loss or failures.
+TEST(EndToEnd, PaperMissionCompletesWithoutLossOrFailuresInEveryVariant) {
   const Scene scene = testing::paper_scene();
   for (auto variant : {coord::ProtocolVariant::paper, coord::ProtocolVariant::robust}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
