@@ -1,5 +1,6 @@
 #include "cobuild/sim/medium.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace cobuild::sim {
@@ -10,12 +11,14 @@ Medium::Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed)
       inboxes_(static_cast<std::size_t>(robots)) {}
 
 void Medium::send(int step, std::span<const coord::Message> messages) {
-  for (const coord::Message& message : messages)
-    pending_.push_back({step + 1, message});
+  for (const coord::Message& message : messages) {
+    pending_.push_back({step + std::max(1, loss_->delivery_delay(message, rng_)), message});
+  }
   totals_.sent += static_cast<long>(messages.size());
 }
 
-void Medium::deliver(int step, std::span<const bool> alive) {
+void Medium::deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses) {
+  loss_->begin_step(step, poses);
   due_.clear();
   receptions_.clear();
   for (auto& inbox : inboxes_)

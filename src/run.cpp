@@ -153,6 +153,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   done_after.assign(world->tasks_done());
   std::vector<coord::Command> commands(robots);
   std::vector<coord::Message> sent;
+  std::vector<coord::Pose2> poses;  // for range-aware loss models
   physics::WorldSnapshot snapshot = world->snapshot();
   double snapshot_distance = 0.0;  // m, used when the backend does not count distance
   const bool backend_counts_distance = world->distance_travelled() >= 0.0;
@@ -188,7 +189,10 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     }
 
     // 2. Medium.
-    medium.deliver(step, alive.view());
+    poses.clear();
+    for (const physics::RobotSnapshot& robot : snapshot.robots)
+      poses.push_back(robot.pose);
+    medium.deliver(step, alive.view(), poses);
     const MediumCounters& delivery = medium.last_step();
     hasher.add_int(step);
     for (const Reception& reception : medium.receptions()) {

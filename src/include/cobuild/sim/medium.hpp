@@ -17,6 +17,11 @@ namespace cobuild::sim {
 class LossModel {
  public:
   virtual ~LossModel() = default;
+  // Called once per delivery phase with every robot's pose (id order; empty when unknown), so
+  // range- or obstacle-based models can decide per receiver.
+  virtual void begin_step(int /*step*/, std::span<const coord::Pose2> /*poses*/) {}
+  // Steps after sending at which `message` is delivered (>= 1): delay models override it.
+  virtual int delivery_delay(const coord::Message& /*message*/, coord::Rng& /*rng*/) { return 1; }
   // Whether `receiver` loses `message` in `step`; `rng` is the medium's own stream.
   virtual bool lose(const coord::Message& message, coord::RobotId receiver, int step,
                     coord::Rng& rng) = 0;
@@ -46,12 +51,13 @@ class Medium {
   // `seed` is the run's master seed; the medium draws from Stream::medium.
   Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed);
 
-  // Messages sent in `step` by live robots (sender must be set); delivered in step + 1.
+  // Messages sent in `step` by live robots (sender must be set); delivered in step + 1 (or the
+  // loss model's delay).
   void send(int step, std::span<const coord::Message> messages);
 
   // Step 2: delivers everything due in `step` to the robots alive now. A broadcast goes to every
   // live robot but its sender, a unicast to its live receiver only.
-  void deliver(int step, std::span<const bool> alive);
+  void deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses = {});
 
   // Results of the last deliver(): the messages, one reception per attempt, inbox per robot.
   std::span<const coord::Message> delivered_messages() const { return due_; }
