@@ -173,9 +173,20 @@ bool Agent::recently_executing_other(RobotId robot_id, TaskId id) const {
 void Agent::auction_duties() {
   Auction& a = st_.auction;
   if (a.offering) {
-    // Robust repeat_offers: re-send until the leader is heard executing the task.
-    if (leader_heard_this_step_ || step_ - a.offer_step >= ro().offer_timeout) {
+    // Robust repeat_offers: re-send until the leader is heard executing the task. A leader never
+    // heard has declined (it took another offer) or is gone: the next bidders get the offer.
+    if (leader_heard_this_step_) {
       cancel_auction(false);
+      return;
+    }
+    if (step_ - a.offer_step >= std::max(ro().offer_timeout, to_.member_timeout)) {
+      const RobotId silent = a.offered_leader;
+      std::erase_if(a.bids, [silent](const Bid& bid) { return bid.bidder == silent; });
+      a.offering = false;
+      a.offered.clear();
+      a.offered_leader = kNone;
+      set_status(a.task, TaskStatus::under_auction, self());
+      finish_auction();
       return;
     }
     Message offer = make(MessageType::offer, a.task);

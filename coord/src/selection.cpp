@@ -29,7 +29,10 @@ double Agent::cost_for(TaskId id) const {
                                     ? estimates[static_cast<std::size_t>(id)]
                                     : TaskEstimate{};
   const bool locked_elsewhere = executing_role() && st_.role_task != id;
-  return task_cost(model_.params, estimate, st_.executing == id, locked_elsewhere);
+  int open_soft_deps = 0;
+  for (TaskId dep : task(id).soft_deps)
+    open_soft_deps += completed(dep) ? 0 : 1;
+  return task_cost(model_.params, estimate, st_.executing == id, locked_elsewhere, open_soft_deps);
 }
 
 const Message* Agent::valid_offer(TaskId id) const {

@@ -85,12 +85,13 @@ struct AgentParams {
   int recently_executing = 3;    // auctioneer skips bidders seen executing within this many steps
   double exchange_cost = 5.0;    // cost units added to a task other than the current one
   // Added by coord.
-  int member_timeout = 6;     // leader: a member silent this long has failed
-  int offer_validity = 3;     // steps a received offer stays a confirmed task
-  int query_period = 3;       // steps between two queries of one free task
-  double reach_weight = 1.0;  // cost units per m of path to the task
-  double work_weight = 1.0;   // cost units per m-equivalent of work
-  double busy_cost = 20.0;    // cost units added while locked in another coalition
+  int member_timeout = 6;       // leader: a member silent this long has failed
+  int offer_validity = 3;       // steps a received offer stays a confirmed task
+  int query_period = 3;         // steps between two queries of one free task
+  double reach_weight = 1.0;    // cost units per m of path to the task
+  double work_weight = 1.0;     // cost units per m-equivalent of work
+  double busy_cost = 20.0;      // cost units added while locked in another coalition
+  double soft_wait_cost = 5.0;  // cost units per soft dependency not completed (expected wait)
   // The paper is silent on retries; robots that start auctions in lockstep would pick each other
   // for their coalitions forever, so a failed auction waits a random 0..this many steps.
   int auction_retry_jitter = 3;
