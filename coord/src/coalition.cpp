@@ -384,6 +384,7 @@ void Agent::on_coalition_message(const Message& m) {
         if (m.type == MessageType::sync) {
           if (robust(ro().sync_as_offer) && !contains(m.members, self())) {
             drop_role();  // released, the release message was lost
+            belief(id).left_step = step_;
             return;
           }
           synced_this_step_ = true;

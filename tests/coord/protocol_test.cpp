@@ -542,15 +542,20 @@ TEST(ActionSelection, EqualCostsPreferFewerSoftDependenciesThenFewerRequiredRobo
   m.tasks.push_back(make_task(1, TaskKind::push, 2));           // two robots
   m.tasks.push_back(make_task(2, TaskKind::push, 1));           // one robot, no soft deps
   m.tasks.push_back(make_task(3, TaskKind::find, 1));           // not for this robot
-  auto auctioned = [&](std::vector<double> reach) {
-    Driver d(0, m, uniform_team(3), paper_params());
+  auto auctioned = [&](std::vector<double> reach, double soft_wait_cost) {
+    AgentParams p = paper_params();
+    p.soft_wait_cost = soft_wait_cost;
+    Driver d(0, m, uniform_team(3), p);
     d.set_reach(std::move(reach));
     d.step();
     return d.state().role_task;
   };
-  EXPECT_EQ(auctioned({1.0, 1.0, 1.0, -1.0}), 2);
-  EXPECT_EQ(auctioned({1.0, 1.0, -1.0, -1.0}), 1);  // fewer soft dependencies wins
-  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}), 0);   // cost comes first
+  // The paper's rule alone (no expected-wait term in the cost).
+  EXPECT_EQ(auctioned({1.0, 1.0, 1.0, -1.0}, 0.0), 2);
+  EXPECT_EQ(auctioned({1.0, 1.0, -1.0, -1.0}, 0.0), 1);  // fewer soft dependencies wins
+  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 0.0), 0);   // cost comes first
+  // cobuild's cost adds the expected wait for open soft dependencies, which outweighs 1 m here.
+  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0), 2);
 }
 
 TEST(ActionSelection, TasksWithOpenHardDependenciesOrMissingCapabilitiesAreNotConsidered) {
