@@ -103,6 +103,9 @@ void check_options(const RecordOptions& options) {
     fail("playback speed " + std::to_string(options.playback_speed) +
          ": expected simulated seconds per video second > 0 (or 0 for the default)");
   }
+  if (!options.codec.empty() && options.codec.size() != 4) {
+    fail("codec '" + options.codec + "': expected a four-character code such as avc1 or mp4v");
+  }
   if (!options.video_path.empty()) check_parent_exists("video", options.video_path);
   if (!options.timeline_path.empty()) check_parent_exists("timeline", options.timeline_path);
 }
@@ -138,9 +141,12 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
                              ? options_.playback_speed
                              : std::max(1.0, std::ceil(total_time / kMaxVideoSeconds));
     if (!options_.video_path.empty()) {
+      const std::vector<std::string> codecs = options_.codec.empty()
+                                                  ? std::vector<std::string>{"avc1", "mp4v"}
+                                                  : std::vector<std::string>{options_.codec};
       video_ = std::make_unique<render::VideoFile>(options_.video_path,
                                                    cv::Size(options_.width, options_.height),
-                                                   options_.frames_per_sim_second * speed);
+                                                   options_.frames_per_sim_second * speed, codecs);
     }
 
     // Before the first step nobody holds a role.

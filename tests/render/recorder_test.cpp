@@ -205,6 +205,24 @@ TEST_F(RecorderTest, VideoHasOneFramePerSampleTimeAtTheRequestedSize) {
   EXPECT_TRUE(fs::exists(dir / "run.timeline.png"));
 }
 
+TEST_F(RecorderTest, ForcedMpeg4CodecWritesTheSameFrameCount) {
+  const ScratchDir dir("mp4v");
+  RecordOptions options;
+  options.video_path = (dir / "run.mp4").string();
+  options.width = 320;
+  options.height = 200;
+  options.codec = "mp4v";
+  drive(options, false);
+  cv::VideoCapture capture(options.video_path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(capture.isOpened());
+  const int fourcc = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
+  EXPECT_EQ(fourcc, cv::VideoWriter::fourcc('m', 'p', '4', 'v'));
+  int frames = 0;
+  for (cv::Mat frame; capture.read(frame);)
+    ++frames;
+  EXPECT_EQ(frames, kSteps * 2 + 1);
+}
+
 TEST_F(RecorderTest, FramesComeFromSubstepSamplesOrInterpolateBetweenSteps) {
   const Scene scene = recorder_scene();
   const render::FrameLayout layout = render::frame_layout(scene.world, cv::Size(640, 360));
@@ -311,6 +329,9 @@ TEST_F(RecorderTest, BadOptionsFailWithAClearMessage) {
   options.playback_speed = -1.0;
   EXPECT_THROW(make_recorder(options), std::runtime_error);
   options.playback_speed = 0.0;
+  options.codec = "h264x";
+  EXPECT_THROW(make_recorder(options), std::runtime_error);
+  options.codec.clear();
   options.video_path = "/nonexistent_cobuild_dir/run.mp4";
   try {
     make_recorder(options);

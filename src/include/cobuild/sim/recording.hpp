@@ -19,6 +19,9 @@ struct RecordOptions {
   bool draw_camera = true;
   bool draw_messages = true;
   bool draw_coalitions = true;
+  // Empty: H.264 'avc1' where it opens, else 'mp4v'. A fourcc ("mp4v") forces that codec only;
+  // mp4v encodes several times faster than OpenCV's H.264 (which runs x264's medium preset).
+  std::string codec;
 };
 
 bool recording_requested(const RecordOptions& options);
