@@ -1,0 +1,222 @@
+// Mechanisms cobuild adds where the paper is silent or loses missions: blocking dependencies of
+// a waiting coalition, stale messages, lost blocks, concurrent auctions of different tasks,
+// understaffed coalitions, re-offers, second-hand beliefs and object estimates.
+#include <gtest/gtest.h>
+
+#include "harness.hpp"
+
+namespace cobuild::coord {
+namespace {
+
+using testing::Driver;
+using testing::make_task;
+using testing::msg;
+using testing::of_type;
+using testing::paper_params;
+using testing::uniform_team;
+
+AgentParams fixed_robust() {
+  AgentParams p;
+  p.robust.adaptive_timeouts = false;
+  return p;
+}
+
+Message offer(RobotId auctioneer, TaskId task, std::vector<RobotId> coalition) {
+  Message m = msg(MessageType::offer, auctioneer, task);
+  m.leader = coalition.front();
+  m.members = std::move(coalition);
+  return m;
+}
+
+Message execution(RobotId sender, TaskId task, RobotId leader, double cost, int step) {
+  Message m = msg(MessageType::execution, sender, task);
+  m.leader = leader;
+  m.cost = cost;
+  m.step = step;
+  return m;
+}
+
+TEST(SoftDependencies, LeaderReleasesAMemberForAFreeTaskItsCoalitionWaitsOn) {
+  // Task 0 (two robots) cannot complete before task 1, which nobody executes.
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2, {}, {1}));
+  m.tasks.push_back(make_task(1, TaskKind::push, 1));
+  for (const AgentParams& p : {paper_params(), fixed_robust()}) {
+    Driver d(0, m, uniform_team(3), p);
+    d.set_reach({1.0, -1.0});  // the leader itself cannot do task 1, member 1 can
+    d.step({offer(2, 0, {0, 1})});
+    ASSERT_EQ(d.state().role, Role::leader);
+    const auto releases = of_type(d.step().outbox, MessageType::release);
+    ASSERT_EQ(releases.size(), 1u);
+    EXPECT_EQ(releases[0].receiver, 1);
+    EXPECT_EQ(d.state().role, Role::leader);
+  }
+}
+
+TEST(CoalitionMaintenance, MessagesSentBeforeAReleaseDoNotReAddTheReleasedMember) {
+  Driver d(
+      0,
+      [] {
+        Mission m;
+        m.tasks.push_back(make_task(0, TaskKind::push, 2));
+        return m;
+      }(),
+      uniform_team(4), fixed_robust());
+  d.step({offer(3, 0, {0, 1})});
+  d.step({execution(1, 0, 0, 50.0, 0)});
+  Message join = msg(MessageType::join_request, 2, 0, 0);
+  join.cost = 8.0;
+  const int release_step = d.now();
+  ASSERT_EQ(of_type(d.step({join}).outbox, MessageType::release).size(), 1u);
+  // Robot 1's update of the release step crosses the release: it is stale.
+  d.step({execution(1, 0, 0, 50.0, release_step)});
+  EXPECT_EQ(d.state().coalition, (std::vector<RobotId>{0, 2}));
+}
+
+TEST(LostBlock, StuckPushDistrustsItsObjectEstimateAndAsksTheFinders) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::find, 1));
+  m.tasks.push_back(make_task(1, TaskKind::push, 1, {0}));
+  m.tasks[1].object = 0;
+  Driver d(0, m, uniform_team(2), fixed_robust());
+  Message done = msg(MessageType::completed, 1, 0);
+  done.has_object = true;
+  done.object = {4.0, 2.0};
+  done.object_step = 0;
+  d.set_reach({-1.0, 3.0});
+  d.step({done, offer(1, 1, {0})});
+  ASSERT_EQ(d.state().role, Role::leader);
+  BodyReport body = testing::idle_body({-1.0, 3.0});
+  body.task = 1;
+  body.task_state = BodyTaskState::stuck;
+  d.set_body(body);
+  const StepOutput out = d.step();
+  EXPECT_EQ(of_type(out.outbox, MessageType::coalition_cancel).size(), 1u);
+  EXPECT_EQ(of_type(out.outbox, MessageType::query, 0).size(), 1u);
+  EXPECT_EQ(d.state().objects[0].step, -1);
+  // Any other robot's estimate now replaces the distrusted one.
+  Message reply = msg(MessageType::status_reply, 1, 0, 0);
+  reply.status = TaskStatus::completed;
+  reply.has_object = true;
+  reply.object = {3.0, 2.5};
+  reply.object_step = 0;
+  d.step({reply});
+  EXPECT_DOUBLE_EQ(d.state().objects[0].position.x, 3.0);
+}
+
+TEST(ObjectEstimates, TheMostRecentlySensedEstimateWins) {
+  Driver d(
+      1,
+      [] {
+        Mission m;
+        m.tasks.push_back(make_task(0, TaskKind::push, 1));
+        return m;
+      }(),
+      uniform_team(3), paper_params());
+  d.set_reach({-1.0});
+  Message newer = execution(0, 0, 0, 1.0, 0);
+  newer.has_object = true;
+  newer.object = {5.0, 5.0};
+  newer.object_step = 8;
+  Message older = execution(2, 0, 2, 1.0, 0);
+  older.has_object = true;
+  older.object = {9.0, 9.0};
+  older.object_step = 3;
+  d.step({newer, older});
+  EXPECT_DOUBLE_EQ(d.state().objects[0].position.x, 5.0);
+  EXPECT_EQ(d.state().objects[0].step, 8);
+}
+
+TEST(Robust, AuctioneerOfAMultiRobotTaskYieldsToAWinningAuctionOfAnotherTask) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2));
+  m.tasks.push_back(make_task(1, TaskKind::push, 2));
+  auto run = [&](AgentParams p) {
+    Driver d(2, m, uniform_team(3), p);
+    d.set_reach({1.0, 5.0});
+    d.step({msg(MessageType::query, 0, 0), msg(MessageType::query, 1, 0)});  // 3 robot models
+    EXPECT_EQ(d.state().role_task, 0);
+    Message other = msg(MessageType::auction, 1, 1);
+    other.robot_models = 3;
+    other.deadline_step = 5;
+    return d.step({other});
+  };
+  const StepOutput robust = run(fixed_robust());
+  EXPECT_EQ(of_type(robust.outbox, MessageType::auction_cancel, 0).size(), 1u);
+  EXPECT_EQ(of_type(robust.outbox, MessageType::bid, 1).size(), 1u);
+  const StepOutput paper = run(paper_params());
+  EXPECT_TRUE(of_type(paper.outbox, MessageType::auction_cancel).empty());
+}
+
+TEST(Robust, UnderstaffedCoalitionMergesIntoOneLedByASmallerId) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2));
+  m.tasks.push_back(make_task(1, TaskKind::push, 2));
+  Driver d(3, m, uniform_team(4), fixed_robust());
+  d.set_reach({1.0, 2.0});
+  d.step({offer(2, 0, {3})});
+  ASSERT_EQ(d.state().role, Role::leader);
+  Message open = msg(MessageType::max_cost, 1, 1);
+  open.leader = 1;
+  open.cost = 1e9;  // open slots
+  open.members = {1};
+  const StepOutput out = d.step({open});
+  EXPECT_EQ(of_type(out.outbox, MessageType::coalition_cancel, 0).size(), 1u);
+  const auto joins = of_type(out.outbox, MessageType::join_request, 1);
+  ASSERT_EQ(joins.size(), 1u);
+  EXPECT_EQ(joins[0].receiver, 1);
+}
+
+TEST(Robust, AnOfferNeverAnsweredGoesToTheNextBidders) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::find, 1));
+  AgentParams p = fixed_robust();
+  Driver d(0, m, uniform_team(3), p);
+  d.set_reach({20.0});
+  d.step();
+  Message bid1 = msg(MessageType::bid, 1, 0, 0);
+  bid1.auction_id = d.state().auction.auction_id;
+  bid1.cost = 2.0;
+  Message bid2 = bid1;
+  bid2.sender = 2;
+  bid2.cost = 3.0;
+  d.step({bid1, bid2});
+  const auto first = of_type(d.step().outbox, MessageType::offer);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].leader, 1);
+  RobotId next_leader = kNone;
+  for (int i = 0; i < 3 * p.robust.offer_timeout && next_leader == kNone; ++i) {
+    for (const Message& o : of_type(d.step().outbox, MessageType::offer)) {
+      if (o.leader != 1) next_leader = o.leader;
+    }
+  }
+  EXPECT_EQ(next_leader, 2);
+}
+
+TEST(WorldKnowledge, SecondHandExecutionBeliefsAgeFromTheirEvidence) {
+  const AgentParams p = paper_params();
+  Driver d(
+      0,
+      [] {
+        Mission m;
+        m.tasks.push_back(make_task(0, TaskKind::find, 1));
+        return m;
+      }(),
+      uniform_team(3), p);
+  d.set_reach({-1.0});  // only listens
+  for (int i = 0; i < 6; ++i)
+    d.step();
+  Message warning = msg(MessageType::warning, 1, 0, 0);
+  warning.status = TaskStatus::under_execution;
+  warning.leader = 2;
+  warning.evidence_step = 1;  // robot 1 last heard robot 2 execute it at step 1
+  d.step({warning});
+  EXPECT_EQ(d.state().tasks[0].status, TaskStatus::under_execution);
+  EXPECT_EQ(d.state().tasks[0].since_step, 1);
+  while (d.now() <= 1 + p.execution_timeout)
+    d.step();
+  EXPECT_EQ(d.state().tasks[0].status, TaskStatus::free);  // gossip did not keep it alive
+}
+
+}  // namespace
+}  // namespace cobuild::coord
