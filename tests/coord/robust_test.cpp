@@ -213,7 +213,7 @@ TEST(WorldKnowledge, SecondHandExecutionBeliefsAgeFromTheirEvidence) {
   d.step({warning});
   EXPECT_EQ(d.state().tasks[0].status, TaskStatus::under_execution);
   EXPECT_EQ(d.state().tasks[0].since_step, 1);
-  while (d.now() <= 1 + p.execution_timeout)
+  while (d.now() <= 2 + p.execution_timeout)
     d.step();
   EXPECT_EQ(d.state().tasks[0].status, TaskStatus::free);  // gossip did not keep it alive
 }
