@@ -11,7 +11,7 @@ using coord::BodyTaskState;
 
 // Behaviour tuning (shared by every robot kind; speeds are fractions of the kind's top speed).
 constexpr double kTravelSpeed = 0.9;       // of max_wheel_speed
-constexpr double kPushSpeed = 0.7;         // of max_wheel_speed
+constexpr double kPushSpeed = 0.8;         // of max_wheel_speed
 constexpr double kHeadingGain = 3.0;       // 1/s, yaw rate per radian of heading error
 constexpr double kWaypointReach = 0.3;     // m
 constexpr double kAvoidRange = 0.55;       // m, sonar echo closer than this bends the path
@@ -28,11 +28,13 @@ constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoe
 constexpr double kArrived = 0.08;         // m from the slot: stop pushing
 constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
 constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
-constexpr double kTurnShift = 0.6;        // m of formation shift per radian the block must turn
-constexpr double kCarrot = 0.8;           // m, how far ahead on its route a block is steered to
-constexpr double kLaneSlip = 0.3;         // m off its lane before a pusher re-approaches
-constexpr double kSiteKeepOut = 1.0;      // m around the site that idle robots leave
-constexpr double kSpinRate = 1.5;         // rad/s, looking around on the spot
+constexpr double kContactLead = 1.5;  // m, aim this far ahead while pressing: gentle lane keeping
+constexpr double kPushCone = 0.2;     // rad off the face normal a pusher may push (friction 0.3)
+constexpr double kTurnShift = 0.6;    // m of formation shift per radian the block must turn
+constexpr double kCarrot = 0.8;       // m, how far ahead on its route a block is steered to
+constexpr double kLaneSlip = 0.3;     // m off its lane before a pusher re-approaches
+constexpr double kSiteKeepOut = 1.0;  // m around the site that idle robots leave
+constexpr double kSpinRate = 1.5;     // rad/s, looking around on the spot
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -253,6 +255,24 @@ DriveCommand step_find(BehaviourContext& ctx, RobotRuntime& robot, const coord::
 
 // ---- push -------------------------------------------------------------------------------------
 
+// The block's route from where it is now, around the other blocks the robots can see.
+void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan) {
+  const ObjectSpec& object = ctx.model.objects[task.object];
+  std::vector<Rect> others;
+  for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
+    if (static_cast<int>(b) == plan.block) continue;
+    others.push_back(Rect{block_position(ctx, static_cast<int>(b)),
+                          block_spec(ctx, static_cast<int>(b)).half_extent});
+  }
+  const BlockKindSpec& spec = block_spec(ctx, plan.block);
+  plan.route =
+      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
+                       block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position,
+                       others, std::max(spec.half_extent.x, spec.half_extent.y) + 0.6);
+  plan.segment = 0;
+  plan.face = -1;
+}
+
 // Picks the physical block the task moves: of the object's kind, not built into the site, not
 // moved by another task, nearest to where the object is believed to be.
 void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
@@ -281,9 +301,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     }
   }
   if (plan.block < 0) return;
-  plan.route =
-      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
-                       block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position);
+  replan_route(ctx, task, plan);
 }
 
 constexpr double kNoTouch = 1e9;
@@ -326,7 +344,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   // Soft dependencies are physical: while an earlier slot is empty the way in is not free, so the
   // block waits where it is (parked near the mouth it would stand in the earlier blocks' way).
   g.wait_for_deps = !deps_filled;
-  Vec2 carrot = route_carrot(plan.route.points, g.block, kCarrot);
+  Vec2 carrot = segment_carrot(plan.route.points, plan.segment, g.block, kCarrot);
   if (dist(g.block, slot) < 1.0) carrot = slot;
   double dx = carrot.x - g.block.x;
   double dy = carrot.y - g.block.y;
@@ -374,6 +392,11 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   const double back = depths[face] + robot.kind->radius + 0.02;
   g.contact = Vec2{g.block.x + out.x * back + normal.x * offset,
                    g.block.y + out.y * back + normal.y * offset};
+  // Within the contact's friction cone the pushers may push at an angle to the face: the block
+  // then moves that way too, which corrects a lateral drift without turning the block first.
+  const double slant = std::clamp(turn, -kPushCone, kPushCone);
+  const double drive = std::atan2(g.direction.y, g.direction.x) + slant;
+  g.direction = Vec2{std::cos(drive), std::sin(drive)};
   g.ready = Vec2{g.contact.x - g.direction.x * kReadyGap, g.contact.y - g.direction.y * kReadyGap};
   return g;
 }
@@ -433,9 +456,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   };
   // Blocks moving near the slot: the route may have drifted; replan when far from it.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0) {
-    plan.route = plan_block_route(
-        ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)], ctx.model.site,
-        g.block, ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
+    replan_route(ctx, task, plan);
   }
 
   switch (robot.phase) {
@@ -527,7 +548,8 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.progress_block = g.block;
       }
       // Aim a little ahead of the contact point so lateral drift from the lane is corrected.
-      const Vec2 aim{g.contact.x + g.direction.x * 0.6, g.contact.y + g.direction.y * 0.6};
+      const double lead = robot.in_contact ? kContactLead : 0.6;  // m
+      const Vec2 aim{g.contact.x + g.direction.x * lead, g.contact.y + g.direction.y * lead};
       // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
       const double gap =
           sweep_to_block(*ctx.physics.blocks[plan.block], p, g.direction, robot.kind->radius);

@@ -35,6 +35,7 @@ enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, settle
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
+  int segment = 0;          // leg of the route the block is on
   int face = -1;            // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
   double regrip_at = -1.0;  // s, last time a pusher left its lane: everyone re-grips
 };

@@ -229,8 +229,12 @@ class Box2dBackend final : public WorldBackend {
     }
   }
 
+  // The slot a block is built into: one meant for its kind (a block resting in another kind's
+  // slot is in the way, not built).
   int in_any_slot(int block) const {
-    for (std::size_t s = 0; s < model_.site.slots.size(); ++s) {
+    for (const ObjectSpec& object : model_.objects) {
+      if (object.kind != model_.objects[block].kind) continue;
+      const std::size_t s = static_cast<std::size_t>(object.slot);
       if (resting_in_slot(*physics_.blocks[block], model_.site.slots[s], model_.site.tolerance)) {
         return static_cast<int>(s);
       }

@@ -37,11 +37,10 @@ struct PhysicsWorld {
 
 // Rolling resistance of a robot's wheels: a small Coulomb-like drag through its friction joint.
 inline constexpr double kRollingResistance = 0.02;  // coefficient (force / weight)
-// Surface friction of touching bodies; Box2D mixes two as the geometric mean, so a rubber
-// bumper on a block is about 0.6 (pushers can steer a block within that friction cone), a
-// block on a wall or another block about 0.4.
-inline constexpr double kBumperFriction = 0.8;
-inline constexpr double kSurfaceFriction = 0.45;
+// Surface friction of touching bodies (Box2D mixes two as the geometric mean). Kept low: a pusher
+// must slide along a block's face to shift its grip without dragging the block sideways.
+inline constexpr double kBumperFriction = 0.3;
+inline constexpr double kSurfaceFriction = 0.3;
 
 // Start positions of the blocks: uniform inside each object's region, drawn from
 // derive_seed(seed, Stream::world), rejecting overlaps with earlier blocks, robots and obstacles.

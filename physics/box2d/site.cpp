@@ -41,7 +41,28 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
   return best_axis;
 }
 
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot) {
+namespace {
+// A straight leg is clear of walls and obstacles (the block map) and of the other blocks.
+bool leg_clear(const GridMap& map, const std::vector<Rect>& others, double radius, Vec2 a, Vec2 b) {
+  if (!map.line_free(a, b)) return false;
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    for (const Rect& r : others) {
+      if (std::abs(p.x - r.center.x) < r.half_extent.x + radius &&
+          std::abs(p.y - r.center.y) < r.half_extent.y + radius) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+}  // namespace
+
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
+                            const std::vector<Rect>& others, double radius) {
   BlockRoute route;
   const Vec2 axis = slot_entry_direction(map, site, slot);
   const double out =
@@ -50,18 +71,56 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
       kEntryRunUp;
   // Straight in along the entry lane: the pushers stay behind the block all the way.
   const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
-  const bool in_lane = std::abs((from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x) < 0.1 &&
-                       (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y <= out;
-  if (in_lane) {
-    route.points = {from, slot};
-  } else {
-    const auto path = map.plan(from, lane_start);
-    if (!path) return route;
-    route.points = *path;
-    route.points.push_back(slot);
-  }
+  const double across = (from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x;
+  const double along = (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y;
   route.valid = true;
+  if (std::abs(across) < 0.1 && along >= 0.0) {
+    route.points = {from, slot};
+    return route;
+  }
+  // Axis-aligned legs keep a square-on push (a pushed box goes where its face points): first
+  // line up with the lane and go straight in (one corner), else go along first (two corners).
+  const Vec2 line_up{from.x - across * axis.y, from.y + across * axis.x};
+  if (along > 0.0 && leg_clear(map, others, radius, from, line_up) &&
+      leg_clear(map, others, radius, line_up, slot)) {
+    route.points = {from, line_up, slot};
+    return route;
+  }
+  const Vec2 go_along{lane_start.x + across * axis.y, lane_start.y - across * axis.x};
+  if (leg_clear(map, others, radius, from, go_along) &&
+      leg_clear(map, others, radius, go_along, lane_start) &&
+      leg_clear(map, others, radius, lane_start, slot)) {
+    route.points = {from, go_along, lane_start, slot};
+    return route;
+  }
+  const auto path = map.plan(from, lane_start);
+  if (!path) {
+    route.valid = false;
+    return route;
+  }
+  route.points = *path;
+  route.points.push_back(slot);
   return route;
+}
+
+Vec2 segment_carrot(const std::vector<Vec2>& route, int& segment, Vec2 p, double lookahead) {
+  if (route.size() < 2) return route.empty() ? p : route.back();
+  const int last = static_cast<int>(route.size()) - 2;
+  segment = std::clamp(segment, 0, last);
+  while (true) {
+    const Vec2 a = route[segment];
+    const Vec2 b = route[segment + 1];
+    const double length = std::max(1e-9, std::hypot(b.x - a.x, b.y - a.y));
+    const Vec2 u{(b.x - a.x) / length, (b.y - a.y) / length};
+    const double at = (p.x - a.x) * u.x + (p.y - a.y) * u.y;
+    // At a corner: the block goes on along the next leg (the pushers re-grip for it).
+    if (segment < last && at > length - kCornerReach) {
+      ++segment;
+      continue;
+    }
+    const double ahead = std::min(length, std::max(0.0, at) + lookahead);
+    return Vec2{a.x + u.x * ahead, a.y + u.y * ahead};
+  }
 }
 
 Vec2 route_carrot(const std::vector<Vec2>& route, Vec2 p, double lookahead) {

@@ -29,9 +29,17 @@ struct BlockRoute {
 inline constexpr double kEntryRunUp = 2.5;  // m
 Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
 
-// The route of a block from `from` into `slot` through the free space of `map`: a path to the
-// start of the slot's entry lane, then straight in.
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot);
+// The route of a block from `from` into `slot`: axis-aligned legs clear of walls, obstacles and
+// the `others` blocks (grown by `radius`), ending straight along the slot's entry lane; an A*
+// path to the lane when no such legs are clear.
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
+                            const std::vector<Rect>& others, double radius);
+
+// Within this of a corner the block counts as having reached it.
+inline constexpr double kCornerReach = 0.1;  // m
+// Point `lookahead` past the projection of `p` on leg `segment` of the route, not beyond the
+// leg's end; `segment` advances at corners.
+Vec2 segment_carrot(const std::vector<Vec2>& route, int& segment, Vec2 p, double lookahead);
 
 // Point on the polyline `lookahead` metres past the projection of `p` onto it.
 Vec2 route_carrot(const std::vector<Vec2>& route, Vec2 p, double lookahead);
