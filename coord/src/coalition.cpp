@@ -120,7 +120,7 @@ void Agent::leader_duties() {
   for (std::size_t i = st_.members.size(); i-- > 0;) {
     if (step_ - st_.members[i].last_update_step <= to_.member_timeout) continue;
     const bool enough_without = static_cast<int>(st_.members.size()) >= required;
-    if (robust(true) || enough_without) release_member(i);
+    if (robust(ro().release_failed_always) || enough_without) release_member(i);
   }
   // Surplus: release the member with the maximum cost (the leader itself stays).
   while (static_cast<int>(st_.members.size()) + 1 > required) {
@@ -149,7 +149,8 @@ void Agent::leader_duties() {
   const bool all_updated =
       !st_.members.empty() &&
       std::all_of(st_.members.begin(), st_.members.end(), [&](const CoalitionMember& c) {
-        return robust(true) ? step_ - c.last_update_step < to_.sync_window : c.updated_since_sync;
+        return robust(ro().sync_window > 0) ? step_ - c.last_update_step < to_.sync_window
+                                            : c.updated_since_sync;
       });
   const double advertised =
       robust(ro().open_slots) && size < required ? kOpenSlotCost : coalition_max_cost();
@@ -306,7 +307,8 @@ void Agent::leave_coalition(bool tell_leader) {
   const TaskId id = st_.role_task;
   if (tell_leader && st_.leader != kNone) {
     // Robust: broadcast, so robots that also lost the leader drop the execution from their models.
-    Message leave = make(MessageType::leave, id, robust(true) ? kBroadcast : st_.leader);
+    Message leave =
+        make(MessageType::leave, id, robust(ro().broadcast_leave) ? kBroadcast : st_.leader);
     leave.leader = st_.leader;
     send(std::move(leave));
   }
@@ -367,7 +369,9 @@ void Agent::on_coalition_message(const Message& m) {
       // Parallel execution: the message names another leader for our task. Robust: only the
       // other leader's own messages count, a straggler of a dissolved coalition does not.
       if (m.leader != kNone && m.leader != st_.leader) {
-        if (!robust(true) || sender == m.leader) resolve_parallel_execution(m.leader);
+        if (!robust(ro().yield_parallel) || sender == m.leader) {
+          resolve_parallel_execution(m.leader);
+        }
         return;
       }
       if (st_.role == Role::leader && m.type == MessageType::execution) {
@@ -420,7 +424,7 @@ void Agent::on_coalition_message(const Message& m) {
         Message reply = make(MessageType::leader_reply, id, sender);
         reply.leader = self();
         send(std::move(reply));
-      } else if (robust(true) && !mine && m.leader == self()) {
+      } else if (robust(ro().deny_stale_leader_queries) && !mine && m.leader == self()) {
         send(make(MessageType::coalition_cancel, id, sender));  // "no": stop waiting for me
       }
       return;

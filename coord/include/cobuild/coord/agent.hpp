@@ -38,10 +38,21 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - leader_alive_resets_countdown: any message from the leader (sync, max cost, reply) keeps a
 //   member in the coalition; pushing still needs a recent sync (paper: only a sync resets it).
 // - yield_parallel: of two coalitions executing one task the one whose leader has the smaller id
-//   goes on and the other yields (paper: both cancel and the task is re-auctioned).
+//   goes on and the other yields, and only the other leader's own messages count as evidence
+//   (paper: any executor's message; both cancel and the task is re-auctioned).
 // - open_slots: an understaffed coalition advertises an unbounded max cost, so any capable idle
 //   robot may join it (paper: only robots cheaper than the current max cost).
 // - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
+// - repeat_offers also re-offers: an offered leader never heard within the offer timeout has
+//   declined or is gone, and the auctioneer re-ranks the remaining bids (paper: one offer).
+// - release_failed_always: a failed member is released even when too few members remain, so its
+//   slot reopens (paper: only "if there is enough number of members").
+// - broadcast_leave: a member leaving a silent leader tells everybody, so robots that also lost
+//   that leader free the task at once (paper: the leave goes to the leader only).
+// - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
+//   cancel, so the member stops waiting (paper: no answer).
+// - sync_window <= 0 restores the paper's "every member updated since the last sync" rule;
+//   auction_extensions = 0 and completed_repeats = 1 restore the paper's single tries.
 // - yield_concurrent_auctions: an auctioneer of a multi-robot task that hears a winning (more
 //   robot models, then smaller id) auction of another task it can bid on gives its own up, so two
 //   auctions do not split the same scarce robots between them (paper: only auctions of one task
@@ -61,13 +72,16 @@ struct RobustOptions {
   bool sync_as_offer = true;
   int completed_repeats = 4;  // steps a completion is broadcast
   bool answer_queries_with_completions = true;
-  int sync_window = 1;  // steps; 1 = heard this step; adaptive timeouts may widen it
+  int sync_window = 1;  // steps; 1 = heard this step, <= 0 the paper rule; adaptive may widen it
   bool leader_alive_resets_countdown = true;
   bool yield_parallel = true;
   bool open_slots = true;
   bool busy_no_bid = true;
   bool yield_concurrent_auctions = true;
   bool merge_understaffed = true;
+  bool release_failed_always = true;
+  bool broadcast_leave = true;
+  bool deny_stale_leader_queries = true;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 };
 
