@@ -268,7 +268,8 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   plan.route =
       plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
                        block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position,
-                       others, std::max(spec.half_extent.x, spec.half_extent.y) + 0.6);
+                       others, std::max(spec.half_extent.x, spec.half_extent.y) + 0.6,
+                       ctx.robot_maps[0], spec.half_extent, ctx.model.robot_kinds[0].radius);
   plan.segment = 0;
   plan.face = -1;
 }

@@ -62,7 +62,20 @@ bool leg_clear(const GridMap& map, const std::vector<Rect>& others, double radiu
 }  // namespace
 
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
-                            const std::vector<Rect>& others, double radius) {
+                            const std::vector<Rect>& others, double radius,
+                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius) {
+  // A leg can only be pushed if a pusher fits behind the block where the leg starts.
+  const auto pusher_fits = [&](Vec2 a, Vec2 b) {
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    if (length < 1e-6) return true;
+    const Vec2 u{(b.x - a.x) / length, (b.y - a.y) / length};
+    const double depth = std::abs(u.x) * half_extent.x + std::abs(u.y) * half_extent.y;
+    const double back = depth + pusher_radius + 0.05;
+    return pusher_map.free_at(Vec2{a.x - u.x * back, a.y - u.y * back});
+  };
+  const auto clear = [&](Vec2 a, Vec2 b) {
+    return leg_clear(map, others, radius, a, b) && pusher_fits(a, b);
+  };
   BlockRoute route;
   const Vec2 axis = slot_entry_direction(map, site, slot);
   const double out =
@@ -78,21 +91,45 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     route.points = {from, slot};
     return route;
   }
-  // Axis-aligned legs keep a square-on push (a pushed box goes where its face points): first
-  // line up with the lane and go straight in (one corner), else go along first (two corners).
-  const Vec2 line_up{from.x - across * axis.y, from.y + across * axis.x};
-  if (along > 0.0 && leg_clear(map, others, radius, from, line_up) &&
-      leg_clear(map, others, radius, line_up, slot)) {
-    route.points = {from, line_up, slot};
-    return route;
+  // Axis-aligned legs keep a square-on push (a pushed box goes where its face points). The
+  // candidates: line up with the lane and go straight in; or an across/along/across "Z" through
+  // a line parallel to the lane; shortest clear one wins, each corner costing a re-grip.
+  const Vec2 normal{-axis.y, axis.x};        // across the lane
+  const auto at = [&](double a, double c) {  // along the lane from the slot, across from it
+    return Vec2{slot.x + axis.x * a + normal.x * c, slot.y + axis.y * a + normal.y * c};
+  };
+  const double from_across = (from.x - slot.x) * normal.x + (from.y - slot.y) * normal.y;
+  std::vector<std::vector<Vec2>> candidates;
+  if (along > out * 0.5) candidates.push_back({from, at(along, 0.0), slot});
+  for (double a : {along, along - 1.5, along + 1.5, out, out + 1.5, out + 3.0}) {
+    if (a < out) continue;
+    candidates.push_back({from, at(a, from_across), at(a, 0.0), slot});
   }
-  const Vec2 go_along{lane_start.x + across * axis.y, lane_start.y - across * axis.x};
-  if (leg_clear(map, others, radius, from, go_along) &&
-      leg_clear(map, others, radius, go_along, lane_start) &&
-      leg_clear(map, others, radius, lane_start, slot)) {
-    route.points = {from, go_along, lane_start, slot};
-    return route;
+  for (double c : {from_across - 2.0, from_across + 2.0, from_across - 4.0, from_across + 4.0}) {
+    candidates.push_back({from, at(along, c), at(out, c), at(out, 0.0), slot});
   }
+  constexpr double kCornerCost = 3.0;  // m-equivalent of one re-grip
+  double best = 1e18;
+  for (std::vector<Vec2>& legs : candidates) {
+    // Drop zero-length legs (the block may already be on a line).
+    std::vector<Vec2> points{legs.front()};
+    for (std::size_t i = 1; i < legs.size(); ++i) {
+      if (std::hypot(legs[i].x - points.back().x, legs[i].y - points.back().y) > 0.05) {
+        points.push_back(legs[i]);
+      }
+    }
+    bool ok = points.size() >= 2;
+    for (std::size_t i = 0; ok && i + 1 < points.size(); ++i)
+      ok = clear(points[i], points[i + 1]);
+    if (!ok) continue;
+    const double cost =
+        polyline_length(points) + kCornerCost * static_cast<double>(points.size() - 2);
+    if (cost < best) {
+      best = cost;
+      route.points = points;
+    }
+  }
+  if (best < 1e17) return route;
   const auto path = map.plan(from, lane_start);
   if (!path) {
     route.valid = false;
