@@ -85,6 +85,18 @@ struct RobustOptions {
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 };
 
+// Choices where the paper is silent, in both variants (see the .cpp files for details):
+// - cost (cost.hpp): energy (reach + work) + task exchange cost + busy cost while locked in
+//   another coalition + expected wait per open soft dependency;
+// - a failed auction or cancelled coalition waits 0..auction_retry_jitter steps before the robot
+//   auctions again (symmetry breaking);
+// - a coalition leader releases a member for a free task its coalition waits on (transitively
+//   over soft and hard dependencies), reading "the robot considers the soft dependencies of the
+//   current task"; if only the leader can do it, the coalition is cancelled;
+// - second-hand execution beliefs (warnings, status replies) age from their evidence step;
+// - object estimates travel with task messages, the most recently sensed wins; a stuck push
+//   distrusts its estimate and asks the finders;
+// - a leader ignores accepts and updates sent before it released their sender.
 // Timeouts are in steps (one step = one coordination period). The paper leaves their values open;
 // these are cobuild's choices, each a scene parameter.
 struct AgentParams {
