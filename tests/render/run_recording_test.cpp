@@ -1,7 +1,10 @@
 // Recording real runs: it never changes the run (same trace hash with and without the recorder),
-// on both backends, and the frames come at the requested simulated rate. DISPLAY unset.
+// on both backends; frames come at the requested simulated rate and are byte-identical when the
+// same run is recorded twice. DISPLAY unset.
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -35,6 +38,11 @@ class ScratchDir {
  private:
   fs::path path_;
 };
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 class RunRecordingTest : public ::testing::TestWithParam<BackendKind> {
  protected:
@@ -81,6 +89,18 @@ TEST_P(RunRecordingTest, RecordingDoesNotChangeTheTraceHash) {
   EXPECT_TRUE(fs::exists(render::frame_png_path(options.frames_dir, expected_frames - 1)));
   EXPECT_FALSE(fs::exists(render::frame_png_path(options.frames_dir, expected_frames)));
   EXPECT_TRUE(fs::exists(dir / "run.timeline.png"));
+
+  // The same run recorded again gives the same PNG bytes, frame for frame.
+  RecordOptions again = options;
+  again.video_path.clear();
+  again.frames_dir = (dir / "frames_again").string();
+  const auto second = make_recorder(again);
+  EXPECT_EQ(run_mission(scene, config, second.get()).trace_hash, plain.trace_hash);
+  for (int i = 0; i < expected_frames; ++i) {
+    ASSERT_EQ(bytes_of(render::frame_png_path(options.frames_dir, i)),
+              bytes_of(render::frame_png_path(again.frames_dir, i)))
+        << "frame " << i;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RunRecordingTest,
