@@ -43,6 +43,7 @@ const AgentField kAgentFields[] = {
     {"reach_weight", &AgentParams::reach_weight, Bounds::non_negative()},
     {"work_weight", &AgentParams::work_weight, Bounds::non_negative()},
     {"busy_cost", &AgentParams::busy_cost, Bounds::non_negative()},
+    {"soft_wait_cost", &AgentParams::soft_wait_cost, Bounds::non_negative()},
     {"auction_retry_jitter", &AgentParams::auction_retry_jitter, kStepsOrNone},
 };
 
@@ -63,6 +64,11 @@ const RobustField kRobustFields[] = {
     {"yield_parallel", &RobustOptions::yield_parallel},
     {"open_slots", &RobustOptions::open_slots},
     {"busy_no_bid", &RobustOptions::busy_no_bid},
+    {"yield_concurrent_auctions", &RobustOptions::yield_concurrent_auctions},
+    {"merge_understaffed", &RobustOptions::merge_understaffed},
+    {"release_failed_always", &RobustOptions::release_failed_always},
+    {"broadcast_leave", &RobustOptions::broadcast_leave},
+    {"deny_stale_leader_queries", &RobustOptions::deny_stale_leader_queries},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
 

@@ -29,6 +29,7 @@ query_period = 6
 reach_weight = 0.5
 work_weight = 2.5
 busy_cost = 7.5
+soft_wait_cost = 2.5
 auction_retry_jitter = 0
 )";
   const coord::AgentParams params = parse_scene(text, "agent.toml").agent;
@@ -48,6 +49,7 @@ auction_retry_jitter = 0
   EXPECT_EQ(params.reach_weight, 0.5);
   EXPECT_EQ(params.work_weight, 2.5);
   EXPECT_EQ(params.busy_cost, 7.5);
+  EXPECT_EQ(params.soft_wait_cost, 2.5);
   EXPECT_EQ(params.auction_retry_jitter, 0);
 }
 
@@ -70,6 +72,11 @@ leader_alive_resets_countdown = false
 yield_parallel = false
 open_slots = false
 busy_no_bid = false
+yield_concurrent_auctions = false
+merge_understaffed = false
+release_failed_always = false
+broadcast_leave = false
+deny_stale_leader_queries = false
 max_adaptive_steps = 40
 )";
   const coord::RobustOptions robust = parse_scene(text, "robust.toml").agent.robust;
@@ -89,6 +96,11 @@ max_adaptive_steps = 40
   EXPECT_FALSE(robust.yield_parallel);
   EXPECT_FALSE(robust.open_slots);
   EXPECT_FALSE(robust.busy_no_bid);
+  EXPECT_FALSE(robust.yield_concurrent_auctions);
+  EXPECT_FALSE(robust.merge_understaffed);
+  EXPECT_FALSE(robust.release_failed_always);
+  EXPECT_FALSE(robust.broadcast_leave);
+  EXPECT_FALSE(robust.deny_stale_leader_queries);
   EXPECT_EQ(robust.max_adaptive_steps, 40);
 }
 
