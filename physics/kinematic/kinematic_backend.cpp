@@ -12,8 +12,11 @@
 //   from the robot's own sensor stream (Stream::robot_sensors, robot id).
 // - Push pose: behind the block on the slot's far side, at block half size + robot radius,
 //   coalition ranks spread sideways by one robot diameter. A robot within sensor range of its
-//   block perceives the true position; one that reaches the believed pose without seeing the
-//   block reports `stuck`.
+//   block perceives the true position. One that reaches the believed pose without seeing the
+//   block searches locally, as a real robot would: an Archimedean spiral out from the believed
+//   position whose turns are spaced like the find sweep's lanes, for at most block_search_time
+//   of driving, reporting `searching`; only then does it report `stuck`. A new belief starts
+//   over.
 // - A block whose soft dependencies are not placed stops one block half size plus the site
 //   tolerance short of its slot.
 // - Estimates: find reach = distance to the search area's centre, work = half the coverage sweep
@@ -64,6 +67,12 @@ struct Body {
   Vec2 estimate;  // m
   // push progress
   bool at_block = false;
+  // local search for a block that was not where it was believed to be
+  bool block_search = false;       // spiralling around search_centre
+  bool block_search_over = false;  // spiral spent without seeing the block: stuck
+  Vec2 search_centre;              // m, the believed position that proved wrong
+  int search_waypoint = 0;
+  double search_travelled = 0.0;  // m
   coord::Rng sensors;
 };
 
@@ -227,6 +236,10 @@ class KinematicBackend final : public WorldBackend {
       throw std::invalid_argument(
           "kinematic backend: robot_speed, push_speed, step_duration and sensor_range must be > 0");
     }
+    if (!(world_.params.block_search_time >= 0.0) ||
+        !std::isfinite(world_.params.block_search_time)) {
+      throw std::invalid_argument("kinematic backend: block_search_time must be finite and >= 0");
+    }
   }
 
   // Boustrophedon lanes along x, spaced so every point of the area is within sensor range.
@@ -298,6 +311,7 @@ class KinematicBackend final : public WorldBackend {
     body.at_block = false;
     body.waypoint = 0;
     body.reversed = false;
+    end_block_search(body);
     body.state = task == coord::kNone ? BodyTaskState::idle : BodyTaskState::travelling;
     if (task == coord::kNone || mission_.tasks[task].kind != TaskKind::find) return;
     // Start the sweep at whichever end of it is nearer.
@@ -405,6 +419,11 @@ class KinematicBackend final : public WorldBackend {
       body.at_block = false;
       return;
     }
+    if (sees_block || distance(believed, body.search_centre) > kArrived) end_block_search(body);
+    if (body.block_search || body.block_search_over) {
+      search_for_block(body, block, budget);
+      return;
+    }
     const Vec2 pose = push_pose(body, task.object, believed);
     move_toward(body, pose, budget);
     const bool arrived = distance({body.pose.x, body.pose.y}, pose) <= kArrived;
@@ -413,16 +432,65 @@ class KinematicBackend final : public WorldBackend {
       body.state = BodyTaskState::travelling;
       return;
     }
-    const bool sees_now =
-        distance({body.pose.x, body.pose.y}, block.position) <= world_.params.sensor_range;
-    if (!sees_now) {
+    if (!sees_block && !sees(body, block)) {
+      // The block is not where it was believed to be.
       body.at_block = false;
-      body.state = BodyTaskState::stuck;  // the block is not where it was believed to be
+      body.block_search = true;
+      body.search_centre = believed;
+      search_for_block(body, block, 0.0);
       return;
     }
     if (!sees_block) return;  // it now sees the block; it goes to the true pose next sub-step
     body.at_block = true;
     if (body.state != BodyTaskState::pushing) body.state = BodyTaskState::ready;
+  }
+
+  bool sees(const Body& body, const Block& block) const {
+    return distance({body.pose.x, body.pose.y}, block.position) <= world_.params.sensor_range;
+  }
+
+  static void end_block_search(Body& body) {
+    body.block_search = false;
+    body.block_search_over = false;
+    body.search_centre = {std::nan(""), std::nan("")};  // no belief has proved wrong yet
+    body.search_waypoint = 0;
+    body.search_travelled = 0.0;
+  }
+
+  // The k-th corner of the search spiral: eight per turn, the radius growing by one lane spacing
+  // per turn, so every point near the centre comes within sensor range.
+  Vec2 spiral_point(Vec2 centre, int k) const {
+    const double spacing = 2.0 * kLaneOverlap * world_.params.sensor_range;
+    const double angle = 0.25 * std::acos(-1.0) * k;
+    const double radius = spacing * k / 8.0;
+    return {centre.x + radius * std::cos(angle), centre.y + radius * std::sin(angle)};
+  }
+
+  // Follows the spiral with `budget` of driving until the block is in sight or the search time
+  // is spent; then reports stuck and stays put.
+  void search_for_block(Body& body, const Block& block, double budget) {
+    const double limit = world_.params.block_search_time * world_.params.robot_speed;  // m
+    while (body.block_search && !sees(body, block)) {
+      if (body.search_travelled >= limit) {
+        body.block_search = false;
+        body.block_search_over = true;
+        break;
+      }
+      if (budget <= 0.0) break;
+      const Vec2 target = spiral_point(body.search_centre, body.search_waypoint);
+      const double leg = std::min(budget, limit - body.search_travelled);
+      const double left = move_toward(body, target, leg);
+      body.search_travelled += leg - left;
+      budget -= leg - left;
+      if (distance({body.pose.x, body.pose.y}, target) <= kArrived) ++body.search_waypoint;
+    }
+    body.at_block = false;
+    if (body.block_search && sees(body, block)) {
+      end_block_search(body);  // found: the next sub-step drives to the true push pose
+      body.state = BodyTaskState::travelling;
+      return;
+    }
+    body.state = body.block_search_over ? BodyTaskState::stuck : BodyTaskState::searching;
   }
 
   bool task_done(TaskId id) const {

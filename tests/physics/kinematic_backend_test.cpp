@@ -188,6 +188,78 @@ int push_until_done(WorldBackend& world, std::vector<Command>& commands, int tas
   return steps;
 }
 
+// Steps robot 0 on `commands` until its state is `state`; returns the step it was first seen.
+int first_step_in(WorldBackend& world, const std::vector<Command>& commands, BodyTaskState state,
+                  int from, int limit) {
+  for (int s = from; s < limit; ++s) {
+    world.act(commands, nullptr);
+    if (world.sense(0, s + 1).task_state == state) return s + 1;
+  }
+  return -1;
+}
+
+TEST(KinematicBackend, PushToAWrongBlockPositionSearchesLocallyAndFindsTheBlock) {
+  Fixture f;
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  const Vec2 wrong{a.x - 3.0, a.y};  // 3 m off: out of sight from the believed push pose
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, wrong}}, true);
+  const int searching = first_step_in(*world, commands, BodyTaskState::searching, 0, 100);
+  ASSERT_GT(searching, 0);
+  const Pose2 at = world->sense(0, searching).pose;
+  EXPECT_GT(dist({at.x, at.y}, a), f.world.params.sensor_range);
+  int used = searching;
+  for (; used < 400 && !world->tasks_done()[1]; ++used) {
+    world->act(commands, nullptr);
+    EXPECT_NE(world->sense(0, used + 1).task_state, BodyTaskState::stuck) << "step " << used;
+  }
+  EXPECT_TRUE(world->tasks_done()[1]);
+  EXPECT_LE(dist(block_position(*world, 0), {17.0, 12.0}), f.world.site.tolerance);
+}
+
+TEST(KinematicBackend, LocalBlockSearchIsBoundedThenStuckUntilANewBelief) {
+  Fixture f;
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, {a.x, a.y - 8.0}}}, true);  // far beyond the spiral
+  const int searching = first_step_in(*world, commands, BodyTaskState::searching, 0, 100);
+  ASSERT_GT(searching, 0);
+  const int stuck = first_step_in(*world, commands, BodyTaskState::stuck, searching, 200);
+  ASSERT_GT(stuck, 0);
+  const double search_steps = f.world.params.block_search_time / f.world.params.step_duration;
+  EXPECT_NEAR(stuck - searching, search_steps, 1.0);
+  const Pose2 gave_up = world->sense(0, stuck).pose;
+  for (int s = stuck; s < stuck + 20; ++s) {
+    world->act(commands, nullptr);
+    EXPECT_EQ(world->sense(0, s + 1).task_state, BodyTaskState::stuck);
+  }
+  EXPECT_EQ(world->sense(0, stuck + 20).pose.x, gave_up.x);  // stays put
+  EXPECT_EQ(world->sense(0, stuck + 20).pose.y, gave_up.y);
+  // Told the true position, it starts over and places the block.
+  commands[0] = task_command(1, {{0, a}}, true);
+  push_until_done(*world, commands, 1, 400);
+  EXPECT_TRUE(world->tasks_done()[1]);
+}
+
+TEST(KinematicBackend, ZeroBlockSearchTimeIsStuckOnArrival) {
+  Fixture f;
+  f.world.params.block_search_time = 0.0;
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, {a.x, a.y - 8.0}}}, true);
+  int stuck = -1;
+  for (int s = 0; s < 100 && stuck < 0; ++s) {
+    world->act(commands, nullptr);
+    const BodyTaskState state = world->sense(0, s + 1).task_state;
+    EXPECT_NE(state, BodyTaskState::searching);
+    if (state == BodyTaskState::stuck) stuck = s + 1;
+  }
+  EXPECT_GT(stuck, 0);
+}
+
 TEST(KinematicBackend, SingleRobotPushPlacesTheBlockInItsSlot) {
   Fixture f;
   auto world = f.make();

@@ -94,6 +94,9 @@ struct WorldParams {
   double robot_speed = 0.5;        // m/s
   double push_speed = 0.25;        // m/s, a block pushed by its full coalition
   double sensor_range = 1.5;       // m, find: object revealed within this range while searching
+  // A push that reaches a wrong believed block position spirals around it for this long
+  // before reporting stuck; 0: stuck at once.
+  double block_search_time = 20.0;  // s
 };
 
 struct WorldModel {
