@@ -108,6 +108,22 @@ TEST(Auction, EveryValidReceiverBidsAndTheAuctioneerBidsToo) {
   EXPECT_EQ(auctioneer.state().auction.bids[0].bidder, 0);
 }
 
+TEST(Roles, ABidderBidsForManyTasksAtOnce) {
+  Mission m = single(TaskKind::find, 1);
+  m.tasks.push_back(make_task(1, TaskKind::find, 1));
+  Driver bidder(2, m, uniform_team(4), paper_params());
+  bidder.set_reach({3.0, 6.0});
+  Message first = msg(MessageType::auction, 0, 0);
+  first.deadline_step = 3;
+  Message second = msg(MessageType::auction, 1, 1);
+  second.deadline_step = 3;
+  const auto bids = of_type(bidder.step({first, second}).outbox, MessageType::bid);
+  ASSERT_EQ(bids.size(), 2u);
+  EXPECT_EQ(bids[0].receiver + bids[1].receiver, 0 + 1);
+  EXPECT_EQ(bidder.state().bidding, (std::vector<TaskId>{0, 1}));
+  EXPECT_EQ(bidder.state().role, Role::idle);  // bidding is not one of the exclusive roles
+}
+
 TEST(Auction, LeaderIsTheCheapestBidderAndMembersAreTheNextInTheRanking) {
   Driver d(0, single(TaskKind::push, 3), uniform_team(5), paper_params());
   d.set_reach({10.0});
@@ -408,13 +424,60 @@ TEST(Synchronisation, LeaderSyncsWhenEveryMemberHasSentItsUpdateAndBroadcastsMax
 
 TEST(Synchronisation, LeaderTerminatesTheCoalitionWhenUpdatesStopForItsCountdown) {
   const AgentParams p = paper_params();
+  // While the member's updates arrive the coalition lasts.
+  Driver kept = leader_of(2, {1}, p);
+  for (int i = 0; i < 3 * p.leader_countdown; ++i) {
+    const StepOutput out = kept.step({heartbeat(MessageType::execution, 1, 0, 0)});
+    EXPECT_TRUE(of_type(out.outbox, MessageType::coalition_cancel).empty()) << "step " << i;
+  }
+  EXPECT_EQ(kept.state().role, Role::leader);
+  // When they stop, it is cancelled after the countdown, not before.
   Driver d = leader_of(2, {1}, p);
+  int steps = 0;
   bool cancelled = false;
-  for (int i = 0; i <= p.leader_countdown + 1 && !cancelled; ++i) {
+  while (!cancelled && steps < 3 * p.leader_countdown) {
+    ++steps;
     cancelled = !of_type(d.step().outbox, MessageType::coalition_cancel).empty();
   }
   EXPECT_TRUE(cancelled);
+  EXPECT_EQ(steps, p.leader_countdown + 1);
   EXPECT_EQ(d.state().role, Role::idle);
+}
+
+// Routine duties (Fig. 3): each role sends its duty message on every step, not once.
+TEST(RoutineDuties, ExecutorLeaderAndMemberSendTheirDutyMessageEveryStep) {
+  const AgentParams p = paper_params();
+  constexpr int kSteps = 12;  // longer than every timeout in play
+  Driver executor(1, single(TaskKind::find, 1), uniform_team(3), p);
+  executor.step({offer(2, 0, {1})});
+  ASSERT_EQ(executor.state().role, Role::leader);
+  for (int i = 0; i < kSteps; ++i) {
+    const auto beats = of_type(executor.step().outbox, MessageType::execution, 0);
+    ASSERT_EQ(beats.size(), 1u) << "step " << i;  // heartbeat of a one-robot task
+    EXPECT_EQ(beats[0].leader, 1);
+  }
+
+  Driver leader = leader_of(2, {1}, p);
+  Driver member(1, single(TaskKind::push, 2), uniform_team(5), p);
+  member.step({offer(4, 0, {0, 1})});
+  ASSERT_EQ(member.state().role, Role::member);
+  std::vector<Message> to_leader;
+  std::vector<Message> to_member;
+  for (int i = 0; i < kSteps; ++i) {
+    const StepOutput led = leader.step(to_leader);
+    const StepOutput joined = member.step(to_member);
+    const auto syncs = of_type(led.outbox, MessageType::sync, 0);
+    const auto updates = of_type(joined.outbox, MessageType::execution, 0);
+    // After the first exchange the leader syncs every step, the member updates every step.
+    if (i > 0) ASSERT_EQ(syncs.size(), 1u) << "step " << i;
+    ASSERT_EQ(updates.size(), 1u) << "step " << i;
+    EXPECT_EQ(updates[0].leader, 0);
+    if (i > 1) EXPECT_TRUE(joined.command.push_enabled) << "step " << i;
+    to_leader = updates;
+    to_member = syncs;
+  }
+  EXPECT_EQ(leader.state().role, Role::leader);
+  EXPECT_EQ(member.state().role, Role::member);
 }
 
 // --- Coalition maintenance (III.F) ---

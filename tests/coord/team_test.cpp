@@ -149,6 +149,7 @@ TEST(Determinism, SameSeedSameRun) {
     return roles;
   };
   EXPECT_EQ(trace(4), trace(4));
+  EXPECT_NE(trace(4), trace(5));  // the seed reaches the run (loss draws), so the check has teeth
 }
 
 }  // namespace
