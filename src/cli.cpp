@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -119,6 +120,8 @@ class Args {
                    !std::isdigit(static_cast<unsigned char>(args_[index_][2])))) {
       throw UsageError(flag + ": expected a value after it");
     }
+    // A repeated flag would silently override the first value.
+    if (!given_.insert(flag).second) throw UsageError(flag + ": expected once, given twice");
     return next();
   }
 
@@ -126,6 +129,7 @@ class Args {
   std::string command_;
   std::vector<std::string> args_;
   std::size_t index_ = 0;
+  std::set<std::string> given_;
 };
 
 double parse_probability(const std::string& flag, const std::string& text) {
@@ -222,6 +226,20 @@ bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common)
     return parse_record_flag(flag, args, common.record);
   }
   return true;
+}
+
+// Failure counts beyond the team, or a crash scheduled after the run's last step, would silently
+// give a run with fewer failures than asked for.
+void check_failures(const Scene& scene, const RunConfig& config, int failures) {
+  if (failures > static_cast<int>(scene.team.size())) {
+    throw UsageError("--failures: expected at most " + std::to_string(scene.team.size()) +
+                     " (the team's size), got " + std::to_string(failures));
+  }
+  if (failures > 0 && config.fail_step > config.max_steps) {
+    throw UsageError("--fail-step: expected a step within the run's " +
+                     std::to_string(config.max_steps) + " steps when robots are to fail, got " +
+                     std::to_string(config.fail_step));
+  }
 }
 
 void apply_common(const CommonFlags& common, RunConfig& config) {
@@ -404,10 +422,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   if (common.failures) config.failures = *common.failures;
   if (seed) config.seed = *seed;
   if (check) config.check_invariants = true;
-  if (config.failures > static_cast<int>(scene.team.size())) {
-    throw UsageError("--failures: expected at most " + std::to_string(scene.team.size()) +
-                     " (the team's size), got " + std::to_string(config.failures));
-  }
+  check_failures(scene, config, config.failures);
 
   std::unique_ptr<RunObserver> recorder;
   const bool wants_recording = !common.record.video_path.empty() ||
@@ -511,13 +526,8 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   sweep.base = default_config(scene);
   apply_common(common, sweep.base);
   sweep.base.check_invariants = invariants;
-  for (int failures : sweep.failures) {
-    if (failures > static_cast<int>(scene.team.size())) {
-      throw UsageError("--failures: expected counts of at most " +
-                       std::to_string(scene.team.size()) + " (the team's size), got " +
-                       std::to_string(failures));
-    }
-  }
+  for (int failures : sweep.failures)
+    check_failures(scene, sweep.base, failures);
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

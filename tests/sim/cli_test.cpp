@@ -88,6 +88,44 @@ TEST_F(Cli, SweepRejectsBadRangesAndCounts) {
   expect_usage_error("sweep s.toml", "--out");
 }
 
+TEST_F(Cli, OutOfRangeAndHugeCountsAreRejectedNotWrapped) {
+  expect_usage_error("run s.toml --max-steps 0", "--max-steps: expected a whole number in [1,");
+  expect_usage_error("run s.toml --max-steps 99999999999", "--max-steps");
+  expect_usage_error("run s.toml --seed 18446744073709551616", "--seed");
+  expect_usage_error("sweep s.toml --out d --runs -1", "--runs: expected a whole number in [1,");
+  expect_usage_error("sweep s.toml --out d --runs 99999999999", "--runs");
+  expect_usage_error("sweep s.toml --out d --jobs 100000", "--jobs");
+  expect_usage_error("sweep s.toml --out d --loss 1:0:0.1", "--loss: expected START <= STOP");
+  expect_usage_error("sweep s.toml --out d --loss 0:1:1e-12", "--loss: at most");
+  expect_usage_error("sweep s.toml --out", "--out: expected a value");
+  expect_usage_error("sweep --out d", "missing SCENE");
+}
+
+const std::string kScene = std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml";
+
+TEST_F(Cli, MoreFailuresThanRobotsIsRejected) {
+  expect_usage_error("run " + kScene + " --failures 20", "--failures: expected at most 9");
+  expect_usage_error("sweep " + kScene + " --out d --failures 0,20",
+                     "--failures: expected at most");
+}
+
+// Bug found in review: the second value silently replaced the first.
+TEST_F(Cli, AFlagGivenTwiceIsRejectedNotSilentlyOverridden) {
+  expect_usage_error("run s.toml --loss 0.1 --loss 0.2", "--loss: expected once, given twice");
+  expect_usage_error("sweep s.toml --out d --runs 1 --runs 2", "--runs: expected once");
+}
+
+// Bug found in review: a crash scheduled after the last step never happened, so the run was
+// silently one without failures.
+TEST_F(Cli, ACrashAfterTheLastStepIsRejected) {
+  expect_usage_error("run " + kScene + " --failures 1 --fail-step 500",
+                     "--fail-step: expected a step within the run's 200 steps");
+  expect_usage_error("run " + kScene + " --failures 1 --max-steps 10", "--fail-step");
+  expect_usage_error("sweep " + kScene + " --out d --failures 0,1 --fail-step 300", "--fail-step");
+  // Without failures the fail step is irrelevant and a short run is fine.
+  EXPECT_EQ(cobuild("run " + kScene + " --failures 0 --max-steps 10 --json").code, 0);
+}
+
 TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
   const Result r = cobuild("run /nonexistent/scene.toml");
   EXPECT_EQ(r.code, 1) << r.output;
