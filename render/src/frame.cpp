@@ -312,7 +312,9 @@ void draw_blocks(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
                    block.placed ? 3 : 1);
     const cv::Scalar text_colour =
         object.kind == physics::BlockKind::A ? palette::kDarkText : palette::kText;
-    const std::string name = object.name.empty() ? format("O%d", block.id) : object.name;
+    // A trailing '?' marks a block no robot has found yet.
+    std::string name = object.name.empty() ? format("O%d", block.id) : object.name;
+    if (!block.found) name += '?';
     draw::centred_text(image, name, layout.to_pixel(block.pose.x, block.pose.y), block_font,
                        text_colour);
   }

@@ -1,6 +1,22 @@
 #pragma once
 // One frame of a run, drawn from plain data only: the immutable world model, a snapshot of the
 // world, and summaries of the agents, tasks and messages of the step. Never a live backend.
+//
+// What a frame shows (colours in palette.hpp):
+// - HUD bar: scene / backend / seed, step, simulated time, loss, failures and crashes so far,
+//   messages sent (delivered, lost), tasks physically done.
+// - Arena floor, walls around it, obstacles; the construction site with one dashed box per slot
+//   and the slot's construction order inside it.
+// - Blocks in their kind's colour (A white, B gray, C black) with an outline that reads on the
+//   floor, their name as label ('?' until found); a placed block gets a thick green outline.
+// - Robots: body filled with the role colour (idle, auctioneer, leader, member), a heading nose,
+//   a label "R<id> <caps>" (B blob finder, S sonar, a prod A/C, b prod B, - missing) and the role
+//   with its task id ("lead T5"); a crashed robot is a near-black body under a red X and ring.
+// - Sonar cones (translucent, to the measured range) with echo dots; the blob finder's field of
+//   view wedge with lines to its detections. Coalition links leader -> members (thick purple).
+// - The step's deliveries as arrows sender -> receiver: solid green delivered, dashed red lost.
+// - Task panel: per task its id, name, true state (chip colour) and how many live robots believe
+//   it free / under auction / under execution / completed; legend below.
 #include <array>
 #include <string>
 #include <vector>
