@@ -54,6 +54,20 @@ inline AgentParams paper_params() {
   return p;
 }
 
+// The robust variant with the configured (not loss-adapted) timeouts, so tests can count steps.
+inline AgentParams fixed_robust() {
+  AgentParams p;
+  p.robust.adaptive_timeouts = false;
+  return p;
+}
+
+// A mission of one task, id 0.
+inline Mission single_task(TaskKind kind, int required_robots) {
+  Mission m;
+  m.tasks.push_back(make_task(0, kind, required_robots));
+  return m;
+}
+
 inline Message msg(MessageType type, RobotId sender, TaskId task, RobotId receiver = kBroadcast,
                    int step = 0) {
   Message m;
@@ -62,6 +76,14 @@ inline Message msg(MessageType type, RobotId sender, TaskId task, RobotId receiv
   m.task = task;
   m.receiver = receiver;
   m.step = step;
+  return m;
+}
+
+// An auctioneer's offer of `task` to `coalition`, whose first robot is the leader.
+inline Message offer(RobotId auctioneer, TaskId task, std::vector<RobotId> coalition) {
+  Message m = msg(MessageType::offer, auctioneer, task);
+  m.leader = coalition.front();
+  m.members = std::move(coalition);
   return m;
 }
 

@@ -9,29 +9,19 @@ namespace cobuild::coord {
 namespace {
 
 using testing::Driver;
+using testing::fixed_robust;
 using testing::make_task;
 using testing::msg;
 using testing::of_type;
+using testing::offer;
 using testing::paper_params;
+using testing::single_task;
 using testing::uniform_team;
-
-Mission single(TaskKind kind, int required) {
-  Mission m;
-  m.tasks.push_back(make_task(0, kind, required));
-  return m;
-}
 
 Message bid_for(const Driver& d, RobotId sender, double cost) {
   Message m = msg(MessageType::bid, sender, 0, d.model().self.id);
   m.auction_id = const_cast<Driver&>(d).state().auction.auction_id;
   m.cost = cost;
-  return m;
-}
-
-Message offer(RobotId auctioneer, TaskId task, std::vector<RobotId> coalition) {
-  Message m = msg(MessageType::offer, auctioneer, task);
-  m.leader = coalition.front();
-  m.members = std::move(coalition);
   return m;
 }
 
@@ -46,7 +36,7 @@ Message heartbeat(MessageType type, RobotId sender, TaskId task, RobotId leader,
 
 // A robot that has become leader of task 0 (required robots `required`) with members `others`.
 Driver leader_of(int required, std::vector<RobotId> others, AgentParams params, int team = 5) {
-  Driver d(0, single(TaskKind::push, required), uniform_team(team), params);
+  Driver d(0, single_task(TaskKind::push, required), uniform_team(team), params);
   std::vector<RobotId> coalition{0};
   coalition.insert(coalition.end(), others.begin(), others.end());
   d.step({offer(team - 1, 0, coalition)});
@@ -57,7 +47,7 @@ Driver leader_of(int required, std::vector<RobotId> others, AgentParams params, 
 // --- Auction negotiation (III.E) ---
 
 TEST(Auction, FewerBidsThanRequiredRobotsIsCancelledAtTheDeadline) {
-  Driver d(0, single(TaskKind::push, 2), uniform_team(3), paper_params());
+  Driver d(0, single_task(TaskKind::push, 2), uniform_team(3), paper_params());
   const StepOutput first = d.step();
   ASSERT_EQ(of_type(first.outbox, MessageType::auction).size(), 1u);
   const int deadline = of_type(first.outbox, MessageType::auction)[0].deadline_step;
@@ -73,10 +63,9 @@ TEST(Auction, FewerBidsThanRequiredRobotsIsCancelledAtTheDeadline) {
 }
 
 TEST(Auction, RobustVariantExtendsAnAuctionShortOfBidsBeforeCancelling) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
+  AgentParams p = fixed_robust();
   p.robust.auction_extensions = 1;
-  Driver d(0, single(TaskKind::push, 2), uniform_team(3), p);
+  Driver d(0, single_task(TaskKind::push, 2), uniform_team(3), p);
   d.step();
   d.step();
   const StepOutput extended = d.step();  // first deadline
@@ -88,7 +77,7 @@ TEST(Auction, RobustVariantExtendsAnAuctionShortOfBidsBeforeCancelling) {
 }
 
 TEST(Auction, EveryValidReceiverBidsAndTheAuctioneerBidsToo) {
-  Driver bidder(1, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver bidder(1, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   bidder.set_reach({4.0});
   Message auction = msg(MessageType::auction, 0, 0);
   auction.auction_id = 9;
@@ -102,14 +91,14 @@ TEST(Auction, EveryValidReceiverBidsAndTheAuctioneerBidsToo) {
   EXPECT_EQ(bidder.state().tasks[0].status, TaskStatus::under_auction);
   EXPECT_EQ(bidder.state().bidding, std::vector<TaskId>{0});
 
-  Driver auctioneer(0, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver auctioneer(0, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   auctioneer.step();
   ASSERT_EQ(auctioneer.state().auction.bids.size(), 1u);
   EXPECT_EQ(auctioneer.state().auction.bids[0].bidder, 0);
 }
 
 TEST(Roles, ABidderBidsForManyTasksAtOnce) {
-  Mission m = single(TaskKind::find, 1);
+  Mission m = single_task(TaskKind::find, 1);
   m.tasks.push_back(make_task(1, TaskKind::find, 1));
   Driver bidder(2, m, uniform_team(4), paper_params());
   bidder.set_reach({3.0, 6.0});
@@ -125,7 +114,7 @@ TEST(Roles, ABidderBidsForManyTasksAtOnce) {
 }
 
 TEST(Auction, LeaderIsTheCheapestBidderAndMembersAreTheNextInTheRanking) {
-  Driver d(0, single(TaskKind::push, 3), uniform_team(5), paper_params());
+  Driver d(0, single_task(TaskKind::push, 3), uniform_team(5), paper_params());
   d.set_reach({10.0});
   d.step();
   d.step({bid_for(d, 1, 4.0), bid_for(d, 2, 9.0), bid_for(d, 3, 2.0), bid_for(d, 4, 20.0)});
@@ -138,7 +127,7 @@ TEST(Auction, LeaderIsTheCheapestBidderAndMembersAreTheNextInTheRanking) {
 }
 
 TEST(Auction, AuctioneerMaySelectItselfAsLeader) {
-  Driver d(0, single(TaskKind::push, 2), uniform_team(3), paper_params());
+  Driver d(0, single_task(TaskKind::push, 2), uniform_team(3), paper_params());
   d.set_reach({0.0});
   d.step();
   d.step({bid_for(d, 1, 30.0), bid_for(d, 2, 40.0)});
@@ -148,7 +137,7 @@ TEST(Auction, AuctioneerMaySelectItselfAsLeader) {
 }
 
 TEST(Auction, BiddersRecentlySeenExecutingAnotherTaskAreSkipped) {
-  Mission m = single(TaskKind::push, 3);
+  Mission m = single_task(TaskKind::push, 3);
   m.tasks.push_back(make_task(1, TaskKind::find, 1));
   Driver d(0, m, uniform_team(5), paper_params());
   d.set_reach({10.0, -1.0});
@@ -166,7 +155,7 @@ TEST(Auction, BiddersRecentlySeenExecutingAnotherTaskAreSkipped) {
 
 // Robot `self` auctions task 0 at step 0 having heard of every robot of a team of `team`.
 Driver auctioneer_knowing_all(RobotId self, int team) {
-  Driver d(self, single(TaskKind::find, 1), uniform_team(team), paper_params());
+  Driver d(self, single_task(TaskKind::find, 1), uniform_team(team), paper_params());
   std::vector<Message> hello;
   for (RobotId r = 0; r < team; ++r) {
     if (r != self) hello.push_back(msg(MessageType::query, r, 0));
@@ -177,7 +166,7 @@ Driver auctioneer_knowing_all(RobotId self, int team) {
 }
 
 TEST(Auction, ConcurrentAuctionsOfOneTaskAreWonByMoreRobotModels) {
-  Driver d(0, single(TaskKind::find, 1), uniform_team(4), paper_params());
+  Driver d(0, single_task(TaskKind::find, 1), uniform_team(4), paper_params());
   d.step();  // knows only itself: 1 robot model
   Message other = msg(MessageType::auction, 3, 0);
   other.robot_models = 4;
@@ -211,7 +200,7 @@ TEST(Auction, ConcurrentAuctionsWithEqualRobotModelsAreWonBySmallerId) {
 // --- Precautions (III.C) ---
 
 TEST(Precaution, MisinformedAuctioneerGetsAWarningAndCorrectsItsModel) {
-  Driver informed(1, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver informed(1, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   informed.step({msg(MessageType::completed, 2, 0)});
   Message auction = msg(MessageType::auction, 0, 0);
   auction.deadline_step = 3;
@@ -220,7 +209,7 @@ TEST(Precaution, MisinformedAuctioneerGetsAWarningAndCorrectsItsModel) {
   EXPECT_EQ(warnings[0].receiver, 0);
   EXPECT_EQ(warnings[0].status, TaskStatus::completed);
 
-  Driver misinformed(0, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver misinformed(0, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   misinformed.step();
   ASSERT_EQ(misinformed.state().role, Role::auctioneer);
   misinformed.step({warnings[0]});
@@ -229,7 +218,7 @@ TEST(Precaution, MisinformedAuctioneerGetsAWarningAndCorrectsItsModel) {
 }
 
 TEST(Precaution, AuctionForATaskUnderExecutionGetsAWarningAndTheAuctionIsCancelled) {
-  Driver executor(1, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver executor(1, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   executor.step({offer(2, 0, {1})});
   ASSERT_EQ(executor.state().role, Role::leader);
   Message auction = msg(MessageType::auction, 0, 0);
@@ -238,7 +227,7 @@ TEST(Precaution, AuctionForATaskUnderExecutionGetsAWarningAndTheAuctionIsCancell
   EXPECT_EQ(warnings[0].status, TaskStatus::under_execution);
   EXPECT_EQ(warnings[0].leader, 1);
 
-  Driver misinformed(0, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver misinformed(0, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   misinformed.step();
   const StepOutput out = misinformed.step({warnings[0]});
   EXPECT_EQ(of_type(out.outbox, MessageType::auction_cancel).size(), 1u);
@@ -291,7 +280,7 @@ TEST(Precaution, CancellationMessagesMarkHardDependenciesCompleted) {
 TEST(WorldKnowledge, TaskWithoutExecutionMessageForTheTimeoutTurnsFreeInEveryRobotsModel) {
   const AgentParams p = paper_params();
   for (RobotId self = 0; self < 3; ++self) {
-    Driver d(self, single(TaskKind::find, 1), uniform_team(4), p);
+    Driver d(self, single_task(TaskKind::find, 1), uniform_team(4), p);
     d.set_reach({-1.0});
     d.step({heartbeat(MessageType::execution, 3, 0, 3)});
     for (int i = 0; i < p.execution_timeout; ++i) {
@@ -305,7 +294,7 @@ TEST(WorldKnowledge, TaskWithoutExecutionMessageForTheTimeoutTurnsFreeInEveryRob
 
 TEST(WorldKnowledge, StaleAuctionTurnsFreeAfterTheAuctionTimeout) {
   const AgentParams p = paper_params();
-  Driver d(1, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver d(1, single_task(TaskKind::find, 1), uniform_team(3), p);
   d.set_reach({-1.0});
   d.step({msg(MessageType::auction, 0, 0)});
   for (int i = 0; i < p.auction_timeout; ++i)
@@ -317,7 +306,7 @@ TEST(WorldKnowledge, StaleAuctionTurnsFreeAfterTheAuctionTimeout) {
 
 TEST(WorldKnowledge, ExecutionMessagesAreHeartbeatsThatKeepTheTaskUnderExecution) {
   const AgentParams p = paper_params();
-  Driver d(1, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver d(1, single_task(TaskKind::find, 1), uniform_team(3), p);
   d.set_reach({-1.0});
   for (int i = 0; i < 3 * p.execution_timeout; ++i) {
     d.step({heartbeat(MessageType::execution, 0, 0, 0)});
@@ -328,7 +317,7 @@ TEST(WorldKnowledge, ExecutionMessagesAreHeartbeatsThatKeepTheTaskUnderExecution
 }
 
 TEST(Precaution, ParallelExecutionMakesEveryExecutorCancelAndTheTaskIsReauctioned) {
-  Driver d(1, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver d(1, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   d.step({offer(0, 0, {1})});
   ASSERT_EQ(d.state().role, Role::leader);
   const StepOutput out = d.step({heartbeat(MessageType::execution, 2, 0, 2)});
@@ -337,7 +326,7 @@ TEST(Precaution, ParallelExecutionMakesEveryExecutorCancelAndTheTaskIsReauctione
   EXPECT_EQ(d.state().role, Role::auctioneer);
 
   // A member of a coalition that runs in parallel leaves it.
-  Driver member(2, single(TaskKind::push, 2), uniform_team(4), paper_params());
+  Driver member(2, single_task(TaskKind::push, 2), uniform_team(4), paper_params());
   member.step({offer(0, 0, {1, 2})});
   ASSERT_EQ(member.state().role, Role::member);
   const StepOutput left = member.step({heartbeat(MessageType::sync, 3, 0, 3)});
@@ -346,14 +335,13 @@ TEST(Precaution, ParallelExecutionMakesEveryExecutorCancelAndTheTaskIsReauctione
 }
 
 TEST(Precaution, RobustVariantKeepsTheCoalitionOfTheSmallerLeaderOnParallelExecution) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
-  Driver smaller(1, single(TaskKind::find, 1), uniform_team(3), p);
+  AgentParams p = fixed_robust();
+  Driver smaller(1, single_task(TaskKind::find, 1), uniform_team(3), p);
   smaller.step({offer(0, 0, {1})});
   smaller.step({heartbeat(MessageType::execution, 2, 0, 2)});
   EXPECT_EQ(smaller.state().role, Role::leader);
 
-  Driver larger(2, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver larger(2, single_task(TaskKind::find, 1), uniform_team(3), p);
   larger.step({offer(0, 0, {2})});
   const StepOutput out = larger.step({heartbeat(MessageType::execution, 1, 0, 1)});
   EXPECT_EQ(of_type(out.outbox, MessageType::coalition_cancel).size(), 1u);
@@ -366,7 +354,7 @@ TEST(Precaution, RobustVariantKeepsTheCoalitionOfTheSmallerLeaderOnParallelExecu
 
 TEST(Synchronisation, MembersLeaveWhenTheLeadersSyncsStopForTheCountdown) {
   const AgentParams p = paper_params();
-  Driver d(1, single(TaskKind::push, 2), uniform_team(3), p);
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(3), p);
   const StepOutput joined = d.step({offer(2, 0, {0, 1})});
   ASSERT_EQ(d.state().role, Role::member);
   EXPECT_EQ(of_type(joined.outbox, MessageType::accept).size(), 1u);
@@ -390,7 +378,7 @@ TEST(Synchronisation, MembersLeaveWhenTheLeadersSyncsStopForTheCountdown) {
 
 TEST(Synchronisation, MemberQueriesALeaderSilentForLongerThanTheThreshold) {
   const AgentParams p = paper_params();
-  Driver d(1, single(TaskKind::push, 2), uniform_team(3), p);
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(3), p);
   d.step({offer(2, 0, {0, 1})});
   d.step({heartbeat(MessageType::sync, 0, 0, 0)});
   for (int i = 0; i < p.leader_query_after; ++i) {
@@ -448,7 +436,7 @@ TEST(Synchronisation, LeaderTerminatesTheCoalitionWhenUpdatesStopForItsCountdown
 TEST(RoutineDuties, ExecutorLeaderAndMemberSendTheirDutyMessageEveryStep) {
   const AgentParams p = paper_params();
   constexpr int kSteps = 12;  // longer than every timeout in play
-  Driver executor(1, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver executor(1, single_task(TaskKind::find, 1), uniform_team(3), p);
   executor.step({offer(2, 0, {1})});
   ASSERT_EQ(executor.state().role, Role::leader);
   for (int i = 0; i < kSteps; ++i) {
@@ -458,7 +446,7 @@ TEST(RoutineDuties, ExecutorLeaderAndMemberSendTheirDutyMessageEveryStep) {
   }
 
   Driver leader = leader_of(2, {1}, p);
-  Driver member(1, single(TaskKind::push, 2), uniform_team(5), p);
+  Driver member(1, single_task(TaskKind::push, 2), uniform_team(5), p);
   member.step({offer(4, 0, {0, 1})});
   ASSERT_EQ(member.state().role, Role::member);
   std::vector<Message> to_leader;
@@ -469,10 +457,14 @@ TEST(RoutineDuties, ExecutorLeaderAndMemberSendTheirDutyMessageEveryStep) {
     const auto syncs = of_type(led.outbox, MessageType::sync, 0);
     const auto updates = of_type(joined.outbox, MessageType::execution, 0);
     // After the first exchange the leader syncs every step, the member updates every step.
-    if (i > 0) ASSERT_EQ(syncs.size(), 1u) << "step " << i;
+    if (i > 0) {
+      ASSERT_EQ(syncs.size(), 1u) << "step " << i;
+    }
     ASSERT_EQ(updates.size(), 1u) << "step " << i;
     EXPECT_EQ(updates[0].leader, 0);
-    if (i > 1) EXPECT_TRUE(joined.command.push_enabled) << "step " << i;
+    if (i > 1) {
+      EXPECT_TRUE(joined.command.push_enabled) << "step " << i;
+    }
     to_leader = updates;
     to_member = syncs;
   }
@@ -483,7 +475,7 @@ TEST(RoutineDuties, ExecutorLeaderAndMemberSendTheirDutyMessageEveryStep) {
 // --- Coalition maintenance (III.F) ---
 
 TEST(CoalitionMaintenance, ReleasedCheaperRobotSendsAJoinRequestToACoalitionWithHigherMaxCost) {
-  Driver d(3, single(TaskKind::push, 2), uniform_team(4), paper_params());
+  Driver d(3, single_task(TaskKind::push, 2), uniform_team(4), paper_params());
   d.set_reach({2.0});  // cost 2 + 1 + 5 = 8
   Message news = heartbeat(MessageType::max_cost, 0, 0, 0, 50.0);
   const auto joins = of_type(d.step({news}).outbox, MessageType::join_request);
@@ -497,7 +489,7 @@ TEST(CoalitionMaintenance, ReleasedCheaperRobotSendsAJoinRequestToACoalitionWith
   EXPECT_EQ(d.state().role, Role::member);
   EXPECT_EQ(d.state().leader, 0);
 
-  Driver pricier(3, single(TaskKind::push, 2), uniform_team(4), paper_params());
+  Driver pricier(3, single_task(TaskKind::push, 2), uniform_team(4), paper_params());
   pricier.set_reach({60.0});
   EXPECT_TRUE(of_type(pricier.step({news}).outbox, MessageType::join_request).empty());
 }
@@ -515,7 +507,7 @@ TEST(CoalitionMaintenance, LeaderAddsAJoiningRobotAndReleasesTheCostliestMember)
   EXPECT_EQ(d.state().coalition, (std::vector<RobotId>{0, 3}));
 
   // The released member is free to select another task.
-  Driver member(1, single(TaskKind::push, 2), uniform_team(4), paper_params());
+  Driver member(1, single_task(TaskKind::push, 2), uniform_team(4), paper_params());
   member.step({offer(2, 0, {0, 1})});
   member.step({msg(MessageType::release, 0, 0, 1)});
   EXPECT_NE(member.state().role, Role::member);
@@ -523,8 +515,7 @@ TEST(CoalitionMaintenance, LeaderAddsAJoiningRobotAndReleasesTheCostliestMember)
 }
 
 TEST(CoalitionMaintenance, FailedMemberIsReleased) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
+  AgentParams p = fixed_robust();
   Driver d = leader_of(3, {1, 2}, p);
   bool released = false;
   for (int i = 0; i <= p.member_timeout + 1 && !released; ++i) {
@@ -540,8 +531,7 @@ TEST(CoalitionMaintenance, FailedMemberIsReleased) {
 }
 
 TEST(CoalitionMaintenance, CoalitionWithTooFewMembersForTooLongIsCancelled) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
+  AgentParams p = fixed_robust();
   Driver d = leader_of(2, {}, p);
   int steps = 0;
   bool cancelled = false;
@@ -555,8 +545,7 @@ TEST(CoalitionMaintenance, CoalitionWithTooFewMembersForTooLongIsCancelled) {
 }
 
 TEST(CoalitionMaintenance, RobustUnderstaffedCoalitionAdvertisesOpenSlots) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
+  AgentParams p = fixed_robust();
   Driver d = leader_of(2, {}, p);
   const auto news = of_type(d.step().outbox, MessageType::max_cost);
   ASSERT_EQ(news.size(), 1u);
@@ -661,11 +650,11 @@ TEST(Roles, LockedCoalitionMemberIgnoresOffersButStillBidsInThePaperVariant) {
 
 TEST(Queries, RobotsQueryFreeTasksAndExecutorsAnswer) {
   AgentParams p = paper_params();
-  Driver d(0, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver d(0, single_task(TaskKind::find, 1), uniform_team(3), p);
   d.set_reach({-1.0});  // cannot do it, but still asks about it
   EXPECT_EQ(of_type(d.step().outbox, MessageType::query).size(), 1u);
 
-  Driver executor(1, single(TaskKind::find, 1), uniform_team(3), p);
+  Driver executor(1, single_task(TaskKind::find, 1), uniform_team(3), p);
   executor.step({offer(2, 0, {1})});
   const auto replies =
       of_type(executor.step({msg(MessageType::query, 0, 0)}).outbox, MessageType::status_reply);
@@ -676,13 +665,13 @@ TEST(Queries, RobotsQueryFreeTasksAndExecutorsAnswer) {
 }
 
 TEST(Queries, RobustVariantAnswersQueriesWithKnownCompletions) {
-  Driver robust_robot(1, single(TaskKind::find, 1), uniform_team(3), AgentParams{});
+  Driver robust_robot(1, single_task(TaskKind::find, 1), uniform_team(3), AgentParams{});
   robust_robot.step({msg(MessageType::completed, 2, 0)});
   EXPECT_EQ(
       of_type(robust_robot.step({msg(MessageType::query, 0, 0)}).outbox, MessageType::status_reply)
           .size(),
       1u);
-  Driver paper_robot(1, single(TaskKind::find, 1), uniform_team(3), paper_params());
+  Driver paper_robot(1, single_task(TaskKind::find, 1), uniform_team(3), paper_params());
   paper_robot.step({msg(MessageType::completed, 2, 0)});
   EXPECT_TRUE(
       of_type(paper_robot.step({msg(MessageType::query, 0, 0)}).outbox, MessageType::status_reply)
@@ -690,7 +679,7 @@ TEST(Queries, RobustVariantAnswersQueriesWithKnownCompletions) {
 }
 
 TEST(Completion, BodyReportingDoneCompletesTheTaskAndBroadcastsItWithTheObject) {
-  Driver d(0, single(TaskKind::find, 1), uniform_team(2), paper_params());
+  Driver d(0, single_task(TaskKind::find, 1), uniform_team(2), paper_params());
   d.step({offer(1, 0, {0})});
   ASSERT_EQ(d.state().executing, 0);
   BodyReport body = testing::idle_body({1.0});
@@ -714,7 +703,7 @@ TEST(Completion, BodyReportingDoneCompletesTheTaskAndBroadcastsItWithTheObject) 
 TEST(Completion, RobustVariantRepeatsTheCompletionBroadcast) {
   AgentParams p;
   p.robust.completed_repeats = 3;
-  Driver d(0, single(TaskKind::find, 1), uniform_team(2), p);
+  Driver d(0, single_task(TaskKind::find, 1), uniform_team(2), p);
   d.step({offer(1, 0, {0})});
   BodyReport body = testing::idle_body({1.0});
   body.task = 0;
@@ -729,9 +718,8 @@ TEST(Completion, RobustVariantRepeatsTheCompletionBroadcast) {
 // --- Robust variant: standing offers and adaptive timeouts ---
 
 TEST(Robust, MemberThatMissedItsOfferJoinsFromTheLeadersSync) {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
-  Driver d(1, single(TaskKind::push, 2), uniform_team(3), p);
+  AgentParams p = fixed_robust();
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(3), p);
   d.set_reach({-1.0});
   d.step();
   d.set_reach({3.0});
@@ -741,7 +729,7 @@ TEST(Robust, MemberThatMissedItsOfferJoinsFromTheLeadersSync) {
   EXPECT_EQ(d.state().role, Role::member);
   EXPECT_EQ(d.state().leader, 0);
 
-  Driver paper(1, single(TaskKind::push, 2), uniform_team(3), paper_params());
+  Driver paper(1, single_task(TaskKind::push, 2), uniform_team(3), paper_params());
   paper.set_reach({-1.0});
   paper.step();
   paper.set_reach({3.0});
@@ -752,7 +740,7 @@ TEST(Robust, MemberThatMissedItsOfferJoinsFromTheLeadersSync) {
 // Robot 1 first hears robot 2 (one broadcast in eight arrives), then joins robot 0's coalition,
 // whose syncs also arrive every 8th step only; returns the step it left the coalition (or -1).
 int adaptive_countdown_run(AgentParams p) {
-  Driver d(1, single(TaskKind::push, 2), uniform_team(3), p);
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(3), p);
   d.set_reach({-1.0});
   int seq = 0;
   for (int i = 0; i < 40; ++i) {

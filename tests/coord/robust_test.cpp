@@ -9,24 +9,14 @@ namespace cobuild::coord {
 namespace {
 
 using testing::Driver;
+using testing::fixed_robust;
 using testing::make_task;
 using testing::msg;
 using testing::of_type;
+using testing::offer;
 using testing::paper_params;
+using testing::single_task;
 using testing::uniform_team;
-
-AgentParams fixed_robust() {
-  AgentParams p;
-  p.robust.adaptive_timeouts = false;
-  return p;
-}
-
-Message offer(RobotId auctioneer, TaskId task, std::vector<RobotId> coalition) {
-  Message m = msg(MessageType::offer, auctioneer, task);
-  m.leader = coalition.front();
-  m.members = std::move(coalition);
-  return m;
-}
 
 Message execution(RobotId sender, TaskId task, RobotId leader, double cost, int step) {
   Message m = msg(MessageType::execution, sender, task);
@@ -54,14 +44,7 @@ TEST(SoftDependencies, LeaderReleasesAMemberForAFreeTaskItsCoalitionWaitsOn) {
 }
 
 TEST(CoalitionMaintenance, MessagesSentBeforeAReleaseDoNotReAddTheReleasedMember) {
-  Driver d(
-      0,
-      [] {
-        Mission m;
-        m.tasks.push_back(make_task(0, TaskKind::push, 2));
-        return m;
-      }(),
-      uniform_team(4), fixed_robust());
+  Driver d(0, single_task(TaskKind::push, 2), uniform_team(4), fixed_robust());
   d.step({offer(3, 0, {0, 1})});
   d.step({execution(1, 0, 0, 50.0, 0)});
   Message join = msg(MessageType::join_request, 2, 0, 0);
@@ -105,14 +88,7 @@ TEST(LostBlock, StuckPushDistrustsItsObjectEstimateAndAsksTheFinders) {
 }
 
 TEST(ObjectEstimates, TheMostRecentlySensedEstimateWins) {
-  Driver d(
-      1,
-      [] {
-        Mission m;
-        m.tasks.push_back(make_task(0, TaskKind::push, 1));
-        return m;
-      }(),
-      uniform_team(3), paper_params());
+  Driver d(1, single_task(TaskKind::push, 1), uniform_team(3), paper_params());
   d.set_reach({-1.0});
   Message newer = execution(0, 0, 0, 1.0, 0);
   newer.has_object = true;
@@ -195,14 +171,7 @@ TEST(Robust, AnOfferNeverAnsweredGoesToTheNextBidders) {
 
 TEST(WorldKnowledge, SecondHandExecutionBeliefsAgeFromTheirEvidence) {
   const AgentParams p = paper_params();
-  Driver d(
-      0,
-      [] {
-        Mission m;
-        m.tasks.push_back(make_task(0, TaskKind::find, 1));
-        return m;
-      }(),
-      uniform_team(3), p);
+  Driver d(0, single_task(TaskKind::find, 1), uniform_team(3), p);
   d.set_reach({-1.0});  // only listens
   for (int i = 0; i < 6; ++i)
     d.step();
