@@ -390,11 +390,16 @@ void draw_robots(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
     const double r = std::max(3.0, robot_kind(*input.world, i).radius * layout.scale);
     const cv::Point2d centre = layout.to_pixel(snapshot.pose.x, snapshot.pose.y);
     const int line_height = draw::text_size("R", label_font).height + 4;
-    const cv::Point origin(px(centre.x + 0.8 * r), px(centre.y - 0.8 * r));
     const bool alive = snapshot.alive && view.alive;
-    draw::label(image, format("R%d %s", view.id, capability_letters(view.caps).c_str()), origin,
-                label_font, palette::kText, cv::Scalar(30, 30, 30));
-    draw::label(image, role_line(view), origin + cv::Point(0, line_height), label_font,
+    const std::string id_line = format("R%d %s", view.id, capability_letters(view.caps).c_str());
+    const std::string role = role_line(view);
+    // Right of the body, or left of it where the right would run past the arena's edge.
+    const int width = std::max(draw::text_size(id_line, label_font).width,
+                               draw::text_size(role, label_font).width);
+    cv::Point origin(px(centre.x + 0.8 * r), px(centre.y - 0.8 * r));
+    if (origin.x + width > layout.arena.br().x) origin.x = px(centre.x - 0.8 * r) - width;
+    draw::label(image, id_line, origin, label_font, palette::kText, cv::Scalar(30, 30, 30));
+    draw::label(image, role, origin + cv::Point(0, line_height), label_font,
                 alive ? palette::kText : cv::Scalar(255, 255, 255),
                 alive ? palette::role_colour(view.role) * 0.6 : palette::kCrash);
   }
