@@ -65,6 +65,7 @@ const char* const kRunHelp =
     "  --width PX --height PX     frame size (default 1280x720)\n"
     "  --fps F                    frames per simulated second (default 2)\n"
     "  --speed S                  simulated seconds per video second (default: video <= 60 s)\n"
+    "  --codec FOURCC             force one codec, e.g. mp4v (default: avc1, else mp4v)\n"
     "  --no-sonar --no-camera --no-messages --no-coalitions   leave layers out\n";
 
 const char* const kSweepHelp =
@@ -199,6 +200,8 @@ bool parse_record_flag(const std::string& flag, Args& args, RecordOptions& recor
     record.frames_per_sim_second = parse_positive(flag, args.value(flag), false);
   } else if (flag == "--speed") {
     record.playback_speed = parse_positive(flag, args.value(flag), true);
+  } else if (flag == "--codec") {
+    record.codec = args.value(flag);
   } else if (flag == "--no-sonar") {
     record.draw_sonar = false;
   } else if (flag == "--no-camera") {
@@ -432,7 +435,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     try {
       recorder = make_recorder(common.record);
     } catch (const std::exception& e) {
-      err << "cobuild run: error: recording: " << e.what() << '\n';
+      err << "cobuild run: error: " << e.what() << '\n';
       return kExitFailure;
     }
   }

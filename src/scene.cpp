@@ -491,8 +491,8 @@ void read_objects(const Table& top, WorldModel& world) {
 }
 
 void read_world_params(const Table& top, physics::WorldParams& params) {
-  const auto table = top.table(
-      "world", {"step_duration", "physics_dt", "robot_speed", "push_speed", "sensor_range"});
+  const auto table = top.table("world", {"step_duration", "physics_dt", "robot_speed", "push_speed",
+                                         "sensor_range", "block_search_time"});
   if (!table) return;
   params.step_duration = table->number("step_duration", params.step_duration, Bounds::positive());
   params.physics_dt = table->number("physics_dt", params.physics_dt, Bounds::positive());
@@ -511,6 +511,8 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
   params.robot_speed = table->number("robot_speed", params.robot_speed, Bounds::positive());
   params.push_speed = table->number("push_speed", params.push_speed, Bounds::positive());
   params.sensor_range = table->number("sensor_range", params.sensor_range, Bounds::positive());
+  params.block_search_time =
+      table->number("block_search_time", params.block_search_time, Bounds::non_negative());
 }
 
 void read_run_setup(const Table& top, Scene& scene) {

@@ -133,6 +133,17 @@ TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
   EXPECT_NE(r.output.find("/nonexistent/scene.toml"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
+  const std::string scene = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
+  for (const std::string flags :
+       {"--video /tmp/cobuild-cli-codec.mp4 --codec zz", "--video /nonexistent/dir/run.mp4"}) {
+    const Result r = cobuild("run " + scene + " --max-steps 2 " + flags);
+    EXPECT_EQ(r.code, 1) << flags << "\n" << r.output;
+    EXPECT_EQ(lines(r.output), 1) << flags << "\n" << r.output;
+    EXPECT_EQ(r.output.find("recording: recording:"), std::string::npos) << r.output;
+  }
+}
+
 TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
   const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
   const std::string trace = ::testing::TempDir() + "cobuild_cli_trace.txt";

@@ -130,3 +130,32 @@ TEST(SceneAgent, ProbabilityOutsideTheOpenUnitInterval) {
 
 }  // namespace
 }  // namespace cobuild::sim
+
+namespace cobuild::sim {
+namespace {
+
+using namespace scene_test;
+
+TEST(SceneWorld, EveryKinematicWorldParameterIsSettable) {
+  const std::string text = kValidScene + R"(
+[world]
+robot_speed = 0.7
+push_speed = 0.3
+sensor_range = 2.0
+block_search_time = 12.5
+)";
+  const physics::WorldParams params = parse_scene(text, "world.toml").world.params;
+  EXPECT_EQ(params.robot_speed, 0.7);
+  EXPECT_EQ(params.push_speed, 0.3);
+  EXPECT_EQ(params.sensor_range, 2.0);
+  EXPECT_EQ(params.block_search_time, 12.5);
+}
+
+TEST(SceneWorld, NegativeBlockSearchTimeIsRejected) {
+  const std::string text = kValidScene + "\n[world]\nblock_search_time = -1.0\n";
+  expect_scene_error(text, line_containing(text, "block_search_time"), "world.block_search_time",
+                     {"got -1"});
+}
+
+}  // namespace
+}  // namespace cobuild::sim
