@@ -47,6 +47,10 @@ bool overlaps_rect(Vec2 p, double radius, const Rect& r) {
 
 }  // namespace
 
+double pivot_lever_arm(Vec2 half_extent) {
+  return std::hypot(half_extent.x, half_extent.y);
+}
+
 BodyRef body_ref(b2Body* body) {
   const std::uintptr_t data = body->GetUserData().pointer;
   if (data == 0) return {};
@@ -174,9 +178,9 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
         static_cast<float>(kind.mass / (4.0 * kind.half_extent.x * kind.half_extent.y));
     fixture.friction = static_cast<float>(kSurfaceFriction);
     body->CreateFixture(&fixture);
-    // Coulomb ground friction: force mu m g, torque mu m g times the mean lever arm.
+    // Coulomb ground friction: force mu m g, torque mu m g times the pivot lever arm.
     const double force = kind.friction * kind.mass * kGravity;
-    add_ground_friction(world, pw.ground, body, force, force * mean_lever_arm(kind.half_extent));
+    add_ground_friction(world, pw.ground, body, force, force * pivot_lever_arm(kind.half_extent));
     pw.blocks.push_back(body);
   }
   return pw;

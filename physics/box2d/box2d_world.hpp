@@ -52,6 +52,11 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
 // Mean distance of a uniform rectangle's points from its centre: the lever arm that turns the
 // Coulomb ground force into the friction torque resisting rotation.
 double mean_lever_arm(Vec2 half_extent);  // m
+// Box2D's friction joint bounds force and torque separately, so with the mean lever arm a pusher
+// at a corner could pivot a block it cannot slide (real Coulomb friction couples the two: the
+// pivot about the far corner needs about 0.77 mu m g). The half-diagonal bounds the torque
+// instead, so what k - 1 pushers cannot slide they cannot twist away either.
+double pivot_lever_arm(Vec2 half_extent);  // m
 
 // First body a ray from `from` to `to` hits, skipping `ignore`.
 struct RayHit {
