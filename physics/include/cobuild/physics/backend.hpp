@@ -14,18 +14,18 @@
 namespace cobuild::physics {
 
 struct SonarReading {
-  double angle = 0.0;   // rad, in the robot frame
-  double range = 0.0;   // m, as measured (noise, dropouts)
-  bool hit = false;     // echo below max range
+  double angle = 0.0;  // rad, in the robot frame
+  double range = 0.0;  // m, as measured (noise, dropouts)
+  bool hit = false;    // echo below max range
 };
 
 struct BlobDetection {
-  int channel = 0;      // 0 white, 1 gray, 2 black, 3 robot
-  int left = 0;         // px
-  int right = 0;        // px
-  int center = 0;       // px
-  double range = 0.0;   // m
-  double bearing = 0.0; // rad, robot frame
+  int channel = 0;       // 0 white, 1 gray, 2 black, 3 robot
+  int left = 0;          // px
+  int right = 0;         // px
+  int center = 0;        // px
+  double range = 0.0;    // m
+  double bearing = 0.0;  // rad, robot frame
 };
 
 struct RobotSnapshot {
@@ -46,7 +46,7 @@ struct BlockSnapshot {
 };
 
 struct WorldSnapshot {
-  double time = 0.0;  // s, simulated
+  double time = 0.0;                  // s, simulated
   std::vector<RobotSnapshot> robots;  // id order
   std::vector<BlockSnapshot> blocks;  // id order
 };
@@ -92,7 +92,6 @@ std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel& world,
 
 // Returns nullptr when cobuild was built without the box2d backend.
 std::unique_ptr<WorldBackend> make_box2d_backend(const WorldModel& world,
-                                                 const coord::Mission& mission,
-                                                 std::uint64_t seed);
+                                                 const coord::Mission& mission, std::uint64_t seed);
 
 }  // namespace cobuild::physics

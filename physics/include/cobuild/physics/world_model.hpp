@@ -21,31 +21,31 @@ struct Rect {
 };
 
 struct SonarSpec {
-  int transducers = 16;          // ring of Pioneer-like sonars
-  double cone = 0.26;            // rad, full cone width of one transducer
+  int transducers = 16;  // ring of Pioneer-like sonars
+  double cone = 0.26;    // rad, full cone width of one transducer
   int rays_per_cone = 3;
-  double min_range = 0.1;        // m
-  double max_range = 5.0;        // m
-  double noise_stddev = 0.02;    // m
-  double dropout = 0.02;         // probability a reading reads max_range
+  double min_range = 0.1;      // m
+  double max_range = 5.0;      // m
+  double noise_stddev = 0.02;  // m
+  double dropout = 0.02;       // probability a reading reads max_range
 };
 
 struct BlobFinderSpec {
-  double field_of_view = 1.05;   // rad, full horizontal angle
-  double max_range = 6.0;        // m
-  int image_width = 320;         // px
-  double noise_px = 1.0;         // px, stddev of blob column noise
-  double range_noise = 0.05;     // m, stddev
+  double field_of_view = 1.05;  // rad, full horizontal angle
+  double max_range = 6.0;       // m
+  int image_width = 320;        // px
+  double noise_px = 1.0;        // px, stddev of blob column noise
+  double range_noise = 0.05;    // m, stddev
 };
 
 struct RobotKind {
   std::string name;
-  double radius = 0.25;            // m, body footprint radius (Pioneer 3-DX ~0.25)
-  double mass = 9.0;               // kg
-  double wheel_base = 0.33;        // m
-  double max_wheel_speed = 0.6;    // m/s
-  double max_wheel_force = 40.0;   // N per wheel
-  double lateral_grip = 60.0;      // N, max sideways force before the wheels slip
+  double radius = 0.25;           // m, body footprint radius (Pioneer 3-DX ~0.25)
+  double mass = 9.0;              // kg
+  double wheel_base = 0.33;       // m
+  double max_wheel_speed = 0.6;   // m/s
+  double max_wheel_force = 40.0;  // N per wheel
+  double lateral_grip = 60.0;     // N, max sideways force before the wheels slip
   SonarSpec sonar;
   BlobFinderSpec camera;
 };
@@ -91,9 +91,9 @@ struct WorldParams {
   double step_duration = 1.0;      // s, one coordination step
   double physics_dt = 1.0 / 60.0;  // s, box2d sub-step
   // kinematic backend
-  double robot_speed = 0.5;        // m/s
-  double push_speed = 0.25;        // m/s, a block pushed by its full coalition
-  double sensor_range = 1.5;       // m, find: object revealed within this range while searching
+  double robot_speed = 0.5;   // m/s
+  double push_speed = 0.25;   // m/s, a block pushed by its full coalition
+  double sensor_range = 1.5;  // m, find: object revealed within this range while searching
   // A push that reaches a wrong believed block position spirals around it for this long
   // before reporting stuck; 0: stuck at once.
   double block_search_time = 20.0;  // s
@@ -106,7 +106,7 @@ struct WorldModel {
   std::vector<RobotKind> robot_kinds;
   std::vector<RobotPlacement> robots;  // robots[i].id == i
   BlockKindSpec block_kinds[kBlockKindCount];
-  std::vector<ObjectSpec> objects;     // objects[i].id == i
+  std::vector<ObjectSpec> objects;  // objects[i].id == i
   SiteSpec site;
   WorldParams params;
 };

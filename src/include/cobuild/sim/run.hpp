@@ -22,7 +22,7 @@ struct RunConfig {
   int fail_step = 25;
   std::uint64_t seed = 1;
   int max_steps = 200;
-  bool check_invariants = false;  // tests and debug builds turn this on
+  bool check_invariants = false;                  // tests and debug builds turn this on
   std::optional<coord::ProtocolVariant> variant;  // unset: the scene's agent.variant
 };
 
@@ -44,17 +44,17 @@ struct InvariantViolation {
 
 struct RunMetrics {
   bool completed = false;
-  int steps = 0;              // completed: the step the mission completed in; else steps run
-  long active_time = 0;       // robot-steps executing a task, waiting for synchronisation included
-  long messages = 0;          // messages sent by agents
-  long receptions = 0;        // delivery attempts to live receivers
+  int steps = 0;         // completed: the step the mission completed in; else steps run
+  long active_time = 0;  // robot-steps executing a task, waiting for synchronisation included
+  long messages = 0;     // messages sent by agents
+  long receptions = 0;   // delivery attempts to live receivers
   long delivered = 0;
   long lost = 0;
-  double distance = 0.0;      // m, travelled by all robots
+  double distance = 0.0;                 // m, travelled by all robots
   std::vector<int> task_completed_step;  // per task, -1 when never completed
   std::vector<coord::RobotId> crashed;   // id order
-  bool failed_leader = false; // a crashed robot was a coalition leader at its crash
-  bool feasible = true;       // the surviving team could still do the remaining mission
+  bool failed_leader = false;            // a crashed robot was a coalition leader at its crash
+  bool feasible = true;                  // the surviving team could still do the remaining mission
   std::uint64_t trace_hash = 0;
   std::vector<InvariantViolation> violations;
 };
@@ -69,8 +69,8 @@ struct StepView {
   std::span<const coord::Message> sent;       // messages sent in this step's decide
   std::span<const Reception> receptions;      // deliveries made in this step's medium phase
   std::span<const coord::Message> delivered_messages;  // the messages those receptions carried
-  std::span<const bool> truth_done;           // per task, physical truth
-  const RunMetrics* metrics = nullptr;        // running totals
+  std::span<const bool> truth_done;                    // per task, physical truth
+  const RunMetrics* metrics = nullptr;                 // running totals
 };
 
 class RunObserver {
@@ -84,8 +84,7 @@ class RunObserver {
   virtual void on_end(const RunMetrics& metrics) = 0;
 };
 
-RunMetrics run_mission(const Scene& scene, const RunConfig& config,
-                       RunObserver* observer = nullptr,
+RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver* observer = nullptr,
                        std::vector<std::string>* trace = nullptr);  // event lines per step
 
 }  // namespace cobuild::sim
