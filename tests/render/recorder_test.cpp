@@ -17,33 +17,16 @@
 #include "cobuild/render/timeline.hpp"
 #include "cobuild/render/video.hpp"
 #include "cobuild/sim/recording.hpp"
+#include "render/scratch_dir.hpp"
 #include "synthetic_world.hpp"
 
 namespace cobuild::sim {
 namespace {
 
+using test::ScratchDir;
+
 namespace fs = std::filesystem;
 using render::palette::kCrash;
-
-// A fresh directory under the system's temp dir, removed again when the test ends.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("cobuild_recorder_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& child) const { return path_ / child; }
-
- private:
-  fs::path path_;
-};
 
 constexpr int kSteps = 4;
 constexpr coord::TaskId kPushedTask = 1;
@@ -163,7 +146,7 @@ class RecorderTest : public ::testing::Test {
 };
 
 TEST_F(RecorderTest, VideoHasOneFramePerSampleTimeAtTheRequestedSize) {
-  const ScratchDir dir("video");
+  const ScratchDir dir("recorder_video");
   RecordOptions options;
   options.video_path = (dir / "run.mp4").string();
   options.width = 640;
@@ -206,7 +189,7 @@ TEST_F(RecorderTest, VideoHasOneFramePerSampleTimeAtTheRequestedSize) {
 }
 
 TEST_F(RecorderTest, ForcedMpeg4CodecWritesTheSameFrameCount) {
-  const ScratchDir dir("mp4v");
+  const ScratchDir dir("recorder_mp4v");
   RecordOptions options;
   options.video_path = (dir / "run.mp4").string();
   options.width = 320;
@@ -250,8 +233,8 @@ TEST_F(RecorderTest, FramesComeFromSubstepSamplesOrInterpolateBetweenSteps) {
 }
 
 TEST_F(RecorderTest, SameRunGivesByteIdenticalPngFrames) {
-  const ScratchDir first("identical_first");
-  const ScratchDir second("identical_second");
+  const ScratchDir first("recorder_identical_first");
+  const ScratchDir second("recorder_identical_second");
   std::vector<fs::path> dirs;
   for (const ScratchDir* dir_ptr : {&first, &second}) {
     const ScratchDir& dir = *dir_ptr;
@@ -272,7 +255,7 @@ TEST_F(RecorderTest, SameRunGivesByteIdenticalPngFrames) {
 }
 
 TEST_F(RecorderTest, TimelineHasOneRowPerRobotWithTaskRoleAndCrashSpans) {
-  const ScratchDir dir("timeline");
+  const ScratchDir dir("recorder_timeline");
   RecordOptions options;
   options.timeline_path = (dir / "who_did_what.png").string();
   options.width = 960;
@@ -318,7 +301,7 @@ TEST_F(RecorderTest, TimelineHasOneRowPerRobotWithTaskRoleAndCrashSpans) {
 
 TEST_F(RecorderTest, BadOptionsFailWithAClearMessage) {
   RecordOptions options;
-  const ScratchDir dir("bad");
+  const ScratchDir dir("recorder_bad");
   options.frames_dir = (dir / "frames").string();
   options.width = 101;
   EXPECT_THROW(make_recorder(options), std::runtime_error);

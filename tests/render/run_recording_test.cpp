@@ -15,29 +15,14 @@
 #include "cobuild/sim/recording.hpp"
 #include "cobuild/sim/run.hpp"
 #include "cobuild/sim/scene.hpp"
+#include "render/scratch_dir.hpp"
 
 namespace cobuild::sim {
 namespace {
 
+using test::ScratchDir;
+
 namespace fs = std::filesystem;
-
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("cobuild_run_recording_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  fs::path operator/(const std::string& child) const { return path_ / child; }
-
- private:
-  fs::path path_;
-};
 
 std::string bytes_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -10,32 +10,15 @@
 #include "cobuild/render/frame.hpp"
 #include "cobuild/render/palette.hpp"
 #include "cobuild/render/video.hpp"
+#include "render/scratch_dir.hpp"
 #include "synthetic_world.hpp"
 
 namespace cobuild::render {
 namespace {
 
+using test::ScratchDir;
+
 namespace fs = std::filesystem;
-
-// A fresh directory under the system's temp dir, removed again when the test ends.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("cobuild_render_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& child) const { return path_ / child; }
-
- private:
-  fs::path path_;
-};
 
 class VideoTest : public ::testing::Test {
  protected:
@@ -43,7 +26,7 @@ class VideoTest : public ::testing::Test {
 };
 
 TEST_F(VideoTest, WrittenVideoDecodesToTheFramesAndSizeAsked) {
-  const ScratchDir dir("video");
+  const ScratchDir dir("render_video");
   const physics::WorldModel world = render_test::small_world(4, 3);
   const coord::Mission mission = render_test::small_mission(world);
   FrameInput input = render_test::busy_frame(world, mission);
@@ -83,7 +66,7 @@ TEST_F(VideoTest, WrittenVideoDecodesToTheFramesAndSizeAsked) {
 }
 
 TEST_F(VideoTest, WrongFrameSizeAndUnwritablePathFailClearly) {
-  const ScratchDir dir("video_errors");
+  const ScratchDir dir("render_video_errors");
   VideoFile video((dir / "ok.mp4").string(), cv::Size(320, 240), 5.0);
   EXPECT_THROW(video.write(cv::Mat(200, 320, CV_8UC3)), std::runtime_error);
   EXPECT_THROW(video.write(cv::Mat(240, 320, CV_8UC1)), std::runtime_error);
@@ -101,7 +84,7 @@ TEST_F(VideoTest, WrongFrameSizeAndUnwritablePathFailClearly) {
 }
 
 TEST_F(VideoTest, PngDumpsUseZeroPaddedNamesAndRoundTrip) {
-  const ScratchDir scratch("png");
+  const ScratchDir scratch("render_png");
   const fs::path dir = scratch / "frames";
   prepare_frames_dir(dir.string());
   EXPECT_EQ(fs::path(frame_png_path(dir.string(), 42)).filename(), "frame_000042.png");
