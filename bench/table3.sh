@@ -25,7 +25,8 @@ for variant in robust paper; do
 done
 
 COMMAND="bench/table3.sh (cobuild sweep $SCENE --backend kinematic --variant robust|paper --loss 0:1:0.1 --failures 0,1,2 --runs $RUNS --seed-base $SEED_BASE --jobs $JOBS)"
-/usr/bin/python3 bench/table3_compare.py --robust "$OUT/robust/runs.csv" --paper "$OUT/paper/runs.csv" \
+/usr/bin/python3 bench/table3_compare.py --title "Table 3 on the kinematic backend, beside the paper" \
+  --sweep "robust=$OUT/robust/runs.csv" --sweep "paper-variant=$OUT/paper/runs.csv" \
   --command "$COMMAND" --out bench/results/table3_kinematic.md
 /usr/bin/python3 bench/plot_sweep.py "$OUT/robust/runs.csv" "$OUT/paper/runs.csv" --out "$OUT"
 

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Writes the paper's Table 3 beside ours (kinematic backend, both protocol variants).
+"""Writes the paper's Table 3 beside one or more of our sweeps.
 
-usage: table3_compare.py --robust runs.csv --paper runs.csv --out table3_kinematic.md [--command TEXT]
+usage: table3_compare.py --sweep LABEL=runs.csv [--sweep LABEL=runs.csv ...] --out FILE.md
+                         [--title TEXT] [--command TEXT]
+Each sweep is a `cobuild sweep` runs.csv; LABEL names its columns (e.g. "kinematic robust").
 """
 import argparse
-import csv
 import collections
+import csv
 
 # Table 3 of the paper: loss 0..100 % in steps of 10.
 PAPER_LOSS = [0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100]
@@ -34,58 +36,67 @@ def cells(path):
     return out
 
 
+def value(sweep, loss, failures, field):
+    cell = sweep.get((loss, failures))
+    return "-" if cell is None else str(cell[field])
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--robust", required=True)
-    parser.add_argument("--paper", required=True)
+    parser.add_argument("--sweep", action="append", required=True, metavar="LABEL=CSV")
     parser.add_argument("--out", required=True)
+    parser.add_argument("--title", default="Table 3 beside the paper")
     parser.add_argument("--command", default="")
     args = parser.parse_args()
-    ours = {"robust": cells(args.robust), "paper": cells(args.paper)}
-    runs_per_cell = max(c["runs"] for c in ours["robust"].values())
-    lines = ["# Table 3 on the kinematic backend, beside the paper", ""]
+    sweeps = []
+    for spec in args.sweep:
+        label, sep, path = spec.partition("=")
+        if not sep or not label or not path:
+            parser.error(f"--sweep {spec!r}: expected LABEL=runs.csv")
+        sweeps.append((label, cells(path)))
+    runs_per_cell = max(c["runs"] for _, s in sweeps for c in s.values())
+    labels = [label for label, _ in sweeps]
+
+    lines = ["# " + args.title, ""]
     if args.command:
         lines += ["Made by: `" + args.command + "`", ""]
     lines += [
-        f"{runs_per_cell} runs per cell. Columns per failure count: completed runs "
-        "(paper | ours robust | ours paper-variant), #CL = runs where a crashed robot was a "
-        "coalition leader at its crash (same order), and for ours the runs whose surviving team "
-        "could still do the mission (feasible).", ""]
-    header = "| loss (%) | no failure: paper | robust | paper-variant |"
-    rule = "|---|---|---|---|"
-    for f in (1, 2):
-        header += (f" {f} failure: paper | robust | paper-variant | #CL paper | #CL robust |"
-                   " #CL paper-variant | feasible robust | feasible paper-variant |")
-        rule += "---|" * 8
-    lines += [header, rule]
-    violations = 0
-    for i, loss in enumerate(PAPER_LOSS):
-        row = f"| {loss} | {PAPER[0]['runs'][i]}"
-        for variant in ("robust", "paper"):
-            row += f" | {ours[variant].get((loss, 0), {}).get('completed', '-')}"
-        for f in (1, 2):
-            row += f" | {PAPER[f]['runs'][i]}"
-            for variant in ("robust", "paper"):
-                row += f" | {ours[variant].get((loss, f), {}).get('completed', '-')}"
-            row += f" | {PAPER[f]['cl'][i]}"
-            for variant in ("robust", "paper"):
-                row += f" | {ours[variant].get((loss, f), {}).get('cl', '-')}"
-            for variant in ("robust", "paper"):
-                row += f" | {ours[variant].get((loss, f), {}).get('feasible', '-')}"
-        lines.append(row + " |")
-    for variant in ("robust", "paper"):
-        violations += sum(c["violations"] for c in ours[variant].values())
-    lines += ["", f"Invariant violations over all runs of both sweeps: {violations}.", ""]
-    lines += ["With 2 failures, completed runs among the feasible ones:", "",
-              "| loss (%) | robust | paper-variant |", "|---|---|---|"]
+        f"Up to {runs_per_cell} runs per cell. Completed runs out of the cell's runs: the paper's "
+        "Table 3 and ours (" + ", ".join(labels) + "). #CL: runs where a crashed robot was a "
+        "coalition leader at its crash. feasible: runs whose surviving team could still do the "
+        "mission (ours only; our fault picker draws from the seed alone, so a seed crashes the "
+        "same robots at every loss rate and the count is the same down a column).", ""]
+    for failures in (0, 1, 2):
+        title = {0: "No failure", 1: "1 robot failure", 2: "2 robot failures"}[failures]
+        header = "| loss (%) | paper |" + "".join(f" {l} |" for l in labels)
+        rule = "|---|---|" + "---|" * len(labels)
+        if failures:
+            header += " #CL paper |" + "".join(f" #CL {l} |" for l in labels)
+            header += "".join(f" feasible {l} |" for l in labels)
+            rule += "---|" * (1 + 2 * len(labels))
+        lines += [f"## {title}", "", header, rule]
+        for i, loss in enumerate(PAPER_LOSS):
+            row = f"| {loss} | {PAPER[failures]['runs'][i]} |"
+            row += "".join(f" {value(s, loss, failures, 'completed')} |" for _, s in sweeps)
+            if failures:
+                row += f" {PAPER[failures]['cl'][i]} |"
+                row += "".join(f" {value(s, loss, failures, 'cl')} |" for _, s in sweeps)
+                row += "".join(f" {value(s, loss, failures, 'feasible')} |" for _, s in sweeps)
+            lines.append(row)
+        lines.append("")
+    lines += ["## 2 robot failures: completed among the feasible runs", "",
+              "| loss (%) |" + "".join(f" {l} |" for l in labels),
+              "|---|" + "---|" * len(labels)]
     for loss in PAPER_LOSS:
-        row = f"| {loss}"
-        for variant in ("robust", "paper"):
-            c = ours[variant].get((loss, 2))
-            row += f" | {c['feasible_completed']}/{c['feasible']}" if c else " | -"
-        lines.append(row + " |")
+        row = f"| {loss} |"
+        for _, s in sweeps:
+            c = s.get((loss, 2))
+            row += f" {c['feasible_completed']}/{c['feasible']} |" if c else " - |"
+        lines.append(row)
+    lines += ["", "Invariant violations: " + ", ".join(
+        f"{label} {sum(c['violations'] for c in s.values())}" for label, s in sweeps) + ".", ""]
     with open(args.out, "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write("\n".join(lines))
 
 
 if __name__ == "__main__":
