@@ -35,6 +35,7 @@ constexpr double kCarrot = 0.8;       // m, how far ahead on its route a block i
 constexpr double kLaneSlip = 0.3;     // m off its lane before a pusher re-approaches
 constexpr double kSiteKeepOut = 1.0;  // m around the site that idle robots leave
 constexpr double kSpinRate = 1.5;     // rad/s, looking around on the spot
+constexpr double kLaneWeight = 3.0;   // m of distance one metre off a slot's lane is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -284,6 +285,9 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     return;
   }
   const Vec2 believed = believed_object_position(ctx, robot, task.object);
+  const Vec2 slot = ctx.model.site.slots[object.slot].position;
+  const Vec2 lane =
+      slot_entry_direction(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, slot);
   plan = PushPlan{};
   double best = 1e18;
   for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
@@ -295,7 +299,11 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
       if (static_cast<int>(t) != task.id && ctx.plans[t].block == block) taken = true;
     }
     if (taken) continue;
-    const double d = dist(block_position(ctx, block), believed);
+    // Blocks of a kind are interchangeable: prefer the one already in line with this slot's
+    // entry lane (a straight push that crosses no other block's lane), then the nearest.
+    const Vec2 at = block_position(ctx, block);
+    const double across = std::abs((at.x - slot.x) * lane.y - (at.y - slot.y) * lane.x);
+    const double d = kLaneWeight * across + dist(at, believed);
     if (d < best) {
       best = d;
       plan.block = block;
