@@ -150,8 +150,10 @@ bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tole
   }
   const bool replan_after_jam = nav.active && nav.path.empty();
   if (!nav.active || dist(nav.goal, goal) > 0.4 || replan_after_jam) {
-    const GridMap map = navigation_map(ctx, robot, target_block, nav.jams > 0);
-    const auto path = map.plan(p, goal);
+    auto path = navigation_map(ctx, robot, target_block, nav.jams > 0).plan(p, goal);
+    // Hemmed in by robots (a coalition waiting around it): the way out through them, since they
+    // give way, beats a straight line through a block.
+    if (!path && nav.jams > 0) path = navigation_map(ctx, robot, target_block, false).plan(p, goal);
     nav.active = true;
     nav.goal = goal;
     nav.path = path ? *path : std::vector<Vec2>{p, goal};

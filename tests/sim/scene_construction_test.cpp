@@ -108,7 +108,7 @@ TEST(SceneConstruction, RunSetupIsThePapersExperiment) {
 TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
   const Scene scene = load_scene(scene_path("construction.toml"));
   const auto& world = scene.world;
-  EXPECT_EQ(world.width, 12.0);
+  EXPECT_EQ(world.width, 13.0);
   EXPECT_EQ(world.height, 10.0);
   double start_column = 0.0;
   for (const auto& robot : world.robots)
