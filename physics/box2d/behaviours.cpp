@@ -115,6 +115,17 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     const BlockKindSpec& spec = block_spec(ctx, s.index);
     map.block_rect(Rect{p, spec.half_extent}, margin);
   }
+  // Objects the team has found, where they were found (a block not yet moved is still there),
+  // except the one this robot is going to push and those already built into the site.
+  const Vec2 target = target_block >= 0 ? block_position(ctx, target_block) : Vec2{-1e9, -1e9};
+  const Rect& site = ctx.model.site.area;
+  for (const coord::ObjectSighting& known : robot.command.known_objects) {
+    const BlockKindSpec& spec = block_spec(ctx, known.object);
+    const bool in_site = std::abs(known.position.x - site.center.x) <= site.half_extent.x &&
+                         std::abs(known.position.y - site.center.y) <= site.half_extent.y;
+    if (in_site || dist(known.position, target) < kKnownMatch) continue;
+    map.block_rect(Rect{known.position, spec.half_extent}, margin);
+  }
   if (target_block >= 0) {
     const b2AABB box = ctx.physics.blocks[target_block]->GetFixtureList()->GetAABB(0);
     const b2Vec2 c = box.GetCenter();
