@@ -28,14 +28,16 @@ constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoe
 constexpr double kArrived = 0.08;         // m from the slot: stop pushing
 constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
 constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
-constexpr double kContactLead = 1.5;  // m, aim this far ahead while pressing: gentle lane keeping
-constexpr double kPushCone = 0.2;     // rad off the face normal a pusher may push (friction 0.3)
-constexpr double kTurnShift = 0.6;    // m of formation shift per radian the block must turn
-constexpr double kCarrot = 0.8;       // m, how far ahead on its route a block is steered to
-constexpr double kLaneSlip = 0.3;     // m off its lane before a pusher re-approaches
-constexpr double kSiteKeepOut = 1.0;  // m around the site that idle robots leave
-constexpr double kSpinRate = 1.5;     // rad/s, looking around on the spot
-constexpr double kLaneWeight = 3.0;   // m of distance one metre off a slot's lane is worth
+constexpr double kContactLead = 1.5;   // m, aim this far ahead while pressing: gentle lane keeping
+constexpr double kPushCone = 0.2;      // rad off the face normal a pusher may push (friction 0.3)
+constexpr double kTurnShift = 0.6;     // m of formation shift per radian the block must turn
+constexpr double kCarrot = 0.8;        // m, how far ahead on its route a block is steered to
+constexpr double kLaneSlip = 0.3;      // m off its lane before a pusher re-approaches
+constexpr double kSiteKeepOut = 1.0;   // m around the site that idle robots leave
+constexpr double kSpinRate = 1.5;      // rad/s, looking around on the spot
+constexpr double kGiveWayRange = 0.9;  // m, a robot of another task this close to a waiting pusher
+constexpr double kGiveWay = 0.6;       // m the waiting pusher steps back to let it out
+constexpr double kLaneWeight = 3.0;    // m of distance one metre off a slot's lane is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -509,7 +511,18 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     case PushPhase::hold: {
       const bool waiting_for_sync = !robot.command.push_enabled;
       set_state(waiting_for_sync ? BodyTaskState::ready : BodyTaskState::pushing);
-      if (dist(p, g.ready) > 0.8 || behind > 0.0) {
+      // A robot of another task close by (caught between the block and the waiting line): step
+      // back so it can get out along the face instead of being boxed in.
+      Vec2 station = g.ready;
+      for (const RobotRuntime& other : ctx.robots) {
+        if (other.id == robot.id || other.task == task.id || !other.alive) continue;
+        if (dist(position(other), p) < kGiveWayRange) {
+          station =
+              Vec2{g.ready.x - g.direction.x * kGiveWay, g.ready.y - g.direction.y * kGiveWay};
+          break;
+        }
+      }
+      if (dist(p, station) > 0.8 || behind > 0.0) {
         robot.phase = PushPhase::approach;
         return DriveCommand{};
       }
@@ -526,9 +539,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         return DriveCommand{};
       }
       // Keep station at the waiting pose, facing the push direction.
-      if (dist(p, g.ready) > 0.12) {
-        DriveCommand out = steer_to(robot, g.ready, 0.25);
-        const double to_pose = std::atan2(g.ready.y - p.y, g.ready.x - p.x) - heading(robot);
+      if (dist(p, station) > 0.12) {
+        DriveCommand out = steer_to(robot, station, 0.25);
+        const double to_pose = std::atan2(station.y - p.y, station.x - p.x) - heading(robot);
         if (std::cos(to_pose) < 0.0) out = DriveCommand{-0.15, 0.0};
         return out;
       }
