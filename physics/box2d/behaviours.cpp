@@ -440,6 +440,19 @@ bool coalition_in_place(const BehaviourContext& ctx, const RobotRuntime& robot,
   return in_place >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
+// Every robot the coalition needs is pushing and has reached the block.
+bool coalition_pressing(const BehaviourContext& ctx, const RobotRuntime& robot,
+                        const coord::Task& task) {
+  int pressing = 0;
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.alive && other.task == task.id && other.phase == PushPhase::push &&
+        other.in_contact) {
+      ++pressing;
+    }
+  }
+  return pressing >= std::max(task.required_robots, robot.command.coalition_size);
+}
+
 // The front bumper: the robot's body is in contact with `other`.
 bool bumper_touches(b2Body& robot, const b2Body* other) {
   for (b2ContactEdge* edge = robot.GetContactList(); edge != nullptr; edge = edge->next) {
@@ -567,6 +580,13 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         return DriveCommand{};
       }
       const bool touching = bumper_touches(*robot.body, ctx.physics.blocks[plan.block]);
+      // The stall clock runs only while the whole coalition presses on the block: a pusher that
+      // is alone at it for a moment (its partner still closing in or re-gripping) waits for it
+      // instead of backing off, which would leave the partner alone in turn.
+      if (!coalition_pressing(ctx, robot, task)) {
+        robot.progress_time = ctx.time;
+        robot.progress_block = g.block;
+      }
       if (ctx.time - robot.progress_time > kStallTime) {
         // No progress: either pressing without moving it (too few pushers in contact) or not
         // pressing at all (slid off its lane); both re-approach.
