@@ -54,7 +54,10 @@ void Agent::on_auction(const Message& m) {
     send(std::move(warning));
     return;
   }
-  if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != m.sender) {
+  // Evidence older than the execution timeout is no basis for a warning: it would keep a
+  // stale execution alive by bouncing between robots.
+  if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != m.sender &&
+      step_ - b.since_step <= to_.execution_timeout) {
     warning.status = TaskStatus::under_execution;
     warning.leader = b.holder;
     warning.evidence_step = b.since_step;

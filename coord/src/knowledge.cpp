@@ -209,6 +209,7 @@ void Agent::on_warning(const Message& m) {
   if (m.status == TaskStatus::completed) {
     mark_completed(m.task);
   } else if (m.status == TaskStatus::under_execution) {
+    if (step_ - m.evidence_step > to_.execution_timeout) return;  // stale gossip, not evidence
     if (st_.role == Role::auctioneer && st_.auction.task == m.task && !st_.auction.offering) {
       cancel_auction(true);
     }

@@ -235,6 +235,30 @@ TEST(Precaution, AuctionForATaskUnderExecutionGetsAWarningAndTheAuctionIsCancell
   EXPECT_EQ(misinformed.state().tasks[0].holder, 1);
 }
 
+// Regression: gossip about an execution older than the execution timeout used to bounce between
+// robots as warnings, cancelling every new auction of a task nobody executed (a livelock).
+TEST(Precaution, StaleExecutionGossipIsNoEvidenceAndRaisesNoWarning) {
+  const AgentParams params = paper_params();
+  Driver bystander(1, single_task(TaskKind::find, 1), uniform_team(3), params);
+  bystander.set_reach({-1.0});  // cannot do the task itself, so it never auctions it
+  for (int i = 0; i < params.execution_timeout + 5; ++i) bystander.step();
+  Message gossip = msg(MessageType::warning, 2, 0, 1);
+  gossip.status = TaskStatus::under_execution;
+  gossip.leader = 2;
+  gossip.evidence_step = 0;  // older than the execution timeout
+  Message auction = msg(MessageType::auction, 0, 0);
+  auction.deadline_step = params.execution_timeout + 8;
+  const StepOutput out = bystander.step({gossip, auction});
+  EXPECT_TRUE(of_type(out.outbox, MessageType::warning).empty());
+  EXPECT_NE(bystander.state().tasks[0].status, TaskStatus::under_execution);
+
+  // Fresh evidence still warns the auctioneer.
+  Message fresh = gossip;
+  fresh.evidence_step = params.execution_timeout + 5;
+  const StepOutput warned = bystander.step({fresh, auction});
+  EXPECT_EQ(of_type(warned.outbox, MessageType::warning).size(), 1u);
+}
+
 Mission chain() {
   Mission m;
   m.tasks.push_back(make_task(0, TaskKind::find, 1));
