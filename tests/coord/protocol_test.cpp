@@ -241,7 +241,8 @@ TEST(Precaution, StaleExecutionGossipIsNoEvidenceAndRaisesNoWarning) {
   const AgentParams params = paper_params();
   Driver bystander(1, single_task(TaskKind::find, 1), uniform_team(3), params);
   bystander.set_reach({-1.0});  // cannot do the task itself, so it never auctions it
-  for (int i = 0; i < params.execution_timeout + 5; ++i) bystander.step();
+  for (int i = 0; i < params.execution_timeout + 5; ++i)
+    bystander.step();
   Message gossip = msg(MessageType::warning, 2, 0, 1);
   gossip.status = TaskStatus::under_execution;
   gossip.leader = 2;
