@@ -38,6 +38,8 @@ constexpr double kSpinRate = 1.5;      // rad/s, looking around on the spot
 constexpr double kGiveWayRange = 0.9;  // m, a robot of another task this close to a waiting pusher
 constexpr double kGiveWay = 0.6;       // m the waiting pusher steps back to let it out
 constexpr double kLaneWeight = 3.0;    // m of distance one metre off a slot's lane is worth
+constexpr double kShoveClear = 0.08;   // m between a crashed robot and a lane once it is clear
+constexpr double kShoveGap = 0.1;      // m between robots lining up in the shoving column
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -133,6 +135,10 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
     map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
+  }
+  // Crashed robots stand still where they died: the sonar has them, they are obstacles.
+  for (const RobotRuntime& other : ctx.robots) {
+    if (!other.alive) map.block_disc(position(other), other.kind->radius + margin);
   }
   if (with_robots) {
     // After a jam: robots the sonar has been running into count as obstacles for this plan.
@@ -356,6 +362,14 @@ struct PushGeometry {
   Vec2 contact;    // robot centre touching the block's rear face at its lane
   Vec2 ready;      // waiting pose, kReadyGap behind the contact pose
   bool wait_for_deps = false;
+  // The formation's lanes: rank i's contact pose is lane_origin + face_normal * lane_offset(i),
+  // its waiting pose further out along face_out.
+  Vec2 lane_origin;
+  Vec2 face_out;            // unit, outward normal of the pushed face
+  Vec2 face_normal;         // unit, along the face
+  double first_lane = 0.0;  // m, offset of rank 0 along face_normal
+  double lane = 0.0;        // m between lanes
+  int lanes = 1;
 };
 
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
@@ -416,6 +430,12 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   const double back = depths[face] + robot.kind->radius + 0.02;
   g.contact = Vec2{g.block.x + out.x * back + normal.x * offset,
                    g.block.y + out.y * back + normal.y * offset};
+  g.lane_origin = Vec2{g.block.x + out.x * back, g.block.y + out.y * back};
+  g.face_out = out;
+  g.face_normal = normal;
+  g.first_lane = shift - (size - 1) / 2.0 * lane;
+  g.lane = lane;
+  g.lanes = size;
   // Within the contact's friction cone the pushers may push at an angle to the face: the block
   // then moves that way too, which corrects a lateral drift without turning the block first.
   const double slant = std::clamp(turn, -kPushCone, kPushCone);
@@ -423,6 +443,120 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   g.direction = Vec2{std::cos(drive), std::sin(drive)};
   g.ready = Vec2{g.contact.x - g.direction.x * kReadyGap, g.contact.y - g.direction.y * kReadyGap};
   return g;
+}
+
+Vec2 along_line(Vec2 from, Vec2 direction, double length) {
+  return Vec2{from.x + direction.x * length, from.y + direction.y * length};
+}
+
+// A crashed robot whose body stands on the formation's lanes (between the contact and the waiting
+// poses): its locked wheels hold it there with their grip. The first such robot, or -1.
+int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
+                           const PushGeometry& g) {
+  for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
+    const RobotRuntime& other = ctx.robots[i];
+    if (other.alive) continue;
+    const Vec2 q = position(other);
+    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+    const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
+    const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
+    const double clearance = robot.kind->radius + other.kind->radius + kShoveClear;
+    const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
+    if (depth < kReadyGap + clearance && along > g.first_lane - clearance &&
+        along < last_lane + clearance) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+// The coalition shoves a crashed robot off its lanes, along the face: the live members line up
+// in a column behind it (rank order) and drive into it together, since one robot's drive force
+// is less than the dead robot's locked-wheel grip. Returns false when there is nothing to shove
+// or the coalition is too weak for it.
+bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
+                const PushGeometry& g, DriveCommand& out) {
+  const int blocker = crashed_robot_on_lanes(ctx, robot, g);
+  if (blocker < 0) {
+    plan.shove_robot = -1;
+    robot.shoving = false;
+    return false;
+  }
+  const RobotRuntime& dead = ctx.robots[blocker];
+  std::vector<const RobotRuntime*> column;
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.alive && other.task == task.id) column.push_back(&other);
+  }
+  std::sort(column.begin(), column.end(), [](const RobotRuntime* a, const RobotRuntime* b) {
+    return a->command.coalition_rank != b->command.coalition_rank
+               ? a->command.coalition_rank < b->command.coalition_rank
+               : a->id < b->id;
+  });
+  double drive_force = 0.0;
+  for (const RobotRuntime* member : column)
+    drive_force += 2.0 * member->kind->max_wheel_force;
+  if (drive_force <= dead.kind->lateral_grip) {
+    robot.shoving = false;
+    return false;
+  }
+  const Vec2 q = position(dead);
+  const double lead = robot.kind->radius + dead.kind->radius + kShoveGap;
+  const double spacing = 2.0 * robot.kind->radius + kShoveGap;
+  const std::size_t place =
+      static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
+  if (plan.shove_robot != blocker) {
+    // Off the nearer end of the formation, unless a wall is there or where the column lines up.
+    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+    const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
+    const double clearance = robot.kind->radius + dead.kind->radius + kShoveClear;
+    const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
+    const double to_left = last_lane + clearance - along;
+    const double to_right = along - (g.first_lane - clearance);
+    const Vec2 left = g.face_normal;
+    const Vec2 right{-g.face_normal.x, -g.face_normal.y};
+    const GridMap& map = ctx.robot_maps[robot.kind_index];
+    const auto side_free = [&](Vec2 s, double travel) {
+      if (!map.free_at(along_line(q, s, travel))) return false;
+      for (std::size_t j = 0; j < column.size(); ++j) {
+        if (!map.free_at(along_line(q, s, -(lead + static_cast<double>(j) * spacing))))
+          return false;
+      }
+      return true;
+    };
+    const bool left_free = side_free(left, to_left);
+    const bool right_free = side_free(right, to_right);
+    const bool go_left = left_free != right_free ? left_free : to_left <= to_right;
+    plan.shove_robot = blocker;
+    plan.shove_direction = go_left ? left : right;
+  }
+  const Vec2 s = plan.shove_direction;
+  const Vec2 p = position(robot);
+  const Vec2 line_normal{-s.y, s.x};
+  const double off_line = (p.x - q.x) * line_normal.x + (p.y - q.y) * line_normal.y;
+  const double ahead = (p.x - q.x) * s.x + (p.y - q.y) * s.y;
+  if (robot.shoving && (std::abs(off_line) > 0.35 || ahead > 0.0)) robot.shoving = false;
+  robot.state = BodyTaskState::travelling;
+  if (robot.shoving) {
+    out = steer_to(robot, along_line(q, s, 1.0), 0.5 * robot.kind->max_wheel_speed);
+    return true;
+  }
+  const Vec2 start = along_line(q, s, -(lead + static_cast<double>(place) * spacing));
+  if (!navigate(ctx, robot, start, 0.15, plan.block, out)) return true;
+  const double shove_heading = std::atan2(s.y, s.x);
+  if (std::abs(wrap(shove_heading - heading(robot))) > 0.15) {
+    out = face(robot, shove_heading);
+    return true;
+  }
+  // Line up behind the partners already in the column: they go first.
+  bool ahead_engaged = true;
+  for (std::size_t j = 0; j < place; ++j)
+    ahead_engaged = ahead_engaged && column[j]->shoving;
+  out = DriveCommand{};
+  if (ahead_engaged) {
+    robot.shoving = true;
+    reset_navigation(robot);
+  }
+  return true;
 }
 
 // Every robot the coalition needs is at the block, waiting or pushing: the robots stand side by
@@ -494,6 +628,20 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   // Blocks moving near the slot: the route may have drifted; replan when far from it.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0) {
     replan_route(ctx, task, plan);
+  }
+
+  // A crashed robot on the lanes first, before anyone takes a pose or pushes.
+  if (robot.phase == PushPhase::approach || robot.phase == PushPhase::align ||
+      robot.phase == PushPhase::ready) {
+    DriveCommand out;
+    if (step_shove(ctx, robot, task, plan, g, out)) {
+      robot.phase = PushPhase::approach;
+      return out;
+    }
+  }
+  if (robot.shoving) {
+    robot.shoving = false;
+    reset_navigation(robot);
   }
 
   switch (robot.phase) {
@@ -715,6 +863,7 @@ void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.spun = false;
   robot.phase = PushPhase::approach;
   robot.stalls = 0;
+  robot.shoving = false;
   robot.nav = Navigation{};
   if (robot.task == coord::kNone) return;
   const coord::Task& task = ctx.mission.tasks[robot.task];

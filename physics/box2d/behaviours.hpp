@@ -38,6 +38,8 @@ struct PushPlan {
   int segment = 0;          // leg of the route the block is on
   int face = -1;            // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
   double regrip_at = -1.0;  // s, last time a pusher left its lane: everyone re-grips
+  int shove_robot = -1;     // crashed robot the coalition shoves off its lanes, -1 none
+  Vec2 shove_direction;     // unit, along the pushed face, where it is shoved
 };
 
 struct RobotRuntime {
@@ -69,6 +71,7 @@ struct RobotRuntime {
   bool in_contact = false;    // touched the block since the push phase began
   double push_started = 0.0;  // s
   double ready_since = 0.0;   // s, synchronised at the push pose since
+  bool shoving = false;       // in the column shoving a crashed robot off the lanes
 
   Navigation nav;
   DriveState drive;
