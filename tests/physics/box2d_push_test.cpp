@@ -112,5 +112,37 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
   }
 }
 
+TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBlock) {
+  // A robot crashed at the middle lane's waiting pose behind a C (needs three): its locked
+  // wheels hold it with more grip than one robot's drive force, and with it there the three live
+  // pushers have no room on the face. They shove it off the lanes together, then push the block.
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  const Vec2 slot{2.5, 6.0};
+  add_block(world, BlockKind::C, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  const Vec2 dead_at{block.x + spec.half_extent.x + radius + 0.32, block.y};
+  add_robot(world, Pose2{dead_at.x, dead_at.y, std::numbers::pi});
+  for (double y : {4.8, 6.0, 7.2}) {
+    add_robot(world, Pose2{12.6, y, std::numbers::pi});
+  }
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 11);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < 3; ++rank) {
+    commands.push_back(push_command(1, spec.robots_needed, rank, 0, block));
+  }
+  for (int step = 0; step < 60; ++step) {
+    backend->act(commands, nullptr);
+  }
+  const WorldSnapshot end = backend->snapshot();
+  const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
+      << "the crashed robot is still on the lanes";
+  EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
+}
+
 }  // namespace
 }  // namespace cobuild::physics
