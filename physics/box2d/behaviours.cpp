@@ -39,7 +39,9 @@ constexpr double kGiveWayRange = 0.9;  // m, a robot of another task this close 
 constexpr double kGiveWay = 0.6;       // m the waiting pusher steps back to let it out
 constexpr double kLaneWeight = 3.0;    // m of distance one metre off a slot's lane is worth
 constexpr double kShoveClear = 0.08;   // m between a crashed robot and a lane once it is clear
-constexpr double kShoveGap = 0.1;      // m between robots lining up in the shoving column
+constexpr double kShoveAhead =
+    1.5;                           // m before the block's front face a crashed robot is in the way
+constexpr double kShoveGap = 0.1;  // m between robots lining up in the shoving column
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -370,6 +372,7 @@ struct PushGeometry {
   double first_lane = 0.0;  // m, offset of rank 0 along face_normal
   double lane = 0.0;        // m between lanes
   int lanes = 1;
+  double reach = 0.0;  // m from the lanes' contact poses to the block's centre
 };
 
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
@@ -436,6 +439,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   g.first_lane = shift - (size - 1) / 2.0 * lane;
   g.lane = lane;
   g.lanes = size;
+  g.reach = back;
   // Within the contact's friction cone the pushers may push at an angle to the face: the block
   // then moves that way too, which corrects a lateral drift without turning the block first.
   const double slant = std::clamp(turn, -kPushCone, kPushCone);
@@ -450,7 +454,8 @@ Vec2 along_line(Vec2 from, Vec2 direction, double length) {
 }
 
 // A crashed robot whose body stands on the formation's lanes (between the contact and the waiting
-// poses): its locked wheels hold it there with their grip. The first such robot, or -1.
+// poses) or just ahead of the block, in its way: its locked wheels hold it there with their grip.
+// The first such robot, or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
@@ -462,8 +467,8 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
     const double clearance = robot.kind->radius + other.kind->radius + kShoveClear;
     const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
-    if (depth < kReadyGap + clearance && along > g.first_lane - clearance &&
-        along < last_lane + clearance) {
+    if (depth > -(2.0 * g.reach + kShoveAhead) && depth < kReadyGap + clearance &&
+        along > g.first_lane - clearance && along < last_lane + clearance) {
       return static_cast<int>(i);
     }
   }
