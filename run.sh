@@ -14,6 +14,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libbox2d-dev libopencv-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib
 )
 

@@ -1,13 +1,21 @@
 #include "cobuild/render/video.hpp"
 
+#include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "frame_sink.hpp"
 
 namespace cobuild::render {
 
@@ -17,18 +25,160 @@ std::string size_text(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
+// cv::VideoWriter with OpenCV's FFmpeg backend.
+class OpenCvVideo final : public detail::FrameSink {
+ public:
+  OpenCvVideo(std::string path, cv::Size size, double fps, const std::string& fourcc)
+      : path_(std::move(path)) {
+    const int code = cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]);
+    bool opened = false;
+    try {
+      opened = writer_.open(path_, cv::CAP_FFMPEG, code, fps, size, true) && writer_.isOpened();
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(std::string("OpenCV's FFmpeg backend fails: ") + e.what());
+    }
+    if (!opened) throw std::runtime_error("OpenCV's FFmpeg backend does not open it");
+  }
+
+  void write(const cv::Mat& frame) override {
+    try {
+      writer_.write(frame);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("video " + path_ + ": OpenCV's writer fails: " + e.what());
+    }
+  }
+
+  void finish() override {
+    try {
+      writer_.release();
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("video " + path_ + ": OpenCV's writer fails: " + e.what());
+    }
+  }
+
+ private:
+  std::string path_;
+  cv::VideoWriter writer_;
+};
+
+// The caller copies each frame into a recycled buffer and queues it; one worker thread hands the
+// frames to the inner sink in order. The queue is bounded, so a slow encoder slows the caller
+// down rather than piling up frames.
+class BackgroundSink final : public detail::FrameSink {
+ public:
+  BackgroundSink(std::unique_ptr<detail::FrameSink> inner, int queue_frames)
+      : inner_(std::move(inner)),
+        capacity_(static_cast<std::size_t>(queue_frames)),
+        worker_([this] { run(); }) {}
+
+  ~BackgroundSink() override { stop(); }
+
+  void write(const cv::Mat& frame) override {
+    cv::Mat buffer;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [this] { return error_ || queued_.size() < capacity_; });
+      if (error_) std::rethrow_exception(error_);
+      if (!spare_.empty()) {
+        buffer = std::move(spare_.back());
+        spare_.pop_back();
+      }
+    }
+    frame.copyTo(buffer);  // reuses the recycled buffer; outside the lock
+    {
+      const std::lock_guard lock(mutex_);
+      queued_.push_back(std::move(buffer));
+    }
+    changed_.notify_all();
+  }
+
+  void finish() override {
+    stop();
+    if (error_) std::rethrow_exception(error_);
+    inner_->finish();
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      cv::Mat frame;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [this] { return closing_ || !queued_.empty(); });
+        if (queued_.empty()) return;  // closing and nothing left
+        frame = std::move(queued_.front());
+        queued_.pop_front();
+      }
+      changed_.notify_all();  // a place in the queue is free
+      try {
+        inner_->write(frame);
+      } catch (...) {
+        {
+          const std::lock_guard lock(mutex_);
+          error_ = std::current_exception();
+          queued_.clear();
+        }
+        changed_.notify_all();
+        return;
+      }
+      {
+        const std::lock_guard lock(mutex_);
+        spare_.push_back(std::move(frame));
+      }
+    }
+  }
+
+  // Lets the worker write what is queued, then joins it.
+  void stop() {
+    {
+      const std::lock_guard lock(mutex_);
+      closing_ = true;
+    }
+    changed_.notify_all();
+    if (worker_.joinable()) worker_.join();
+  }
+
+  std::unique_ptr<detail::FrameSink> inner_;
+  const std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<cv::Mat> queued_;
+  std::vector<cv::Mat> spare_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::thread worker_;  // last: starts once everything above exists
+};
+
 }  // namespace
 
+namespace detail {
+
+std::unique_ptr<FrameSink> open_opencv_video(const std::string& path, cv::Size size, double fps,
+                                             const std::string& fourcc) {
+  return std::make_unique<OpenCvVideo>(path, size, fps, fourcc);
+}
+
+std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames) {
+  return std::make_unique<BackgroundSink>(std::move(sink), queue_frames);
+}
+
+}  // namespace detail
+
 VideoFile::VideoFile(std::string path, cv::Size size, double fps,
-                     const std::vector<std::string>& codecs)
+                     const std::vector<std::string>& codecs, const VideoSettings& settings)
     : path_(std::move(path)), size_(size) {
   if (size.width <= 0 || size.height <= 0 || size.width % 2 != 0 || size.height % 2 != 0) {
     // H.264 and MPEG-4 in yuv420p need even dimensions.
     throw std::runtime_error("video " + path_ + ": frame size " + size_text(size) +
                              " must be positive and even");
   }
-  if (!(fps > 0.0)) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) {
     throw std::runtime_error("video " + path_ + ": frame rate must be positive");
+  }
+  if (settings.crf < 0 || settings.crf > 51 || settings.threads < 0 ||
+      (settings.background && settings.queue_frames < 1)) {
+    throw std::runtime_error("video " + path_ + ": settings out of range (crf 0..51, threads " +
+                             ">= 0, queue_frames >= 1)");
   }
   const std::filesystem::path parent = std::filesystem::path(path_).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent)) {
@@ -41,35 +191,63 @@ VideoFile::VideoFile(std::string path, cv::Size size, double fps,
       throw std::runtime_error("video " + path_ + ": codec '" + codec +
                                "' is not a four-character code");
     }
-    tried += tried.empty() ? codec : " nor " + codec;
-    const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
-    if (writer_.open(path_, cv::CAP_FFMPEG, fourcc, fps, size_, true) && writer_.isOpened()) {
-      codec_ = codec;
-      return;
+    std::unique_ptr<detail::FrameSink> sink;
+    try {
+      sink = codec == "avc1" ? detail::open_h264_mp4(path_, size_, fps, settings)
+                             : detail::open_opencv_video(path_, size_, fps, codec);
+    } catch (const std::runtime_error& error) {
+      tried += (tried.empty() ? "" : "; ") + codec + ": " + error.what();
+      continue;
     }
+    sink_ = settings.background ? detail::in_background(std::move(sink), settings.queue_frames)
+                                : std::move(sink);
+    codec_ = codec;
+    return;
   }
-  throw std::runtime_error("video " + path_ + ": OpenCV's FFmpeg backend opens " +
-                           (codecs.size() > 1 ? "neither " : "") + tried + " for " +
-                           size_text(size) + " (is the path writable?)");
+  throw std::runtime_error("video " + path_ + ": cannot open it for " + size_text(size) +
+                           (tried.empty() ? ": no codec given" : " (" + tried + ")"));
 }
 
 VideoFile::~VideoFile() {
-  close();
+  try {
+    close();
+  } catch (const std::exception&) {
+    // A destructor cannot report it; close() did, for whoever called it.
+  }
+}
+
+void VideoFile::fail(std::exception_ptr error) {
+  error_ = error;
+  sink_.reset();  // releases the encoder and the file without completing it
+  std::rethrow_exception(error_);
 }
 
 void VideoFile::write(const cv::Mat& frame) {
-  if (!writer_.isOpened()) throw std::runtime_error("video " + path_ + ": already closed");
+  if (error_) std::rethrow_exception(error_);
+  if (closed_) throw std::runtime_error("video " + path_ + ": already closed");
   if (frame.size() != size_ || frame.type() != CV_8UC3) {
     throw std::runtime_error("video " + path_ + ": frame is " + size_text(frame.size()) + " type " +
                              std::to_string(frame.type()) + ", expected " + size_text(size_) +
                              " 8-bit BGR");
   }
-  writer_.write(frame);
+  try {
+    sink_->write(frame);
+  } catch (const std::exception&) {
+    fail(std::current_exception());
+  }
   ++frames_written_;
 }
 
 void VideoFile::close() {
-  if (writer_.isOpened()) writer_.release();
+  if (error_) std::rethrow_exception(error_);
+  if (closed_) return;
+  closed_ = true;
+  try {
+    sink_->finish();
+  } catch (const std::exception&) {
+    fail(std::current_exception());
+  }
+  sink_.reset();
 }
 
 std::string frame_png_path(const std::string& dir, int index) {

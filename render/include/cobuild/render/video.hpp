@@ -1,35 +1,68 @@
 #pragma once
-// Writing frames out: an MP4 through OpenCV's FFmpeg backend and numbered PNG dumps.
+// Writing frames out: an MP4 video (H.264 through FFmpeg's libraries, MPEG-4 part 2 through
+// OpenCV's FFmpeg backend as the fallback) and numbered PNG dumps.
+#include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace cobuild::render {
 
-// H.264 ('avc1') where the FFmpeg backend opens it, MPEG-4 part 2 ('mp4v') otherwise: the first
-// of `codecs` (fourcc strings) that opens. Every frame must be exactly `size` and 8-bit BGR.
-// Throws std::runtime_error naming the file when it cannot open or a frame does not fit.
+namespace detail {
+class FrameSink;
+}
+
+// How a VideoFile encodes. The defaults are what `cobuild run --video` uses; bench/render_bench
+// measures them against the alternatives (bench/results/render_bench.txt).
+struct VideoSettings {
+  // H.264 ('avc1') only: x264's preset, tune (empty: none) and constant rate factor (0..51,
+  // lower is better). ultrafast at crf 23 keeps the drawn lines and text crisp: the decoded
+  // frames are within ~1 dB of the 4:2:0 chroma limit of these synthetic frames.
+  std::string preset = "ultrafast";
+  std::string tune;
+  int crf = 23;
+  // x264 threads: 1 gives the same bytes for the same frames on every run; 0 lets x264 pick.
+  int threads = 1;
+  // Encode on a worker thread, so drawing frame N+1 overlaps encoding frame N: write() copies
+  // the frame into a queue of at most `queue_frames` and blocks while the queue is full. The
+  // encoder sees the same frames in the same order either way: the file is the same.
+  bool background = true;
+  int queue_frames = 4;
+};
+
+// H.264 ('avc1', libx264 through libavcodec into an MP4 by libavformat) where libx264 opens,
+// MPEG-4 part 2 ('mp4v', OpenCV's FFmpeg backend) otherwise: the first of `codecs` (fourcc
+// strings; any fourcc other than avc1 goes to OpenCV's writer) that opens. Every frame must be
+// exactly `size` and 8-bit BGR. Throws std::runtime_error naming the file when it cannot open, a
+// frame does not fit, or encoding or writing fails; a failure on the background thread is
+// thrown by the next write() or by close(), and every later call throws it again.
 class VideoFile {
  public:
   VideoFile(std::string path, cv::Size size, double fps,
-            const std::vector<std::string>& codecs = {"avc1", "mp4v"});
+            const std::vector<std::string>& codecs = {"avc1", "mp4v"},
+            const VideoSettings& settings = {});
   VideoFile(const VideoFile&) = delete;
   VideoFile& operator=(const VideoFile&) = delete;
-  ~VideoFile();
+  ~VideoFile();  // closes; an error at that point is dropped (call close() to see it)
 
   void write(const cv::Mat& frame);
-  void close();  // flushes; also done by the destructor
+  // Encodes every frame written so far, completes the file and releases the encoder.
+  void close();
   const std::string& path() const { return path_; }
   const std::string& codec() const { return codec_; }  // "avc1" or "mp4v"
   int frames_written() const { return frames_written_; }
 
  private:
+  void fail(std::exception_ptr error);
+
   std::string path_;
   cv::Size size_;
   std::string codec_;
-  cv::VideoWriter writer_;
+  std::unique_ptr<detail::FrameSink> sink_;
+  std::exception_ptr error_;  // the first failure, thrown again by every later call
+  bool closed_ = false;
   int frames_written_ = 0;
 };
 

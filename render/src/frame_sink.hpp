@@ -1,0 +1,39 @@
+#pragma once
+// The encoders behind VideoFile. Each takes 8-bit BGR frames of its one size, in order.
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "cobuild/render/video.hpp"
+
+namespace cobuild::render::detail {
+
+class FrameSink {
+ public:
+  FrameSink() = default;
+  FrameSink(const FrameSink&) = delete;
+  FrameSink& operator=(const FrameSink&) = delete;
+  virtual ~FrameSink() = default;  // releases everything; completes the file only after finish()
+
+  // Throws std::runtime_error naming the file.
+  virtual void write(const cv::Mat& frame) = 0;
+  // Encodes the frames the encoder holds back and completes the file; called at most once,
+  // never after a write() threw. Throws std::runtime_error naming the file.
+  virtual void finish() = 0;
+};
+
+// The open_* functions throw std::runtime_error saying why they cannot open (without the path:
+// VideoFile names the file and the codecs it tried).
+
+// H.264 by libx264 through libavcodec, muxed into an MP4 by libavformat.
+std::unique_ptr<FrameSink> open_h264_mp4(const std::string& path, cv::Size size, double fps,
+                                         const VideoSettings& settings);
+// OpenCV's cv::VideoWriter with its FFmpeg backend and the given fourcc.
+std::unique_ptr<FrameSink> open_opencv_video(const std::string& path, cv::Size size, double fps,
+                                             const std::string& fourcc);
+// Runs `sink` on a worker thread behind a bounded queue of copied frames. A failure of the worker
+// is thrown by the next write() or by finish().
+std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames);
+
+}  // namespace cobuild::render::detail
