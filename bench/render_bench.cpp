@@ -1,9 +1,12 @@
-// Cost of one video frame of the construction scene: drawing, and drawing plus encoding.
+// Cost of one video frame of the construction scene: drawing, and drawing plus encoding (H.264
+// by libx264 through FFmpeg's libraries; MPEG-4 Part 2 through OpenCV's FFmpeg backend).
 // Target (issue 4): draw + encode one 1280x720 frame <= 5 ms.
 //   build-render/bench/render_bench --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only --benchmark_out=bench/results/render_bench.json
 //     --benchmark_out_format=json
 #include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <unistd.h>
 #include <chrono>
@@ -61,9 +64,38 @@ void BM_DrawFrame1280x720(benchmark::State& state) {
   }
 }
 
-// One iteration encodes a batch of frames from open to the encoder's final flush (H.264 holds
-// frames back for look-ahead), and reports the batch's wall time per frame.
-void draw_and_encode(benchmark::State& state, const std::vector<std::string>& codecs) {
+// Mean PSNR (dB) of the decoded video against the frames drawn into it: over the BGR pixels
+// and over luma (BT.601 Y) alone; {0, 0} when the frame counts differ.
+struct Fidelity {
+  double bgr_db = 0.0;
+  double luma_db = 0.0;
+};
+Fidelity fidelity(const std::string& path, const std::vector<cv::Mat>& drawn) {
+  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+  std::vector<cv::Mat> decoded;
+  for (cv::Mat frame; capture.read(frame);)
+    decoded.push_back(frame.clone());
+  if (decoded.size() != drawn.size() || drawn.empty()) return {};
+  Fidelity sum;
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    sum.bgr_db += cv::PSNR(decoded[i], drawn[i]);
+    cv::Mat a;
+    cv::Mat b;
+    cv::cvtColor(decoded[i], a, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(drawn[i], b, cv::COLOR_BGR2GRAY);
+    sum.luma_db += cv::PSNR(a, b);
+  }
+  const double n = static_cast<double>(drawn.size());
+  return {sum.bgr_db / n, sum.luma_db / n};
+}
+
+// One iteration encodes a batch of frames from open to the encoder's final flush and the
+// completed file, and reports the batch's wall time per frame. With a background encoder the
+// drawing of one frame overlaps the encoding of the one before: wall time per frame over the
+// batch is the throughput. After the timing, the last batch is drawn again and compared with
+// its decoded video (counters psnr_bgr_db, psnr_luma_db).
+void draw_and_encode(benchmark::State& state, const std::vector<std::string>& codecs,
+                     const render::VideoSettings& settings) {
   constexpr int kBatch = 48;
   render::FrameInput input = busy_construction_frame();
   render::DrawOptions options;
@@ -71,29 +103,59 @@ void draw_and_encode(benchmark::State& state, const std::vector<std::string>& co
   const fs::path path = scratch_video("video");
   std::string codec;
   int frame = 0;
+  render::FrameInput batch_input = input;
+  int batch_frame = 0;
   for (auto _ : state) {
+    batch_input = input;
+    batch_frame = frame;
     const auto start = std::chrono::steady_clock::now();
     {
-      render::VideoFile video(path.string(), options.size, 24.0, codecs);
+      render::VideoFile video(path.string(), options.size, 24.0, codecs, settings);
       codec = video.codec();
       for (int i = 0; i < kBatch; ++i) {
         advance(input, frame++);
         video.write(renderer.draw(input));
       }
+      video.close();
     }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
     state.SetIterationTime(elapsed.count() / kBatch);
   }
-  state.SetLabel(codec);
+  std::vector<cv::Mat> drawn;
+  for (int i = 0; i < kBatch; ++i) {
+    advance(batch_input, batch_frame++);
+    drawn.push_back(renderer.draw(batch_input).clone());
+  }
+  const Fidelity quality = fidelity(path.string(), drawn);
+  state.counters["psnr_bgr_db"] = quality.bgr_db;
+  state.counters["psnr_luma_db"] = quality.luma_db;
+  std::string label = codec == "avc1" ? "avc1 (H.264, libx264 " + settings.preset + " crf " +
+                                            std::to_string(settings.crf) + ")"
+                                      : codec + " (MPEG-4 Part 2, OpenCV)";
+  label += settings.background ? ", background encoder" : ", same thread";
+  state.SetLabel(label);
   fs::remove(path);
 }
 
-// What `cobuild run --video` does: H.264 where it opens.
+// What `cobuild run --video` does: H.264 (libx264 ultrafast) on a background thread.
 void BM_DrawAndEncodeFrame1280x720(benchmark::State& state) {
-  draw_and_encode(state, {"avc1", "mp4v"});
+  draw_and_encode(state, {"avc1", "mp4v"}, render::VideoSettings{});
 }
+// The same encoder on the drawing thread: draw, convert and encode one after the other.
+void BM_DrawAndEncodeH264SameThreadFrame1280x720(benchmark::State& state) {
+  render::VideoSettings settings;
+  settings.background = false;
+  draw_and_encode(state, {"avc1"}, settings);
+}
+// A slower x264 preset (smaller files) for comparison.
+void BM_DrawAndEncodeH264VeryfastFrame1280x720(benchmark::State& state) {
+  render::VideoSettings settings;
+  settings.preset = "veryfast";
+  draw_and_encode(state, {"avc1"}, settings);
+}
+// `cobuild run --video ... --codec mp4v`.
 void BM_DrawAndEncodeMpeg4Frame1280x720(benchmark::State& state) {
-  draw_and_encode(state, {"mp4v"});
+  draw_and_encode(state, {"mp4v"}, render::VideoSettings{});
 }
 
 void BM_DrawFrameNoSensors1280x720(benchmark::State& state) {
@@ -125,8 +187,23 @@ void BM_DrawAndPngFrame1280x720(benchmark::State& state) {
 
 BENCHMARK(BM_DrawFrame1280x720)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DrawFrameNoSensors1280x720)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DrawAndEncodeFrame1280x720)->Unit(benchmark::kMillisecond)->UseManualTime();
-BENCHMARK(BM_DrawAndEncodeMpeg4Frame1280x720)->Unit(benchmark::kMillisecond)->UseManualTime();
+// Encode rows: manual time is per frame, so 0.1 s of it is ~20 batches (~1000 frames) a repetition.
+BENCHMARK(BM_DrawAndEncodeFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
+BENCHMARK(BM_DrawAndEncodeH264SameThreadFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
+BENCHMARK(BM_DrawAndEncodeH264VeryfastFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
+BENCHMARK(BM_DrawAndEncodeMpeg4Frame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
 BENCHMARK(BM_DrawAndPngFrame1280x720)->Unit(benchmark::kMillisecond);
 
 }  // namespace
