@@ -279,7 +279,7 @@ void read_robot_kinds(const Table& top, WorldModel& world) {
     const Table table =
         array_table(top.source(), (*array)[i], "robot_kind[" + std::to_string(i) + "]",
                     {"name", "radius", "mass", "wheel_base", "max_wheel_speed", "max_wheel_force",
-                     "lateral_grip", "sonar", "camera"});
+                     "lateral_grip", "backdrive_force", "sonar", "camera"});
     physics::RobotKind kind;
     kind.name = table.required_string("name");
     if (kind.name.empty()) table.fail("name", "expected a non-empty name");
@@ -301,6 +301,8 @@ void read_robot_kinds(const Table& top, WorldModel& world) {
     kind.max_wheel_force =
         table.number("max_wheel_force", kind.max_wheel_force, Bounds::positive());
     kind.lateral_grip = table.number("lateral_grip", kind.lateral_grip, Bounds::positive());
+    kind.backdrive_force =
+        table.number("backdrive_force", kind.backdrive_force, Bounds::non_negative());
     read_sonar(table, kind.sonar);
     read_camera(table, kind.camera);
     world.robot_kinds.push_back(std::move(kind));

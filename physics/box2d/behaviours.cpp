@@ -42,6 +42,12 @@ constexpr double kShoveClear = 0.08;   // m between a crashed robot and a lane o
 constexpr double kShoveAhead =
     1.5;                           // m before the block's front face a crashed robot is in the way
 constexpr double kShoveGap = 0.1;  // m between robots lining up in the shoving column
+constexpr double kShoveMargin = 1.2;     // drive force over the dead robot's resistance to shove it
+constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
+constexpr double kNoShove = 1e9;
+constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
+constexpr double kShoveGiveUp = 25.0;  // s of shoving one crashed robot before trying otherwise
+constexpr double kShoveRetry = 40.0;   // s before a given-up shove is tried again
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -440,6 +446,22 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   g.lane = lane;
   g.lanes = size;
   g.reach = back;
+  if (plan.spacer >= 0) {
+    // Pushing through a crashed robot: the pusher's contact is behind that body, which must stay
+    // against the pushed face in the lone pusher's lane.
+    const RobotRuntime& dead = ctx.robots[plan.spacer];
+    const Vec2 q = position(dead);
+    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+    const double depth = d.x * out.x + d.y * out.y;
+    const double along = d.x * normal.x + d.y * normal.y;
+    if (size == 1 && depth > -0.15 && depth < 2.0 * dead.kind->radius &&
+        std::abs(along - offset) < robot.kind->radius + dead.kind->radius) {
+      const double behind_body = robot.kind->radius + dead.kind->radius + 0.02;
+      g.contact = Vec2{q.x + out.x * behind_body, q.y + out.y * behind_body};
+    } else {
+      plan.spacer = -1;
+    }
+  }
   // Within the contact's friction cone the pushers may push at an angle to the face: the block
   // then moves that way too, which corrects a lateral drift without turning the block first.
   const double slant = std::clamp(turn, -kPushCone, kPushCone);
@@ -453,36 +475,58 @@ Vec2 along_line(Vec2 from, Vec2 direction, double length) {
   return Vec2{from.x + direction.x * length, from.y + direction.y * length};
 }
 
-// A crashed robot whose body stands on the formation's lanes (between the contact and the waiting
-// poses) or just ahead of the block, in its way: its locked wheels hold it there with their grip.
-// The first such robot, or -1.
+// Whether a crashed robot of radius `other_radius` at `q` stands on the formation's lanes
+// (between the contact and the waiting poses) or just ahead of the block, in its way.
+bool on_lanes(const RobotRuntime& robot, const PushGeometry& g, Vec2 q, double other_radius) {
+  const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+  const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
+  const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
+  const double clearance = robot.kind->radius + other_radius + kShoveClear;
+  const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
+  return depth > -(2.0 * g.reach + kShoveAhead) && depth < kReadyGap + clearance &&
+         along > g.first_lane - clearance && along < last_lane + clearance;
+}
+
+// The first crashed robot on the lanes, or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
-    if (other.alive) continue;
-    const Vec2 q = position(other);
-    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
-    const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
-    const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
-    const double clearance = robot.kind->radius + other.kind->radius + kShoveClear;
-    const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
-    if (depth > -(2.0 * g.reach + kShoveAhead) && depth < kReadyGap + clearance &&
-        along > g.first_lane - clearance && along < last_lane + clearance) {
+    if (!other.alive && on_lanes(robot, g, position(other), other.kind->radius)) {
       return static_cast<int>(i);
     }
   }
   return -1;
 }
 
-// The coalition shoves a crashed robot off its lanes, along the face: the live members line up
-// in a column behind it (rank order) and drive into it together, since one robot's drive force
-// is less than the dead robot's locked-wheel grip. Returns false when there is nothing to shove
-// or the coalition is too weak for it.
+// Force that slides a crashed robot along the unit vector `s`: its unpowered wheels roll along
+// its heading against the gearboxes' back-drive force, its tyres resist sideways up to their grip.
+double shove_resistance(const RobotRuntime& dead, Vec2 s) {
+  const double h = heading(dead);
+  const double along = std::abs(s.x * std::cos(h) + s.y * std::sin(h));
+  const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+  return 2.0 * dead.kind->backdrive_force * along + dead.kind->lateral_grip * across;
+}
+
+// The coalition shoves a crashed robot off its lanes: the live members line up in a column
+// behind it (rank order) and drive into it together. The way out is along the pushed face, or
+// along the dead robot's own heading, where its unpowered wheels roll and one robot can shove it;
+// of the ways the column is strong enough for and the map leaves free, the shortest. Returns
+// false when there is nothing to shove or no way the coalition can shove it.
 bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
                 const PushGeometry& g, DriveCommand& out) {
   const int blocker = crashed_robot_on_lanes(ctx, robot, g);
-  if (blocker < 0) {
+  const bool given_up =
+      blocker >= 0 && blocker == plan.shove_given_up && ctx.time < plan.shove_retry_at;
+  if (blocker < 0 || blocker == plan.spacer || given_up) {
+    plan.shove_robot = -1;
+    robot.shoving = false;
+    return false;
+  }
+  if (plan.shove_robot == blocker && ctx.time - plan.shove_since > kShoveGiveUp) {
+    // It does not come off (pinned against a block or a wall): push as well as it goes.
+    plan.shove_given_up = blocker;
+    plan.shove_retry_at = ctx.time + kShoveRetry;
     plan.shove_robot = -1;
     robot.shoving = false;
     return false;
@@ -500,39 +544,57 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   double drive_force = 0.0;
   for (const RobotRuntime* member : column)
     drive_force += 2.0 * member->kind->max_wheel_force;
-  if (drive_force <= dead.kind->lateral_grip) {
-    robot.shoving = false;
-    return false;
-  }
   const Vec2 q = position(dead);
   const double lead = robot.kind->radius + dead.kind->radius + kShoveGap;
   const double spacing = 2.0 * robot.kind->radius + kShoveGap;
   const std::size_t place =
       static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
   if (plan.shove_robot != blocker) {
-    // Off the nearer end of the formation, unless a wall is there or where the column lines up.
-    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
-    const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
-    const double clearance = robot.kind->radius + dead.kind->radius + kShoveClear;
-    const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
-    const double to_left = last_lane + clearance - along;
-    const double to_right = along - (g.first_lane - clearance);
-    const Vec2 left = g.face_normal;
-    const Vec2 right{-g.face_normal.x, -g.face_normal.y};
     const GridMap& map = ctx.robot_maps[robot.kind_index];
-    const auto side_free = [&](Vec2 s, double travel) {
-      if (!map.free_at(along_line(q, s, travel))) return false;
-      for (std::size_t j = 0; j < column.size(); ++j) {
-        if (!map.free_at(along_line(q, s, -(lead + static_cast<double>(j) * spacing))))
-          return false;
+    const double h = heading(dead);
+    const Vec2 own{std::cos(h), std::sin(h)};
+    std::vector<Vec2> ways = {g.face_normal, Vec2{-g.face_normal.x, -g.face_normal.y}};
+    // Along its heading too, unless that drives it into the block or away from the lanes'
+    // block side, where the column would have to stand.
+    if (std::abs(own.x * g.face_out.x + own.y * g.face_out.y) < 0.7) {
+      ways.push_back(own);
+      ways.push_back(Vec2{-own.x, -own.y});
+    }
+    double best_travel = kNoShove;
+    for (const Vec2 way : ways) {
+      if (drive_force < kShoveMargin * shove_resistance(dead, way)) continue;
+      double travel = 0.0;
+      while (travel < kShoveMaxTravel &&
+             on_lanes(robot, g, along_line(q, way, travel), dead.kind->radius)) {
+        travel += 0.05;
       }
-      return true;
-    };
-    const bool left_free = side_free(left, to_left);
-    const bool right_free = side_free(right, to_right);
-    const bool go_left = left_free != right_free ? left_free : to_left <= to_right;
+      if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
+      bool free = map.free_at(along_line(q, way, travel));
+      for (std::size_t j = 0; j < column.size() && free; ++j) {
+        free = map.free_at(along_line(q, way, -(lead + static_cast<double>(j) * spacing)));
+      }
+      if (!free) continue;
+      best_travel = travel;
+      plan.shove_direction = way;
+    }
+    if (best_travel >= kNoShove) {
+      robot.shoving = false;
+      // A lone pusher behind it, strong enough for the body and the block together: it pushes
+      // the block through the body.
+      const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+      const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
+      const BlockKindSpec& spec = block_spec(ctx, plan.block);
+      // Its wheels roll (it faces the block), the block slides, the pusher's own wheels roll.
+      const double load = shove_resistance(dead, Vec2{-g.face_out.x, -g.face_out.y}) +
+                          spec.friction * spec.mass * kGravity +
+                          kRollingResistance * robot.kind->mass * kGravity;
+      if (column.size() == 1 && depth > -0.15 && drive_force >= kSpacerMargin * load) {
+        plan.spacer = blocker;
+      }
+      return false;
+    }
     plan.shove_robot = blocker;
-    plan.shove_direction = go_left ? left : right;
+    plan.shove_since = ctx.time;
   }
   const Vec2 s = plan.shove_direction;
   const Vec2 p = position(robot);
@@ -636,8 +698,18 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
 
   // A crashed robot on the lanes first, before anyone takes a pose or pushes.
+  // While pushing too: a block bulldozing a body along barely moves, and may never fit its slot.
+  // A pusher joins a shove its partners began (one robot alone may be too weak for it), and
+  // stops to shove a body the block has run into: bulldozed along, it slows the block to a crawl
+  // and would not fit in the site.
+  const auto bulldozing = [&] {
+    const int blocker = crashed_robot_on_lanes(ctx, robot, g);
+    return blocker >= 0 && blocker != plan.spacer &&
+           bumper_touches(*ctx.robots[blocker].body, ctx.physics.blocks[plan.block]);
+  };
   if (robot.phase == PushPhase::approach || robot.phase == PushPhase::align ||
-      robot.phase == PushPhase::ready) {
+      robot.phase == PushPhase::ready ||
+      (robot.phase == PushPhase::push && (plan.shove_robot >= 0 || bulldozing()))) {
     DriveCommand out;
     if (step_shove(ctx, robot, task, plan, g, out)) {
       robot.phase = PushPhase::approach;
@@ -732,7 +804,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
       }
-      const bool touching = bumper_touches(*robot.body, ctx.physics.blocks[plan.block]);
+      // Pushing through a crashed robot, that body is what the bumper meets.
+      const b2Body* pushed =
+          plan.spacer >= 0 ? ctx.robots[plan.spacer].body : ctx.physics.blocks[plan.block];
+      const bool touching = bumper_touches(*robot.body, pushed);
       // The stall clock runs only while the whole coalition presses on the block: a pusher that
       // is alone at it for a moment (its partner still closing in or re-gripping) waits for it
       // instead of backing off, which would leave the partner alone in turn.
@@ -759,8 +834,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       const double lead = robot.in_contact ? kContactLead : 0.6;  // m
       const Vec2 aim{g.contact.x + g.direction.x * lead, g.contact.y + g.direction.y * lead};
       // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
-      const double gap =
-          sweep_to_block(*ctx.physics.blocks[plan.block], p, g.direction, robot.kind->radius);
+      const double gap = sweep_to_block(*pushed, p, g.direction, robot.kind->radius);
       if (gap >= kNoTouch) plan.regrip_at = ctx.time;  // it would slide past the block
       if (touching) robot.in_contact = true;
       const double full = kPushSpeed * robot.kind->max_wheel_speed;

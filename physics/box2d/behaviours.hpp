@@ -35,11 +35,17 @@ enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, settle
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
-  int segment = 0;          // leg of the route the block is on
-  int face = -1;            // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
-  double regrip_at = -1.0;  // s, last time a pusher left its lane: everyone re-grips
-  int shove_robot = -1;     // crashed robot the coalition shoves off its lanes, -1 none
-  Vec2 shove_direction;     // unit, along the pushed face, where it is shoved
+  int segment = 0;              // leg of the route the block is on
+  int face = -1;                // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
+  double regrip_at = -1.0;      // s, last time a pusher left its lane: everyone re-grips
+  int shove_robot = -1;         // crashed robot the coalition shoves off its lanes, -1 none
+  Vec2 shove_direction;         // unit, where it is shoved
+  double shove_since = 0.0;     // s, when the coalition began shoving it
+  int shove_given_up = -1;      // crashed robot the coalition could not shove off, -1 none
+  double shove_retry_at = 0.0;  // s, when it tries that one again
+  // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
+  // aside but strong enough to push the block through: it pushes the block by pushing the body.
+  int spacer = -1;
 };
 
 struct RobotRuntime {

@@ -147,12 +147,11 @@ class Box2dBackend final : public WorldBackend {
     robot.state = coord::BodyTaskState::idle;
     robot.sonar.clear();
     robot.sightings.clear();
-    // Crash-stop: the motors die with the wheels locked, so the body drags like a dead weight.
+    // Crash-stop: the body stops dead and its motors lose power; it stays where it died unless
+    // something shoves it, rolling on its unpowered wheels or skidding on its tyres.
     robot.body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
     robot.body->SetAngularVelocity(0.0f);
-    b2FrictionJoint* joint = physics_.robots[id].ground_joint;
-    joint->SetMaxForce(static_cast<float>(robot.kind->lateral_grip));
-    joint->SetMaxTorque(static_cast<float>(robot.kind->lateral_grip * robot.kind->radius));
+    fit_unpowered_wheels(physics_, id, *robot.kind);
   }
 
   WorldSnapshot snapshot() const override {

@@ -47,6 +47,37 @@ bool overlaps_rect(Vec2 p, double radius, const Rect& r) {
 
 }  // namespace
 
+void fit_unpowered_wheels(PhysicsWorld& pw, RobotId id, const RobotKind& kind) {
+  RobotBody& robot = pw.robots[static_cast<std::size_t>(id)];
+  if (robot.axle != nullptr) return;
+  b2Body* body = robot.body;
+  b2BodyDef axle_def;
+  axle_def.type = b2_dynamicBody;
+  axle_def.position = body->GetPosition();
+  axle_def.angle = body->GetAngle();
+  b2Body* axle = pw.world->CreateBody(&axle_def);  // no fixture: it touches nothing
+  b2MassData mass;
+  mass.mass = static_cast<float>(0.1 * kind.mass);  // the wheels and axle, a tenth of the robot
+  mass.center = b2Vec2(0.0f, 0.0f);
+  mass.I = static_cast<float>(0.1 * kind.mass * kind.wheel_base * kind.wheel_base / 4.0);
+  axle->SetMassData(&mass);
+
+  b2PrismaticJointDef roll;
+  roll.Initialize(axle, body, body->GetWorldCenter(), body->GetWorldVector(b2Vec2(1.0f, 0.0f)));
+  roll.enableMotor = true;
+  roll.motorSpeed = 0.0f;
+  roll.maxMotorForce = static_cast<float>(2.0 * kind.backdrive_force);
+  pw.world->CreateJoint(&roll);
+
+  b2FrictionJointDef skid;
+  skid.Initialize(pw.ground, axle, axle->GetWorldCenter());
+  skid.maxForce = static_cast<float>(kind.lateral_grip);
+  // Turning on the spot back-drives the two wheels in opposite senses at half the wheel base.
+  skid.maxTorque = static_cast<float>(kind.backdrive_force * kind.wheel_base);
+  pw.world->CreateJoint(&skid);
+  robot.axle = axle;
+}
+
 double pivot_lever_arm(Vec2 half_extent) {
   return std::hypot(half_extent.x, half_extent.y);
 }

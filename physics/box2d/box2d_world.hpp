@@ -25,7 +25,8 @@ BodyRef body_ref(b2Body* body);
 
 struct RobotBody {
   b2Body* body = nullptr;
-  b2FrictionJoint* ground_joint = nullptr;  // rolling resistance; wheel lock once crashed
+  b2FrictionJoint* ground_joint = nullptr;  // rolling resistance
+  b2Body* axle = nullptr;  // once crashed: the unpowered wheels' axle (fit_unpowered_wheels)
 };
 
 struct PhysicsWorld {
@@ -48,6 +49,15 @@ inline constexpr double kSurfaceFriction = 0.3;
 std::vector<Vec2> draw_block_starts(const WorldModel& model, std::uint64_t seed);
 
 PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block_starts);
+
+// A crashed robot's wheels, as Coulomb friction the constraint solver holds exactly (no creep
+// under a push weaker than the limit): the body rides on an axle body through a prismatic joint
+// along its heading whose motor, held at zero speed, gives way at the gearboxes' back-drive
+// force (2 backdrive_force); the axle holds to the ground through a friction joint that gives
+// way at the tyres' sideways grip (lateral_grip) and at the wheels' back-drive torque for turning
+// on the spot. Pushed along its heading it rolls, sideways it skids, and it turns more easily
+// than it skids.
+void fit_unpowered_wheels(PhysicsWorld& pw, RobotId id, const RobotKind& kind);
 
 // Mean distance of a uniform rectangle's points from its centre: the lever arm that turns the
 // Coulomb ground force into the friction torque resisting rotation.

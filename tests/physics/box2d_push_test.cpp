@@ -113,9 +113,10 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
 }
 
 TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBlock) {
-  // A robot crashed at the middle lane's waiting pose behind a C (needs three): its locked
-  // wheels hold it with more grip than one robot's drive force, and with it there the three live
-  // pushers have no room on the face. They shove it off the lanes together, then push the block.
+  // A robot crashed at the middle lane's waiting pose behind a C (needs three), facing the
+  // block: its tyres hold it sideways with more grip than one robot's drive force, and with it
+  // there the three live pushers have no room on the face. They shove it off the lanes together,
+  // then push the block.
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};

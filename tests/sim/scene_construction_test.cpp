@@ -141,6 +141,11 @@ TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
     EXPECT_LT((spec.robots_needed - 1) * robot_force, friction_force);
     EXPECT_GT(spec.robots_needed * robot_force, friction_force);
   }
+  // A crashed Pioneer: one live robot rolls it along its heading (back-driving the gearboxes)
+  // but cannot drag it sideways against its tyres' grip.
+  EXPECT_EQ(pioneer.backdrive_force, 8.0);
+  EXPECT_GT(robot_force, 2 * pioneer.backdrive_force);
+  EXPECT_LT(robot_force, pioneer.lateral_grip);
   EXPECT_EQ(pioneer.sonar.transducers, 16);
   EXPECT_EQ(pioneer.camera.image_width, 320);
   EXPECT_NEAR(pioneer.camera.field_of_view, M_PI / 3, 1e-12);

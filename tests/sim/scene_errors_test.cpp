@@ -99,6 +99,13 @@ TEST(SceneErrors, NegativeMassIsOutOfRange) {
                      {"expected a number > 0", "got -15"});
 }
 
+TEST(SceneErrors, NegativeBackdriveForceIsOutOfRange) {
+  const std::string text = replaced(kValidScene, "max_wheel_force = 25.0",
+                                    "max_wheel_force = 25.0\nbackdrive_force = -8.0");
+  expect_scene_error(text, line_containing(text, "backdrive_force = -8.0"),
+                     "robot_kind[0].backdrive_force", {"expected a number >= 0", "got -8"});
+}
+
 TEST(SceneErrors, LossAboveOne) {
   const std::string text = replaced(kValidScene, "loss = 0.1", "loss = 1.5");
   expect_scene_error(text, line_containing(text, "loss = 1.5"), "radio.loss",

@@ -46,6 +46,9 @@ struct RobotKind {
   double max_wheel_speed = 0.6;   // m/s
   double max_wheel_force = 40.0;  // N per wheel
   double lateral_grip = 60.0;     // N, max sideways force before the wheels slip
+  // Force that back-drives an unpowered wheel through its gearbox: a crashed robot rolls along
+  // its heading against this, while its tyres still grip sideways up to lateral_grip.
+  double backdrive_force = 8.0;  // N per wheel
   SonarSpec sonar;
   BlobFinderSpec camera;
 };

@@ -1,0 +1,100 @@
+// A crashed robot in the box2d world (issue 3, "A crashed robot stops dead and stays as an
+// obstacle"): it stops where it dies, its unpowered wheels roll along its heading against the
+// gearboxes' back-drive force and its tyres grip sideways, and the pushers deal with its body.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "box2d_test_world.hpp"
+
+namespace cobuild::physics {
+namespace {
+
+using testing::add_block;
+using testing::add_robot;
+using testing::distance;
+using testing::open_world;
+using testing::push_command;
+
+struct LonePush {
+  Pose2 dead_start;
+  Pose2 dead_end;
+  Pose2 pusher_end;
+  double block_closer = 0.0;  // m the A came closer to its slot
+  Vec2 block_start;
+  Pose2 block_end;
+};
+
+// An A (one robot moves it) with its slot 7.5 m to the left, a robot crashed behind its pushed
+// face at `dead_heading`, and one live robot 2 m behind that pushing the A for `steps` steps.
+LonePush lone_push_past_crashed_robot(double dead_heading, int steps) {
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  const Vec2 slot{2.5, 6.0};
+  add_block(world, BlockKind::A, block, slot);
+  const double half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{block.x + half + radius + 0.01, block.y, dead_heading};
+  add_robot(world, dead);
+  add_robot(world, Pose2{12.0, block.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 5);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
+  for (int step = 0; step < steps; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  LonePush out;
+  out.dead_start = dead;
+  out.dead_end = end.robots[0].pose;
+  out.pusher_end = end.robots[1].pose;
+  out.block_start = block;
+  out.block_end = end.blocks[0].pose;
+  out.block_closer =
+      distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose);
+  return out;
+}
+
+TEST(Box2dCrash, CrashedRobotStopsDeadAndStaysWhereItDiedWhenNobodyTouchesIt) {
+  WorldModel world = open_world();
+  add_robot(world, Pose2{8.0, 6.0, 0.0});
+  add_block(world, BlockKind::A, Vec2{12.0, 9.0}, Vec2{2.5, 9.0});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 3);
+  // Driving towards the block at speed, then the crash.
+  const std::vector<coord::Command> commands = {push_command(1, 1, 0, 0, Vec2{12.0, 9.0})};
+  for (int step = 0; step < 2; ++step)
+    backend->act(commands, nullptr);
+  const Pose2 at_crash = backend->snapshot().robots[0].pose;
+  ASSERT_GT(distance(Pose2{8.0, 6.0, 0.0}, at_crash), 0.3) << "the robot never drove";
+  backend->crash(0);
+  for (int step = 0; step < 10; ++step)
+    backend->act(commands, nullptr);
+  EXPECT_LT(distance(at_crash, backend->snapshot().robots[0].pose), 0.005);
+  EXPECT_FALSE(backend->snapshot().robots[0].alive);
+}
+
+TEST(Box2dCrash, LonePusherRollsACrashedRobotAlongItsHeadingOffTheLaneAndPushesTheBlock) {
+  // Crashed sideways to the push (heading along the pushed face): one robot cannot drag it
+  // against its tyres, but rolls it along its own heading off the lane, then pushes the A.
+  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi / 2, 60);
+  const double radius = open_world().robot_kinds[0].radius;
+  EXPECT_GT(std::abs(push.dead_end.y - push.dead_start.y), 2.0 * radius)
+      << "the crashed robot is still on the lane";
+  EXPECT_GT(push.block_closer, 2.0);
+}
+
+TEST(Box2dCrash, LonePusherPushesTheBlockThroughACrashedRobotFacingIt) {
+  // Crashed facing the block, it can only roll towards it or away: too heavy sideways for one
+  // robot and with no room for a shove, the pusher pushes the A through the dead robot's body.
+  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi, 60);
+  EXPECT_GT(push.block_closer, 2.0);
+  // The body went along, still between the pusher and the block.
+  EXPECT_LT(push.dead_end.x, push.dead_start.x - 1.5);
+  EXPECT_GT(push.dead_end.x, push.block_end.x);
+  EXPECT_LT(push.dead_end.x, push.pusher_end.x);
+}
+
+}  // namespace
+}  // namespace cobuild::physics
