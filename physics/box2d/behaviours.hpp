@@ -81,6 +81,7 @@ struct RobotRuntime {
 
   Navigation nav;
   DriveState drive;
+  double drive_impulse = 0.0;  // N s, wheel force towards its task's block in this act
 
   // sensors (sonar ring and camera at their own rates; last readings kept for sense/snapshot)
   std::vector<SonarReading> sonar;

@@ -17,6 +17,46 @@ constexpr int kVelocityIterations = 6;
 constexpr int kPositionIterations = 2;
 constexpr double kCostResolution = 0.25;  // m, grid of the cost distance fields
 
+// Normal impulses through the contacts of robots with blocks and with each other during one act:
+// the pushes actually made, which the invariant check attributes.
+class ContactImpulses final : public b2ContactListener {
+ public:
+  void reset(std::size_t robots, std::size_t blocks) {
+    robots_ = robots;
+    blocks_ = blocks;
+    on_block_.assign(robots * blocks, 0.0);
+    between_.assign(robots * robots, 0.0);
+  }
+  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
+    const BodyRef a = body_ref(contact->GetFixtureA()->GetBody());
+    const BodyRef b = body_ref(contact->GetFixtureB()->GetBody());
+    double total = 0.0;
+    for (int i = 0; i < impulse->count; ++i)
+      total += impulse->normalImpulses[i];
+    const auto index = [](const BodyRef& r) { return static_cast<std::size_t>(r.index); };
+    if (a.tag == BodyTag::robot && b.tag == BodyTag::robot) {
+      between_[index(a) * robots_ + index(b)] += total;
+      between_[index(b) * robots_ + index(a)] += total;
+    } else if (a.tag == BodyTag::robot && b.tag == BodyTag::block) {
+      on_block_[index(a) * blocks_ + index(b)] += total;
+    } else if (b.tag == BodyTag::robot && a.tag == BodyTag::block) {
+      on_block_[index(b) * blocks_ + index(a)] += total;
+    }
+  }
+  double on(RobotId robot, int block) const {  // N s
+    return on_block_[static_cast<std::size_t>(robot) * blocks_ + static_cast<std::size_t>(block)];
+  }
+  double between(RobotId a, RobotId b) const {  // N s
+    return between_[static_cast<std::size_t>(a) * robots_ + static_cast<std::size_t>(b)];
+  }
+
+ private:
+  std::size_t robots_ = 0;
+  std::size_t blocks_ = 0;
+  std::vector<double> on_block_;
+  std::vector<double> between_;
+};
+
 class Box2dBackend final : public WorldBackend {
  public:
   Box2dBackend(const WorldModel& world, const coord::Mission& mission, std::uint64_t seed)
@@ -52,6 +92,7 @@ class Box2dBackend final : public WorldBackend {
       camera_targets_.push_back(CameraTarget{
           robot.body, BodyTag::robot, robot.id, 3, {robot.kind->radius, robot.kind->radius}, true});
     }
+    physics_.world->SetContactListener(&impulses_);
     dt_ = model_.params.physics_dt;
     substeps_ = std::max(1, static_cast<int>(std::lround(model_.params.step_duration / dt_)));
     BehaviourContext ctx = context();
@@ -87,24 +128,32 @@ class Box2dBackend final : public WorldBackend {
       if (new_task) start_task(ctx, robot);
     }
     std::vector<Vec2> blocks_before;
-    for (const b2Body* block : physics_.blocks)
+    std::vector<double> speeds_before;  // m/s
+    for (const b2Body* block : physics_.blocks) {
       blocks_before.push_back(from_b2(block->GetPosition()));
-    std::vector<bool> touched(robots_.size(), false);
+      speeds_before.push_back(block->GetLinearVelocity().Length());
+    }
+    impulses_.reset(robots_.size(), physics_.blocks.size());
+    for (RobotRuntime& robot : robots_)
+      robot.drive_impulse = 0.0;
     const double sample = sink != nullptr ? sink->sample_period() : 0.0;
     for (int sub = 0; sub < substeps_; ++sub) {
       ctx.time = time_;
       for (RobotRuntime& robot : robots_) {
         if (!robot.alive) continue;
         const DriveCommand drive = step_behaviour(ctx, robot);
-        apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
-      }
-      physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
-      for (const RobotRuntime& robot : robots_) {
-        if (robot.alive && robot.task != coord::kNone && plans_[robot.task].block >= 0 &&
-            touches(*robot.body, physics_.blocks[plans_[robot.task].block])) {
-          touched[robot.id] = true;
+        const double force = apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
+        if (robot.task != coord::kNone && plans_[robot.task].block >= 0) {
+          // The part of the wheels' force that drives it towards its task's block (a robot
+          // braking, or backing away, does not push it).
+          const b2Vec2 to_block =
+              physics_.blocks[plans_[robot.task].block]->GetPosition() - robot.body->GetPosition();
+          const double towards = b2Dot(robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f)), to_block) /
+                                 std::max(1e-6f, to_block.Length());
+          robot.drive_impulse += std::max(0.0, force * towards) * dt_;
         }
       }
+      physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
       ++substep_count_;
       time_ = static_cast<double>(substep_count_) * dt_;
       for (RobotRuntime& robot : robots_) {
@@ -127,7 +176,7 @@ class Box2dBackend final : public WorldBackend {
       }
     }
     update_truth();
-    record_push_progress(blocks_before, touched);
+    record_push_progress(blocks_before, speeds_before);
   }
 
   std::vector<PushProgress> last_push_progress() const override { return push_progress_; }
@@ -200,30 +249,78 @@ class Box2dBackend final : public WorldBackend {
     return ctx;
   }
 
-  static bool touches(b2Body& robot, const b2Body* block) {
-    for (b2ContactEdge* edge = robot.GetContactList(); edge != nullptr; edge = edge->next) {
-      if (edge->other == block && edge->contact->IsTouching()) return true;
-    }
-    return false;
+  // The farthest a block of `spec` can slide in `step` seconds from speed `v0` when robots of
+  // `carried` kilograms in all ride along against it and drive it with at most `drive` newtons:
+  // the whole train brakes by the block's ground friction less the drive. A block at rest that the
+  // drive cannot overcome does not move at all. Zero when the drive can overcome the friction.
+  static double farthest_slide(const BlockKindSpec& spec, double v0, double drive, double carried,
+                               double step) {
+    const double friction = spec.friction * spec.mass * kGravity;     // N
+    const double accel = (drive - friction) / (spec.mass + carried);  // m/s^2
+    if (accel >= 0.0) return 0.0;  // they can drive it: any motion may be their push
+    if (v0 + accel * step <= 0.0) return v0 * v0 / (-2.0 * accel);  // stops within the step
+    return v0 * step + accel * step * step / 2.0;
   }
 
-  // A task's block that moved more than a nudge during the act, with the robots of that task
-  // that were in contact with it (the backend cannot attribute pushes by anyone else).
+  // Push progress for the invariant check: a task's block that moved in this step further than the
+  // contacts' impulse could have slid it (farthest_slide: coasting after a stop, or a block that
+  // k - 1 robots keep sliding a little longer, is no progress), with the live robots of the task
+  // that pushed it: drove forwards and pressed on it, directly or through another body, with
+  // an impulse of at least a fiftieth of one robot's full drive over the step. Bumps by robots of
+  // other tasks add force but are not the task's push.
   void record_push_progress(const std::vector<Vec2>& blocks_before,
-                            const std::vector<bool>& touched) {
-    constexpr double kProgress = 0.05;  // m per step; coasting after a stop stays below this
+                            const std::vector<double>& speeds_before) {
+    constexpr double kNudge = 0.05;       // m, a robot bumping into it and the solver's slop
+    const double step = substeps_ * dt_;  // s
     push_progress_.clear();
     for (const coord::Task& task : mission_.tasks) {
       const int block = plans_[task.id].block;
       if (task.kind != coord::TaskKind::push || block < 0) continue;
-      const Vec2 now = from_b2(physics_.blocks[block]->GetPosition());
-      const Vec2 before = blocks_before[block];
-      if (std::hypot(now.x - before.x, now.y - before.y) < kProgress) continue;
+      const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(model_.objects[block].kind)];
       PushProgress progress;
       progress.task = task.id;
+      // A robot pushes with its wheels driving forwards, not with the momentum it brakes off.
+      const auto driving = [&](const RobotRuntime& robot) {
+        return robot.alive && robot.drive_impulse / step > 0.04 * robot.kind->max_wheel_force;
+      };
+      const auto pressing = [&](const RobotRuntime& robot, double impulse) {
+        return impulse / step > 0.04 * robot.kind->max_wheel_force;
+      };
+      const auto touching = [&](RobotId robot) { return impulses_.on(robot, block) > 0.0; };
+      double drive = 0.0;    // N, the most the robots in contact driving forwards could give it
+      double carried = 0.0;  // kg of the robots in contact, riding along with it
+      std::vector<bool> pushing(robots_.size(), false);
       for (const RobotRuntime& robot : robots_) {
-        if (touched[robot.id] && robot.task == task.id) progress.pushers.push_back(robot.id);
+        pushing[robot.id] = driving(robot) && robot.task == task.id &&
+                            pressing(robot, impulses_.on(robot.id, block));
       }
+      for (const RobotRuntime& robot : robots_) {
+        bool behind_a_body = false;  // pressing on a body that touches the block
+        for (const RobotRuntime& other : robots_) {
+          if (other.id == robot.id || !touching(other.id)) continue;
+          if (impulses_.between(robot.id, other.id) > 0.0) behind_a_body = true;
+          // A member pushing the block through another body that presses on it (a partner on
+          // crowded lanes, a crashed robot it pushes through) pushes too.
+          if (driving(robot) && robot.task == task.id &&
+              pressing(other, impulses_.on(other.id, block)) &&
+              pressing(robot, impulses_.between(robot.id, other.id))) {
+            pushing[robot.id] = true;
+          }
+        }
+        if (!touching(robot.id) && !behind_a_body) continue;
+        carried += robot.kind->mass;
+        // Its own pushers at their full drive; anyone else pressing on it at theirs.
+        const bool others =
+            robot.alive && robot.task != task.id && pressing(robot, impulses_.on(robot.id, block));
+        if (pushing[robot.id] || others) drive += 2.0 * robot.kind->max_wheel_force;
+      }
+      for (const RobotRuntime& robot : robots_) {
+        if (pushing[robot.id]) progress.pushers.push_back(robot.id);
+      }
+      const double coast = farthest_slide(spec, speeds_before[block], drive, carried, step);
+      const Vec2 now = from_b2(physics_.blocks[block]->GetPosition());
+      const Vec2 before = blocks_before[block];
+      if (std::hypot(now.x - before.x, now.y - before.y) < coast + kNudge) continue;
       if (!progress.pushers.empty()) push_progress_.push_back(progress);
     }
   }
@@ -343,6 +440,7 @@ class Box2dBackend final : public WorldBackend {
 
   WorldModel model_;
   coord::Mission mission_;
+  ContactImpulses impulses_;  // before physics_: the world holds a pointer to it
   PhysicsWorld physics_;
   CostFields costs_;
   std::vector<GridMap> robot_maps_;

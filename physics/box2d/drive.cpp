@@ -28,8 +28,8 @@ WheelSpeeds wheel_speeds(const RobotKind& kind, DriveCommand command) {
   return speeds;
 }
 
-void apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, double dt,
-                 DriveState& state) {
+double apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, double dt,
+                   DriveState& state) {
   const WheelSpeeds wanted = wheel_speeds(kind, command);
   const b2Vec2 forward = body.GetWorldVector(b2Vec2(1.0f, 0.0f));
   const b2Vec2 left_dir = body.GetWorldVector(b2Vec2(0.0f, 1.0f));
@@ -59,6 +59,7 @@ void apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, doub
   const double grip =
       std::clamp(-kind.mass * lateral_speed / dt, -kind.lateral_grip, kind.lateral_grip);
   body.ApplyForceToCenter(static_cast<float>(grip) * left_dir, true);
+  return left_force + right_force;
 }
 
 }  // namespace cobuild::physics::box2d

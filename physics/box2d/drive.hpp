@@ -28,8 +28,9 @@ struct DriveState {
 };
 
 // Applies one physics step of wheel and grip forces to `body` (call before b2World::Step).
-void apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, double dt,
-                 DriveState& state);
+// Returns the two wheels' force along the heading (N; negative while braking).
+double apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, double dt,
+                   DriveState& state);
 
 // Largest yaw rate the wheels allow.
 double max_turn_rate(const RobotKind& kind);  // rad/s

@@ -112,6 +112,44 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
   }
 }
 
+TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress) {
+  // Two robots push a B (needs two) up to speed: each step is progress by both. Then one stops
+  // (its synchronisation withdrawn): the block slides on a little, braked by its friction less the
+  // other's drive, which is no progress; and it comes to rest, which the one left cannot undo.
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  for (int rank = 0; rank < 2; ++rank) {
+    const double offset = (rank - 0.5) * 0.54;
+    add_robot(world,
+              Pose2{block.x + spec.half_extent.x + 0.55, block.y - offset, std::numbers::pi});
+  }
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 13);
+  std::vector<coord::Command> commands = {push_command(1, 2, 0, 0, block),
+                                          push_command(1, 2, 1, 0, block)};
+  int progress_by_both = 0;
+  for (int step = 0; step < 6; ++step) {
+    backend->act(commands, nullptr);
+    for (const PushProgress& p : backend->last_push_progress()) {
+      EXPECT_EQ(p.task, 1);
+      if (p.pushers == std::vector<RobotId>{0, 1}) ++progress_by_both;
+    }
+  }
+  EXPECT_GE(progress_by_both, 4) << "the two pushers' progress went unreported";
+  commands[1].push_enabled = false;
+  const Pose2 at_stop = backend->snapshot().blocks[0].pose;
+  for (int step = 0; step < 6; ++step) {
+    backend->act(commands, nullptr);
+    EXPECT_TRUE(backend->last_push_progress().empty()) << "step " << step << " after the stop";
+  }
+  const Pose2 rest = backend->snapshot().blocks[0].pose;
+  EXPECT_GT(distance(at_stop, rest), 0.05) << "it did not coast at all";
+  backend->act(commands, nullptr);
+  EXPECT_LT(distance(rest, backend->snapshot().blocks[0].pose), 0.01) << "one robot moved a B";
+}
+
 TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBlock) {
   // A robot crashed at the middle lane's waiting pose behind a C (needs three), facing the
   // block: its tyres hold it sideways with more grip than one robot's drive force, and with it
