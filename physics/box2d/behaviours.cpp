@@ -294,14 +294,40 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
     others.push_back(Rect{block_position(ctx, static_cast<int>(b)),
                           block_spec(ctx, static_cast<int>(b)).half_extent});
   }
+  // Around crashed robots out in the open; one in or near the site's mouth cannot be avoided
+  // (the last run is straight in), so that one is shoved.
+  std::vector<Rect> bodies;
+  const Rect& site = ctx.model.site.area;
+  plan.crashed_seen = 0;
+  for (const RobotRuntime& robot : ctx.robots) {
+    if (robot.alive) continue;
+    ++plan.crashed_seen;
+    const Vec2 q = position(robot);
+    if (std::abs(q.x - site.center.x) < site.half_extent.x + kEntryRunUp &&
+        std::abs(q.y - site.center.y) < site.half_extent.y + kEntryRunUp) {
+      continue;
+    }
+    bodies.push_back(Rect{q, {robot.kind->radius, robot.kind->radius}});
+  }
   const BlockKindSpec& spec = block_spec(ctx, plan.block);
-  plan.route =
-      plan_block_route(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
-                       block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position,
-                       others, std::max(spec.half_extent.x, spec.half_extent.y) + 0.6,
-                       ctx.robot_maps[0], spec.half_extent, ctx.model.robot_kinds[0].radius);
+  const auto route = [&](const std::vector<Rect>& around) {
+    return plan_block_route(
+        ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
+        block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position, others,
+        std::max(spec.half_extent.x, spec.half_extent.y) + 0.6, ctx.robot_maps[0], spec.half_extent,
+        ctx.model.robot_kinds[0].radius, around);
+  };
+  plan.route = route(bodies);
+  if (!plan.route.valid && !bodies.empty()) plan.route = route({});
   plan.segment = 0;
   plan.face = -1;
+}
+
+int crashed_count(const BehaviourContext& ctx) {
+  int crashed = 0;
+  for (const RobotRuntime& robot : ctx.robots)
+    crashed += robot.alive ? 0 : 1;
+  return crashed;
 }
 
 // Picks the physical block the task moves: of the object's kind, not built into the site, not
@@ -692,8 +718,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   const auto set_state = [&](BodyTaskState state) {
     robot.state = stalled_out && state != BodyTaskState::ready ? BodyTaskState::stuck : state;
   };
-  // Blocks moving near the slot: the route may have drifted; replan when far from it.
-  if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0) {
+  // Blocks moving near the slot: the route may have drifted; replan when far from it. And a
+  // robot that crashed since the route was planned may lie on it.
+  if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
+      crashed_count(ctx) != plan.crashed_seen) {
     replan_route(ctx, task, plan);
   }
 

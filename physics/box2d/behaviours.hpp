@@ -46,6 +46,7 @@ struct PushPlan {
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;
+  int crashed_seen = 0;  // crashed robots when the route was planned (it keeps clear of them)
 };
 
 struct RobotRuntime {

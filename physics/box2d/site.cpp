@@ -63,7 +63,8 @@ bool leg_clear(const GridMap& map, const std::vector<Rect>& others, double radiu
 
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
                             const std::vector<Rect>& others, double radius,
-                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius) {
+                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
+                            const std::vector<Rect>& bodies) {
   // A leg can only be pushed if a pusher fits behind the block where the leg starts.
   const auto pusher_fits = [&](Vec2 a, Vec2 b) {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
@@ -74,7 +75,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     return pusher_map.free_at(Vec2{a.x - u.x * back, a.y - u.y * back});
   };
   const auto clear = [&](Vec2 a, Vec2 b) {
-    return leg_clear(map, others, radius, a, b) && pusher_fits(a, b);
+    return leg_clear(map, others, radius, a, b) && leg_clear(map, bodies, radius, a, b) &&
+           pusher_fits(a, b);
   };
   BlockRoute route;
   const Vec2 axis = slot_entry_direction(map, site, slot);
@@ -87,7 +89,7 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   const double across = (from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x;
   const double along = (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y;
   route.valid = true;
-  if (std::abs(across) < 0.1 && along >= 0.0) {
+  if (std::abs(across) < 0.1 && along >= 0.0 && leg_clear(map, bodies, radius, from, slot)) {
     route.points = {from, slot};
     return route;
   }

@@ -33,9 +33,12 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
 // the `others` blocks (grown by `radius`), ending straight along the slot's entry lane; an A*
 // path to the lane when no such legs are clear.
 // `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block.
+// `bodies` (crashed robots, also grown by `radius`) are kept clear of on every leg, the straight
+// run in included; the A* fallback ignores them.
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
                             const std::vector<Rect>& others, double radius,
-                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius);
+                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
+                            const std::vector<Rect>& bodies = {});
 
 // Within this of a corner the block counts as having reached it.
 inline constexpr double kCornerReach = 0.1;  // m
