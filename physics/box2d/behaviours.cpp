@@ -46,8 +46,8 @@ constexpr double kShoveMargin = 1.2;     // drive force over the dead robot's re
 constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
 constexpr double kNoShove = 1e9;
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
-constexpr double kShoveGiveUp = 25.0;  // s of shoving one crashed robot before trying otherwise
-constexpr double kShoveRetry = 40.0;   // s before a given-up shove is tried again
+constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
+constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -549,7 +549,12 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     robot.shoving = false;
     return false;
   }
-  if (plan.shove_robot == blocker && ctx.time - plan.shove_since > kShoveGiveUp) {
+  if (plan.shove_robot == blocker &&
+      dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1) {
+    plan.shove_progress_at = position(ctx.robots[blocker]);
+    plan.shove_since = ctx.time;
+  }
+  if (plan.shove_robot == blocker && ctx.time - plan.shove_since > kShoveStall) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
     plan.shove_given_up = blocker;
     plan.shove_retry_at = ctx.time + kShoveRetry;
@@ -621,6 +626,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     }
     plan.shove_robot = blocker;
     plan.shove_since = ctx.time;
+    plan.shove_progress_at = q;
   }
   const Vec2 s = plan.shove_direction;
   const Vec2 p = position(robot);
