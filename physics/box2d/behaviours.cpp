@@ -732,7 +732,6 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
 
   // A crashed robot on the lanes first, before anyone takes a pose or pushes.
-  // While pushing too: a block bulldozing a body along barely moves, and may never fit its slot.
   // A pusher joins a shove its partners began (one robot alone may be too weak for it), and
   // stops to shove a body the block has run into: bulldozed along, it slows the block to a crawl
   // and would not fit in the site.

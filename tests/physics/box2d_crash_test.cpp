@@ -96,5 +96,30 @@ TEST(Box2dCrash, LonePusherPushesTheBlockThroughACrashedRobotFacingIt) {
   EXPECT_LT(push.dead_end.x, push.pusher_end.x);
 }
 
+TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
+  // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
+  // around the body (a detour leg), not into it, and the body stays where it died.
+  WorldModel world = open_world();
+  const Vec2 block{11.0, 6.0};
+  const Vec2 slot{2.5, 6.0};
+  add_block(world, BlockKind::A, block, slot);
+  const Pose2 dead{7.5, 6.0, std::numbers::pi / 2};
+  add_robot(world, dead);
+  add_robot(world, Pose2{13.0, 6.0, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 9);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
+  double closest = 1e9;  // m between the block's centre and the body
+  for (int step = 0; step < 90; ++step) {
+    backend->act(commands, nullptr);
+    closest = std::min(closest, distance(dead, backend->snapshot().blocks[0].pose));
+  }
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_LT(distance(dead, end.robots[0].pose), 0.05) << "the body was pushed along";
+  EXPECT_GT(closest, 0.8) << "the block ran into the body";
+  EXPECT_LT(end.blocks[0].pose.x, dead.x - 1.0) << "the block did not get past the body";
+}
+
 }  // namespace
 }  // namespace cobuild::physics
