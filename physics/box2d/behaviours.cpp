@@ -513,12 +513,50 @@ bool on_lanes(const RobotRuntime& robot, const PushGeometry& g, Vec2 q, double o
          along > g.first_lane - clearance && along < last_lane + clearance;
 }
 
-// The first crashed robot on the lanes, or -1.
+// Whether a disc of `radius` at `q` overlaps where the block of `object` will rest in its slot.
+bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius) {
+  const Vec2 slot = ctx.model.site.slots[object.slot].position;
+  const Vec2 half = ctx.model.block_kinds[static_cast<int>(object.kind)].half_extent;
+  return std::abs(q.x - slot.x) < half.x + radius + 0.05 &&
+         std::abs(q.y - slot.y) < half.y + radius + 0.05;
+}
+
+// Whether a disc at `q` overlaps a slot no block rests in yet.
+bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
+  for (const ObjectSpec& object : ctx.model.objects) {
+    const Vec2 slot = ctx.model.site.slots[object.slot].position;
+    bool built = false;
+    for (std::size_t b = 0; b < ctx.physics.blocks.size() && !built; ++b) {
+      built = dist(block_position(ctx, static_cast<int>(b)), slot) < ctx.model.site.tolerance;
+    }
+    if (!built && in_slot_of(ctx, object, q, radius)) return true;
+  }
+  return false;
+}
+
+// A disc of `radius` at `at` overlaps no block (the blocks as they lie now).
+bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius) {
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    const b2Body& block = *ctx.physics.blocks[b];
+    const Vec2 half = block_spec(ctx, static_cast<int>(b)).half_extent;
+    const b2Vec2 local = block.GetLocalPoint(to_b2(at));
+    const double dx = std::max(0.0, std::abs(local.x) - half.x);
+    const double dy = std::max(0.0, std::abs(local.y) - half.y);
+    if (std::hypot(dx, dy) < radius) return false;
+  }
+  return true;
+}
+
+// The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
+// built (the earlier the better: once the slots beside it are built there may be no room left to
+// shove it out, so any coalition clears it), or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
-    if (!other.alive && on_lanes(robot, g, position(other), other.kind->radius)) {
+    if (other.alive) continue;
+    if (on_lanes(robot, g, position(other), other.kind->radius) ||
+        in_unbuilt_slot(ctx, position(other), other.kind->radius)) {
       return static_cast<int>(i);
     }
   }
@@ -582,6 +620,9 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
   if (plan.shove_robot != blocker) {
     const GridMap& map = ctx.robot_maps[robot.kind_index];
+    const Rect& site = ctx.model.site.area;
+    const bool in_site = std::abs(q.x - site.center.x) < site.half_extent.x &&
+                         std::abs(q.y - site.center.y) < site.half_extent.y;
     const double h = heading(dead);
     const Vec2 own{std::cos(h), std::sin(h)};
     std::vector<Vec2> ways = {g.face_normal, Vec2{-g.face_normal.x, -g.face_normal.y}};
@@ -594,15 +635,24 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     double best_travel = kNoShove;
     for (const Vec2 way : ways) {
       if (drive_force < kShoveMargin * shove_resistance(dead, way)) continue;
+      // Off the lanes and out of every slot still to be built.
+      const auto in_the_way = [&](Vec2 at) {
+        return on_lanes(robot, g, at, dead.kind->radius) ||
+               in_unbuilt_slot(ctx, at, dead.kind->radius);
+      };
       double travel = 0.0;
-      while (travel < kShoveMaxTravel &&
-             on_lanes(robot, g, along_line(q, way, travel), dead.kind->radius)) {
+      while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel))) {
         travel += 0.05;
       }
       if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
-      bool free = map.free_at(along_line(q, way, travel));
+      // In the site the column must also find room between the blocks built there.
+      const auto room = [&](Vec2 at, double radius) {
+        return map.free_at(at) && (!in_site || clear_of_blocks(ctx, at, radius));
+      };
+      bool free = room(along_line(q, way, travel), dead.kind->radius);
       for (std::size_t j = 0; j < column.size() && free; ++j) {
-        free = map.free_at(along_line(q, way, -(lead + static_cast<double>(j) * spacing)));
+        free = room(along_line(q, way, -(lead + static_cast<double>(j) * spacing)),
+                    robot.kind->radius);
       }
       if (!free) continue;
       best_travel = travel;

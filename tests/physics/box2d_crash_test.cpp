@@ -121,5 +121,37 @@ TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   EXPECT_LT(end.blocks[0].pose.x, dead.x - 1.0) << "the block did not get past the body";
 }
 
+TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes) {
+  // A robot crashed where a B will rest in its slot: the coalition clears it out of the slot
+  // first, while there is room around it (beside slots built later there may be none), not when
+  // its block arrives and runs into it.
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  const Vec2 slot{2.5, 6.0};
+  add_block(world, BlockKind::B, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  add_robot(world, Pose2{slot.x, slot.y, std::numbers::pi});
+  add_robot(world, Pose2{11.2, 5.7, std::numbers::pi});
+  add_robot(world, Pose2{11.2, 6.3, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 17);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                                push_command(1, 2, 1, 0, block)};
+  double block_to_slot_when_cleared = -1.0;  // m
+  for (int step = 0; step < 150 && block_to_slot_when_cleared < 0.0; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    const Pose2 dead = now.robots[0].pose;
+    if (std::abs(dead.x - slot.x) > spec.half_extent.x + radius ||
+        std::abs(dead.y - slot.y) > spec.half_extent.y + radius) {
+      block_to_slot_when_cleared = distance(slot, now.blocks[0].pose);
+    }
+  }
+  ASSERT_GE(block_to_slot_when_cleared, 0.0) << "the crashed robot is still in the slot";
+  EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
+}
+
 }  // namespace
 }  // namespace cobuild::physics
