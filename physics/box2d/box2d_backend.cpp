@@ -263,7 +263,7 @@ class Box2dBackend final : public WorldBackend {
   }
 
   // Push progress for the invariant check: a task's block that moved in this step further than the
-  // contacts' impulse could have slid it (farthest_slide: coasting after a stop, or a block that
+  // robots in contact could have slid it (farthest_slide: coasting after a stop, or a block that
   // k - 1 robots keep sliding a little longer, is no progress), with the live robots of the task
   // that pushed it: drove forwards and pressed on it, directly or through another body, with
   // an impulse of at least a fiftieth of one robot's full drive over the step. Bumps by robots of
@@ -279,12 +279,13 @@ class Box2dBackend final : public WorldBackend {
       const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(model_.objects[block].kind)];
       PushProgress progress;
       progress.task = task.id;
+      // An impulse that counts: a fiftieth of the robot's full drive (both wheels) over the step.
+      const auto pressing = [&](const RobotRuntime& robot, double impulse) {
+        return impulse > 0.02 * 2.0 * robot.kind->max_wheel_force * step;
+      };
       // A robot pushes with its wheels driving forwards, not with the momentum it brakes off.
       const auto driving = [&](const RobotRuntime& robot) {
-        return robot.alive && robot.drive_impulse / step > 0.04 * robot.kind->max_wheel_force;
-      };
-      const auto pressing = [&](const RobotRuntime& robot, double impulse) {
-        return impulse / step > 0.04 * robot.kind->max_wheel_force;
+        return robot.alive && pressing(robot, robot.drive_impulse);
       };
       const auto touching = [&](RobotId robot) { return impulses_.on(robot, block) > 0.0; };
       double drive = 0.0;    // N, the most the robots in contact driving forwards could give it

@@ -189,8 +189,7 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
     const double rolling = kRollingResistance * kind.mass * kGravity;
     RobotBody robot;
     robot.body = body;
-    robot.ground_joint =
-        add_ground_friction(world, pw.ground, body, rolling, rolling * kind.radius * 0.5);
+    add_ground_friction(world, pw.ground, body, rolling, rolling * kind.radius * 0.5);
     pw.robots.push_back(robot);
   }
 

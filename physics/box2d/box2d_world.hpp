@@ -24,8 +24,7 @@ struct BodyRef {
 BodyRef body_ref(b2Body* body);
 
 struct RobotBody {
-  b2Body* body = nullptr;
-  b2FrictionJoint* ground_joint = nullptr;  // rolling resistance
+  b2Body* body = nullptr;  // rolls against its wheels' rolling resistance (a friction joint)
   b2Body* axle = nullptr;  // once crashed: the unpowered wheels' axle (fit_unpowered_wheels)
 };
 
