@@ -27,6 +27,7 @@ constexpr double kIdleSonarPeriod = 0.5;  // s, full ring while idle
 constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoes closer than this
 constexpr double kArrived = 0.08;         // m from the slot: stop pushing
 constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
+constexpr double kWellPlaced = 0.5;       // of the site's tolerance: a placed block needs no more
 constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
 constexpr double kContactLead = 1.5;   // m, aim this far ahead while pressing: gentle lane keeping
 constexpr double kPushCone = 0.2;      // rad off the face normal a pusher may push (friction 0.3)
@@ -191,7 +192,10 @@ bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tole
   while (nav.next + 1 < nav.path.size() && dist(p, nav.path[nav.next]) < kWaypointReach) {
     ++nav.next;
   }
-  const Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
+  Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
+  // The planner ends a path at the free cell nearest a goal inside its margins (a pose beside a
+  // block or a robot): the last stretch is driven straight.
+  if (nav.next + 1 >= nav.path.size() && dist(p, carrot) < kWaypointReach) carrot = goal;
   const double speed = std::min(kTravelSpeed * robot.kind->max_wheel_speed, 0.8 * to_goal + 0.08);
   out = steer_to(robot, carrot, speed);
   if (to_goal > 1.0) avoid(ctx, robot, out);
@@ -219,9 +223,23 @@ void reset_navigation(RobotRuntime& robot) {
 
 // ---- find -------------------------------------------------------------------------------------
 
-bool known_near(const RobotRuntime& robot, Vec2 p) {
+// Whether a block rests in `slot` (any block: those of a kind are interchangeable).
+bool slot_built(const BehaviourContext& ctx, int slot) {
+  const Vec2 at = ctx.model.site.slots[slot].position;
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    if (dist(block_position(ctx, static_cast<int>(b)), at) < ctx.model.site.tolerance) return true;
+  }
+  return false;
+}
+
+// A block seen at `p` is one the team already knows as another object than `sought`. An object
+// whose slot is built no longer claims where it was seen: blocks of a kind are interchangeable,
+// so its push may have built another block than the one its find reported.
+bool known_as_other(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 p,
+                    coord::ObjectId sought) {
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
-    if (dist(known.position, p) < kKnownMatch) return true;
+    if (known.object == sought || dist(known.position, p) >= kKnownMatch) continue;
+    if (!slot_built(ctx, ctx.model.objects[known.object].slot)) return true;
   }
   return false;
 }
@@ -242,7 +260,7 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
     const Rect& site = ctx.model.site.area;
     const bool in_site = std::abs(estimate.x - site.center.x) <= site.half_extent.x &&
                          std::abs(estimate.y - site.center.y) <= site.half_extent.y;
-    if (in_site || known_near(robot, estimate)) continue;
+    if (in_site || known_as_other(ctx, robot, estimate, task.object)) continue;
     robot.has_estimate = true;
     robot.estimate = estimate;
     robot.state = BodyTaskState::done;
@@ -297,17 +315,21 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   // Around crashed robots out in the open; one in or near the site's mouth cannot be avoided
   // (the last run is straight in), so that one is shoved.
   std::vector<Rect> bodies;
+  std::vector<Rect> unshovable;
   const Rect& site = ctx.model.site.area;
   plan.crashed_seen = 0;
   for (const RobotRuntime& robot : ctx.robots) {
     if (robot.alive) continue;
     ++plan.crashed_seen;
     const Vec2 q = position(robot);
-    if (std::abs(q.x - site.center.x) < site.half_extent.x + kEntryRunUp &&
-        std::abs(q.y - site.center.y) < site.half_extent.y + kEntryRunUp) {
+    const Rect body{q, {robot.kind->radius, robot.kind->radius}};
+    if ((plan.route_around >> robot.id) & 1U) {
+      unshovable.push_back(body);
+    } else if (std::abs(q.x - site.center.x) < site.half_extent.x + kEntryRunUp &&
+               std::abs(q.y - site.center.y) < site.half_extent.y + kEntryRunUp) {
       continue;
     }
-    bodies.push_back(Rect{q, {robot.kind->radius, robot.kind->radius}});
+    bodies.push_back(body);
   }
   const BlockKindSpec& spec = block_spec(ctx, plan.block);
   const auto route = [&](const std::vector<Rect>& around) {
@@ -315,9 +337,11 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
         ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
         block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position, others,
         std::max(spec.half_extent.x, spec.half_extent.y) + 0.6, ctx.robot_maps[0], spec.half_extent,
-        ctx.model.robot_kinds[0].radius, around);
+        ctx.model.robot_kinds[0].radius, around, task.required_robots,
+        around.empty() ? std::vector<Rect>{} : unshovable);
   };
   plan.route = route(bodies);
+  plan.around_bodies = plan.route.valid;
   if (!plan.route.valid && !bodies.empty()) plan.route = route({});
   plan.segment = 0;
   plan.face = -1;
@@ -404,7 +428,9 @@ struct PushGeometry {
   double first_lane = 0.0;  // m, offset of rank 0 along face_normal
   double lane = 0.0;        // m between lanes
   int lanes = 1;
-  double reach = 0.0;  // m from the lanes' contact poses to the block's centre
+  double reach = 0.0;          // m from the lanes' contact poses to the block's centre
+  double half_width = 0.0;     // m, half the pushed face's width
+  bool pushes_spacer = false;  // this pusher's bumper meets the crashed robot pushed through
 };
 
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
@@ -472,18 +498,36 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   g.lane = lane;
   g.lanes = size;
   g.reach = back;
+  g.half_width = widths[face];
   if (plan.spacer >= 0) {
-    // Pushing through a crashed robot: the pusher's contact is behind that body, which must stay
-    // against the pushed face in the lone pusher's lane.
+    // Pushing through a crashed robot: it lies against the pushed face in one pusher's lane (the
+    // formation shifts to put a lane on it), and that pusher's contact is behind the body.
     const RobotRuntime& dead = ctx.robots[plan.spacer];
     const Vec2 q = position(dead);
     const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
     const double depth = d.x * out.x + d.y * out.y;
     const double along = d.x * normal.x + d.y * normal.y;
-    if (size == 1 && depth > -0.15 && depth < 2.0 * dead.kind->radius &&
-        std::abs(along - offset) < robot.kind->radius + dead.kind->radius) {
-      const double behind_body = robot.kind->radius + dead.kind->radius + 0.02;
-      g.contact = Vec2{q.x + out.x * behind_body, q.y + out.y * behind_body};
+    int spacer_rank = 0;
+    for (int k = 1; k < size; ++k) {
+      const double nominal = (k - (size - 1) / 2.0) * lane;
+      if (std::abs(along - nominal) < std::abs(along - (spacer_rank - (size - 1) / 2.0) * lane)) {
+        spacer_rank = k;
+      }
+    }
+    // Every lane must still meet the face.
+    const double first = along - spacer_rank * lane;
+    const double last = first + (size - 1) * lane;
+    const bool lanes_on_face = first > -widths[face] && last < widths[face];
+    if (depth > -0.15 && depth < 2.0 * dead.kind->radius && lanes_on_face &&
+        (size > 1 || std::abs(along - offset) < robot.kind->radius + dead.kind->radius)) {
+      g.first_lane = size > 1 ? first : g.first_lane;
+      const double mine = size > 1 ? first + rank * lane : offset;
+      g.contact = Vec2{g.lane_origin.x + normal.x * mine, g.lane_origin.y + normal.y * mine};
+      if (rank == spacer_rank) {
+        const double behind_body = robot.kind->radius + dead.kind->radius + 0.02;
+        g.contact = Vec2{q.x + out.x * behind_body, q.y + out.y * behind_body};
+        g.pushes_spacer = true;
+      }
     } else {
       plan.spacer = -1;
     }
@@ -509,8 +553,15 @@ bool on_lanes(const RobotRuntime& robot, const PushGeometry& g, Vec2 q, double o
   const double along = d.x * g.face_normal.x + d.y * g.face_normal.y;
   const double clearance = robot.kind->radius + other_radius + kShoveClear;
   const double last_lane = g.first_lane + (g.lanes - 1) * g.lane;
-  return depth > -(2.0 * g.reach + kShoveAhead) && depth < kReadyGap + clearance &&
-         along > g.first_lane - clearance && along < last_lane + clearance;
+  // Behind the block, where the pushers stand and wait.
+  const double rear_face = -(g.reach - robot.kind->radius);
+  if (depth > rear_face - other_radius && depth < kReadyGap + clearance &&
+      along > g.first_lane - clearance && along < last_lane + clearance) {
+    return true;
+  }
+  // Ahead of it, in the swath the block sweeps.
+  return depth > -(2.0 * g.reach + kShoveAhead) && depth <= rear_face - other_radius &&
+         std::abs(along) < g.half_width + other_radius + kShoveClear;
 }
 
 // Whether a disc of `radius` at `q` overlaps where the block of `object` will rest in its slot.
@@ -524,12 +575,7 @@ bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, d
 // Whether a disc at `q` overlaps a slot no block rests in yet.
 bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
   for (const ObjectSpec& object : ctx.model.objects) {
-    const Vec2 slot = ctx.model.site.slots[object.slot].position;
-    bool built = false;
-    for (std::size_t b = 0; b < ctx.physics.blocks.size() && !built; ++b) {
-      built = dist(block_position(ctx, static_cast<int>(b)), slot) < ctx.model.site.tolerance;
-    }
-    if (!built && in_slot_of(ctx, object, q, radius)) return true;
+    if (!slot_built(ctx, object.slot) && in_slot_of(ctx, object, q, radius)) return true;
   }
   return false;
 }
@@ -549,16 +595,21 @@ bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius) {
 
 // The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
 // built (the earlier the better: once the slots beside it are built there may be no room left to
-// shove it out, so any coalition clears it), or -1.
+// shove it out, so any coalition clears it, one at a time), or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
-                           const PushGeometry& g) {
+                           const coord::Task& task, const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
     if (other.alive) continue;
-    if (on_lanes(robot, g, position(other), other.kind->radius) ||
-        in_unbuilt_slot(ctx, position(other), other.kind->radius)) {
-      return static_cast<int>(i);
+    if (on_lanes(robot, g, position(other), other.kind->radius)) return static_cast<int>(i);
+    if (!in_unbuilt_slot(ctx, position(other), other.kind->radius)) continue;
+    // Claimed by another coalition still at work on it.
+    bool claimed = false;
+    for (const RobotRuntime& shover : ctx.robots) {
+      claimed = claimed || (shover.alive && shover.task != task.id && shover.task != coord::kNone &&
+                            ctx.plans[shover.task].shove_robot == static_cast<int>(i));
     }
+    if (!claimed) return static_cast<int>(i);
   }
   return -1;
 }
@@ -572,6 +623,20 @@ double shove_resistance(const RobotRuntime& dead, Vec2 s) {
   return 2.0 * dead.kind->backdrive_force * along + dead.kind->lateral_grip * across;
 }
 
+// Pushes the disc at `target` (centres `reach` apart when touching) along `s`. A disc pushed
+// off-centre slides off to the side, so the pusher swings further than its bearing to the disc,
+// which turns the disc back in front of the bumper. Returns false once it has slipped off.
+bool push_disc(const RobotRuntime& robot, Vec2 target, double reach, Vec2 s, DriveCommand& out) {
+  const Vec2 p = position(robot);
+  const double way = std::atan2(s.y, s.x);
+  const double bearing = wrap(std::atan2(target.y - p.y, target.x - p.x) - way);
+  if (std::abs(bearing) > 0.6 || dist(p, target) > reach + 0.6) return false;
+  const double aim = way + std::clamp(2.5 * bearing, -0.9, 0.9);
+  out = steer_to(robot, along_line(p, Vec2{std::cos(aim), std::sin(aim)}, 1.0),
+                 0.5 * robot.kind->max_wheel_speed);
+  return true;
+}
+
 // The coalition shoves a crashed robot off its lanes: the live members line up in a column
 // behind it (rank order) and drive into it together. The way out is along the pushed face, or
 // along the dead robot's own heading, where its unpowered wheels roll and one robot can shove it;
@@ -579,7 +644,7 @@ double shove_resistance(const RobotRuntime& dead, Vec2 s) {
 // false when there is nothing to shove or no way the coalition can shove it.
 bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
                 const PushGeometry& g, DriveCommand& out) {
-  const int blocker = crashed_robot_on_lanes(ctx, robot, g);
+  const int blocker = crashed_robot_on_lanes(ctx, robot, task, g);
   const bool given_up =
       blocker >= 0 && blocker == plan.shove_given_up && ctx.time < plan.shove_retry_at;
   if (blocker < 0 || blocker == plan.spacer || given_up) {
@@ -618,6 +683,25 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   const double spacing = 2.0 * robot.kind->radius + kShoveGap;
   const std::size_t place =
       static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
+  // The whole coalition behind it, strong enough for the body and the block together, pushes
+  // the block with one pusher's bumper on the body: no line-up, and the body rolls along its
+  // heading when it died pushing this way.
+  const auto behind_the_block = [&] {
+    const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
+    const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
+    return depth > -0.15 && depth < 2.0 * dead.kind->radius;
+  };
+  const auto can_push_through = [&] {
+    const BlockKindSpec& spec = block_spec(ctx, plan.block);
+    const bool whole = column.size() >= static_cast<std::size_t>(std::max(
+                                            task.required_robots, robot.command.coalition_size));
+    // Its wheels roll (it faces the block), the block slides, the pushers' own wheels roll.
+    const double load =
+        shove_resistance(dead, Vec2{-g.face_out.x, -g.face_out.y}) +
+        spec.friction * spec.mass * kGravity +
+        static_cast<double>(column.size()) * kRollingResistance * robot.kind->mass * kGravity;
+    return whole && behind_the_block() && drive_force >= kSpacerMargin * load;
+  };
   if (plan.shove_robot != blocker) {
     const GridMap& map = ctx.robot_maps[robot.kind_index];
     const Rect& site = ctx.model.site.area;
@@ -645,11 +729,16 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
         travel += 0.05;
       }
       if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
-      // In the site the column must also find room between the blocks built there.
+      // The column must find room between the blocks as they lie, built or not (in the site
+      // with its full width: it has to get in there between them).
       const auto room = [&](Vec2 at, double radius) {
-        return map.free_at(at) && (!in_site || clear_of_blocks(ctx, at, radius));
+        return map.free_at(at) && clear_of_blocks(ctx, at, in_site ? radius : 0.9 * radius);
       };
       bool free = room(along_line(q, way, travel), dead.kind->radius);
+      // Not along a path into a block (a built one would be knocked out of its slot).
+      for (double t = 0.05; t <= travel + 1e-9 && free; t += 0.05) {
+        free = clear_of_blocks(ctx, along_line(q, way, t), 0.9 * dead.kind->radius);
+      }
       for (std::size_t j = 0; j < column.size() && free; ++j) {
         free = room(along_line(q, way, -(lead + static_cast<double>(j) * spacing)),
                     robot.kind->radius);
@@ -660,16 +749,18 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     }
     if (best_travel >= kNoShove) {
       robot.shoving = false;
-      // A lone pusher behind it, strong enough for the body and the block together: it pushes
-      // the block through the body.
-      const Vec2 d{q.x - g.lane_origin.x, q.y - g.lane_origin.y};
-      const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
-      const BlockKindSpec& spec = block_spec(ctx, plan.block);
-      // Its wheels roll (it faces the block), the block slides, the pusher's own wheels roll.
-      const double load = shove_resistance(dead, Vec2{-g.face_out.x, -g.face_out.y}) +
-                          spec.friction * spec.mass * kGravity +
-                          kRollingResistance * robot.kind->mass * kGravity;
-      if (column.size() == 1 && depth > -0.15 && drive_force >= kSpacerMargin * load) {
+      const bool whole = column.size() >= static_cast<std::size_t>(std::max(
+                                              task.required_robots, robot.command.coalition_size));
+      const bool routed_around = (plan.route_around >> dead.id) & 1U;
+      if (can_push_through()) {
+        plan.spacer = blocker;
+      } else if (!routed_around && whole) {
+        // The whole coalition is too weak for either: the block goes around it.
+        plan.route_around |= std::uint64_t{1} << dead.id;
+        replan_route(ctx, task, plan);
+      } else if (routed_around && !plan.around_bodies && whole && behind_the_block()) {
+        // No way around it either: push through it as well as the coalition can (the stall
+        // check tells when it cannot).
         plan.spacer = blocker;
       }
       return false;
@@ -686,8 +777,15 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   if (robot.shoving && (std::abs(off_line) > 0.35 || ahead > 0.0)) robot.shoving = false;
   robot.state = BodyTaskState::travelling;
   if (robot.shoving) {
-    out = steer_to(robot, along_line(q, s, 1.0), 0.5 * robot.kind->max_wheel_speed);
-    return true;
+    // The head pushes the body, each robot behind it the one ahead.
+    const RobotRuntime* next = place > 0 ? column[place - 1] : nullptr;
+    const bool pushed =
+        next != nullptr
+            ? push_disc(robot, position(*next), robot.kind->radius + next->kind->radius, s, out)
+            : push_disc(robot, q, robot.kind->radius + dead.kind->radius, s, out);
+    if (pushed) return true;
+    robot.shoving = false;  // slipped off: line up again
+    reset_navigation(robot);
   }
   const Vec2 start = along_line(q, s, -(lead + static_cast<double>(place) * spacing));
   if (!navigate(ctx, robot, start, 0.15, plan.block, out)) return true;
@@ -755,7 +853,13 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     robot.state = BodyTaskState::stuck;
     return DriveCommand{};
   }
-  if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done) {
+  // Placed is resting within the site's tolerance; the coalition still pushes a block that stopped
+  // near the tolerance's edge (a pause in the push) on towards the slot's centre, where a nudge
+  // will not take it out again, unless pushing has already stalled there.
+  const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
+  if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done &&
+      (dist(block_position(ctx, plan.block), slot_at) < kWellPlaced * ctx.model.site.tolerance ||
+       robot.stalls > 0)) {
     robot.phase = PushPhase::done;
     robot.phase_until = ctx.time + 1.0;
   }
@@ -786,7 +890,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   // stops to shove a body the block has run into: bulldozed along, it slows the block to a crawl
   // and would not fit in the site.
   const auto bulldozing = [&] {
-    const int blocker = crashed_robot_on_lanes(ctx, robot, g);
+    const int blocker = crashed_robot_on_lanes(ctx, robot, task, g);
     return blocker >= 0 && blocker != plan.spacer &&
            bumper_touches(*ctx.robots[blocker].body, ctx.physics.blocks[plan.block]);
   };
@@ -832,14 +936,22 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     case PushPhase::hold: {
       const bool waiting_for_sync = !robot.command.push_enabled;
       set_state(waiting_for_sync ? BodyTaskState::ready : BodyTaskState::pushing);
-      // A robot of another task close by (caught between the block and the waiting line): step
-      // back so it can get out along the face instead of being boxed in.
+      // A robot of another task close by (caught between the block and the waiting line, or on
+      // its way past): step away from it so it can get out or through instead of being boxed
+      // in, but no nearer the block than the contact pose.
       Vec2 station = g.ready;
       for (const RobotRuntime& other : ctx.robots) {
         if (other.id == robot.id || other.task == task.id || !other.alive) continue;
-        if (dist(position(other), p) < kGiveWayRange) {
-          station =
-              Vec2{g.ready.x - g.direction.x * kGiveWay, g.ready.y - g.direction.y * kGiveWay};
+        const Vec2 o = position(other);
+        if (dist(o, p) < kGiveWayRange) {
+          const double d = std::max(1e-6, dist(g.ready, o));
+          Vec2 away{(g.ready.x - o.x) / d * kGiveWay, (g.ready.y - o.y) / d * kGiveWay};
+          const double towards_block = away.x * g.direction.x + away.y * g.direction.y;
+          if (towards_block > kReadyGap) {
+            away.x -= (towards_block - kReadyGap) * g.direction.x;
+            away.y -= (towards_block - kReadyGap) * g.direction.y;
+          }
+          station = Vec2{g.ready.x + away.x, g.ready.y + away.y};
           break;
         }
       }
@@ -889,7 +1001,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       }
       // Pushing through a crashed robot, that body is what the bumper meets.
       const b2Body* pushed =
-          plan.spacer >= 0 ? ctx.robots[plan.spacer].body : ctx.physics.blocks[plan.block];
+          g.pushes_spacer ? ctx.robots[plan.spacer].body : ctx.physics.blocks[plan.block];
       const bool touching = bumper_touches(*robot.body, pushed);
       // The stall clock runs only while the whole coalition presses on the block: a pusher that
       // is alone at it for a moment (its partner still closing in or re-gripping) waits for it

@@ -48,6 +48,10 @@ struct PushPlan {
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;
   int crashed_seen = 0;  // crashed robots when the route was planned (it keeps clear of them)
+  // Crashed robots (a bit per id) the coalition can neither shove nor push through: the route
+  // goes around them, even near the site.
+  std::uint64_t route_around = 0;
+  bool around_bodies = true;  // the route keeps clear of the bodies asked (false: none was found)
 };
 
 struct RobotRuntime {

@@ -59,12 +59,42 @@ bool leg_clear(const GridMap& map, const std::vector<Rect>& others, double radiu
   }
   return true;
 }
+// A straight leg keeps `radius` from the bodies, except that a block already closer to one may
+// move away from it or along it: what matters is that it gets no closer.
+bool leg_clear_of_bodies(const std::vector<Rect>& bodies, double radius, Vec2 a, Vec2 b) {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
+  for (const Rect& r : bodies) {
+    const auto gap = [&](Vec2 p) {
+      return std::max(std::abs(p.x - r.center.x) - r.half_extent.x,
+                      std::abs(p.y - r.center.y) - r.half_extent.y);
+    };
+    const double start = gap(a);
+    for (int i = 1; i <= samples; ++i) {
+      const double t = static_cast<double>(i) / samples;
+      const double g = gap(Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+      if (g < radius && g < start - 1e-9) return false;
+    }
+  }
+  return true;
+}
+
+// A disc of `radius` at `p` overlaps none of the bodies.
+bool disc_clear_of(const std::vector<Rect>& bodies, Vec2 p, double radius) {
+  for (const Rect& r : bodies) {
+    const double dx = std::max(0.0, std::abs(p.x - r.center.x) - r.half_extent.x);
+    const double dy = std::max(0.0, std::abs(p.y - r.center.y) - r.half_extent.y);
+    if (std::hypot(dx, dy) < radius) return false;
+  }
+  return true;
+}
 }  // namespace
 
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
                             const std::vector<Rect>& others, double radius,
                             const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
-                            const std::vector<Rect>& bodies) {
+                            const std::vector<Rect>& bodies, int pushers,
+                            const std::vector<Rect>& unshovable) {
   // A leg can only be pushed if a pusher fits behind the block where the leg starts.
   const auto pusher_fits = [&](Vec2 a, Vec2 b) {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
@@ -72,10 +102,19 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     const Vec2 u{(b.x - a.x) / length, (b.y - a.y) / length};
     const double depth = std::abs(u.x) * half_extent.x + std::abs(u.y) * half_extent.y;
     const double back = depth + pusher_radius + 0.05;
-    return pusher_map.free_at(Vec2{a.x - u.x * back, a.y - u.y * back});
+    const Vec2 pose{a.x - u.x * back, a.y - u.y * back};
+    if (!pusher_map.free_at(pose)) return false;
+    // Each pusher's lane across the face (as the formation stands, 6 cm between robots).
+    const double lane = 2.0 * pusher_radius + 0.06;
+    for (int i = 0; i < pushers; ++i) {
+      const double offset = (i - (pushers - 1) / 2.0) * lane;
+      const Vec2 at{pose.x - u.y * offset, pose.y + u.x * offset};
+      if (!disc_clear_of(unshovable, at, pusher_radius + 0.02)) return false;
+    }
+    return true;
   };
   const auto clear = [&](Vec2 a, Vec2 b) {
-    return leg_clear(map, others, radius, a, b) && leg_clear(map, bodies, radius, a, b) &&
+    return leg_clear(map, others, radius, a, b) && leg_clear_of_bodies(bodies, radius, a, b) &&
            pusher_fits(a, b);
   };
   BlockRoute route;
@@ -89,7 +128,7 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   const double across = (from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x;
   const double along = (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y;
   route.valid = true;
-  if (std::abs(across) < 0.1 && along >= 0.0 && leg_clear(map, bodies, radius, from, slot)) {
+  if (std::abs(across) < 0.1 && along >= 0.0 && clear(from, slot)) {
     route.points = {from, slot};
     return route;
   }
@@ -109,6 +148,16 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   }
   for (double c : {from_across - 2.0, from_across + 2.0, from_across - 4.0, from_across + 4.0}) {
     candidates.push_back({from, at(along, c), at(out, c), at(out, 0.0), slot});
+  }
+  if (!bodies.empty()) {
+    // Around a body on the lane itself: aside, past it and back onto the lane nearer the site,
+    // with a shorter run-up (a metre at least).
+    const double shortest = out - kEntryRunUp + 1.0;
+    for (double c : {from_across - 1.0, from_across + 1.0, from_across - 2.0, from_across + 2.0}) {
+      for (double a : {along - 1.0, along - 1.5, along - 2.0}) {
+        if (a >= shortest) candidates.push_back({from, at(along, c), at(a, c), at(a, 0.0), slot});
+      }
+    }
   }
   constexpr double kCornerCost = 3.0;  // m-equivalent of one re-grip
   double best = 1e18;
@@ -132,7 +181,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     }
   }
   if (best < 1e17) return route;
-  const auto path = map.plan(from, lane_start);
+  // The A* fallback knows no bodies: a route around them is legs or nothing.
+  const auto path = bodies.empty() ? map.plan(from, lane_start) : std::nullopt;
   if (!path) {
     route.valid = false;
     return route;

@@ -33,12 +33,17 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
 // the `others` blocks (grown by `radius`), ending straight along the slot's entry lane; an A*
 // path to the lane when no such legs are clear.
 // `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block.
-// `bodies` (crashed robots, also grown by `radius`) are kept clear of on every leg, the straight
-// run in included; the A* fallback ignores them.
+// `bodies` (crashed robots) are kept `radius` clear of on every leg, the straight run in
+// included, unless the block moves away from one. The `unshovable` ones (bodies too, the coalition
+// cannot move them) must not stand where one of the `pushers` side by side behind the block takes
+// its place when a leg starts. When the block has to go around a body on its entry lane, it may
+// rejoin the lane nearer the site (a metre of run-up at least). With bodies there is no A*
+// fallback (it knows no bodies): no legs, no route.
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
                             const std::vector<Rect>& others, double radius,
                             const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
-                            const std::vector<Rect>& bodies = {});
+                            const std::vector<Rect>& bodies = {}, int pushers = 1,
+                            const std::vector<Rect>& unshovable = {});
 
 // Within this of a corner the block counts as having reached it.
 inline constexpr double kCornerReach = 0.1;  // m
