@@ -18,5 +18,8 @@ endfunction()
 
 cobuild_module_tests(coord cobuild::coord)
 cobuild_module_tests(physics cobuild::physics)
+# The box2d planners are tested on their own, through the backend's private headers.
+target_include_directories(test_physics PRIVATE ${PROJECT_SOURCE_DIR}/physics)
+target_link_libraries(test_physics PRIVATE box2d::box2d)
 cobuild_module_tests(sim cobuild::sim)
 cobuild_module_tests(render cobuild::sim cobuild::render)

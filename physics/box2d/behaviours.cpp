@@ -192,10 +192,7 @@ bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tole
   while (nav.next + 1 < nav.path.size() && dist(p, nav.path[nav.next]) < kWaypointReach) {
     ++nav.next;
   }
-  Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
-  // The planner ends a path at the free cell nearest a goal inside its margins (a pose beside a
-  // block or a robot): the last stretch is driven straight.
-  if (nav.next + 1 >= nav.path.size() && dist(p, carrot) < kWaypointReach) carrot = goal;
+  const Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
   const double speed = std::min(kTravelSpeed * robot.kind->max_wheel_speed, 0.8 * to_goal + 0.08);
   out = steer_to(robot, carrot, speed);
   if (to_goal > 1.0) avoid(ctx, robot, out);

@@ -161,7 +161,13 @@ std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
     cells.push_back(cell_centre(c));
   std::reverse(cells.begin(), cells.end());
   cells.front() = free_at(from) ? from : cells.front();
-  cells.back() = free_at(to) ? to : cells.back();
+  // A goal within the inflation (a pose beside a block or a robot: the margins are conservative)
+  // is reached by a last straight leg from the nearest free cell.
+  if (free_at(to)) {
+    cells.back() = to;
+  } else {
+    cells.push_back(to);
+  }
   // Shorten by line of sight: from each kept point jump to the farthest visible one.
   std::vector<Vec2> path{cells.front()};
   std::size_t i = 0;

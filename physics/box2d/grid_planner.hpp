@@ -19,7 +19,8 @@ class GridMap {
   bool free_at(Vec2 p) const;
   double resolution() const { return resolution_; }
   // A* path (8-connected, no corner cutting), shortened by line-of-sight; the first point is
-  // `from`, the last `to`. Start or goal inside a blocked cell snap to the nearest free cell.
+  // `from`, the last `to`. A start inside a blocked cell snaps to the nearest free cell; a goal
+  // inside one is reached by a last straight leg from the free cell nearest it.
   std::optional<std::vector<Vec2>> plan(Vec2 from, Vec2 to) const;
   // Path lengths to `target` from every cell (negative: unreachable).
   std::vector<float> distance_field(Vec2 target) const;

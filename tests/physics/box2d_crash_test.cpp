@@ -96,6 +96,15 @@ TEST(Box2dCrash, LonePusherPushesTheBlockThroughACrashedRobotFacingIt) {
   EXPECT_LT(push.dead_end.x, push.pusher_end.x);
 }
 
+TEST(Box2dCrash, LonePusherTakesTheBlockAroundACrashedRobotItCanNeitherShoveNorPushThrough) {
+  // Crashed behind the A at an angle to the push: rolling it would drag it partly sideways, too
+  // heavy for one robot to shove or to push the block through. The pusher takes the A around the
+  // body instead of pressing against it for good.
+  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi + 0.35, 90);
+  EXPECT_GT(push.block_closer, 4.0);
+  EXPECT_LT(distance(push.dead_start, push.dead_end), 0.15) << "the body was pushed along";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.

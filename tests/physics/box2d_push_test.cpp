@@ -185,3 +185,55 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
 
 }  // namespace
 }  // namespace cobuild::physics
+
+namespace cobuild::physics {
+namespace {
+
+TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
+  // An A at rest 0.22 m from its slot counts as placed (tolerance 0.25 m), but a nudge would take
+  // it out again: its pusher goes on to the slot before it reports the push done.
+  WorldModel world = testing::open_world();
+  const Vec2 slot{2.5, 6.0};
+  const Vec2 block{slot.x + 0.22, slot.y};
+  testing::add_block(world, BlockKind::A, block, slot);
+  testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 4);
+  const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
+  coord::BodyTaskState state = coord::BodyTaskState::idle;
+  for (int step = 0; step < 20 && state != coord::BodyTaskState::done; ++step) {
+    backend->act(commands, nullptr);
+    state = backend->sense(0, step + 1).task_state;
+  }
+  EXPECT_EQ(state, coord::BodyTaskState::done);
+  EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.125);
+}
+
+TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
+  // Blocks of a kind are interchangeable: A0's find reported the block at (10, 6), but A0's push
+  // built another A. That old sighting must not hide the block from the find of A1.
+  WorldModel world = testing::open_world();
+  const Vec2 far_block{10.0, 6.0};
+  testing::add_block(world, BlockKind::A, Vec2{2.5, 5.0}, Vec2{2.5, 5.0});  // A0, built
+  testing::add_block(world, BlockKind::A, far_block, Vec2{2.5, 7.0});       // A1
+  testing::add_robot(world, Pose2{7.0, 6.0, 0.0});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 6);
+  coord::Command find;
+  find.task = 2;  // find A1
+  find.role = coord::ExecutionRole::leader;
+  find.known_objects.push_back(coord::ObjectSighting{0, far_block});
+  const std::vector<coord::Command> commands = {find};
+  coord::BodyReport report;
+  for (int step = 0; step < 5 && !report.has_object_estimate; ++step) {
+    backend->act(commands, nullptr);
+    report = backend->sense(0, step + 1);
+  }
+  ASSERT_TRUE(report.has_object_estimate);
+  EXPECT_LT(
+      std::hypot(report.object_estimate.x - far_block.x, report.object_estimate.y - far_block.y),
+      0.5);
+}
+
+}  // namespace
+}  // namespace cobuild::physics

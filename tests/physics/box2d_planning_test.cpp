@@ -1,0 +1,128 @@
+// The box2d backend's planners on their own: the robots' grid paths and the blocks' routes into
+// their slots around crashed robots (issue 3: "navigate to a push pose around obstacles").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "box2d/grid_planner.hpp"
+#include "box2d/site.hpp"
+#include "box2d_test_world.hpp"
+
+namespace cobuild::physics {
+namespace {
+
+using box2d::BlockRoute;
+using box2d::GridMap;
+using testing::open_world;
+
+double length(Vec2 a, Vec2 b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+TEST(GridPlanner, PathToAGoalInsideTheInflationEndsAtTheGoal) {
+  // A pose beside a crashed robot lies inside the robot's inflated disc (the margins are
+  // conservative): the path must still end there, not at the nearest free cell, or a pusher
+  // stops short of its pose for good.
+  const WorldModel world = open_world();
+  GridMap map(world, 0.1, 0.3);
+  const Vec2 body{8.0, 6.0};
+  map.block_disc(body, 0.58);
+  const Vec2 goal{8.52, 6.0};  // touching the body (two 0.25 m robots and 2 cm)
+  ASSERT_FALSE(map.free_at(goal));
+  const auto path = map.plan(Vec2{12.0, 6.0}, goal);
+  ASSERT_TRUE(path.has_value());
+  ASSERT_GE(path->size(), 2u);
+  EXPECT_LT(length(path->back(), goal), 1e-9);
+  // The leg before it starts in free space.
+  EXPECT_TRUE(map.free_at((*path)[path->size() - 2]));
+}
+
+TEST(GridPlanner, PathToAFreeGoalEndsExactlyThere) {
+  const WorldModel world = open_world();
+  const GridMap map(world, 0.1, 0.3);
+  const auto path = map.plan(Vec2{2.0, 2.0}, Vec2{10.03, 7.07});
+  ASSERT_TRUE(path.has_value());
+  EXPECT_LT(length(path->back(), Vec2{10.03, 7.07}), 1e-9);
+  EXPECT_LT(length(path->front(), Vec2{2.0, 2.0}), 1e-9);
+}
+
+struct RouteCase {
+  WorldModel world = open_world();
+  Vec2 slot{2.5, 6.0};
+  Vec2 half{0.4, 0.4};  // a B
+  double pusher = 0.25;
+  GridMap block_map{world, 0.1, 0.48};
+  GridMap pusher_map{world, 0.1, 0.3};
+
+  RouteCase() { world.site.slots.push_back(SlotSpec{slot, 0}); }
+  BlockRoute plan(Vec2 from, const std::vector<Rect>& bodies, const std::vector<Rect>& unshovable,
+                  int pushers) const {
+    return box2d::plan_block_route(block_map, world.site, from, slot, {}, 1.0, pusher_map, half,
+                                   pusher, bodies, pushers, unshovable);
+  }
+};
+
+// Where pusher `i` of `pushers` stands behind a block at `a` pushed towards `b`.
+Vec2 pusher_pose(Vec2 a, Vec2 b, Vec2 half, double radius, int pushers, int i) {
+  const double l = length(a, b);
+  const Vec2 u{(b.x - a.x) / l, (b.y - a.y) / l};
+  const double back = std::abs(u.x) * half.x + std::abs(u.y) * half.y + radius + 0.05;
+  const double offset = (i - (pushers - 1) / 2.0) * (2.0 * radius + 0.06);
+  return Vec2{a.x - u.x * back - u.y * offset, a.y - u.y * back + u.x * offset};
+}
+
+TEST(BlockRoute, StraightInWhenNoBodyIsInTheWay) {
+  const RouteCase c;
+  const BlockRoute route = c.plan(Vec2{8.0, 6.0}, {}, {}, 2);
+  ASSERT_TRUE(route.valid);
+  EXPECT_EQ(route.points.size(), 2u);
+}
+
+TEST(BlockRoute, GoesAroundAnUnshovableBodyWhereAPusherWouldStandAndRejoinsTheLaneNearerTheSite) {
+  // The B is already inside its lane's run-up, and a crashed robot lies behind its face in the
+  // upper pusher's lane; the coalition can neither shove the body nor push through it. The block
+  // goes aside, past it and back onto the lane nearer the site, and no pusher ever has to stand
+  // on the body.
+  const RouteCase c;
+  const Vec2 from{5.0, 6.0};
+  const Rect body{{5.0 + 0.4 + 0.27, 6.28}, {0.25, 0.25}};
+  const BlockRoute straight = c.plan(from, {body}, {}, 2);
+  ASSERT_TRUE(straight.valid);
+  ASSERT_EQ(straight.points.size(), 2u) << "a shovable body does not bend the route";
+
+  const BlockRoute route = c.plan(from, {body}, {body}, 2);
+  ASSERT_TRUE(route.valid);
+  ASSERT_GT(route.points.size(), 2u);
+  for (std::size_t i = 0; i + 1 < route.points.size(); ++i) {
+    for (int k = 0; k < 2; ++k) {
+      const Vec2 at = pusher_pose(route.points[i], route.points[i + 1], c.half, c.pusher, 2, k);
+      const double dx = std::max(0.0, std::abs(at.x - body.center.x) - body.half_extent.x);
+      const double dy = std::max(0.0, std::abs(at.y - body.center.y) - body.half_extent.y);
+      EXPECT_GE(std::hypot(dx, dy), c.pusher) << "leg " << i << " pusher " << k;
+    }
+  }
+  // The last leg runs straight in along the lane, starting inside the usual run-up (the lane
+  // starts kEntryRunUp out of the site) but with a metre of it at least.
+  const Vec2 last = route.points[route.points.size() - 2];
+  EXPECT_NEAR(last.y, c.slot.y, 1e-6);
+  const double site_edge = c.world.site.area.center.x + c.world.site.area.half_extent.x;
+  EXPECT_LT(last.x, site_edge + box2d::kEntryRunUp);
+  EXPECT_GE(last.x, site_edge + 1.0 - 1e-6);
+  EXPECT_LT(last.x, body.center.x - 0.5) << "rejoins the lane behind the body";
+}
+
+TEST(BlockRoute, NoRouteAroundBodiesWhenNoLegsClearThemRatherThanAGridPathThatIgnoresThem) {
+  // Walled in above and below, the block cannot go around the body on its lane: the planner
+  // says so instead of falling back to a grid path that knows no bodies.
+  RouteCase c;
+  c.world.obstacles.push_back(Rect{{8.0, 7.3}, {6.0, 0.2}});
+  c.world.obstacles.push_back(Rect{{8.0, 4.7}, {6.0, 0.2}});
+  c.block_map = GridMap(c.world, 0.1, 0.48);
+  c.pusher_map = GridMap(c.world, 0.1, 0.3);
+  const Rect body{{8.0 + 0.4 + 0.27, 6.0}, {0.25, 0.25}};
+  EXPECT_FALSE(c.plan(Vec2{8.0, 6.0}, {body}, {body}, 1).valid);
+  EXPECT_TRUE(c.plan(Vec2{8.0, 6.0}, {}, {}, 1).valid);
+}
+
+}  // namespace
+}  // namespace cobuild::physics
