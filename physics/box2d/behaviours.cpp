@@ -21,8 +21,9 @@ constexpr double kJamTime = 3.0;           // s without 0.15 m of progress: a ja
 constexpr double kStallTime = 4.0;         // s of pushing that must move the block 0.1 m
 constexpr double kPartnerWait = 6.0;       // s synchronised at the push pose before pushing alone
 constexpr int kStallsBeforeStuck = 3;
-constexpr double kReadyGap = 0.3;    // m between bumper and block while waiting for sync
-constexpr double kKnownMatch = 1.2;  // m, a seen block this close to a known object is that one
+constexpr double kReadyGap = 0.3;      // m between bumper and block while waiting for sync
+constexpr double kKnownMatch = 1.2;    // m, a seen block this close to a known object is that one
+constexpr double kBlockMemory = 30.0;  // s a block seen stays on the robot's map
 constexpr double kIdleSonarPeriod = 0.5;  // s, full ring while idle
 constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoes closer than this
 constexpr double kArrived = 0.08;         // m from the slot: stop pushing
@@ -122,11 +123,9 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
                        bool with_robots) {
   GridMap map = ctx.robot_maps[robot.kind_index];
   const double margin = robot.kind->radius + 0.08;
-  for (const Sighting& s : robot.sightings) {
-    if (s.tag != BodyTag::block || s.index == target_block) continue;
-    const Vec2 p = estimate_position(*robot.body, *robot.kind, s.blob, 0.0);
-    const BlockKindSpec& spec = block_spec(ctx, s.index);
-    map.block_rect(Rect{p, spec.half_extent}, margin);
+  for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
+    if (seen.index == target_block || ctx.time - seen.seen > kBlockMemory) continue;
+    map.block_rect(Rect{seen.at, block_spec(ctx, seen.index).half_extent}, margin);
   }
   // Objects the team has found, where they were found (a block not yet moved is still there),
   // except the one this robot is going to push and those already built into the site.
@@ -159,6 +158,24 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     }
   }
   return map;
+}
+
+// Keeps the latest sighting of every block the camera sees (the blob's range is to the near face:
+// the centre lies half the block's smaller size further on).
+void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
+  for (const Sighting& s : robot.sightings) {
+    if (s.tag != BodyTag::block) continue;
+    const BlockKindSpec& spec = block_spec(ctx, s.index);
+    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob,
+                                      std::min(spec.half_extent.x, spec.half_extent.y));
+    auto it = std::find_if(robot.seen_blocks.begin(), robot.seen_blocks.end(),
+                           [&](const RobotRuntime::SeenBlock& b) { return b.index == s.index; });
+    if (it == robot.seen_blocks.end()) {
+      robot.seen_blocks.push_back(RobotRuntime::SeenBlock{s.index, at, ctx.time});
+    } else {
+      *it = RobotRuntime::SeenBlock{s.index, at, ctx.time};
+    }
+  }
 }
 
 // Follows a planned path to `goal`; replans when the goal moves or after a jam.
@@ -246,6 +263,7 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
   robot.next_camera = ctx.time + kCameraPeriod;
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
+  remember_blocks(ctx, robot);
   const BlockKind wanted = ctx.model.objects[task.object].kind;
   const int channel = static_cast<int>(wanted);
   for (const Sighting& s : robot.sightings) {
@@ -600,11 +618,14 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     if (other.alive) continue;
     if (on_lanes(robot, g, position(other), other.kind->radius)) return static_cast<int>(i);
     if (!in_unbuilt_slot(ctx, position(other), other.kind->radius)) continue;
-    // Claimed by another coalition still at work on it.
+    // Claimed by another coalition still at work on it. Two that claimed it in the same instant
+    // leave it to the lower task id.
+    const bool mine = ctx.plans[task.id].shove_robot == static_cast<int>(i);
     bool claimed = false;
     for (const RobotRuntime& shover : ctx.robots) {
       claimed = claimed || (shover.alive && shover.task != task.id && shover.task != coord::kNone &&
-                            ctx.plans[shover.task].shove_robot == static_cast<int>(i));
+                            ctx.plans[shover.task].shove_robot == static_cast<int>(i) &&
+                            (!mine || shover.task < task.id));
     }
     if (!claimed) return static_cast<int>(i);
   }
@@ -852,13 +873,23 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
   // Placed is resting within the site's tolerance; the coalition still pushes a block that stopped
   // near the tolerance's edge (a pause in the push) on towards the slot's centre, where a nudge
-  // will not take it out again, unless pushing has already stalled there.
-  const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
-  if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done &&
-      (dist(block_position(ctx, plan.block), slot_at) < kWellPlaced * ctx.model.site.tolerance ||
-       robot.stalls > 0)) {
-    robot.phase = PushPhase::done;
-    robot.phase_until = ctx.time + 1.0;
+  // will not take it out again: but only on along the slot's entry lane (a correction across it
+  // would need room beside the slot that its neighbours may fill), and not once pushing has
+  // stalled there.
+  if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done) {
+    const Vec2 at = block_position(ctx, plan.block);
+    const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
+    const Vec2 off{slot_at.x - at.x, slot_at.y - at.y};
+    const Vec2 lane =
+        slot_entry_direction(ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)],
+                             ctx.model.site, slot_at);
+    const double along = std::abs(off.x * lane.x + off.y * lane.y);
+    const double across = std::abs(off.x * lane.y - off.y * lane.x);
+    if (dist(at, slot_at) < kWellPlaced * ctx.model.site.tolerance || robot.stalls > 0 ||
+        along <= across) {
+      robot.phase = PushPhase::done;
+      robot.phase_until = ctx.time + 1.0;
+    }
   }
   if (robot.phase == PushPhase::done) {
     robot.state = BodyTaskState::done;
@@ -1160,6 +1191,7 @@ void sense_all(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
+  remember_blocks(ctx, robot);
 }
 
 }  // namespace cobuild::physics::box2d

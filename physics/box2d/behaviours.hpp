@@ -92,6 +92,14 @@ struct RobotRuntime {
   // sensors (sonar ring and camera at their own rates; last readings kept for sense/snapshot)
   std::vector<SonarReading> sonar;
   std::vector<Sighting> sightings;
+  // Where the camera last saw each block (object index), and when: a block out of view now (the
+  // robot turned away, or stands against it) is still an obstacle for a while.
+  struct SeenBlock {
+    int index = -1;
+    Vec2 at;            // m, estimated centre
+    double seen = 0.0;  // s
+  };
+  std::vector<SeenBlock> seen_blocks;
   double next_front_sonar = 0.0;  // s
   double next_camera = 0.0;       // s
   Vec2 last_position;

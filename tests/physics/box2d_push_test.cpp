@@ -209,6 +209,34 @@ TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
   EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.125);
 }
 
+TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
+  // A B rests within tolerance of its slot but 0.15 m off it across its entry lane. Pushing it on
+  // would mean a re-grip on its side face, between it and the B built beside it, and shoving that
+  // one out of its slot: the coalition takes the placement as it is.
+  WorldModel world = testing::open_world();
+  const Vec2 slot{2.5, 6.0};
+  const Vec2 block{slot.x - 0.05, slot.y - 0.15};
+  testing::add_block(world, BlockKind::B, block, slot);
+  const Vec2 beside{2.5, 4.6};
+  testing::add_block(world, BlockKind::B, beside, beside);
+  testing::add_robot(world, Pose2{4.0, 5.6, std::numbers::pi});
+  testing::add_robot(world, Pose2{4.0, 6.2, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 8);
+  const std::vector<coord::Command> commands = {testing::push_command(1, 2, 0, 0, block),
+                                                testing::push_command(1, 2, 1, 0, block)};
+  coord::BodyTaskState state = coord::BodyTaskState::idle;
+  for (int step = 0; step < 20 && state != coord::BodyTaskState::done; ++step) {
+    backend->act(commands, nullptr);
+    state = backend->sense(0, step + 1).task_state;
+  }
+  for (int step = 0; step < 10; ++step)
+    backend->act(commands, nullptr);
+  EXPECT_EQ(state, coord::BodyTaskState::done);
+  EXPECT_LT(testing::distance(beside, backend->snapshot().blocks[1].pose), 0.02);
+  EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.25);
+}
+
 TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
   // Blocks of a kind are interchangeable: A0's find reported the block at (10, 6), but A0's push
   // built another A. That old sighting must not hide the block from the find of A1.
