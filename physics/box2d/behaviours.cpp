@@ -873,9 +873,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
   // Placed is resting within the site's tolerance; the coalition still pushes a block that stopped
   // near the tolerance's edge (a pause in the push) on towards the slot's centre, where a nudge
-  // will not take it out again: but only on along the slot's entry lane (a correction across it
-  // would need room beside the slot that its neighbours may fill), and not once pushing has
-  // stalled there.
+  // will not take it out again: but only on further in along the slot's entry lane (a correction
+  // across it would need room beside the slot that its neighbours may fill, one back out a pusher
+  // on the far side), and not once pushing has stalled there.
   if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done) {
     const Vec2 at = block_position(ctx, plan.block);
     const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
@@ -883,7 +883,8 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     const Vec2 lane =
         slot_entry_direction(ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)],
                              ctx.model.site, slot_at);
-    const double along = std::abs(off.x * lane.x + off.y * lane.y);
+    // Further in (the lane points out of the site); a block that went too deep stays.
+    const double along = -(off.x * lane.x + off.y * lane.y);
     const double across = std::abs(off.x * lane.y - off.y * lane.x);
     if (dist(at, slot_at) < kWellPlaced * ctx.model.site.tolerance || robot.stalls > 0 ||
         along <= across) {

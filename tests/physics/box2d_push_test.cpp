@@ -209,6 +209,25 @@ TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
   EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.125);
 }
 
+TEST(Box2dPush, BlockPlacedTooDeepInItsSlotIsNotPushedBackOut) {
+  // An A rests 0.2 m beyond its slot (further in than the entry lane's end): pushing it back out
+  // would need a pusher on its far side, where the site's back is. It counts as placed.
+  WorldModel world = testing::open_world();
+  const Vec2 slot{2.5, 6.0};
+  const Vec2 block{slot.x - 0.2, slot.y};
+  testing::add_block(world, BlockKind::A, block, slot);
+  testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 4);
+  const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
+  coord::BodyTaskState state = coord::BodyTaskState::idle;
+  for (int step = 0; step < 5 && state != coord::BodyTaskState::done; ++step) {
+    backend->act(commands, nullptr);
+    state = backend->sense(0, step + 1).task_state;
+  }
+  EXPECT_EQ(state, coord::BodyTaskState::done);
+}
+
 TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
   // A B rests within tolerance of its slot but 0.15 m off it across its entry lane. Pushing it on
   // would mean a re-grip on its side face, between it and the B built beside it, and shoving that
