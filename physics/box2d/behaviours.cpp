@@ -595,6 +595,34 @@ bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
   return false;
 }
 
+// Whether a disc at `q` lies on the straight run in of a slot no block rests in yet: the strip
+// along its entry lane, from the slot out to where the run starts, as wide as the block or its
+// coalition side by side, whichever is wider.
+bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
+  const double pusher = ctx.model.robot_kinds[0].radius;
+  for (const coord::Task& task : ctx.mission.tasks) {
+    if (task.kind != coord::TaskKind::push) continue;
+    const ObjectSpec& object = ctx.model.objects[task.object];
+    if (slot_built(ctx, object.slot)) continue;
+    const Vec2 slot = ctx.model.site.slots[object.slot].position;
+    const BlockKindSpec& spec = ctx.model.block_kinds[static_cast<int>(object.kind)];
+    const Vec2 axis =
+        slot_entry_direction(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, slot);
+    const Rect& site = ctx.model.site.area;
+    const double run = (axis.x != 0.0 ? site.half_extent.x - axis.x * (slot.x - site.center.x)
+                                      : site.half_extent.y - axis.y * (slot.y - site.center.y)) +
+                       kEntryRunUp;
+    const double across_half =
+        std::abs(axis.x) * spec.half_extent.y + std::abs(axis.y) * spec.half_extent.x;
+    const double formation_half = (task.required_robots - 1) / 2.0 * (2.0 * pusher + 0.06) + pusher;
+    const double half_width = std::max(across_half, formation_half) + radius + kShoveClear;
+    const double along = (q.x - slot.x) * axis.x + (q.y - slot.y) * axis.y;
+    const double across = std::abs((q.x - slot.x) * axis.y - (q.y - slot.y) * axis.x);
+    if (along > 0.0 && along < run && across < half_width) return true;
+  }
+  return false;
+}
+
 // A disc of `radius` at `at` overlaps no block (the blocks as they lie now).
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius) {
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
@@ -737,10 +765,12 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     double best_travel = kNoShove;
     for (const Vec2 way : ways) {
       if (drive_force < kShoveMargin * shove_resistance(dead, way)) continue;
-      // Off the lanes and out of every slot still to be built.
+      // Off the lanes, out of every slot still to be built and off their straight runs in (a
+      // body shoved from one block's lane onto another's is shoved again).
       const auto in_the_way = [&](Vec2 at) {
         return on_lanes(robot, g, at, dead.kind->radius) ||
-               in_unbuilt_slot(ctx, at, dead.kind->radius);
+               in_unbuilt_slot(ctx, at, dead.kind->radius) ||
+               on_unbuilt_entry_lane(ctx, at, dead.kind->radius);
       };
       double travel = 0.0;
       while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel))) {

@@ -105,6 +105,41 @@ TEST(Box2dCrash, LonePusherTakesTheBlockAroundACrashedRobotItCanNeitherShoveNorP
   EXPECT_LT(distance(push.dead_start, push.dead_end), 0.15) << "the body was pushed along";
 }
 
+TEST(Box2dCrash, CrashedRobotIsNotShovedOffOneLaneOntoAnotherBlocksRunIn) {
+  // A robot crashed in the upper pusher's lane of a B about to enter the site. Shoved up, the
+  // short way off these lanes, it would land on the straight run in of the B beside, still to
+  // come: the coalition shoves it down instead, clear of both.
+  WorldModel world = open_world();
+  const Vec2 block{4.6, 5.2};
+  const Vec2 slot{2.5, 5.2};
+  add_block(world, BlockKind::B, block, slot);
+  const Vec2 next_slot{2.5, 6.6};
+  add_block(world, BlockKind::B, Vec2{9.0, 6.6}, next_slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, std::numbers::pi};
+  add_robot(world, dead);
+  add_robot(world, Pose2{7.0, 4.9, std::numbers::pi});
+  add_robot(world, Pose2{7.0, 5.5, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 12);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                                push_command(1, 2, 1, 0, block)};
+  for (int step = 0; step < 60; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  const Pose2 body = end.robots[0].pose;
+  // The next B's run in: from its slot out to 3 m from it (the site's edge and the run-up), as
+  // wide as two pushers side by side, plus the body and a margin.
+  const double run_half_width = (2.0 * radius + 0.06) / 2.0 + 2.0 * radius + 0.08;
+  const bool on_next_run = body.x > next_slot.x && body.x < next_slot.x + 3.0 &&
+                           std::abs(body.y - next_slot.y) < run_half_width;
+  EXPECT_FALSE(on_next_run) << "body at (" << body.x << ", " << body.y << ")";
+  EXPECT_GT(distance(dead, body), 0.3) << "the body was not shoved";
+  EXPECT_LT(distance(slot, end.blocks[0].pose), 1.0) << "the block did not get in";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.
