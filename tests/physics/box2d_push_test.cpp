@@ -189,43 +189,44 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
 namespace cobuild::physics {
 namespace {
 
-TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
-  // An A at rest 0.22 m from its slot counts as placed (tolerance 0.25 m), but a nudge would take
-  // it out again: its pusher goes on to the slot before it reports the push done.
+struct NearSlotPush {
+  coord::BodyTaskState state = coord::BodyTaskState::idle;  // after the last step
+  double off_slot = 0.0;                                    // m, the A's centre from its slot
+};
+
+// An A at rest `offset` from its slot (x along the slot's entry lane, out of the site positive)
+// and one robot 2 m behind it pushing it, for up to `steps` steps or until it reports done.
+NearSlotPush push_from_near_slot(Vec2 offset, int steps) {
   WorldModel world = testing::open_world();
   const Vec2 slot{2.5, 6.0};
-  const Vec2 block{slot.x + 0.22, slot.y};
+  const Vec2 block{slot.x + offset.x, slot.y + offset.y};
   testing::add_block(world, BlockKind::A, block, slot);
   testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 4);
   const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
-  coord::BodyTaskState state = coord::BodyTaskState::idle;
-  for (int step = 0; step < 20 && state != coord::BodyTaskState::done; ++step) {
+  NearSlotPush out;
+  for (int step = 0; step < steps && out.state != coord::BodyTaskState::done; ++step) {
     backend->act(commands, nullptr);
-    state = backend->sense(0, step + 1).task_state;
+    out.state = backend->sense(0, step + 1).task_state;
   }
-  EXPECT_EQ(state, coord::BodyTaskState::done);
-  EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.125);
+  out.off_slot = testing::distance(slot, backend->snapshot().blocks[0].pose);
+  return out;
+}
+
+TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
+  // An A at rest 0.22 m from its slot counts as placed (tolerance 0.25 m), but a nudge would take
+  // it out again: its pusher goes on to the slot before it reports the push done.
+  const NearSlotPush push = push_from_near_slot(Vec2{0.22, 0.0}, 20);
+  EXPECT_EQ(push.state, coord::BodyTaskState::done);
+  EXPECT_LT(push.off_slot, 0.125);
 }
 
 TEST(Box2dPush, BlockPlacedTooDeepInItsSlotIsNotPushedBackOut) {
   // An A rests 0.2 m beyond its slot (further in than the entry lane's end): pushing it back out
   // would need a pusher on its far side, where the site's back is. It counts as placed.
-  WorldModel world = testing::open_world();
-  const Vec2 slot{2.5, 6.0};
-  const Vec2 block{slot.x - 0.2, slot.y};
-  testing::add_block(world, BlockKind::A, block, slot);
-  testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 4);
-  const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
-  coord::BodyTaskState state = coord::BodyTaskState::idle;
-  for (int step = 0; step < 5 && state != coord::BodyTaskState::done; ++step) {
-    backend->act(commands, nullptr);
-    state = backend->sense(0, step + 1).task_state;
-  }
-  EXPECT_EQ(state, coord::BodyTaskState::done);
+  const NearSlotPush push = push_from_near_slot(Vec2{-0.2, 0.0}, 5);
+  EXPECT_EQ(push.state, coord::BodyTaskState::done);
 }
 
 TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
