@@ -29,7 +29,8 @@ constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoe
 constexpr double kArrived = 0.08;         // m from the slot: stop pushing
 constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
 constexpr double kWellPlaced = 0.5;       // of the site's tolerance: a placed block needs no more
-constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
+constexpr double kNudgeSpeed = 0.8 * kRestingSpeed;  // m/s, a placed block pushed on stays placed
+constexpr double kFaceHysteresis = 0.35;             // cosine margin before the pushers change face
 constexpr double kContactLead = 1.5;   // m, aim this far ahead while pressing: gentle lane keeping
 constexpr double kPushCone = 0.2;      // rad off the face normal a pusher may push (friction 0.3)
 constexpr double kTurnShift = 0.6;     // m of formation shift per radian the block must turn
@@ -920,6 +921,8 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         along <= across) {
       robot.phase = PushPhase::done;
       robot.phase_until = ctx.time + 1.0;
+    } else {
+      plan.nudging = true;
     }
   }
   if (robot.phase == PushPhase::done) {
@@ -1072,7 +1075,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       if (ctx.time - robot.progress_time > kStallTime) {
         // No progress: either pressing without moving it (too few pushers in contact) or not
         // pressing at all (slid off its lane); both re-approach.
-        if (dist(g.block, robot.progress_block) < 0.1) {
+        // A nudge (see below) moves the block at under the resting speed: it makes less way.
+        const double way = plan.nudging ? 0.5 * kNudgeSpeed * kStallTime : 0.1;  // m
+        if (dist(g.block, robot.progress_block) < way) {
           // Stuck only when the whole coalition was there and still could not move it; a
           // missing partner is the coordination's business, not a physical dead end.
           if (coalition_in_place(ctx, robot, task)) ++robot.stalls;
@@ -1100,8 +1105,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase_until = ctx.time + kSettleTime;
         return DriveCommand{};
       }
-      const double speed = std::min(robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap),
-                                    0.08 + 0.6 * to_slot);
+      double speed = std::min(robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap),
+                              0.08 + 0.6 * to_slot);
+      // A placed block pushed on is nudged slowly enough to stay at rest: it stays placed.
+      if (plan.nudging && robot.in_contact) speed = std::min(speed, kNudgeSpeed);
       return steer_to(robot, aim, speed);
     }
     case PushPhase::settle: {

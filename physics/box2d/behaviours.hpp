@@ -51,6 +51,7 @@ struct PushPlan {
   // Crashed robots (a bit per id) the coalition can neither shove nor push through: the route
   // goes around them, even near the site.
   std::uint64_t route_around = 0;
+  bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
   bool around_bodies = true;  // the route keeps clear of the bodies asked (false: none was found)
 };
 

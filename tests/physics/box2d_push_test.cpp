@@ -192,6 +192,7 @@ namespace {
 struct NearSlotPush {
   coord::BodyTaskState state = coord::BodyTaskState::idle;  // after the last step
   double off_slot = 0.0;                                    // m, the A's centre from its slot
+  bool unplaced = false;  // placed at the end of one step and not at the end of a later one
 };
 
 // An A at rest `offset` from its slot (x along the slot's entry lane, out of the site positive)
@@ -206,20 +207,26 @@ NearSlotPush push_from_near_slot(Vec2 offset, int steps) {
   auto backend = make_box2d_backend(world, mission, 4);
   const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
   NearSlotPush out;
+  bool was_placed = false;
   for (int step = 0; step < steps && out.state != coord::BodyTaskState::done; ++step) {
     backend->act(commands, nullptr);
     out.state = backend->sense(0, step + 1).task_state;
+    const bool placed = backend->tasks_done()[1];
+    out.unplaced = out.unplaced || (was_placed && !placed);
+    was_placed = placed;
   }
   out.off_slot = testing::distance(slot, backend->snapshot().blocks[0].pose);
   return out;
 }
 
 TEST(Box2dPush, BlockThatStopsNearTheToleranceEdgeIsPushedOnToTheSlot) {
-  // An A at rest 0.22 m from its slot counts as placed (tolerance 0.25 m), but a nudge would take
-  // it out again: its pusher goes on to the slot before it reports the push done.
+  // An A at rest 0.22 m from its slot counts as placed (tolerance 0.25 m), but a knock would take
+  // it out again: its pusher nudges it on to the slot before it reports the push done.
   const NearSlotPush push = push_from_near_slot(Vec2{0.22, 0.0}, 20);
   EXPECT_EQ(push.state, coord::BodyTaskState::done);
   EXPECT_LT(push.off_slot, 0.125);
+  // Nudged in at under the resting speed, it stays placed all along (a placement counts once).
+  EXPECT_FALSE(push.unplaced);
 }
 
 TEST(Box2dPush, BlockPlacedTooDeepInItsSlotIsNotPushedBackOut) {
