@@ -609,10 +609,7 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
     const BlockKindSpec& spec = ctx.model.block_kinds[static_cast<int>(object.kind)];
     const Vec2 axis =
         slot_entry_direction(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, slot);
-    const Rect& site = ctx.model.site.area;
-    const double run = (axis.x != 0.0 ? site.half_extent.x - axis.x * (slot.x - site.center.x)
-                                      : site.half_extent.y - axis.y * (slot.y - site.center.y)) +
-                       kEntryRunUp;
+    const double run = entry_run(ctx.model.site, slot, axis);
     const double across_half =
         std::abs(axis.x) * spec.half_extent.y + std::abs(axis.y) * spec.half_extent.x;
     const double formation_half = (task.required_robots - 1) / 2.0 * (2.0 * pusher + 0.06) + pusher;

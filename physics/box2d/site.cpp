@@ -21,17 +21,20 @@ GridMap block_map(const WorldModel& model, const BlockKindSpec& kind) {
   return GridMap(model, 0.1, std::max(kind.half_extent.x, kind.half_extent.y) + 0.08);
 }
 
+double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis) {
+  const double to_edge = axis.x != 0.0
+                             ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x)
+                             : site.area.half_extent.y - axis.y * (slot.y - site.area.center.y);
+  return to_edge + kEntryRunUp;
+}
+
 Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
   // The axis along which a block slides straight out of the site with the least travel.
   const Vec2 axes[4] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
   Vec2 best_axis = axes[0];
   double best = 1e18;
   for (const Vec2 axis : axes) {
-    const double to_x =
-        axis.x != 0.0 ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x) : 1e18;
-    const double to_y =
-        axis.y != 0.0 ? site.area.half_extent.y - axis.y * (slot.y - site.area.center.y) : 1e18;
-    const double out = std::min(to_x, to_y) + kEntryRunUp;
+    const double out = entry_run(site, slot, axis);
     const Vec2 end{slot.x + axis.x * out, slot.y + axis.y * out};
     if (out < best && map.line_free(slot, end)) {
       best = out;
@@ -119,10 +122,7 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   };
   BlockRoute route;
   const Vec2 axis = slot_entry_direction(map, site, slot);
-  const double out =
-      (axis.x != 0.0 ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x)
-                     : site.area.half_extent.y - axis.y * (slot.y - site.area.center.y)) +
-      kEntryRunUp;
+  const double out = entry_run(site, slot, axis);
   // Straight in along the entry lane: the pushers stay behind the block all the way.
   const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
   const double across = (from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x;

@@ -28,6 +28,9 @@ struct BlockRoute {
 // run out of it), starting this far outside the site.
 inline constexpr double kEntryRunUp = 2.5;  // m
 Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
+// How far the straight run in along the unit `axis` reaches out from `slot`: to the site's edge,
+// then kEntryRunUp beyond it.
+double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 
 // The route of a block from `from` into `slot`: axis-aligned legs clear of walls, obstacles and
 // the `others` blocks (grown by `radius`), ending straight along the slot's entry lane; an A*
