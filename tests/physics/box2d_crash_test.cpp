@@ -140,6 +140,32 @@ TEST(Box2dCrash, CrashedRobotIsNotShovedOffOneLaneOntoAnotherBlocksRunIn) {
   EXPECT_LT(distance(slot, end.blocks[0].pose), 1.0) << "the block did not get in";
 }
 
+TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
+  // A robot crashed in the upper pusher's lane of a B, with an A right above it: the short way
+  // off the lanes would drive the body into the A and shove that out of place too. The coalition
+  // takes another way (here none: it goes around), and the A stays where it is.
+  WorldModel world = open_world();
+  const Vec2 block{8.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, std::numbers::pi};
+  const double a_half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.y;
+  const Vec2 above{dead.x, dead.y + radius + a_half + 0.01};
+  add_block(world, BlockKind::A, above, Vec2{2.5, 7.2});
+  add_robot(world, dead);
+  add_robot(world, Pose2{10.5, 5.7, std::numbers::pi});
+  add_robot(world, Pose2{10.5, 6.3, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 14);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                                push_command(1, 2, 1, 0, block)};
+  for (int step = 0; step < 40; ++step)
+    backend->act(commands, nullptr);
+  EXPECT_LT(distance(above, backend->snapshot().blocks[1].pose), 0.05) << "the A was shoved";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.
