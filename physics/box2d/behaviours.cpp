@@ -735,10 +735,12 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     const double depth = d.x * g.face_out.x + d.y * g.face_out.y;
     return depth > -0.15 && depth < 2.0 * dead.kind->radius;
   };
+  // Every member the coalition needs is here (a missing one may yet come and make it strong
+  // enough, so nothing is given up for good without it).
+  const bool whole = column.size() >= static_cast<std::size_t>(std::max(
+                                          task.required_robots, robot.command.coalition_size));
   const auto can_push_through = [&] {
     const BlockKindSpec& spec = block_spec(ctx, plan.block);
-    const bool whole = column.size() >= static_cast<std::size_t>(std::max(
-                                            task.required_robots, robot.command.coalition_size));
     // Its wheels roll (it faces the block), the block slides, the pushers' own wheels roll.
     const double load =
         shove_resistance(dead, Vec2{-g.face_out.x, -g.face_out.y}) +
@@ -795,8 +797,6 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     }
     if (best_travel >= kNoShove) {
       robot.shoving = false;
-      const bool whole = column.size() >= static_cast<std::size_t>(std::max(
-                                              task.required_robots, robot.command.coalition_size));
       const bool routed_around = (plan.route_around >> dead.id) & 1U;
       if (can_push_through()) {
         plan.spacer = blocker;

@@ -38,13 +38,7 @@ LonePush lone_push_past_crashed_robot(double dead_heading, int steps) {
   const Pose2 dead{block.x + half + radius + 0.01, block.y, dead_heading};
   add_robot(world, dead);
   add_robot(world, Pose2{12.0, block.y, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 5);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
-  for (int step = 0; step < steps; ++step)
-    backend->act(commands, nullptr);
-  const WorldSnapshot end = backend->snapshot();
+  const WorldSnapshot end = testing::push_past_crashed_robot(world, 1, block, 5, steps)->snapshot();
   LonePush out;
   out.dead_start = dead;
   out.dead_end = end.robots[0].pose;
@@ -121,14 +115,7 @@ TEST(Box2dCrash, CrashedRobotIsNotShovedOffOneLaneOntoAnotherBlocksRunIn) {
   add_robot(world, dead);
   add_robot(world, Pose2{7.0, 4.9, std::numbers::pi});
   add_robot(world, Pose2{7.0, 5.5, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 12);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
-                                                push_command(1, 2, 1, 0, block)};
-  for (int step = 0; step < 60; ++step)
-    backend->act(commands, nullptr);
-  const WorldSnapshot end = backend->snapshot();
+  const WorldSnapshot end = testing::push_past_crashed_robot(world, 2, block, 12, 60)->snapshot();
   const Pose2 body = end.robots[0].pose;
   // The next B's run in: from its slot out to 3 m from it (the site's edge and the run-up), as
   // wide as two pushers side by side, plus the body and a margin.
@@ -156,14 +143,8 @@ TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
   add_robot(world, dead);
   add_robot(world, Pose2{10.5, 5.7, std::numbers::pi});
   add_robot(world, Pose2{10.5, 6.3, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 14);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
-                                                push_command(1, 2, 1, 0, block)};
-  for (int step = 0; step < 40; ++step)
-    backend->act(commands, nullptr);
-  EXPECT_LT(distance(above, backend->snapshot().blocks[1].pose), 0.05) << "the A was shoved";
+  const WorldSnapshot end = testing::push_past_crashed_robot(world, 2, block, 14, 40)->snapshot();
+  EXPECT_LT(distance(above, end.blocks[1].pose), 0.05) << "the A was shoved";
 }
 
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {

@@ -166,17 +166,8 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
   for (double y : {4.8, 6.0, 7.2}) {
     add_robot(world, Pose2{12.6, y, std::numbers::pi});
   }
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 11);
-  backend->crash(0);
-  std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < 3; ++rank) {
-    commands.push_back(push_command(1, spec.robots_needed, rank, 0, block));
-  }
-  for (int step = 0; step < 60; ++step) {
-    backend->act(commands, nullptr);
-  }
-  const WorldSnapshot end = backend->snapshot();
+  const WorldSnapshot end =
+      testing::push_past_crashed_robot(world, spec.robots_needed, block, 11, 60)->snapshot();
   const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
   EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
       << "the crashed robot is still on the lanes";

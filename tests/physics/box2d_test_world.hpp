@@ -3,6 +3,7 @@
 // construction scene's block kinds (friction force about (k - 1/2) x one robot's drive force).
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,22 @@ inline coord::Command push_command(coord::TaskId task, int size, int rank, coord
   command.coalition_rank = rank;
   command.known_objects.push_back(coord::ObjectSighting{object, believed});
   return command;
+}
+
+// Robot 0 of `world` crashed at its start; robots 1..`pushers` a synchronised coalition (rank =
+// id - 1) on push task 1 (object 0, believed at `believed`), acting for `steps` steps.
+inline std::unique_ptr<WorldBackend> push_past_crashed_robot(const WorldModel& world, int pushers,
+                                                             Vec2 believed, std::uint64_t seed,
+                                                             int steps) {
+  const coord::Mission mission = find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, seed);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < pushers; ++rank)
+    commands.push_back(push_command(1, pushers, rank, 0, believed));
+  for (int step = 0; step < steps; ++step)
+    backend->act(commands, nullptr);
+  return backend;
 }
 
 inline double distance(Vec2 a, Pose2 b) {
