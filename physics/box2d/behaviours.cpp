@@ -860,7 +860,7 @@ bool coalition_in_place(const BehaviourContext& ctx, const RobotRuntime& robot,
   for (const RobotRuntime& other : ctx.robots) {
     if (!other.alive || other.task != task.id) continue;
     if (other.phase == PushPhase::ready || other.phase == PushPhase::push ||
-        other.phase == PushPhase::hold) {
+        other.phase == PushPhase::paused || other.phase == PushPhase::hold) {
       ++in_place;
     }
   }
@@ -955,7 +955,8 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   };
   if (robot.phase == PushPhase::approach || robot.phase == PushPhase::align ||
       robot.phase == PushPhase::ready ||
-      (robot.phase == PushPhase::push && (plan.shove_robot >= 0 || bulldozing()))) {
+      ((robot.phase == PushPhase::push || robot.phase == PushPhase::paused) &&
+       (plan.shove_robot >= 0 || bulldozing()))) {
     DriveCommand out;
     if (step_shove(ctx, robot, task, plan, g, out)) {
       robot.phase = PushPhase::approach;
@@ -1039,10 +1040,31 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       }
       return face(robot, push_heading);
     }
+    case PushPhase::paused: {
+      // Stopped against the block: it pushes again as soon as the synchronisation is back,
+      // without first backing off to the waiting pose and closing the gap again.
+      set_state(BodyTaskState::ready);
+      robot.ready_since = ctx.time;
+      if (lateral_error > kLaneSlip || behind > -0.05 || plan.regrip_at >= robot.push_started) {
+        robot.phase = PushPhase::back_off;
+        robot.phase_until = ctx.time + 0.5;
+        return DriveCommand{};
+      }
+      if (g.wait_for_deps) {
+        robot.phase = PushPhase::hold;
+        return DriveCommand{};
+      }
+      if (!robot.command.push_enabled) return DriveCommand{};
+      robot.phase = PushPhase::push;
+      robot.progress_time = ctx.time;
+      robot.progress_block = g.block;
+      return DriveCommand{};
+    }
     case PushPhase::push: {
       set_state(BodyTaskState::pushing);
       if (!robot.command.push_enabled) {
-        robot.phase = PushPhase::ready;
+        // Lost synchronisation: stop where it is; still at the block, it waits there.
+        robot.phase = robot.in_contact ? PushPhase::paused : PushPhase::ready;
         robot.ready_since = ctx.time;
         return DriveCommand{};
       }

@@ -29,7 +29,19 @@ struct Navigation {
   int jams = 0;
 };
 
-enum class PushPhase : std::uint8_t { approach, align, ready, push, hold, settle, back_off, done };
+// paused: pressing on the block, the coalition's synchronisation lost for now; stopped at the
+// block (its push pose) until it comes back.
+enum class PushPhase : std::uint8_t {
+  approach,
+  align,
+  ready,
+  push,
+  paused,
+  hold,
+  settle,
+  back_off,
+  done
+};
 
 // Where the coalition pushes its block: shared by every robot on the task.
 struct PushPlan {

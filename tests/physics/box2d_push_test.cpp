@@ -150,6 +150,39 @@ TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress
   EXPECT_LT(distance(rest, backend->snapshot().blocks[0].pose), 0.01) << "one robot moved a B";
 }
 
+TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnAtOnce) {
+  // A lost sync pauses a pusher where it is, pressed against the block (its push pose), instead
+  // of sending it back to the waiting pose: once the sync is back the push goes on at once.
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  for (int rank = 0; rank < 2; ++rank) {
+    const double offset = (rank - 0.5) * 0.54;
+    add_robot(world,
+              Pose2{block.x + spec.half_extent.x + 0.55, block.y - offset, std::numbers::pi});
+  }
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 13);
+  std::vector<coord::Command> commands = {push_command(1, 2, 0, 0, block),
+                                          push_command(1, 2, 1, 0, block)};
+  for (int step = 0; step < 5; ++step)
+    backend->act(commands, nullptr);
+  commands[1].push_enabled = false;
+  const double radius = world.robot_kinds[0].radius;
+  for (int step = 0; step < 3; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot s = backend->snapshot();
+    const double gap = s.robots[1].pose.x - s.blocks[0].pose.x - spec.half_extent.x - radius;
+    EXPECT_LT(gap, 0.1) << "paused " << step + 1 << " s: it backed off the block";
+  }
+  commands[1].push_enabled = true;
+  const Pose2 resumed = backend->snapshot().blocks[0].pose;
+  backend->act(commands, nullptr);
+  EXPECT_GT(distance(resumed, backend->snapshot().blocks[0].pose), 0.2)
+      << "the push did not go on in the first step the sync was back";
+}
+
 TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBlock) {
   // A robot crashed at the middle lane's waiting pose behind a C (needs three), facing the
   // block: its tyres hold it sideways with more grip than one robot's drive force, and with it
