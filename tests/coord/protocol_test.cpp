@@ -808,5 +808,46 @@ TEST(Robust, AdaptiveCountdownGrowsWithTheObservedLossRate) {
   EXPECT_EQ(paper_left, paper.coalition_countdown + 1);
 }
 
+// The member's updates reach the leader every other step (seq gaps of 2: half its broadcasts lost)
+// for 31 steps, the last with an update, then stop for `silence` steps; returns the steps of that
+// silence in which the leader was still synchronised (pushing, and sending syncs).
+int synchronised_through_silence(AgentParams p, int silence) {
+  Driver d = leader_of(2, {1}, p);
+  int seq = 0;
+  for (int i = 0; i <= 30; ++i) {
+    std::vector<Message> inbox;
+    if (i % 2 == 0) {
+      Message update = heartbeat(MessageType::execution, 1, 0, 0);
+      update.seq = seq;
+      seq += 2;
+      inbox.push_back(update);
+    }
+    const StepOutput out = d.step(inbox);
+    if (i >= 2) EXPECT_TRUE(out.command.push_enabled) << "a one-step gap at step " << i;
+  }
+  int synchronised = 0;
+  for (int i = 0; i < silence; ++i) {
+    const StepOutput out = d.step();
+    if (!out.command.push_enabled) break;
+    EXPECT_EQ(of_type(out.outbox, MessageType::sync).size(), 1u);
+    ++synchronised;
+  }
+  return synchronised;
+}
+
+TEST(Robust, SyncWindowWidensWithTheObservedLossSoALiveMemberKeepsThePushGoing) {
+  // The observed loss is 0.46 (15 of 29 updates heard, with the estimate's prior). A live member
+  // is silent that long with chance 0.46^k: sync_miss 0.02 gives a window of 6 steps, which rides
+  // out 5 silent steps, and 0.1 one of 3 steps.
+  AgentParams robust;
+  robust.robust.sync_miss = 0.02;
+  EXPECT_EQ(synchronised_through_silence(robust, 5), 5);
+  robust.robust.sync_miss = 0.1;
+  EXPECT_EQ(synchronised_through_silence(robust, 5), 2);
+  // A member gone for good stops the push once the window has run out.
+  robust.robust.sync_miss = 0.02;
+  EXPECT_EQ(synchronised_through_silence(robust, 20), 5);
+}
+
 }  // namespace
 }  // namespace cobuild::coord

@@ -64,7 +64,7 @@ struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
   double auction_miss = 0.25;  // accepted chance a bidder's bid misses the deadline
-  double sync_miss = 0.1;      // accepted chance a live member falls out of the sync window
+  double sync_miss = 0.02;     // accepted chance a live member falls out of the sync window
   bool repeat_auction = true;
   int auction_extensions = 3;
   bool repeat_offers = true;
