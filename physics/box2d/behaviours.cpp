@@ -51,6 +51,7 @@ constexpr double kNoShove = 1e9;
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
 constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
 constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
+constexpr double kRankWay = 1.0;      // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -714,10 +715,16 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   for (const RobotRuntime& other : ctx.robots) {
     if (other.alive && other.task == task.id) column.push_back(&other);
   }
-  std::sort(column.begin(), column.end(), [](const RobotRuntime* a, const RobotRuntime* b) {
-    return a->command.coalition_rank != b->command.coalition_rank
-               ? a->command.coalition_rank < b->command.coalition_rank
-               : a->id < b->id;
+  // In the order the shove fixed when it began (nearest to the head of the column first), then
+  // rank order for robots that joined later.
+  const auto order_of = [&](const RobotRuntime* r) {
+    const auto it = std::find(plan.shove_order.begin(), plan.shove_order.end(), r->id);
+    return plan.shove_robot == blocker && it != plan.shove_order.end()
+               ? static_cast<int>(it - plan.shove_order.begin())
+               : static_cast<int>(plan.shove_order.size()) + r->command.coalition_rank;
+  };
+  std::sort(column.begin(), column.end(), [&](const RobotRuntime* a, const RobotRuntime* b) {
+    return order_of(a) != order_of(b) ? order_of(a) < order_of(b) : a->id < b->id;
   });
   double drive_force = 0.0;
   for (const RobotRuntime* member : column)
@@ -725,8 +732,6 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   const Vec2 q = position(dead);
   const double lead = robot.kind->radius + dead.kind->radius + kShoveGap;
   const double spacing = 2.0 * robot.kind->radius + kShoveGap;
-  const std::size_t place =
-      static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
   // The whole coalition behind it, strong enough for the body and the block together, pushes
   // the block with one pusher's bumper on the body: no line-up, and the body rolls along its
   // heading when it died pushing this way.
@@ -814,7 +819,29 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     plan.shove_robot = blocker;
     plan.shove_since = ctx.time;
     plan.shove_progress_at = q;
+    // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
+    // rank order, a leader on the far side of the block would have to squeeze past its partners.
+    const GridMap around = navigation_map(ctx, robot, plan.block, false);
+    const std::vector<float> field =
+        around.distance_field(along_line(q, plan.shove_direction, -lead));
+    std::vector<std::pair<double, const RobotRuntime*>> by_way;
+    for (const RobotRuntime* member : column) {
+      const double way = around.field_length(field, position(*member));
+      // Rank order unless a partner is clearly nearer: each rank counts as a metre more.
+      by_way.emplace_back((way < 0.0 ? 1e9 : way) + kRankWay * member->command.coalition_rank,
+                          member);
+    }
+    std::stable_sort(by_way.begin(), by_way.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    plan.shove_order.clear();
+    column.clear();
+    for (const auto& [way, member] : by_way) {
+      plan.shove_order.push_back(member->id);
+      column.push_back(member);
+    }
   }
+  const std::size_t place =
+      static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
   const Vec2 s = plan.shove_direction;
   const Vec2 p = position(robot);
   const Vec2 line_normal{-s.y, s.x};

@@ -47,15 +47,16 @@ enum class PushPhase : std::uint8_t {
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
-  int segment = 0;              // leg of the route the block is on
-  int face = -1;                // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
-  double regrip_at = -1.0;      // s, last time a pusher left its lane: everyone re-grips
-  int shove_robot = -1;         // crashed robot the coalition shoves off its lanes, -1 none
-  Vec2 shove_direction;         // unit, where it is shoved
-  double shove_since = 0.0;     // s, last time the shove moved it 0.1 m (or began)
-  Vec2 shove_progress_at;       // where it was then
-  int shove_given_up = -1;      // crashed robot the coalition could not shove off, -1 none
-  double shove_retry_at = 0.0;  // s, when it tries that one again
+  int segment = 0;                   // leg of the route the block is on
+  int face = -1;                     // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
+  double regrip_at = -1.0;           // s, last time a pusher left its lane: everyone re-grips
+  int shove_robot = -1;              // crashed robot the coalition shoves off its lanes, -1 none
+  std::vector<RobotId> shove_order;  // the shoving column, head first
+  Vec2 shove_direction;              // unit, where it is shoved
+  double shove_since = 0.0;          // s, last time the shove moved it 0.1 m (or began)
+  Vec2 shove_progress_at;            // where it was then
+  int shove_given_up = -1;           // crashed robot the coalition could not shove off, -1 none
+  double shove_retry_at = 0.0;       // s, when it tries that one again
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;

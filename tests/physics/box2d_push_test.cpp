@@ -207,6 +207,29 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
   EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
 }
 
+TEST(Box2dPush, ShovingColumnIsLedByTheRobotNearestItsHeadNotByRank) {
+  // A robot crashed on the top lane behind a C, two partners waiting on the other lanes and the
+  // coalition's leader on the far side of the block. In rank order the leader would head the
+  // column, and its partners, lined up behind the head's place, would bar its way there.
+  WorldModel world = open_world(13.0);
+  const Vec2 block{11.15, 6.0};
+  const Vec2 slot{2.5, 6.0};
+  add_block(world, BlockKind::C, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.32;
+  add_robot(world, Pose2{waiting_x, block.y + 0.5, std::numbers::pi});   // crashed
+  add_robot(world, Pose2{9.5, 4.0, 0.0});                                // leader, rank 0
+  add_robot(world, Pose2{waiting_x, block.y, std::numbers::pi});         // rank 1
+  add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 2
+  const WorldSnapshot end =
+      testing::push_past_crashed_robot(world, spec.robots_needed, block, 5, 60)->snapshot();
+  const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
+      << "the crashed robot is still on the lanes";
+  EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
+}
+
 }  // namespace
 }  // namespace cobuild::physics
 
