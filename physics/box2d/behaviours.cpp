@@ -30,7 +30,8 @@ constexpr double kArrived = 0.08;         // m from the slot: stop pushing
 constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
 constexpr double kWellPlaced = 0.5;       // of the site's tolerance: a placed block needs no more
 constexpr double kNudgeSpeed = 0.8 * kRestingSpeed;  // m/s, a placed block pushed on stays placed
-constexpr double kFaceHysteresis = 0.35;             // cosine margin before the pushers change face
+constexpr double kNudgeClear = 1.2;       // m from a placed block to a crashed robot: no nudge
+constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
 constexpr double kContactLead = 1.5;   // m, aim this far ahead while pressing: gentle lane keeping
 constexpr double kPushCone = 0.2;      // rad off the face normal a pusher may push (friction 0.3)
 constexpr double kTurnShift = 0.6;     // m of formation shift per radian the block must turn
@@ -941,8 +942,13 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     // Further in (the lane points out of the site); a block that went too deep stays.
     const double along = -(off.x * lane.x + off.y * lane.y);
     const double across = std::abs(off.x * lane.y - off.y * lane.x);
+    // Nor with a crashed robot beside it: the nudge would push through or into the body.
+    bool body_beside = false;
+    for (const RobotRuntime& other : ctx.robots) {
+      body_beside = body_beside || (!other.alive && dist(position(other), at) < kNudgeClear);
+    }
     if (dist(at, slot_at) < kWellPlaced * ctx.model.site.tolerance || robot.stalls > 0 ||
-        along <= across) {
+        along <= across || body_beside) {
       robot.phase = PushPhase::done;
       robot.phase_until = ctx.time + 1.0;
     } else {

@@ -283,6 +283,27 @@ TEST(Box2dPush, BlockPlacedTooDeepInItsSlotIsNotPushedBackOut) {
   EXPECT_EQ(push.state, coord::BodyTaskState::done);
 }
 
+TEST(Box2dPush, PlacedBlockWithACrashedRobotBesideItIsNotNudged) {
+  // An A rests 0.2 m short of its slot's centre, within the tolerance, and the robot that pushed
+  // it there died against it. Its successor would nudge it on by pushing through the body, which
+  // can shove the block out of its slot or drag the body along: the block counts as placed.
+  WorldModel world = open_world();
+  const Vec2 slot{2.5, 6.0};
+  const Vec2 block{slot.x + 0.2, slot.y};
+  add_block(world, BlockKind::A, block, slot);
+  const double half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  const double radius = world.robot_kinds[0].radius;
+  add_robot(world, Pose2{block.x + half + radius + 0.01, slot.y, std::numbers::pi});  // crashed
+  add_robot(world, Pose2{4.8, slot.y, std::numbers::pi});
+  auto backend = testing::push_past_crashed_robot(world, 1, block, 3, 3);
+  EXPECT_EQ(backend->sense(1, 3).task_state, coord::BodyTaskState::done);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
+  for (int step = 0; step < 10; ++step)
+    backend->act(commands, nullptr);
+  EXPECT_LT(distance(block, backend->snapshot().blocks[0].pose), 0.02) << "the block was pushed";
+  EXPECT_TRUE(backend->tasks_done()[1]);
+}
+
 TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
   // A B rests within tolerance of its slot but 0.15 m off it across its entry lane. Pushing it on
   // would mean a re-grip on its side face, between it and the B built beside it, and shoving that
