@@ -666,7 +666,11 @@ double shove_resistance(const RobotRuntime& dead, Vec2 s) {
   const double h = heading(dead);
   const double along = std::abs(s.x * std::cos(h) + s.y * std::sin(h));
   const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
-  return 2.0 * dead.kind->backdrive_force * along + dead.kind->lateral_grip * across;
+  // It gives way where that is easiest: its wheels roll once the push's share along its heading
+  // beats the gearboxes, its tyres skid once the share across beats their grip.
+  const double roll = along > 1e-9 ? 2.0 * dead.kind->backdrive_force / along : 1e18;
+  const double skid = across > 1e-9 ? dead.kind->lateral_grip / across : 1e18;
+  return std::min(roll, skid);
 }
 
 // Pushes the disc at `target` (centres `reach` apart when touching) along `s`. A disc pushed

@@ -28,7 +28,8 @@ struct LonePush {
 
 // An A (one robot moves it) with its slot 7.5 m to the left, a robot crashed behind its pushed
 // face at `dead_heading`, and one live robot 2 m behind that pushing the A for `steps` steps.
-LonePush lone_push_past_crashed_robot(double dead_heading, int steps) {
+// `hemmed_in`: two short walls beside the body leave it no room to be shoved off the lane.
+LonePush lone_push_past_crashed_robot(double dead_heading, int steps, bool hemmed_in = false) {
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};
@@ -36,6 +37,10 @@ LonePush lone_push_past_crashed_robot(double dead_heading, int steps) {
   const double half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
   const double radius = world.robot_kinds[0].radius;
   const Pose2 dead{block.x + half + radius + 0.01, block.y, dead_heading};
+  if (hemmed_in) {
+    for (double side : {-1.0, 1.0})
+      world.obstacles.push_back(Rect{{dead.x + 0.1, block.y + side * 0.65}, {0.2, 0.1}});
+  }
   add_robot(world, dead);
   add_robot(world, Pose2{12.0, block.y, std::numbers::pi});
   const WorldSnapshot end = testing::push_past_crashed_robot(world, 1, block, 5, steps)->snapshot();
@@ -90,11 +95,20 @@ TEST(Box2dCrash, LonePusherPushesTheBlockThroughACrashedRobotFacingIt) {
   EXPECT_LT(push.dead_end.x, push.pusher_end.x);
 }
 
+TEST(Box2dCrash, LonePusherPushesTheBlockThroughACrashedRobotLyingAskew) {
+  // Crashed 20 degrees askew of the push: its wheels still roll under the push's share along its
+  // heading (its gearboxes give way at 16 N / cos 20 deg, its tyres would need 60 N / sin 20 deg),
+  // so one robot pushes the A through it as through a body facing the block.
+  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi + 0.35, 60);
+  EXPECT_GT(push.block_closer, 2.0);
+  EXPECT_LT(push.dead_end.x, push.dead_start.x - 1.5) << "the body did not go along";
+}
+
 TEST(Box2dCrash, LonePusherTakesTheBlockAroundACrashedRobotItCanNeitherShoveNorPushThrough) {
-  // Crashed behind the A at an angle to the push: rolling it would drag it partly sideways, too
-  // heavy for one robot to shove or to push the block through. The pusher takes the A around the
-  // body instead of pressing against it for good.
-  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi + 0.35, 90);
+  // Crashed behind the A at 46 degrees to the push: rolling it takes 16 N / cos 46 deg, which with
+  // the A's friction is more than one robot's drive, and walls beside it leave no room to shove
+  // it off the lane. The pusher takes the A around the body instead of pressing against it.
+  const LonePush push = lone_push_past_crashed_robot(std::numbers::pi + 0.8, 90, true);
   EXPECT_GT(push.block_closer, 4.0);
   EXPECT_LT(distance(push.dead_start, push.dead_end), 0.15) << "the body was pushed along";
 }
