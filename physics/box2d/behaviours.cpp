@@ -1103,6 +1103,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         // Lost synchronisation: stop where it is; still at the block, it waits there.
         robot.phase = robot.in_contact ? PushPhase::paused : PushPhase::ready;
         robot.ready_since = ctx.time;
+        // The wheel loops let go of the push at once: an integral wound up against the block
+        // would go on pushing it unsynchronised.
+        robot.drive = DriveState{};
         return DriveCommand{};
       }
       if (g.wait_for_deps) {

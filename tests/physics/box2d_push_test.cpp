@@ -2,6 +2,7 @@
 // pushing at full wheel force and does move for k (issue 3, "Blocks and site").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -174,7 +175,14 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
     backend->act(commands, nullptr);
     const WorldSnapshot s = backend->snapshot();
     const double gap = s.robots[1].pose.x - s.blocks[0].pose.x - spec.half_extent.x - radius;
-    EXPECT_LT(gap, 0.1) << "paused " << step + 1 << " s: it backed off the block";
+    // Stopped at once, it lets the block coast on a little (about 0.1 m); it does not back off to
+    // the waiting pose (0.3 m).
+    EXPECT_LT(gap, 0.2) << "paused " << step + 1 << " s: it backed off the block";
+    // Paused, it does not push at all (its wheel loops let go of the push at once).
+    for (const PushProgress& p : backend->last_push_progress()) {
+      EXPECT_EQ(std::count(p.pushers.begin(), p.pushers.end(), RobotId{1}), 0)
+          << "paused " << step + 1 << " s: it still pushed";
+    }
   }
   commands[1].push_enabled = true;
   const Pose2 resumed = backend->snapshot().blocks[0].pose;

@@ -1,8 +1,10 @@
-// The real agents on the kinematic backend with the paper's mission: the paper's experiment end
-// to end, checked for completion, invariants and determinism (short, fixed seeds).
+// The real agents with the paper's mission: the paper's experiment end to end, checked for
+// completion, invariants and determinism (short, fixed seeds; the kinematic backend, and the
+// physics backend for its pushes' invariants).
 #include <gtest/gtest.h>
 
 #include "cobuild/sim/run.hpp"
+#include "cobuild/sim/scene.hpp"
 #include "paper_scene.hpp"
 
 namespace cobuild::sim {
@@ -77,6 +79,21 @@ TEST(EndToEnd, InvariantsHoldUnderLossAndCrashes) {
         EXPECT_EQ(m.receptions, m.delivered + m.lost);
       }
     }
+  }
+}
+
+TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushersUnderLoss) {
+  // The construction scene on the physics backend at 10 % loss: lost syncs pause pushers at their
+  // blocks, and a paused pusher must not go on pushing (its wheel loops once did, wound up).
+  const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    RunConfig config = default_config(scene);
+    config.backend = BackendKind::box2d;
+    config.loss = 0.1;
+    config.seed = seed;
+    config.check_invariants = true;
+    const RunMetrics m = run_mission(scene, config);
+    EXPECT_TRUE(m.violations.empty()) << "seed " << seed << ": " << first_violation(m);
   }
 }
 
