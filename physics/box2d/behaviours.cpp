@@ -1078,10 +1078,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       return face(robot, push_heading);
     }
     case PushPhase::paused: {
-      // Stopped against the block: it pushes again as soon as the synchronisation is back,
-      // without first backing off to the waiting pose and closing the gap again.
+      // Stopped against the block: it pushes again as soon as the synchronisation is back and
+      // its partners are at the block (as from the waiting pose), without first backing off to
+      // the waiting pose and closing the gap again.
       set_state(BodyTaskState::ready);
-      robot.ready_since = ctx.time;
       if (lateral_error > kLaneSlip || behind > -0.05 || plan.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;
@@ -1091,7 +1091,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase = PushPhase::hold;
         return DriveCommand{};
       }
-      if (!robot.command.push_enabled) return DriveCommand{};
+      if (!robot.command.push_enabled) robot.ready_since = ctx.time;
+      const bool partners_in_place =
+          coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
+      if (!robot.command.push_enabled || !partners_in_place) return DriveCommand{};
       robot.phase = PushPhase::push;
       robot.progress_time = ctx.time;
       robot.progress_block = g.block;

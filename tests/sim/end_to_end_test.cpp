@@ -3,6 +3,8 @@
 // physics backend for its pushes' invariants).
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "cobuild/sim/run.hpp"
 #include "cobuild/sim/scene.hpp"
 #include "paper_scene.hpp"
@@ -82,18 +84,23 @@ TEST(EndToEnd, InvariantsHoldUnderLossAndCrashes) {
   }
 }
 
-TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushersUnderLoss) {
-  // The construction scene on the physics backend at 10 % loss: lost syncs pause pushers at their
-  // blocks, and a paused pusher must not go on pushing (its wheel loops once did, wound up).
+TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushers) {
+  // The construction scene on the physics backend. At 10 % loss lost syncs pause pushers at their
+  // blocks, and a paused pusher must not go on pushing (its wheel loops once did, wound up). At
+  // no loss a pusher paused while its coalition re-formed must not push on alone once the sync is
+  // back (it once rammed its B on, seed 97).
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    RunConfig config = default_config(scene);
-    config.backend = BackendKind::box2d;
-    config.loss = 0.1;
-    config.seed = seed;
-    config.check_invariants = true;
-    const RunMetrics m = run_mission(scene, config);
-    EXPECT_TRUE(m.violations.empty()) << "seed " << seed << ": " << first_violation(m);
+  for (const auto& [loss, first_seed] : {std::pair{0.1, 1}, std::pair{0.0, 91}}) {
+    for (int seed = first_seed; seed < first_seed + 10; ++seed) {
+      RunConfig config = default_config(scene);
+      config.backend = BackendKind::box2d;
+      config.loss = loss;
+      config.seed = static_cast<std::uint64_t>(seed);
+      config.check_invariants = true;
+      const RunMetrics m = run_mission(scene, config);
+      EXPECT_TRUE(m.violations.empty())
+          << "loss " << loss << " seed " << seed << ": " << first_violation(m);
+    }
   }
 }
 
