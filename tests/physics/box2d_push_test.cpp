@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "box2d_test_world.hpp"
@@ -113,23 +114,37 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
   }
 }
 
+// Two robots side by side behind a B (needs two) at (10, 6), its slot 7.5 m to the left, and the
+// coalition's commands for them (synchronised).
+struct TwoPushersAtB {
+  WorldModel world;
+  Vec2 block{10.0, 6.0};
+  std::unique_ptr<WorldBackend> backend;
+  std::vector<coord::Command> commands;
+};
+
+TwoPushersAtB two_pushers_at_b() {
+  TwoPushersAtB t;
+  t.world = open_world();
+  add_block(t.world, BlockKind::B, t.block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = t.world.block_kinds[static_cast<int>(BlockKind::B)];
+  for (int rank = 0; rank < 2; ++rank) {
+    const double offset = (rank - 0.5) * 0.54;
+    add_robot(t.world,
+              Pose2{t.block.x + spec.half_extent.x + 0.55, t.block.y - offset, std::numbers::pi});
+  }
+  t.backend = make_box2d_backend(t.world, testing::find_and_push_mission(t.world), 13);
+  t.commands = {push_command(1, 2, 0, 0, t.block), push_command(1, 2, 1, 0, t.block)};
+  return t;
+}
+
 TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress) {
   // Two robots push a B (needs two) up to speed: each step is progress by both. Then one stops
   // (its synchronisation withdrawn): the block slides on a little, braked by its friction less the
   // other's drive, which is no progress; and it comes to rest, which the one left cannot undo.
-  WorldModel world = open_world();
-  const Vec2 block{10.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  for (int rank = 0; rank < 2; ++rank) {
-    const double offset = (rank - 0.5) * 0.54;
-    add_robot(world,
-              Pose2{block.x + spec.half_extent.x + 0.55, block.y - offset, std::numbers::pi});
-  }
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 13);
-  std::vector<coord::Command> commands = {push_command(1, 2, 0, 0, block),
-                                          push_command(1, 2, 1, 0, block)};
+  TwoPushersAtB t = two_pushers_at_b();
+  auto& backend = t.backend;
+  std::vector<coord::Command>& commands = t.commands;
   int progress_by_both = 0;
   for (int step = 0; step < 6; ++step) {
     backend->act(commands, nullptr);
@@ -154,27 +169,18 @@ TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress
 TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnAtOnce) {
   // A lost sync pauses a pusher where it is, pressed against the block (its push pose), instead
   // of sending it back to the waiting pose: once the sync is back the push goes on at once.
-  WorldModel world = open_world();
-  const Vec2 block{10.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  for (int rank = 0; rank < 2; ++rank) {
-    const double offset = (rank - 0.5) * 0.54;
-    add_robot(world,
-              Pose2{block.x + spec.half_extent.x + 0.55, block.y - offset, std::numbers::pi});
-  }
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 13);
-  std::vector<coord::Command> commands = {push_command(1, 2, 0, 0, block),
-                                          push_command(1, 2, 1, 0, block)};
+  TwoPushersAtB t = two_pushers_at_b();
+  auto& backend = t.backend;
+  std::vector<coord::Command>& commands = t.commands;
   for (int step = 0; step < 5; ++step)
     backend->act(commands, nullptr);
   commands[1].push_enabled = false;
-  const double radius = world.robot_kinds[0].radius;
+  const double radius = t.world.robot_kinds[0].radius;
+  const double half = t.world.block_kinds[static_cast<int>(BlockKind::B)].half_extent.x;
   for (int step = 0; step < 3; ++step) {
     backend->act(commands, nullptr);
     const WorldSnapshot s = backend->snapshot();
-    const double gap = s.robots[1].pose.x - s.blocks[0].pose.x - spec.half_extent.x - radius;
+    const double gap = s.robots[1].pose.x - s.blocks[0].pose.x - half - radius;
     // Stopped at once, it lets the block coast on a little (about 0.1 m); it does not back off to
     // the waiting pose (0.3 m).
     EXPECT_LT(gap, 0.2) << "paused " << step + 1 << " s: it backed off the block";
@@ -189,6 +195,16 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
   backend->act(commands, nullptr);
   EXPECT_GT(distance(resumed, backend->snapshot().blocks[0].pose), 0.2)
       << "the push did not go on in the first step the sync was back";
+}
+
+// The crashed robot 0 ended off the lanes of the coalition (rank lanes 2 r + 6 cm apart) pushing
+// a block of `spec` from `block` towards `slot`, and the block came 2 m closer to it.
+void expect_body_cleared_and_block_pushed(const WorldSnapshot& end, const BlockKindSpec& spec,
+                                          double radius, Vec2 block, Vec2 slot) {
+  const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
+      << "the crashed robot is still on the lanes";
+  EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
 }
 
 TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBlock) {
@@ -209,10 +225,7 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
   }
   const WorldSnapshot end =
       testing::push_past_crashed_robot(world, spec.robots_needed, block, 11, 60)->snapshot();
-  const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
-      << "the crashed robot is still on the lanes";
-  EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
+  expect_body_cleared_and_block_pushed(end, spec, radius, block, slot);
 }
 
 TEST(Box2dPush, ShovingColumnIsLedByTheRobotNearestItsHeadNotByRank) {
@@ -232,10 +245,7 @@ TEST(Box2dPush, ShovingColumnIsLedByTheRobotNearestItsHeadNotByRank) {
   add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 2
   const WorldSnapshot end =
       testing::push_past_crashed_robot(world, spec.robots_needed, block, 5, 60)->snapshot();
-  const double lanes_half = (spec.robots_needed - 1) / 2.0 * (2.0 * radius + 0.06);
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), lanes_half + 2.0 * radius)
-      << "the crashed robot is still on the lanes";
-  EXPECT_GT(distance(slot, Pose2{block.x, block.y, 0}) - distance(slot, end.blocks[0].pose), 2.0);
+  expect_body_cleared_and_block_pushed(end, spec, radius, block, slot);
 }
 
 }  // namespace
