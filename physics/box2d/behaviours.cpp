@@ -688,8 +688,9 @@ bool push_disc(const RobotRuntime& robot, Vec2 target, double reach, Vec2 s, Dri
 }
 
 // The coalition shoves a crashed robot off its lanes: the live members line up in a column
-// behind it (rank order) and drive into it together. The way out is along the pushed face, or
-// along the dead robot's own heading, where its unpowered wheels roll and one robot can shove it;
+// behind it (the one with the shortest way to its head first) and drive into it together. The
+// way out is along the pushed face, or along the dead robot's own heading, where its unpowered
+// wheels roll and one robot can shove it;
 // of the ways the column is strong enough for and the map leaves free, the shortest. Returns
 // false when there is nothing to shove or no way the coalition can shove it.
 bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
