@@ -823,7 +823,9 @@ int synchronised_through_silence(AgentParams p, int silence) {
       inbox.push_back(update);
     }
     const StepOutput out = d.step(inbox);
-    if (i >= 2) EXPECT_TRUE(out.command.push_enabled) << "a one-step gap at step " << i;
+    if (i >= 2) {
+      EXPECT_TRUE(out.command.push_enabled) << "a one-step gap at step " << i;
+    }
   }
   int synchronised = 0;
   for (int i = 0; i < silence; ++i) {
