@@ -975,6 +975,11 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   const auto set_state = [&](BodyTaskState state) {
     robot.state = stalled_out && state != BodyTaskState::ready ? BodyTaskState::stuck : state;
   };
+  // Waiting at the block (its waiting pose, or paused against it) until the partners are there
+  // too, or long enough to push alone.
+  const auto partners_in_place = [&] {
+    return coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
+  };
   // Blocks moving near the slot: the route may have drifted; replan when far from it. And a
   // robot that crashed since the route was planned may lie on it.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
@@ -1059,9 +1064,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       }
       if (!robot.command.push_enabled || robot.phase == PushPhase::hold)
         robot.ready_since = ctx.time;
-      const bool partners_in_place =
-          coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
-      if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place) {
+      if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place()) {
         robot.phase = PushPhase::push;
         robot.push_started = ctx.time + ctx.dt * 0.5;
         robot.in_contact = false;
@@ -1093,9 +1096,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         return DriveCommand{};
       }
       if (!robot.command.push_enabled) robot.ready_since = ctx.time;
-      const bool partners_in_place =
-          coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
-      if (!robot.command.push_enabled || !partners_in_place) return DriveCommand{};
+      if (!robot.command.push_enabled || !partners_in_place()) return DriveCommand{};
       robot.phase = PushPhase::push;
       robot.progress_time = ctx.time;
       robot.progress_block = g.block;
