@@ -49,6 +49,7 @@ constexpr double kShoveGap = 0.1;  // m between robots lining up in the shoving 
 constexpr double kShoveMargin = 1.2;     // drive force over the dead robot's resistance to shove it
 constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
 constexpr double kNoShove = 1e9;
+constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the routes are planned anew
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
 constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
 constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
@@ -335,11 +336,12 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   std::vector<Rect> bodies;
   std::vector<Rect> unshovable;
   const Rect& site = ctx.model.site.area;
-  plan.crashed_seen = 0;
+  plan.planned_with_deps = ctx.soft_deps_filled(task.id);
+  plan.crashed_at.clear();
   for (const RobotRuntime& robot : ctx.robots) {
     if (robot.alive) continue;
-    ++plan.crashed_seen;
     const Vec2 q = position(robot);
+    plan.crashed_at.push_back(q);
     const Rect body{q, {robot.kind->radius, robot.kind->radius}};
     if ((plan.route_around >> robot.id) & 1U) {
       unshovable.push_back(body);
@@ -354,9 +356,8 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
     return plan_block_route(
         ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
         block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position, others,
-        std::max(spec.half_extent.x, spec.half_extent.y) + 0.6, ctx.robot_maps[0], spec.half_extent,
-        ctx.model.robot_kinds[0].radius, around, task.required_robots,
-        around.empty() ? std::vector<Rect>{} : unshovable);
+        ctx.robot_maps[0], spec.half_extent, ctx.model.robot_kinds[0].radius, around,
+        task.required_robots, around.empty() ? std::vector<Rect>{} : unshovable);
   };
   plan.route = route(bodies);
   plan.around_bodies = plan.route.valid;
@@ -365,11 +366,27 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   plan.face = -1;
 }
 
-int crashed_count(const BehaviourContext& ctx) {
-  int crashed = 0;
-  for (const RobotRuntime& robot : ctx.robots)
-    crashed += robot.alive ? 0 : 1;
-  return crashed;
+// A robot crashed since the route was planned, or a body was moved onto the route (shoved there
+// by another coalition, say; not one this coalition shoves or pushes through or bulldozes).
+bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan) {
+  const Vec2 half = block_spec(ctx, plan.block).half_extent;
+  const Vec2 block = block_position(ctx, plan.block);
+  std::size_t k = 0;
+  for (const RobotRuntime& robot : ctx.robots) {
+    if (robot.alive) continue;
+    if (k >= plan.crashed_at.size()) return true;
+    const Vec2 then = plan.crashed_at[k++];
+    const Vec2 now = position(robot);
+    const double r = robot.kind->radius;
+    const bool at_block = std::abs(now.x - block.x) < r + half.x + kBodyMoved &&
+                          std::abs(now.y - block.y) < r + half.y + kBodyMoved;
+    if (robot.id == plan.shove_robot || robot.id == plan.spacer || at_block ||
+        dist(now, then) < kBodyMoved) {
+      continue;
+    }
+    if (body_moved_onto_route(plan.route.points, half, then, now, r)) return true;
+  }
+  return k != plan.crashed_at.size();
 }
 
 // Picks the physical block the task moves: of the object's kind, not built into the site, not
@@ -980,10 +997,12 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   const auto partners_in_place = [&] {
     return coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
   };
-  // Blocks moving near the slot: the route may have drifted; replan when far from it. And a
-  // robot that crashed since the route was planned may lie on it.
+  // Blocks moving near the slot: the route may have drifted; replan when far from it. A robot
+  // that crashed, or a body moved, since the route was planned may lie on it. And a block that
+  // waited for the earlier slots sets off along a route planned as things lie now: the earlier
+  // blocks that stood in its way then are in their slots.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
-      crashed_count(ctx) != plan.crashed_seen) {
+      crashed_robots_changed(ctx, plan) || (!plan.planned_with_deps && !g.wait_for_deps)) {
     replan_route(ctx, task, plan);
   }
 

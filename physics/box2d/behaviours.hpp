@@ -60,7 +60,9 @@ struct PushPlan {
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;
-  int crashed_seen = 0;  // crashed robots when the route was planned (it keeps clear of them)
+  // Where the crashed robots lay (by id) when the route was planned: it keeps clear of them.
+  std::vector<Vec2> crashed_at;
+  bool planned_with_deps = false;  // the route was planned once the earlier slots were built
   // Crashed robots (a bit per id) the coalition can neither shove nor push through: the route
   // goes around them, even near the site.
   std::uint64_t route_around = 0;

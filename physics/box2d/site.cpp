@@ -45,43 +45,77 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
 }
 
 namespace {
-// A straight leg is clear of walls and obstacles (the block map) and of the other blocks.
-bool leg_clear(const GridMap& map, const std::vector<Rect>& others, double radius, Vec2 a, Vec2 b) {
+// A straight leg is clear of walls and obstacles (the block map) and keeps the block's sides (of
+// `half_extent`) kBlockClearance clear of the other blocks'.
+bool leg_clear(const GridMap& map, const std::vector<Rect>& others, Vec2 half_extent, Vec2 a,
+               Vec2 b) {
   if (!map.line_free(a, b)) return false;
   const double length = std::hypot(b.x - a.x, b.y - a.y);
   const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
-  for (int i = 0; i <= samples; ++i) {
-    const double t = static_cast<double>(i) / samples;
-    const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-    for (const Rect& r : others) {
-      if (std::abs(p.x - r.center.x) < r.half_extent.x + radius &&
-          std::abs(p.y - r.center.y) < r.half_extent.y + radius) {
+  for (const Rect& r : others) {
+    for (int i = 0; i <= samples; ++i) {
+      const double t = static_cast<double>(i) / samples;
+      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+      if (std::abs(p.x - r.center.x) < r.half_extent.x + half_extent.x + kBlockClearance &&
+          std::abs(p.y - r.center.y) < r.half_extent.y + half_extent.y + kBlockClearance) {
         return false;
       }
     }
   }
   return true;
 }
-// A straight leg keeps `radius` from the bodies, except that a block already closer to one may
-// move away from it or along it: what matters is that it gets no closer.
-bool leg_clear_of_bodies(const std::vector<Rect>& bodies, double radius, Vec2 a, Vec2 b) {
+// A straight leg keeps the block (of `half_extent`, square to the axes) `margin` from the
+// bodies, except that a block already closer to one may move away from it or along it: what
+// matters is that it gets no closer.
+bool leg_clear_of_bodies(const std::vector<Rect>& bodies, Vec2 half_extent, double margin, Vec2 a,
+                         Vec2 b) {
   const double length = std::hypot(b.x - a.x, b.y - a.y);
   const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
   for (const Rect& r : bodies) {
+    // The gap between the block's sides and the body's, on the axis where it is widest.
     const auto gap = [&](Vec2 p) {
-      return std::max(std::abs(p.x - r.center.x) - r.half_extent.x,
-                      std::abs(p.y - r.center.y) - r.half_extent.y);
+      return std::max(std::abs(p.x - r.center.x) - r.half_extent.x - half_extent.x,
+                      std::abs(p.y - r.center.y) - r.half_extent.y - half_extent.y);
     };
     const double start = gap(a);
     for (int i = 1; i <= samples; ++i) {
       const double t = static_cast<double>(i) / samples;
       const double g = gap(Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-      if (g < radius && g < start - 1e-9) return false;
+      if (g < margin && g < start - 1e-9) return false;
     }
   }
   return true;
 }
 
+}  // namespace
+
+bool route_passes_near(const std::vector<Vec2>& route, Vec2 half_extent, double margin,
+                       const Rect& body) {
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    const Vec2 a = route[i];
+    const Vec2 b = route[i + 1];
+    const int samples =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.1)));
+    for (int k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+      if (std::abs(p.x - body.center.x) < body.half_extent.x + half_extent.x + margin &&
+          std::abs(p.y - body.center.y) < body.half_extent.y + half_extent.y + margin) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool body_moved_onto_route(const std::vector<Vec2>& route, Vec2 half_extent, Vec2 then, Vec2 now,
+                           double radius) {
+  const Vec2 r{radius, radius};
+  return route_passes_near(route, half_extent, 0.0, Rect{now, r}) &&
+         !route_passes_near(route, half_extent, 0.0, Rect{then, r});
+}
+
+namespace {
 // A disc of `radius` at `p` overlaps none of the bodies.
 bool disc_clear_of(const std::vector<Rect>& bodies, Vec2 p, double radius) {
   for (const Rect& r : bodies) {
@@ -94,10 +128,9 @@ bool disc_clear_of(const std::vector<Rect>& bodies, Vec2 p, double radius) {
 }  // namespace
 
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
-                            const std::vector<Rect>& others, double radius,
-                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
-                            const std::vector<Rect>& bodies, int pushers,
-                            const std::vector<Rect>& unshovable) {
+                            const std::vector<Rect>& others, const GridMap& pusher_map,
+                            Vec2 half_extent, double pusher_radius, const std::vector<Rect>& bodies,
+                            int pushers, const std::vector<Rect>& unshovable) {
   // A leg can only be pushed if a pusher fits behind the block where the leg starts.
   const auto pusher_fits = [&](Vec2 a, Vec2 b) {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
@@ -117,8 +150,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     return true;
   };
   const auto clear = [&](Vec2 a, Vec2 b) {
-    return leg_clear(map, others, radius, a, b) && leg_clear_of_bodies(bodies, radius, a, b) &&
-           pusher_fits(a, b);
+    return leg_clear(map, others, half_extent, a, b) &&
+           leg_clear_of_bodies(bodies, half_extent, kBodyClearance, a, b) && pusher_fits(a, b);
   };
   BlockRoute route;
   const Vec2 axis = slot_entry_direction(map, site, slot);
@@ -128,7 +161,10 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   const double across = (from.x - slot.x) * axis.y - (from.y - slot.y) * axis.x;
   const double along = (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y;
   route.valid = true;
-  if (std::abs(across) < 0.1 && along >= 0.0 && clear(from, slot)) {
+  // Already on the lane, or within its run in and a little to one side (the push steers it
+  // back): straight in, not back out of the site to line up anew.
+  const double slack = along <= out ? kRunInSlack : 0.1;
+  if (std::abs(across) < slack && along >= 0.0 && clear(from, slot)) {
     route.points = {from, slot};
     return route;
   }
@@ -151,11 +187,11 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   }
   if (!bodies.empty()) {
     // Around a body on the lane itself: aside, past it and back onto the lane nearer the site,
-    // with a shorter run-up (a metre at least).
+    // with a shorter run-up (a metre at least), wherever the body lies between block and site.
     const double shortest = out - kEntryRunUp + 1.0;
     for (double c : {from_across - 1.0, from_across + 1.0, from_across - 2.0, from_across + 2.0}) {
-      for (double a : {along - 1.0, along - 1.5, along - 2.0}) {
-        if (a >= shortest) candidates.push_back({from, at(along, c), at(a, c), at(a, 0.0), slot});
+      for (double a = along - 1.0; a >= shortest; a -= 0.5) {
+        candidates.push_back({from, at(along, c), at(a, c), at(a, 0.0), slot});
       }
     }
   }

@@ -32,21 +32,34 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
 // then kEntryRunUp beyond it.
 double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 
-// The route of a block from `from` into `slot`: axis-aligned legs clear of walls, obstacles and
-// the `others` blocks (grown by `radius`), ending straight along the slot's entry lane; an A*
-// path to the lane when no such legs are clear.
+// The route of a block (of `half_extent`) from `from` into `slot`: axis-aligned legs clear of
+// walls, obstacles and the `others` blocks (its sides kBlockClearance from theirs), ending
+// straight along the slot's entry lane; an A* path to the lane when no such legs are clear.
 // `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block.
-// `bodies` (crashed robots) are kept `radius` clear of on every leg, the straight run in
-// included, unless the block moves away from one. The `unshovable` ones (bodies too, the coalition
+// `bodies` (crashed robots) are kept kBodyClearance clear of the block's sides (of
+// `half_extent`) on every leg, the straight run in included, unless the block moves away from
+// one. The `unshovable` ones (bodies too, the coalition
 // cannot move them) must not stand where one of the `pushers` side by side behind the block takes
 // its place when a leg starts. When the block has to go around a body on its entry lane, it may
 // rejoin the lane nearer the site (a metre of run-up at least). With bodies there is no A*
 // fallback (it knows no bodies): no legs, no route.
+inline constexpr double kBlockClearance = 0.6;  // m between a routed block and another
+inline constexpr double kRunInSlack =
+    0.3;  // m to one side of its lane a block still goes straight in
+inline constexpr double kBodyClearance = 0.6;  // m between a routed block and a crashed robot
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
-                            const std::vector<Rect>& others, double radius,
-                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
+                            const std::vector<Rect>& others, const GridMap& pusher_map,
+                            Vec2 half_extent, double pusher_radius,
                             const std::vector<Rect>& bodies = {}, int pushers = 1,
                             const std::vector<Rect>& unshovable = {});
+
+// The block (of `half_extent`) comes within `margin` of `body` somewhere along `route`.
+bool route_passes_near(const std::vector<Vec2>& route, Vec2 half_extent, double margin,
+                       const Rect& body);
+// A crashed robot (of `radius`) moved from `then` to `now` lies in the block's swath along
+// `route` and did not before: the route no longer keeps clear of it.
+bool body_moved_onto_route(const std::vector<Vec2>& route, Vec2 half_extent, Vec2 then, Vec2 now,
+                           double radius);
 
 // Within this of a corner the block counts as having reached it.
 inline constexpr double kCornerReach = 0.1;  // m

@@ -186,6 +186,41 @@ TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   EXPECT_LT(end.blocks[0].pose.x, dead.x - 1.0) << "the block did not get past the body";
 }
 
+TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThingsLieThen) {
+  // A second A waits for the first to be built; until then the first A lies on its lane near the
+  // site, so no route around the crashed robot in its swath is clear of both, and it has only
+  // the straight one. Once the first A is in its slot the waiting A's route is planned anew
+  // around the body: it never runs into the body and the body stays where it died.
+  WorldModel world = open_world();
+  const Vec2 first{4.3, 6.0};
+  const Vec2 second{10.0, 6.0};
+  add_block(world, BlockKind::A, first, Vec2{1.3, 6.0});
+  add_block(world, BlockKind::A, second, Vec2{2.6, 6.0});
+  const Pose2 dead{7.5, 5.55, std::numbers::pi / 2};  // in the second A's swath (5.7-6.3 m)
+  add_robot(world, dead);
+  add_robot(world, Pose2{5.3, 6.0, std::numbers::pi});
+  add_robot(world, Pose2{11.2, 6.0, std::numbers::pi});
+  coord::Mission mission = testing::find_and_push_mission(world);
+  mission.tasks[3].soft_deps = {1};
+  auto backend = make_box2d_backend(world, mission, 5);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, first),
+                                                push_command(3, 1, 0, 1, second)};
+  double closest = 1e9;  // m between the second A's centre and the body
+  bool first_built = false;
+  for (int step = 0; step < 150; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    first_built = first_built || distance(Pose2{1.3, 6.0, 0.0}, now.blocks[0].pose) < 0.25;
+    closest = std::min(closest, distance(dead, now.blocks[1].pose));
+  }
+  const WorldSnapshot end = backend->snapshot();
+  ASSERT_TRUE(first_built);
+  EXPECT_LT(distance(dead, end.robots[0].pose), 0.05) << "the body was pushed along";
+  EXPECT_GT(closest, 0.8) << "the second A ran into the body";
+  EXPECT_LT(end.blocks[1].pose.x, dead.x - 1.0) << "the second A did not get past the body";
+}
+
 TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes) {
   // A robot crashed where a B will rest in its slot: the coalition clears it out of the slot
   // first, while there is room around it (beside slots built later there may be none), not when

@@ -57,8 +57,8 @@ struct RouteCase {
   RouteCase() { world.site.slots.push_back(SlotSpec{slot, 0}); }
   BlockRoute plan(Vec2 from, const std::vector<Rect>& bodies, const std::vector<Rect>& unshovable,
                   int pushers) const {
-    return box2d::plan_block_route(block_map, world.site, from, slot, {}, 1.0, pusher_map, half,
-                                   pusher, bodies, pushers, unshovable);
+    return box2d::plan_block_route(block_map, world.site, from, slot, {}, pusher_map, half, pusher,
+                                   bodies, pushers, unshovable);
   }
 };
 
@@ -109,6 +109,69 @@ TEST(BlockRoute, GoesAroundAnUnshovableBodyWhereAPusherWouldStandAndRejoinsTheLa
   EXPECT_LT(last.x, site_edge + box2d::kEntryRunUp);
   EXPECT_GE(last.x, site_edge + 1.0 - 1e-6);
   EXPECT_LT(last.x, body.center.x - 0.5) << "rejoins the lane behind the body";
+}
+
+// The gap between the sides of a block (of `half`, square to the axes) at `at` and a body.
+double side_gap(Vec2 at, Vec2 half, const Rect& body) {
+  return std::max(std::abs(at.x - body.center.x) - half.x - body.half_extent.x,
+                  std::abs(at.y - body.center.y) - half.y - body.half_extent.y);
+}
+
+TEST(BlockRoute, TakesALongBlockAroundABodyInItsSwathAndRejoinsTheLaneBeyondTheBody) {
+  // A C (0.8 m x 1.6 m, its long side across the lane) far out, and a crashed robot 3.5 m ahead
+  // of it in the lower edge of its swath, closer to the C's centre across the lane (0.8 m) than
+  // the C is long. The C goes aside, past the body, and back onto the lane between body and
+  // site; its sides keep their clearance from the body on every leg.
+  RouteCase c;
+  c.half = Vec2{0.4, 0.8};
+  c.block_map = GridMap(c.world, 0.1, 0.88);
+  const Vec2 from{c.slot.x + 8.3, c.slot.y - 0.07};
+  const Rect body{{c.slot.x + 4.8, c.slot.y - 0.8}, {0.25, 0.25}};
+  ASSERT_LT(side_gap(Vec2{body.center.x, c.slot.y}, c.half, body), 0.0) << "on the lane";
+  const BlockRoute route = c.plan(from, {body}, {}, 3);
+  ASSERT_TRUE(route.valid);
+  ASSERT_GT(route.points.size(), 2u);
+  for (std::size_t i = 0; i + 1 < route.points.size(); ++i) {
+    const Vec2 a = route.points[i];
+    const Vec2 b = route.points[i + 1];
+    const double start = side_gap(a, c.half, body);
+    for (double t = 0.0; t <= 1.0; t += 0.01) {
+      const double g = side_gap(Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}, c.half, body);
+      EXPECT_TRUE(g >= box2d::kBodyClearance - 1e-6 || g >= start - 1e-6)
+          << "leg " << i << " at " << t << ": " << g << " m from the body";
+    }
+  }
+  const Vec2 last = route.points[route.points.size() - 2];
+  EXPECT_NEAR(last.y, c.slot.y, 1e-6);
+  EXPECT_LT(last.x, body.center.x - body.half_extent.x - c.half.x) << "rejoins beyond the body";
+}
+
+TEST(BlockRoute, BlockALittleOffItsLaneInsideTheRunInGoesStraightInNotBackOutToLineUp) {
+  // A B nudged 0.2 m off its lane on the way in (by a re-grip, a body, a partner's wobble) and
+  // replanned 2 m from its slot: the push steers it back on the way in. Lining up anew would
+  // take it back out of the site to where the lane starts, 3 m away.
+  const RouteCase c;
+  const BlockRoute route = c.plan(Vec2{c.slot.x + 2.0, c.slot.y + 0.2}, {}, {}, 2);
+  ASSERT_TRUE(route.valid);
+  EXPECT_EQ(route.points.size(), 2u);
+  // Out beyond the run-in the lane is still lined up with first.
+  EXPECT_GT(c.plan(Vec2{c.slot.x + 5.0, c.slot.y + 0.2}, {}, {}, 2).points.size(), 2u);
+}
+
+TEST(BlockRoute, ABodyMovedOntoTheRouteIsTold) {
+  // The routes are planned anew when a crashed robot is moved (shoved by another coalition)
+  // into the swath of a route it was clear of, and not for every body moved about nearby.
+  const Vec2 half{0.4, 0.8};  // a C
+  const std::vector<Vec2> route{{11.0, 5.0}, {5.8, 5.0}, {2.9, 5.0}};
+  const Vec2 r{0.25, 0.25};
+  const Rect beside{{7.7, 3.9}, r};  // 0.05 m below the C's lower side
+  const Rect onto{{7.7, 4.2}, r};
+  EXPECT_FALSE(box2d::route_passes_near(route, half, 0.0, beside));
+  EXPECT_TRUE(box2d::route_passes_near(route, half, 0.0, onto));
+  EXPECT_TRUE(box2d::route_passes_near(route, half, 0.1, beside));
+  EXPECT_TRUE(box2d::body_moved_onto_route(route, half, beside.center, onto.center, r.x));
+  EXPECT_FALSE(box2d::body_moved_onto_route(route, half, onto.center, beside.center, r.x));
+  EXPECT_FALSE(box2d::body_moved_onto_route(route, half, Vec2{7.7, 2.0}, beside.center, r.x));
 }
 
 TEST(BlockRoute, NoRouteAroundBodiesWhenNoLegsClearThemRatherThanAGridPathThatIgnoresThem) {
