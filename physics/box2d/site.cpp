@@ -140,8 +140,12 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     const double back = depth + pusher_radius + 0.05;
     const Vec2 pose{a.x - u.x * back, a.y - u.y * back};
     if (!pusher_map.free_at(pose)) return false;
-    // Each pusher's lane across the face (as the formation stands, 6 cm between robots).
+    // Each pusher's lane across the face (as the formation stands, 6 cm between robots), and
+    // every lane must meet the face: three robots side by side do not fit on a C's short face,
+    // and the middle one alone cannot move it.
     const double lane = 2.0 * pusher_radius + 0.06;
+    const double face_half = std::abs(u.x) * half_extent.y + std::abs(u.y) * half_extent.x;
+    if ((pushers - 1) / 2.0 * lane > face_half) return false;
     for (int i = 0; i < pushers; ++i) {
       const double offset = (i - (pushers - 1) / 2.0) * lane;
       const Vec2 at{pose.x - u.y * offset, pose.y + u.x * offset};

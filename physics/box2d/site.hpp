@@ -35,7 +35,8 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 // The route of a block (of `half_extent`) from `from` into `slot`: axis-aligned legs clear of
 // walls, obstacles and the `others` blocks (its sides kBlockClearance from theirs), ending
 // straight along the slot's entry lane; an A* path to the lane when no such legs are clear.
-// `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block.
+// `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block, and
+// a leg is only pushed on a face all the `pushers` fit on side by side.
 // `bodies` (crashed robots) are kept kBodyClearance clear of the block's sides (of
 // `half_extent`) on every leg, the straight run in included, unless the block moves away from
 // one. The `unshovable` ones (bodies too, the coalition

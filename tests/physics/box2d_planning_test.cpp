@@ -111,39 +111,29 @@ TEST(BlockRoute, GoesAroundAnUnshovableBodyWhereAPusherWouldStandAndRejoinsTheLa
   EXPECT_LT(last.x, body.center.x - 0.5) << "rejoins the lane behind the body";
 }
 
-// The gap between the sides of a block (of `half`, square to the axes) at `at` and a body.
-double side_gap(Vec2 at, Vec2 half, const Rect& body) {
-  return std::max(std::abs(at.x - body.center.x) - half.x - body.half_extent.x,
-                  std::abs(at.y - body.center.y) - half.y - body.half_extent.y);
-}
-
-TEST(BlockRoute, TakesALongBlockAroundABodyInItsSwathAndRejoinsTheLaneBeyondTheBody) {
-  // A C (0.8 m x 1.6 m, its long side across the lane) far out, and a crashed robot 3.5 m ahead
-  // of it in the lower edge of its swath, closer to the C's centre across the lane (0.8 m) than
-  // the C is long. The C goes aside, past the body, and back onto the lane between body and
-  // site; its sides keep their clearance from the body on every leg.
+TEST(BlockRoute, NoLegForALongBlockOnAFaceItsCoalitionDoesNotFitOn) {
+  // A C (0.8 m x 1.6 m, its long side across the lane) and its three pushers: side by side they
+  // are 1.68 m wide, so they push it only on a long face, along the lane. A crashed robot in the
+  // lower edge of its swath 3.5 m ahead can only be gone around with a leg across the lane, on
+  // the 0.8 m short face, where the middle robot alone would push it (and cannot move it): no
+  // such route. Beside the swath (its side kBodyClearance clear) the C goes straight in.
   RouteCase c;
   c.half = Vec2{0.4, 0.8};
   c.block_map = GridMap(c.world, 0.1, 0.88);
   const Vec2 from{c.slot.x + 8.3, c.slot.y - 0.07};
-  const Rect body{{c.slot.x + 4.8, c.slot.y - 0.8}, {0.25, 0.25}};
-  ASSERT_LT(side_gap(Vec2{body.center.x, c.slot.y}, c.half, body), 0.0) << "on the lane";
-  const BlockRoute route = c.plan(from, {body}, {}, 3);
-  ASSERT_TRUE(route.valid);
-  ASSERT_GT(route.points.size(), 2u);
-  for (std::size_t i = 0; i + 1 < route.points.size(); ++i) {
-    const Vec2 a = route.points[i];
-    const Vec2 b = route.points[i + 1];
-    const double start = side_gap(a, c.half, body);
-    for (double t = 0.0; t <= 1.0; t += 0.01) {
-      const double g = side_gap(Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}, c.half, body);
-      EXPECT_TRUE(g >= box2d::kBodyClearance - 1e-6 || g >= start - 1e-6)
-          << "leg " << i << " at " << t << ": " << g << " m from the body";
-    }
+  const Rect in_swath{{c.slot.x + 4.8, c.slot.y - 0.8}, {0.25, 0.25}};
+  EXPECT_FALSE(c.plan(from, {in_swath}, {}, 3).valid);
+  const Rect beside{{c.slot.x + 4.8, c.slot.y - 0.8 - 0.25 - 0.6 - 0.1}, {0.25, 0.25}};
+  const BlockRoute straight = c.plan(from, {beside}, {}, 3);
+  ASSERT_TRUE(straight.valid);
+  for (std::size_t i = 0; i + 1 < straight.points.size(); ++i) {
+    EXPECT_NEAR(straight.points[i].y, straight.points[i + 1].y, 0.1) << "leg " << i;
   }
-  const Vec2 last = route.points[route.points.size() - 2];
-  EXPECT_NEAR(last.y, c.slot.y, 1e-6);
-  EXPECT_LT(last.x, body.center.x - body.half_extent.x - c.half.x) << "rejoins beyond the body";
+  // One robot fits on the short face: for it the way around is open.
+  const BlockRoute around = c.plan(from, {in_swath}, {}, 1);
+  ASSERT_TRUE(around.valid);
+  const Vec2 last = around.points[around.points.size() - 2];
+  EXPECT_LT(last.x, in_swath.center.x - 0.25 - c.half.x) << "rejoins beyond the body";
 }
 
 TEST(BlockRoute, BlockALittleOffItsLaneInsideTheRunInGoesStraightInNotBackOutToLineUp) {
