@@ -45,22 +45,29 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
 }
 
 namespace {
+// The block (of `half_extent`, square to the axes) pushed straight from `a` to `b` comes within
+// `margin` of `r` (sampled every 10 cm).
+bool leg_passes_near(Vec2 a, Vec2 b, Vec2 half_extent, double margin, const Rect& r) {
+  const int samples =
+      std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.1)));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    if (std::abs(p.x - r.center.x) < r.half_extent.x + half_extent.x + margin &&
+        std::abs(p.y - r.center.y) < r.half_extent.y + half_extent.y + margin) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // A straight leg is clear of walls and obstacles (the block map) and keeps the block's sides (of
 // `half_extent`) kBlockClearance clear of the other blocks'.
 bool leg_clear(const GridMap& map, const std::vector<Rect>& others, Vec2 half_extent, Vec2 a,
                Vec2 b) {
   if (!map.line_free(a, b)) return false;
-  const double length = std::hypot(b.x - a.x, b.y - a.y);
-  const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
   for (const Rect& r : others) {
-    for (int i = 0; i <= samples; ++i) {
-      const double t = static_cast<double>(i) / samples;
-      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-      if (std::abs(p.x - r.center.x) < r.half_extent.x + half_extent.x + kBlockClearance &&
-          std::abs(p.y - r.center.y) < r.half_extent.y + half_extent.y + kBlockClearance) {
-        return false;
-      }
-    }
+    if (leg_passes_near(a, b, half_extent, kBlockClearance, r)) return false;
   }
   return true;
 }
@@ -92,18 +99,7 @@ bool leg_clear_of_bodies(const std::vector<Rect>& bodies, Vec2 half_extent, doub
 bool route_passes_near(const std::vector<Vec2>& route, Vec2 half_extent, double margin,
                        const Rect& body) {
   for (std::size_t i = 0; i + 1 < route.size(); ++i) {
-    const Vec2 a = route[i];
-    const Vec2 b = route[i + 1];
-    const int samples =
-        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.1)));
-    for (int k = 0; k <= samples; ++k) {
-      const double t = static_cast<double>(k) / samples;
-      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-      if (std::abs(p.x - body.center.x) < body.half_extent.x + half_extent.x + margin &&
-          std::abs(p.y - body.center.y) < body.half_extent.y + half_extent.y + margin) {
-        return true;
-      }
-    }
+    if (leg_passes_near(route[i], route[i + 1], half_extent, margin, body)) return true;
   }
   return false;
 }
