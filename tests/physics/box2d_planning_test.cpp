@@ -136,6 +136,20 @@ TEST(BlockRoute, NoLegForALongBlockOnAFaceItsCoalitionDoesNotFitOn) {
   EXPECT_LT(last.x, in_swath.center.x - 0.25 - c.half.x) << "rejoins beyond the body";
 }
 
+TEST(BlockRoute, ALongBlockKeepsItsClearanceFromABodyBetweenSidesNotFromItsCentre) {
+  // A C pushed along its lane towards a crashed robot lying 1.4 m beyond its slot and 1.2 m to
+  // the side: in the slot its short side is 0.75 m from the body (its long side's line passes
+  // 0.15 m of it), so it keeps kBodyClearance between sides and goes straight in. A clearance
+  // from its centre with its larger half-size (1.4 m) would have found no route for it.
+  RouteCase c;
+  c.half = Vec2{0.4, 0.8};
+  c.block_map = GridMap(c.world, 0.1, 0.88);
+  const Rect body{{c.slot.x - 1.4, c.slot.y + 1.2}, {0.25, 0.25}};
+  const BlockRoute route = c.plan(Vec2{c.slot.x + 8.3, c.slot.y}, {body}, {}, 3);
+  ASSERT_TRUE(route.valid);
+  EXPECT_EQ(route.points.size(), 2u);
+}
+
 TEST(BlockRoute, BlockALittleOffItsLaneInsideTheRunInGoesStraightInNotBackOutToLineUp) {
   // A B nudged 0.2 m off its lane on the way in (by a re-grip, a body, a partner's wobble) and
   // replanned 2 m from its slot: the push steers it back on the way in. Lining up anew would
