@@ -37,17 +37,16 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 // straight along the slot's entry lane; an A* path to the lane when no such legs are clear.
 // `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block, and
 // a leg is only pushed on a face all the `pushers` fit on side by side.
-// `bodies` (crashed robots) are kept kBodyClearance clear of the block's sides (of
-// `half_extent`) on every leg, the straight run in included, unless the block moves away from
-// one. The `unshovable` ones (bodies too, the coalition
-// cannot move them) must not stand where one of the `pushers` side by side behind the block takes
-// its place when a leg starts. When the block has to go around a body on its entry lane, it may
-// rejoin the lane nearer the site (a metre of run-up at least). With bodies there is no A*
-// fallback (it knows no bodies): no legs, no route.
-inline constexpr double kBlockClearance = 0.6;  // m between a routed block and another
-inline constexpr double kRunInSlack =
-    0.3;  // m to one side of its lane a block still goes straight in
-inline constexpr double kBodyClearance = 0.6;  // m between a routed block and a crashed robot
+// `bodies` (crashed robots) are kept kBodyClearance clear of the block's sides on every leg, the
+// straight run in included, unless the block moves away from one. The `unshovable` ones (bodies
+// too, the coalition cannot move them) must not stand where one of the `pushers` side by side
+// behind the block takes its place when a leg starts. When the block has to go around a body on
+// its entry lane, it may rejoin the lane nearer the site (a metre of run-up at least). A block
+// within its run in and up to kRunInSlack to one side of the lane goes straight in. With bodies
+// there is no A* fallback (it knows no bodies): no legs, no route.
+inline constexpr double kBlockClearance = 0.6;  // m between a routed block's sides and another's
+inline constexpr double kBodyClearance = 0.6;   // m between a routed block's sides and a body's
+inline constexpr double kRunInSlack = 0.3;      // m off its lane a block still goes straight in
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
                             const std::vector<Rect>& others, const GridMap& pusher_map,
                             Vec2 half_extent, double pusher_radius,
