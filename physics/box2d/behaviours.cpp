@@ -22,6 +22,8 @@ constexpr double kStallTime = 4.0;         // s of pushing that must move the bl
 constexpr double kPartnerWait = 6.0;       // s synchronised at the push pose before pushing alone
 constexpr int kStallsBeforeStuck = 3;
 constexpr double kReadyGap = 0.3;      // m between bumper and block while waiting for sync
+constexpr double kCloseUpGap = 0.05;   // m, the same while a partner passes behind
+constexpr double kPartnerPass = 1.2;   // m, a partner this close on its way in passes behind
 constexpr double kKnownMatch = 1.2;    // m, a seen block this close to a known object is that one
 constexpr double kBlockMemory = 30.0;  // s a block seen stays on the robot's map
 constexpr double kIdleSonarPeriod = 0.5;  // s, full ring while idle
@@ -122,9 +124,10 @@ void avoid(BehaviourContext& ctx, RobotRuntime& robot, DriveCommand& command) {
       std::clamp(command.turn + push_turn, -max_turn_rate(*robot.kind), max_turn_rate(*robot.kind));
 }
 
-// The robot's map for a new plan: known map, the target block, blocks the camera saw lately.
+// The robot's map for a new plan: known map, the target block, blocks the camera saw lately, the
+// blocks in the site, crashed robots, and the robots in `standing` (a bit per id).
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots) {
+                       bool with_robots, std::uint64_t standing) {
   GridMap map = ctx.robot_maps[robot.kind_index];
   const double margin = robot.kind->radius + 0.08;
   for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
@@ -142,8 +145,15 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     if (in_site || dist(known.position, target) < kKnownMatch) continue;
     map.block_rect(Rect{known.position, spec.half_extent}, margin);
   }
-  if (target_block >= 0) {
-    const b2AABB box = ctx.physics.blocks[target_block]->GetFixtureList()->GetAABB(0);
+  // The target, and the blocks in the site (built or going in: driving into one would knock it
+  // out of its slot).
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    const int block = static_cast<int>(b);
+    const Vec2 at = block_position(ctx, block);
+    const bool in_site = std::abs(at.x - site.center.x) <= site.half_extent.x &&
+                         std::abs(at.y - site.center.y) <= site.half_extent.y;
+    if (block != target_block && !in_site) continue;
+    const b2AABB box = ctx.physics.blocks[b]->GetFixtureList()->GetAABB(0);
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
     map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
@@ -151,6 +161,13 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
   // Crashed robots stand still where they died: the sonar has them, they are obstacles.
   for (const RobotRuntime& other : ctx.robots) {
     if (!other.alive) map.block_disc(position(other), other.kind->radius + margin);
+  }
+  // Robots standing at their poses (partners waiting at the block): planned around, passing
+  // close, since they will not give way.
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.id != robot.id && (standing >> other.id & 1u) != 0) {
+      map.block_disc(position(other), other.kind->radius + robot.kind->radius + 0.02);
+    }
   }
   if (with_robots) {
     // After a jam: robots the sonar has been running into count as obstacles for this plan.
@@ -182,10 +199,11 @@ void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
   }
 }
 
-// Follows a planned path to `goal`; replans when the goal moves or after a jam.
-// Returns true once within `tolerance` of the goal.
+// Follows a planned path to `goal`; replans when the goal moves, after a jam, or when the set of
+// `standing` robots (a bit per id) to plan around changes. Returns true once within `tolerance`
+// of the goal.
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
-              int target_block, DriveCommand& out) {
+              int target_block, DriveCommand& out, std::uint64_t standing = 0) {
   Navigation& nav = robot.nav;
   const Vec2 p = position(robot);
   const double to_goal = dist(p, goal);
@@ -198,12 +216,15 @@ bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tole
     return false;
   }
   const bool replan_after_jam = nav.active && nav.path.empty();
-  if (!nav.active || dist(nav.goal, goal) > 0.4 || replan_after_jam) {
-    auto path = navigation_map(ctx, robot, target_block, nav.jams > 0).plan(p, goal);
+  if (!nav.active || dist(nav.goal, goal) > 0.4 || replan_after_jam || standing != nav.standing) {
+    auto path = navigation_map(ctx, robot, target_block, nav.jams > 0, standing).plan(p, goal);
     // Hemmed in by robots (a coalition waiting around it): the way out through them, since they
     // give way, beats a straight line through a block.
-    if (!path && nav.jams > 0) path = navigation_map(ctx, robot, target_block, false).plan(p, goal);
+    if (!path && (nav.jams > 0 || standing != 0)) {
+      path = navigation_map(ctx, robot, target_block, false, 0).plan(p, goal);
+    }
     nav.active = true;
+    nav.standing = standing;
     nav.goal = goal;
     nav.path = path ? *path : std::vector<Vec2>{p, goal};
     nav.next = 1;
@@ -844,7 +865,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     plan.shove_progress_at = q;
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
     // rank order, a leader on the far side of the block would have to squeeze past its partners.
-    const GridMap around = navigation_map(ctx, robot, plan.block, false);
+    const GridMap around = navigation_map(ctx, robot, plan.block, false, 0);
     const std::vector<float> field =
         around.distance_field(along_line(q, plan.shove_direction, -lead));
     std::vector<std::pair<double, const RobotRuntime*>> by_way;
@@ -1033,8 +1054,18 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   switch (robot.phase) {
     case PushPhase::approach: {
       set_state(BodyTaskState::travelling);
+      // Partners already at the block stand on the far side's waiting line: the way to this
+      // robot's own pose goes around them, not through the gap between one and the block.
+      std::uint64_t partners_standing = 0;
+      for (const RobotRuntime& other : ctx.robots) {
+        if (other.id != robot.id && other.alive && other.task == task.id &&
+            other.phase != PushPhase::approach && other.phase != PushPhase::back_off &&
+            other.phase != PushPhase::done) {
+          partners_standing |= std::uint64_t{1} << other.id;
+        }
+      }
       DriveCommand out;
-      if (navigate(ctx, robot, g.ready, 0.25, plan.block, out)) {
+      if (navigate(ctx, robot, g.ready, 0.25, plan.block, out, partners_standing)) {
         robot.phase = PushPhase::align;
         reset_navigation(robot);
       }
@@ -1060,8 +1091,17 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       set_state(waiting_for_sync ? BodyTaskState::ready : BodyTaskState::pushing);
       // A robot of another task close by (caught between the block and the waiting line, or on
       // its way past): step away from it so it can get out or through instead of being boxed
-      // in, but no nearer the block than the contact pose.
+      // in, but no nearer the block than the contact pose. A partner still on its way to its
+      // lane close by: wait up against the block, so that the waiting line behind (which may lie
+      // along a wall) is free for it to pass.
       Vec2 station = g.ready;
+      for (const RobotRuntime& other : ctx.robots) {
+        if (other.id != robot.id && other.alive && other.task == task.id &&
+            other.phase == PushPhase::approach && dist(position(other), p) < kPartnerPass) {
+          station = Vec2{g.contact.x - g.direction.x * kCloseUpGap,
+                         g.contact.y - g.direction.y * kCloseUpGap};
+        }
+      }
       for (const RobotRuntime& other : ctx.robots) {
         if (other.id == robot.id || other.task == task.id || !other.alive) continue;
         const Vec2 o = position(other);

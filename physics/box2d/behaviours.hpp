@@ -27,6 +27,7 @@ struct Navigation {
   double backoff_until = -1.0;  // s, reversing out of a jam until then
   double backoff_turn = 0.0;    // rad/s while reversing
   int jams = 0;
+  std::uint64_t standing = 0;  // robots the path was planned around (a bit per id)
 };
 
 // paused: pressing on the block, the coalition's synchronisation lost for now; stopped at the

@@ -1,0 +1,103 @@
+// The way to the block: pushers coming to their lanes past partners already waiting there, and
+// robots driving past blocks built into the site.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "box2d_test_world.hpp"
+
+namespace cobuild::physics {
+namespace {
+
+using testing::add_block;
+using testing::add_robot;
+using testing::distance;
+using testing::open_world;
+using testing::push_command;
+
+// Robots 0..n-1 of `world` a synchronised coalition (rank = id) on push task 1 (block 0). The
+// first step at whose end the block has moved `moved` m, or -1 within `steps` steps.
+int first_step_block_moved(const WorldModel& world, double moved, int steps) {
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 3);
+  const Vec2 start = world.objects[0].region.center;
+  const int pushers = static_cast<int>(world.robots.size());
+  std::vector<coord::Command> commands;
+  for (int rank = 0; rank < pushers; ++rank) {
+    commands.push_back(push_command(1, pushers, rank, 0, start));
+  }
+  for (int step = 1; step <= steps; ++step) {
+    backend->act(commands, nullptr);
+    if (distance(start, backend->snapshot().blocks[0].pose) >= moved) return step;
+  }
+  return -1;
+}
+
+TEST(Box2dApproach, PusherComingToItsLaneGoesAroundThePartnerWaitingOnTheNextLane) {
+  // A B's leader waits at its pose on the upper lane behind the block; its partner comes from
+  // the upper left to the lower lane. The way along the face passes between the leader and the
+  // block, where there is no room: the partner plans around the leader, and the leader closes up
+  // to the block to let it pass behind. (Planned through the gap, it jammed there and went round
+  // the block's far end: the push began in step 15, not 9.)
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // leader, rank 0
+  add_robot(world, Pose2{block.x + 0.2, block.y + 1.4, 0.0});            // rank 1
+  const int moved = first_step_block_moved(world, 0.3, 40);
+  ASSERT_GT(moved, 0) << "the push never began";
+  EXPECT_LE(moved, 11);
+}
+
+TEST(Box2dApproach, MiddlePusherOfALongBlockGetsInBetweenPartnersWaitingAgainstAWall) {
+  // A C (three pushers side by side) lies with its waiting line 0.56 m from the arena's east
+  // wall, its two side pushers already there. The middle one, coming from below, can pass
+  // neither between the lower partner and the block nor between that partner and the wall: the
+  // partners wait up against the block while it comes in behind them. (Without that it pushed
+  // into the lower partner, jammed and backed off until it squeezed through: the push began in
+  // step 23, not 12. In the construction scene it lost 55 s that way, in 0.4/2/15.)
+  WorldModel world = open_world(13.0);
+  const Vec2 block{11.15, 6.0};
+  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  add_robot(world, Pose2{block.x, block.y - 1.6, 0.0});                  // rank 0, the middle
+  add_robot(world, Pose2{waiting_x, block.y + 0.56, std::numbers::pi});  // rank 1
+  add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 2
+  const int moved = first_step_block_moved(world, 0.3, 60);
+  ASSERT_GT(moved, 0) << "the push never began";
+  EXPECT_LE(moved, 16);
+}
+
+TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {
+  // An A rests in its slot between a robot and the block it is to push. The robot has not seen
+  // the built A when it plans its way, but the team built it there: the way goes around it and
+  // the A stays in its slot. (Planned through it, the robot's sonar avoidance turned it too late:
+  // it shoved the A 0.32 m, out of its slot for 12 of the 15 steps.)
+  WorldModel world = open_world();
+  const Vec2 slot{2.5, 6.0};
+  const Vec2 other{4.1, 6.0};
+  add_block(world, BlockKind::A, slot, slot);             // A0, built
+  add_block(world, BlockKind::A, other, Vec2{8.0, 6.0});  // A1, pushed away from the site
+  add_robot(world, Pose2{1.3, 6.4, -1.0});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 6);
+  const std::vector<coord::Command> commands = {push_command(3, 1, 0, 1, other)};
+  for (int step = 1; step <= 15; ++step) {
+    backend->act(commands, nullptr);
+    EXPECT_LT(distance(slot, backend->snapshot().blocks[0].pose), 0.03)
+        << "the built A was knocked, step " << step;
+    EXPECT_TRUE(backend->tasks_done()[1]) << "the built A is no longer placed, step " << step;
+  }
+  EXPECT_GT(distance(other, backend->snapshot().blocks[1].pose), 2.0) << "A1 was not pushed";
+}
+
+}  // namespace
+}  // namespace cobuild::physics
