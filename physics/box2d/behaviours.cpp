@@ -50,6 +50,7 @@ constexpr double kShoveAhead =
 constexpr double kShoveGap = 0.1;  // m between robots lining up in the shoving column
 constexpr double kShoveMargin = 1.2;     // drive force over the dead robot's resistance to shove it
 constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
+constexpr double kShoveLookAhead = 0.3;  // m ahead of a shoved body kept clear of built blocks
 constexpr double kNoShove = 1e9;
 constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the routes are planned anew
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
@@ -661,9 +662,11 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
   return false;
 }
 
-// A disc of `radius` at `at` overlaps no block (the blocks as they lie now).
-bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius) {
+// A disc of `radius` at `at` overlaps no block as they lie now (of those built into the site only,
+// with `built_only`).
+bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false) {
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    if (built_only && !ctx.block_in_site(static_cast<int>(b))) continue;
     const b2Body& block = *ctx.physics.blocks[b];
     const Vec2 half = block_spec(ctx, static_cast<int>(b)).half_extent;
     const b2Vec2 local = block.GetLocalPoint(to_b2(at));
@@ -797,6 +800,19 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
         static_cast<double>(column.size()) * kRollingResistance * robot.kind->mass * kGravity;
     return whole && behind_the_block() && drive_force >= kSpacerMargin * load;
   };
+  // The body drifts off the line it is shoved along: once it is about to run into a block built
+  // since (or beside) that line, the way is chosen again, not the block knocked out of its slot.
+  const bool shove_was_on = plan.shove_robot == blocker;
+  const Vec2 shove_was = plan.shove_direction;
+  if (shove_was_on) {
+    for (double t = 0.05; t <= kShoveLookAhead + 1e-9; t += 0.05) {
+      if (!clear_of_blocks(ctx, along_line(q, plan.shove_direction, t), 0.9 * dead.kind->radius,
+                           true)) {
+        plan.shove_robot = -1;
+        break;
+      }
+    }
+  }
   if (plan.shove_robot != blocker) {
     const GridMap& map = ctx.robot_maps[robot.kind_index];
     const Rect& site = ctx.model.site.area;
@@ -861,8 +877,11 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       return false;
     }
     plan.shove_robot = blocker;
-    plan.shove_since = ctx.time;
-    plan.shove_progress_at = q;
+    // The same way chosen again keeps its stall clock: a body it cannot move is still given up.
+    if (!shove_was_on || dist(shove_was, plan.shove_direction) > 1e-9) {
+      plan.shove_since = ctx.time;
+      plan.shove_progress_at = q;
+    }
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
     // rank order, a leader on the far side of the block would have to squeeze past its partners.
     const GridMap around = navigation_map(ctx, robot, plan.block, false, 0);

@@ -161,6 +161,33 @@ TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
   EXPECT_LT(distance(above, end.blocks[1].pose), 0.05) << "the A was shoved";
 }
 
+TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock) {
+  // A robot crashed in the upper pusher's lane of a B, 30 degrees off north: shoved up (the short
+  // way off the lanes, clear of the A built above and to the right) it rolls along its heading
+  // and drifts right, towards that A. The coalition chooses its way again before the body runs
+  // into the A, which stays in its slot. (Shoved on up the line first chosen, the body pushed the
+  // A 0.25 m, out of its slot.)
+  WorldModel world = open_world();
+  const Vec2 block{8.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, 1.05};
+  const Vec2 built{9.2, 7.2};
+  add_block(world, BlockKind::A, built, built);
+  add_robot(world, dead);
+  add_robot(world, Pose2{10.5, 5.7, std::numbers::pi});
+  add_robot(world, Pose2{10.5, 6.3, std::numbers::pi});
+  const auto backend = testing::push_past_crashed_robot(world, 2, block, 14, 40);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_LT(distance(built, end.blocks[1].pose), 0.05) << "the A was shoved";
+  EXPECT_TRUE(backend->tasks_done()[3]) << "the A is no longer in its slot";
+  EXPECT_GT(distance(Vec2{2.5, 6.0}, Pose2{block.x, block.y, 0.0}) -
+                distance(Vec2{2.5, 6.0}, end.blocks[0].pose),
+            4.0)
+      << "the B was not pushed on";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.
