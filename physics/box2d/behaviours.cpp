@@ -677,16 +677,37 @@ bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool b
   return true;
 }
 
+// Whether crashed robot `body` at `q` lies on the route of a block waiting for the earlier slots,
+// outside the site (inside it, the clearing of the unbuilt slots takes over). A block that can
+// only be pushed along its lane, as a C, would otherwise meet it mid-push. A shove begun while the
+// block waited goes on once it may set off.
+bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const PushPlan& plan,
+                      int body, Vec2 q, double radius) {
+  if (!(g.wait_for_deps || plan.shove_robot == body) || !plan.route.valid) return false;
+  const Rect& site = ctx.model.site.area;
+  if (std::abs(q.x - site.center.x) < site.half_extent.x + radius &&
+      std::abs(q.y - site.center.y) < site.half_extent.y + radius) {
+    return false;
+  }
+  return route_passes_near(plan.route.points, block_spec(ctx, plan.block).half_extent, kShoveClear,
+                           Rect{q, {radius, radius}});
+}
+
 // The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
 // built (the earlier the better: once the slots beside it are built there may be no room left to
-// shove it out, so any coalition clears it, one at a time), or -1.
+// shove it out, so any coalition clears it, one at a time), or on the route of this block while
+// it waits for the earlier slots; or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const coord::Task& task, const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
     if (other.alive) continue;
     if (on_lanes(robot, g, position(other), other.kind->radius)) return static_cast<int>(i);
-    if (!in_unbuilt_slot(ctx, position(other), other.kind->radius)) continue;
+    if (!in_unbuilt_slot(ctx, position(other), other.kind->radius) &&
+        !on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), position(other),
+                          other.kind->radius)) {
+      continue;
+    }
     // Claimed by another coalition still at work on it. Two that claimed it in the same instant
     // leave it to the lower task id.
     const bool mine = ctx.plans[task.id].shove_robot == static_cast<int>(i);
@@ -835,7 +856,8 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       const auto in_the_way = [&](Vec2 at) {
         return on_lanes(robot, g, at, dead.kind->radius) ||
                in_unbuilt_slot(ctx, at, dead.kind->radius) ||
-               on_unbuilt_entry_lane(ctx, at, dead.kind->radius);
+               on_unbuilt_entry_lane(ctx, at, dead.kind->radius) ||
+               on_waiting_route(ctx, g, plan, blocker, at, dead.kind->radius);
       };
       double travel = 0.0;
       while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel))) {

@@ -188,6 +188,40 @@ TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock)
       << "the B was not pushed on";
 }
 
+TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocksRoute) {
+  // A C waits for an earlier slot (an A's, still empty) with its three pushers behind it, and a
+  // robot crashed 4 m ahead on the C's route. A C is pushed along its lane only (its pushers fit
+  // on its long faces alone), so it would meet the body mid-push: the waiting coalition shoves
+  // the body off the route meanwhile, and the C stays where it waits. (The body used to lie
+  // there until the C ran into it.)
+  WorldModel world = open_world(13.0);
+  const Vec2 block{11.15, 6.0};
+  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
+  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 8.0});  // the earlier slot's block
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{7.0, block.y + 0.4, std::numbers::pi / 2};
+  add_robot(world, dead);
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
+    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
+  }
+  coord::Mission mission = testing::find_and_push_mission(world);
+  mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
+  auto backend = make_box2d_backend(world, mission, 8);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < 3; ++rank)
+    commands.push_back(push_command(1, 3, rank, 0, block));
+  for (int step = 0; step < 40; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+      << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
+      << end.robots[0].pose.y << ")";
+  EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.
@@ -216,8 +250,9 @@ TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
 TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThingsLieThen) {
   // A second A waits for the first to be built; until then the first A lies on its lane near the
   // site, so no route around the crashed robot in its swath is clear of both, and it has only
-  // the straight one. Once the first A is in its slot the waiting A's route is planned anew
-  // around the body: it never runs into the body and the body stays where it died.
+  // the straight one (its pusher starts to shove the body off it meanwhile). Once the first A is
+  // in its slot the waiting A's route is planned anew around the body: it never runs into the
+  // body, and the body stays where it lies from then on.
   WorldModel world = open_world();
   const Vec2 first{4.3, 6.0};
   const Vec2 second{10.0, 6.0};
@@ -235,15 +270,19 @@ TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThi
                                                 push_command(3, 1, 0, 1, second)};
   double closest = 1e9;  // m between the second A's centre and the body
   bool first_built = false;
+  Pose2 body_then;  // where the body lay when the first A came to rest in its slot
   for (int step = 0; step < 150; ++step) {
     backend->act(commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
-    first_built = first_built || distance(Pose2{1.3, 6.0, 0.0}, now.blocks[0].pose) < 0.25;
-    closest = std::min(closest, distance(dead, now.blocks[1].pose));
+    if (!first_built && backend->tasks_done()[1]) {
+      first_built = true;
+      body_then = now.robots[0].pose;
+    }
+    closest = std::min(closest, distance(now.robots[0].pose, now.blocks[1].pose));
   }
   const WorldSnapshot end = backend->snapshot();
   ASSERT_TRUE(first_built);
-  EXPECT_LT(distance(dead, end.robots[0].pose), 0.05) << "the body was pushed along";
+  EXPECT_LT(distance(body_then, end.robots[0].pose), 0.05) << "the body was pushed along";
   EXPECT_GT(closest, 0.8) << "the second A ran into the body";
   EXPECT_LT(end.blocks[1].pose.x, dead.x - 1.0) << "the second A did not get past the body";
 }
