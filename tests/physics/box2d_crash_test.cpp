@@ -222,6 +222,50 @@ TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocks
   EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
 }
 
+TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
+  // As above, but the earlier slot's A is pushed in by a robot of its own and rests there in step
+  // 5, while the C's coalition is shoving the body off the C's route: the shove goes on, and the
+  // C set off behind it passes the body more than 1 m off. (Dropped when the C could set off, the
+  // shove left the body on the route, and the C stopped 0.7 m from it.)
+  WorldModel world = open_world(13.0);
+  const Vec2 block{11.15, 6.0};
+  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
+  const Vec2 earlier{3.2, 8.0};
+  add_block(world, BlockKind::A, earlier, Vec2{2.5, 8.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  add_robot(world, Pose2{7.0, block.y + 0.3, std::numbers::pi / 2});  // crashed
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
+    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
+  }
+  add_robot(world, Pose2{earlier.x + 1.0, earlier.y, std::numbers::pi});  // the A's pusher
+  coord::Mission mission = testing::find_and_push_mission(world);
+  mission.tasks[1].soft_deps = {3};
+  auto backend = make_box2d_backend(world, mission, 8);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < 3; ++rank)
+    commands.push_back(push_command(1, 3, rank, 0, block));
+  commands.push_back(push_command(3, 1, 0, 1, earlier));
+  int earlier_built = -1;
+  double closest = 1e9;  // m between the C's centre and the body
+  for (int step = 1; step <= 40; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    if (earlier_built < 0 && backend->tasks_done()[3]) earlier_built = step;
+    closest = std::min(
+        closest, distance(Vec2{now.blocks[0].pose.x, now.blocks[0].pose.y}, now.robots[0].pose));
+  }
+  const WorldSnapshot end = backend->snapshot();
+  ASSERT_GT(earlier_built, 0);
+  ASSERT_LT(earlier_built, 10) << "the C did not wait only a few steps";
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+      << "the body is still on the C's route";
+  EXPECT_GT(closest, 1.0);
+  EXPECT_LT(end.blocks[0].pose.x, block.x - 3.0) << "the C did not set off";
+}
+
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
   // around the body (a detour leg), not into it, and the body stays where it died.
