@@ -422,8 +422,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
   }
   const Vec2 believed = believed_object_position(ctx, robot, task.object);
   const Vec2 slot = ctx.model.site.slots[object.slot].position;
-  const Vec2 lane =
-      slot_entry_direction(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, slot);
+  const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
   plan = PushPlan{};
   double best = 1e18;
   for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
@@ -648,8 +647,7 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
     if (slot_built(ctx, object.slot)) continue;
     const Vec2 slot = ctx.model.site.slots[object.slot].position;
     const BlockKindSpec& spec = ctx.model.block_kinds[static_cast<int>(object.kind)];
-    const Vec2 axis =
-        slot_entry_direction(ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site, slot);
+    const Vec2 axis = ctx.entry_axes[static_cast<std::size_t>(task.object)];
     const double run = entry_run(ctx.model.site, slot, axis);
     const double across_half =
         std::abs(axis.x) * spec.half_extent.y + std::abs(axis.y) * spec.half_extent.x;
@@ -1020,9 +1018,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     const Vec2 at = block_position(ctx, plan.block);
     const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
     const Vec2 off{slot_at.x - at.x, slot_at.y - at.y};
-    const Vec2 lane =
-        slot_entry_direction(ctx.block_maps[static_cast<int>(ctx.model.objects[task.object].kind)],
-                             ctx.model.site, slot_at);
+    const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
     // Further in (the lane points out of the site); a block that went too deep stays.
     const double along = -(off.x * lane.x + off.y * lane.y);
     const double across = std::abs(off.x * lane.y - off.y * lane.x);

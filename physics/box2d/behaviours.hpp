@@ -130,6 +130,7 @@ struct BehaviourContext {
   PhysicsWorld& physics;
   const std::vector<GridMap>& robot_maps;  // per robot kind
   const std::vector<GridMap>& block_maps;  // per block kind
+  const std::vector<Vec2>& entry_axes;     // per object: its slot's entry direction (unit)
   std::vector<PushPlan>& plans;            // per task
   std::vector<RobotRuntime>& robots;
   std::vector<CameraTarget>& camera_targets;

@@ -71,6 +71,12 @@ class Box2dBackend final : public WorldBackend {
     }
     for (const BlockKindSpec& kind : model_.block_kinds)
       block_maps_.push_back(block_map(model_, kind));
+    // The map is fixed, so is every slot's entry direction.
+    for (const ObjectSpec& object : model_.objects) {
+      entry_axes_.push_back(slot_entry_direction(block_maps_[static_cast<int>(object.kind)],
+                                                 model_.site,
+                                                 model_.site.slots[object.slot].position));
+    }
     for (const RobotPlacement& placement : model_.robots) {
       RobotRuntime robot;
       robot.id = placement.id;
@@ -235,9 +241,9 @@ class Box2dBackend final : public WorldBackend {
 
  private:
   BehaviourContext context() {
-    BehaviourContext ctx{model_,  mission_,        physics_, robot_maps_, block_maps_, plans_,
-                         robots_, camera_targets_, time_,    dt_,         {},          {},
-                         {}};
+    BehaviourContext ctx{model_, mission_, physics_,        robot_maps_, block_maps_, entry_axes_,
+                         plans_, robots_,  camera_targets_, time_,       dt_,         {},
+                         {},     {}};
     ctx.soft_deps_filled = [this](coord::TaskId task) { return soft_deps_filled(task); };
     ctx.block_placed_for = [this](coord::TaskId task, int block) {
       const ObjectSpec& object = model_.objects[mission_.tasks[task].object];
@@ -446,6 +452,7 @@ class Box2dBackend final : public WorldBackend {
   CostFields costs_;
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
+  std::vector<Vec2> entry_axes_;  // per object, see BehaviourContext
   std::vector<PushPlan> plans_;
   std::vector<RobotRuntime> robots_;
   std::vector<CameraTarget> camera_targets_;
