@@ -141,23 +141,36 @@ TEST(Box2dCrash, CrashedRobotIsNotShovedOffOneLaneOntoAnotherBlocksRunIn) {
   EXPECT_LT(distance(slot, end.blocks[0].pose), 1.0) << "the block did not get in";
 }
 
+// A B (block 0) at (8, 6) with its slot 5.5 m to the left, a robot (0) crashed at `dead_heading`
+// on the B's upper pusher lane just behind it, and the B's two pushers (1, 2) 2.5 m behind.
+struct BodyBehindB {
+  WorldModel world = open_world();
+  Vec2 block{8.0, 6.0};
+  Pose2 dead;
+};
+BodyBehindB body_behind_b(double dead_heading) {
+  BodyBehindB t;
+  add_block(t.world, BlockKind::B, t.block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = t.world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = t.world.robot_kinds[0].radius;
+  t.dead = Pose2{t.block.x + spec.half_extent.x + radius + 0.02, t.block.y + 0.28, dead_heading};
+  add_robot(t.world, t.dead);
+  add_robot(t.world, Pose2{10.5, 5.7, std::numbers::pi});
+  add_robot(t.world, Pose2{10.5, 6.3, std::numbers::pi});
+  return t;
+}
+
 TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
   // A robot crashed in the upper pusher's lane of a B, with an A right above it: the short way
   // off the lanes would drive the body into the A and shove that out of place too. The coalition
   // takes another way (here none: it goes around), and the A stays where it is.
-  WorldModel world = open_world();
-  const Vec2 block{8.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  const double radius = world.robot_kinds[0].radius;
-  const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, std::numbers::pi};
-  const double a_half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.y;
-  const Vec2 above{dead.x, dead.y + radius + a_half + 0.01};
-  add_block(world, BlockKind::A, above, Vec2{2.5, 7.2});
-  add_robot(world, dead);
-  add_robot(world, Pose2{10.5, 5.7, std::numbers::pi});
-  add_robot(world, Pose2{10.5, 6.3, std::numbers::pi});
-  const WorldSnapshot end = testing::push_past_crashed_robot(world, 2, block, 14, 40)->snapshot();
+  BodyBehindB t = body_behind_b(std::numbers::pi);
+  const double radius = t.world.robot_kinds[0].radius;
+  const double a_half = t.world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.y;
+  const Vec2 above{t.dead.x, t.dead.y + radius + a_half + 0.01};
+  add_block(t.world, BlockKind::A, above, Vec2{2.5, 7.2});
+  const WorldSnapshot end =
+      testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40)->snapshot();
   EXPECT_LT(distance(above, end.blocks[1].pose), 0.05) << "the A was shoved";
 }
 
@@ -167,22 +180,14 @@ TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock)
   // and drifts right, towards that A. The coalition chooses its way again before the body runs
   // into the A, which stays in its slot. (Shoved on up the line first chosen, the body pushed the
   // A 0.25 m, out of its slot.)
-  WorldModel world = open_world();
-  const Vec2 block{8.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  const double radius = world.robot_kinds[0].radius;
-  const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, 1.05};
+  BodyBehindB t = body_behind_b(1.05);
   const Vec2 built{9.2, 7.2};
-  add_block(world, BlockKind::A, built, built);
-  add_robot(world, dead);
-  add_robot(world, Pose2{10.5, 5.7, std::numbers::pi});
-  add_robot(world, Pose2{10.5, 6.3, std::numbers::pi});
-  const auto backend = testing::push_past_crashed_robot(world, 2, block, 14, 40);
+  add_block(t.world, BlockKind::A, built, built);
+  const auto backend = testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40);
   const WorldSnapshot end = backend->snapshot();
   EXPECT_LT(distance(built, end.blocks[1].pose), 0.05) << "the A was shoved";
   EXPECT_TRUE(backend->tasks_done()[3]) << "the A is no longer in its slot";
-  EXPECT_GT(distance(Vec2{2.5, 6.0}, Pose2{block.x, block.y, 0.0}) -
+  EXPECT_GT(distance(Vec2{2.5, 6.0}, Pose2{t.block.x, t.block.y, 0.0}) -
                 distance(Vec2{2.5, 6.0}, end.blocks[0].pose),
             4.0)
       << "the B was not pushed on";
