@@ -45,6 +45,8 @@ Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
 }
 
 namespace {
+constexpr double kSlotGapSlack = 0.05;  // m nearer a slot's neighbour than the slot is
+
 // The block (of `half_extent`, square to the axes) pushed straight from `a` to `b` comes within
 // `margin` of `r` (sampled every 10 cm).
 bool leg_passes_near(Vec2 a, Vec2 b, Vec2 half_extent, double margin, const Rect& r) {
@@ -61,13 +63,25 @@ bool leg_passes_near(Vec2 a, Vec2 b, Vec2 half_extent, double margin, const Rect
   return false;
 }
 
+// The gap between the sides of a block of `half_extent` at `p` and those of `r`, on the axis where
+// it is widest (negative: they overlap).
+double side_gap(Vec2 p, Vec2 half_extent, const Rect& r) {
+  return std::max(std::abs(p.x - r.center.x) - r.half_extent.x - half_extent.x,
+                  std::abs(p.y - r.center.y) - r.half_extent.y - half_extent.y);
+}
+
 // A straight leg is clear of walls and obstacles (the block map) and keeps the block's sides (of
-// `half_extent`) kBlockClearance clear of the other blocks'.
+// `half_extent`) kBlockClearance clear of the other blocks'; or, with `slot`, only as much as a
+// block resting in `slot` leaves, less kSlotGapSlack (see plan_block_route).
 bool leg_clear(const GridMap& map, const std::vector<Rect>& others, Vec2 half_extent, Vec2 a,
-               Vec2 b) {
+               Vec2 b, const Vec2* slot = nullptr) {
   if (!map.line_free(a, b)) return false;
   for (const Rect& r : others) {
-    if (leg_passes_near(a, b, half_extent, kBlockClearance, r)) return false;
+    const double margin =
+        slot == nullptr
+            ? kBlockClearance
+            : std::clamp(side_gap(*slot, half_extent, r) - kSlotGapSlack, 0.0, kBlockClearance);
+    if (leg_passes_near(a, b, half_extent, margin, r)) return false;
   }
   return true;
 }
@@ -79,11 +93,7 @@ bool leg_clear_of_bodies(const std::vector<Rect>& bodies, Vec2 half_extent, doub
   const double length = std::hypot(b.x - a.x, b.y - a.y);
   const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
   for (const Rect& r : bodies) {
-    // The gap between the block's sides and the body's, on the axis where it is widest.
-    const auto gap = [&](Vec2 p) {
-      return std::max(std::abs(p.x - r.center.x) - r.half_extent.x - half_extent.x,
-                      std::abs(p.y - r.center.y) - r.half_extent.y - half_extent.y);
-    };
+    const auto gap = [&](Vec2 p) { return side_gap(p, half_extent, r); };
     const double start = gap(a);
     for (int i = 1; i <= samples; ++i) {
       const double t = static_cast<double>(i) / samples;
@@ -149,8 +159,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     }
     return true;
   };
-  const auto clear = [&](Vec2 a, Vec2 b) {
-    return leg_clear(map, others, half_extent, a, b) &&
+  const auto clear = [&](Vec2 a, Vec2 b, const Vec2* into = nullptr) {
+    return leg_clear(map, others, half_extent, a, b, into) &&
            leg_clear_of_bodies(bodies, half_extent, kBodyClearance, a, b) && pusher_fits(a, b);
   };
   BlockRoute route;
@@ -162,9 +172,11 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   const double along = (from.x - slot.x) * axis.x + (from.y - slot.y) * axis.y;
   route.valid = true;
   // Already on the lane, or within its run in and a little to one side (the push steers it
-  // back): straight in, not back out of the site to line up anew.
+  // back): straight in, not back out of the site to line up anew. The slots' neighbours stand
+  // exactly kBlockClearance apart, so against the other blocks this run keeps only what the slot
+  // leaves less kSlotGapSlack: a block a few millimetres off its lane still goes straight in.
   const double slack = along <= out ? kRunInSlack : 0.1;
-  if (std::abs(across) < slack && along >= 0.0 && clear(from, slot)) {
+  if (std::abs(across) < slack && along >= 0.0 && clear(from, slot, &slot)) {
     route.points = {from, slot};
     return route;
   }

@@ -42,7 +42,8 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 // too, the coalition cannot move them) must not stand where one of the `pushers` side by side
 // behind the block takes its place when a leg starts. When the block has to go around a body on
 // its entry lane, it may rejoin the lane nearer the site (a metre of run-up at least). A block
-// within its run in and up to kRunInSlack to one side of the lane goes straight in. With bodies
+// within its run in and up to kRunInSlack to one side of the lane goes straight in; a straight
+// run in keeps from the other blocks only what the slot itself leaves, less 5 cm. With bodies
 // there is no A* fallback (it knows no bodies): no legs, no route.
 inline constexpr double kBlockClearance = 0.6;  // m between a routed block's sides and another's
 inline constexpr double kBodyClearance = 0.6;   // m between a routed block's sides and a body's

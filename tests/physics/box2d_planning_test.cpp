@@ -162,6 +162,25 @@ TEST(BlockRoute, BlockALittleOffItsLaneInsideTheRunInGoesStraightInNotBackOutToL
   EXPECT_GT(c.plan(Vec2{c.slot.x + 5.0, c.slot.y + 0.2}, {}, {}, 2).points.size(), 2u);
 }
 
+TEST(BlockRoute, BlockAFewMillimetresOffItsLaneGoesStraightInBesideABuiltNeighbour) {
+  // A built B in the slot beside, 0.6 m between the two slots' sides: exactly the clearance kept
+  // from other blocks. A B 4 mm off its lane towards that neighbour used to fail the straight run
+  // in by those 4 mm and take a detour (a grid path, or legs with re-grips around a body): the
+  // run in keeps only what the slot itself leaves, less 5 cm.
+  const RouteCase c;
+  const Rect neighbour{{c.slot.x, c.slot.y - 1.4}, c.half};
+  const auto plan = [&](Vec2 from) {
+    return box2d::plan_block_route(c.block_map, c.world.site, from, c.slot, {neighbour},
+                                   c.pusher_map, c.half, c.pusher, {}, 2, {});
+  };
+  const BlockRoute route = plan(Vec2{c.slot.x + 4.0, c.slot.y - 0.004});
+  ASSERT_TRUE(route.valid);
+  EXPECT_EQ(route.points.size(), 2u);
+  // 0.2 m towards it (inside the run in, where 0.3 m off still goes straight in otherwise) is
+  // nearer than the slot less 5 cm: no straight run in.
+  EXPECT_GT(plan(Vec2{c.slot.x + 2.0, c.slot.y - 0.2}).points.size(), 2u);
+}
+
 TEST(BlockRoute, ABodyMovedOntoTheRouteIsTold) {
   // The routes are planned anew when a crashed robot is moved (shoved by another coalition)
   // into the swath of a route it was clear of, and not for every body moved about nearby.
