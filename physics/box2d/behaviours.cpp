@@ -61,6 +61,11 @@ constexpr double kRankWay = 1.0;      // m of way to the shoving column's head o
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
+// Whether `p` lies inside `r` grown by `grow` on every side.
+bool within(const Rect& r, Vec2 p, double grow = 0.0) {
+  return std::abs(p.x - r.center.x) < r.half_extent.x + grow &&
+         std::abs(p.y - r.center.y) < r.half_extent.y + grow;
+}
 double wrap(double a) {
   while (a > std::numbers::pi)
     a -= 2.0 * std::numbers::pi;
@@ -141,19 +146,14 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
   const Rect& site = ctx.model.site.area;
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
     const BlockKindSpec& spec = block_spec(ctx, known.object);
-    const bool in_site = std::abs(known.position.x - site.center.x) <= site.half_extent.x &&
-                         std::abs(known.position.y - site.center.y) <= site.half_extent.y;
-    if (in_site || dist(known.position, target) < kKnownMatch) continue;
+    if (within(site, known.position) || dist(known.position, target) < kKnownMatch) continue;
     map.block_rect(Rect{known.position, spec.half_extent}, margin);
   }
   // The target, and the blocks in the site (built or going in: driving into one would knock it
   // out of its slot).
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
     const int block = static_cast<int>(b);
-    const Vec2 at = block_position(ctx, block);
-    const bool in_site = std::abs(at.x - site.center.x) <= site.half_extent.x &&
-                         std::abs(at.y - site.center.y) <= site.half_extent.y;
-    if (block != target_block && !in_site) continue;
+    if (block != target_block && !within(site, block_position(ctx, block))) continue;
     const b2AABB box = ctx.physics.blocks[b]->GetFixtureList()->GetAABB(0);
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
@@ -299,9 +299,7 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
                                             std::min(spec.half_extent.x, spec.half_extent.y));
     // Blocks already in the site are built, not found; known ones belong to other finds.
     const Rect& site = ctx.model.site.area;
-    const bool in_site = std::abs(estimate.x - site.center.x) <= site.half_extent.x &&
-                         std::abs(estimate.y - site.center.y) <= site.half_extent.y;
-    if (in_site || known_as_other(ctx, robot, estimate, task.object)) continue;
+    if (within(site, estimate) || known_as_other(ctx, robot, estimate, task.object)) continue;
     robot.has_estimate = true;
     robot.estimate = estimate;
     robot.state = BodyTaskState::done;
@@ -367,8 +365,7 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
     const Rect body{q, {robot.kind->radius, robot.kind->radius}};
     if ((plan.route_around >> robot.id) & 1U) {
       unshovable.push_back(body);
-    } else if (std::abs(q.x - site.center.x) < site.half_extent.x + kEntryRunUp &&
-               std::abs(q.y - site.center.y) < site.half_extent.y + kEntryRunUp) {
+    } else if (within(site, q, kEntryRunUp)) {
       continue;
     }
     bodies.push_back(body);
@@ -683,10 +680,7 @@ bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const 
                       int body, Vec2 q, double radius) {
   if (!(g.wait_for_deps || plan.shove_robot == body) || !plan.route.valid) return false;
   const Rect& site = ctx.model.site.area;
-  if (std::abs(q.x - site.center.x) < site.half_extent.x + radius &&
-      std::abs(q.y - site.center.y) < site.half_extent.y + radius) {
-    return false;
-  }
+  if (within(site, q, radius)) return false;
   return route_passes_near(plan.route.points, block_spec(ctx, plan.block).half_extent, kShoveClear,
                            Rect{q, {radius, radius}});
 }
@@ -835,8 +829,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   if (plan.shove_robot != blocker) {
     const GridMap& map = ctx.robot_maps[robot.kind_index];
     const Rect& site = ctx.model.site.area;
-    const bool in_site = std::abs(q.x - site.center.x) < site.half_extent.x &&
-                         std::abs(q.y - site.center.y) < site.half_extent.y;
+    const bool in_site = within(site, q);
     const double h = heading(dead);
     const Vec2 own{std::cos(h), std::sin(h)};
     std::vector<Vec2> ways = {g.face_normal, Vec2{-g.face_normal.x, -g.face_normal.y}};
@@ -1300,8 +1293,7 @@ DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot) {
   // Out of the site first, to the side of it rather than into the mouth in front of it.
   const Rect& site = ctx.model.site.area;
   const Vec2 p = position(robot);
-  if (std::abs(p.x - site.center.x) < site.half_extent.x + kSiteKeepOut &&
-      std::abs(p.y - site.center.y) < site.half_extent.y + kSiteKeepOut) {
+  if (within(site, p, kSiteKeepOut)) {
     const double gx = site.half_extent.x + kSiteKeepOut + 0.5;
     const double gy = site.half_extent.y + kSiteKeepOut + 0.5;
     Vec2 exit = p;
