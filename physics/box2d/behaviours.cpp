@@ -56,7 +56,8 @@ constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the rou
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
 constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
 constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
-constexpr double kRankWay = 1.0;      // m of way to the shoving column's head one rank is worth
+constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its stall clock restarts
+constexpr double kRankWay = 1.0;        // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -657,19 +658,36 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
   return false;
 }
 
+// Distance from `at` to the outline of block `b` as it lies now (0 inside it).
+double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
+  const Vec2 half = block_spec(ctx, b).half_extent;
+  const b2Vec2 local = ctx.physics.blocks[static_cast<std::size_t>(b)]->GetLocalPoint(to_b2(at));
+  return std::hypot(std::max(0.0, std::abs(local.x) - half.x),
+                    std::max(0.0, std::abs(local.y) - half.y));
+}
+
 // A disc of `radius` at `at` overlaps no block as they lie now (of those built into the site only,
 // with `built_only`).
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false) {
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
     if (built_only && !ctx.block_in_site(static_cast<int>(b))) continue;
-    const b2Body& block = *ctx.physics.blocks[b];
-    const Vec2 half = block_spec(ctx, static_cast<int>(b)).half_extent;
-    const b2Vec2 local = block.GetLocalPoint(to_b2(at));
-    const double dx = std::max(0.0, std::abs(local.x) - half.x);
-    const double dy = std::max(0.0, std::abs(local.y) - half.y);
-    if (std::hypot(dx, dy) < radius) return false;
+    if (distance_to_block(ctx, static_cast<int>(b), at) < radius) return false;
   }
   return true;
+}
+
+// Whether a disc of `radius` at `q` lies where another coalition at work on its block (not `task`)
+// stands or will: within its lanes' reach of the block. Those bodies are that coalition's to clear.
+bool by_another_coalitions_block(const BehaviourContext& ctx, coord::TaskId task, Vec2 q,
+                                 double radius) {
+  const double pusher = ctx.model.robot_kinds[0].radius;
+  for (const RobotRuntime& other : ctx.robots) {
+    if (!other.alive || other.task == coord::kNone || other.task == task) continue;
+    const PushPlan& plan = ctx.plans[other.task];
+    if (plan.block < 0 || ctx.block_in_site(plan.block)) continue;
+    if (distance_to_block(ctx, plan.block, q) < radius + 2.0 * pusher + kReadyGap) return true;
+  }
+  return false;
 }
 
 // Whether crashed robot `body` at `q` lies on the route of a block waiting for the earlier slots,
@@ -688,16 +706,19 @@ bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const 
 // The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
 // built (the earlier the better: once the slots beside it are built there may be no room left to
 // shove it out, so any coalition clears it, one at a time), or on the route of this block while
-// it waits for the earlier slots; or -1.
+// it waits for the earlier slots (unless it lies by a block another coalition is moving: shoved
+// off this route onto their lanes it would be shoved back); or -1.
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const coord::Task& task, const PushGeometry& g) {
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
     if (other.alive) continue;
     if (on_lanes(robot, g, position(other), other.kind->radius)) return static_cast<int>(i);
-    if (!in_unbuilt_slot(ctx, position(other), other.kind->radius) &&
-        !on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), position(other),
-                          other.kind->radius)) {
+    const bool in_slot = in_unbuilt_slot(ctx, position(other), other.kind->radius);
+    if (!in_slot &&
+        (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), position(other),
+                           other.kind->radius) ||
+         by_another_coalitions_block(ctx, task.id, position(other), other.kind->radius))) {
       continue;
     }
     // Claimed by another coalition still at work on it. Two that claimed it in the same instant
@@ -716,10 +737,13 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
 
 // Force that slides a crashed robot along the unit vector `s`: its unpowered wheels roll along
 // its heading against the gearboxes' back-drive force, its tyres resist sideways up to their grip.
-double shove_resistance(const RobotRuntime& dead, Vec2 s) {
+// A body whose wheels would roll it into a block (`can_roll` false) is dragged along `s` itself,
+// down the block's face: its wheels roll their share of the way, its tyres skid the rest.
+double shove_resistance(const RobotRuntime& dead, Vec2 s, bool can_roll = true) {
   const double h = heading(dead);
   const double along = std::abs(s.x * std::cos(h) + s.y * std::sin(h));
   const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+  if (!can_roll) return 2.0 * dead.kind->backdrive_force * along + dead.kind->lateral_grip * across;
   // It gives way where that is easiest: its wheels roll once the push's share along its heading
   // beats the gearboxes, its tyres skid once the share across beats their grip.
   const double roll = along > 1e-9 ? 2.0 * dead.kind->backdrive_force / along : 1e18;
@@ -757,8 +781,12 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     robot.shoving = false;
     return false;
   }
+  // The stall clock runs only while the coalition works at the shove: one that left the task and
+  // came back later (or a new one) starts it afresh.
+  const bool tended = ctx.time - plan.shove_tended_at < kShoveUntended;
+  plan.shove_tended_at = ctx.time;
   if (plan.shove_robot == blocker &&
-      dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1) {
+      (!tended || dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1)) {
     plan.shove_progress_at = position(ctx.robots[blocker]);
     plan.shove_since = ctx.time;
   }
@@ -839,9 +867,14 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       ways.push_back(own);
       ways.push_back(Vec2{-own.x, -own.y});
     }
+    // Each way needs as many members in the column as it takes to beat the body's resistance
+    // (the weakest counted first); the column takes as many more as there is room for.
+    std::vector<double> forces;
+    for (const RobotRuntime* member : column)
+      forces.push_back(2.0 * member->kind->max_wheel_force);
+    std::sort(forces.begin(), forces.end());
     double best_travel = kNoShove;
     for (const Vec2 way : ways) {
-      if (drive_force < kShoveMargin * shove_resistance(dead, way)) continue;
       // Off the lanes, out of every slot still to be built and off their straight runs in (a
       // body shoved from one block's lane onto another's is shoved again).
       const auto in_the_way = [&](Vec2 at) {
@@ -855,6 +888,21 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
         travel += 0.05;
       }
       if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
+      // Rolling it that far along its heading must not run it into a block, or it has to skid.
+      const double along_own = way.x * own.x + way.y * own.y;
+      const Vec2 roll{along_own < 0.0 ? -own.x : own.x, along_own < 0.0 ? -own.y : own.y};
+      const double roll_length =
+          std::min(kShoveMaxTravel, travel / std::max(1e-9, std::abs(along_own)));
+      bool can_roll = true;
+      for (double t = 0.05; t <= roll_length + 1e-9 && can_roll; t += 0.05) {
+        can_roll = clear_of_blocks(ctx, along_line(q, roll, t), 0.9 * dead.kind->radius);
+      }
+      const double resistance = kShoveMargin * shove_resistance(dead, way, can_roll);
+      std::size_t needed = 0;
+      double force = 0.0;
+      while (needed < forces.size() && force < resistance)
+        force += forces[needed++];
+      if (force < resistance) continue;
       // The column must find room between the blocks as they lie, built or not (in the site
       // with its full width: it has to get in there between them).
       const auto room = [&](Vec2 at, double radius) {
@@ -865,13 +913,16 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       for (double t = 0.05; t <= travel + 1e-9 && free; t += 0.05) {
         free = clear_of_blocks(ctx, along_line(q, way, t), 0.9 * dead.kind->radius);
       }
-      for (std::size_t j = 0; j < column.size() && free; ++j) {
-        free = room(along_line(q, way, -(lead + static_cast<double>(j) * spacing)),
-                    robot.kind->radius);
+      std::size_t fits = 0;
+      while (free && fits < column.size() &&
+             room(along_line(q, way, -(lead + static_cast<double>(fits) * spacing)),
+                  robot.kind->radius)) {
+        ++fits;
       }
-      if (!free) continue;
+      if (!free || fits < needed) continue;
       best_travel = travel;
       plan.shove_direction = way;
+      plan.shove_column = fits;
     }
     if (best_travel >= kNoShove) {
       robot.shoving = false;
@@ -916,8 +967,12 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       column.push_back(member);
     }
   }
+  if (column.size() > plan.shove_column) column.resize(plan.shove_column);
   const std::size_t place =
       static_cast<std::size_t>(std::find(column.begin(), column.end(), &robot) - column.begin());
+  // A member the column has no room for (or no need of) goes on at the block: alone it is too
+  // weak to move it.
+  if (place == column.size()) return false;
   const Vec2 s = plan.shove_direction;
   const Vec2 p = position(robot);
   const Vec2 line_normal{-s.y, s.x};

@@ -160,6 +160,32 @@ BodyBehindB body_behind_b(double dead_heading) {
   return t;
 }
 
+TEST(Box2dCrash, CoalitionBackAtAShoveItLeftLongAgoDoesNotGiveItUpAtOnce) {
+  // The B's coalition sets out to shove a body off its lane, is released after 2 steps (the
+  // auction gave the task to nobody for a while) and given the task again 30 steps later. The
+  // shove's stall clock ran only while someone worked at it: the coalition shoves the body off.
+  // (The clock had run on meanwhile, so the shove was given up as stalled the moment the
+  // coalition came back, and the body was left on the lane for another 40 s.)
+  BodyBehindB t = body_behind_b(std::numbers::pi / 2);
+  const coord::Mission mission = testing::find_and_push_mission(t.world);
+  auto backend = make_box2d_backend(t.world, mission, 14);
+  backend->crash(0);
+  const std::vector<coord::Command> idle(3);
+  const std::vector<coord::Command> push = {coord::Command{}, push_command(1, 2, 0, 0, t.block),
+                                            push_command(1, 2, 1, 0, t.block)};
+  for (int step = 0; step < 2; ++step)
+    backend->act(push, nullptr);
+  for (int step = 0; step < 30; ++step)
+    backend->act(idle, nullptr);
+  const Pose2 body_then = backend->snapshot().robots[0].pose;
+  ASSERT_LT(distance(t.dead, body_then), 0.1) << "the body was shoved before the break";
+  for (int step = 0; step < 20; ++step)
+    backend->act(push, nullptr);
+  const Pose2 body_end = backend->snapshot().robots[0].pose;
+  EXPECT_GT(body_end.y - body_then.y, 0.4)
+      << "the body was not shoved off the lane, up: (" << body_end.x << ", " << body_end.y << ")";
+}
+
 TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
   // A robot crashed in the upper pusher's lane of a B, with an A right above it: the short way
   // off the lanes would drive the body into the A and shove that out of place too. The coalition
@@ -227,6 +253,56 @@ TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocks
   EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
 }
 
+TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalition) {
+  // A C waits for an earlier slot with its three pushers behind it, while a B's two pushers push
+  // the B past it towards the site. The B's lower pusher crashes behind the B, on the C's route
+  // as well, and a third robot takes its place. The C's coalition leaves the body to the B's,
+  // which shoves it off its lanes and pushes the B on. (The C's coalition shoved the body off its
+  // route, onto the B's lanes; the B's shoved it back; and the B stood there for the whole run.)
+  WorldModel world = open_world(13.0);
+  const Vec2 c_at{11.15, 6.0};
+  add_block(world, BlockKind::C, c_at, Vec2{2.5, 6.0});
+  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 4.5});  // the earlier slot's block
+  const Vec2 b_at{8.5, 7.1};
+  const Vec2 b_slot{2.5, 7.4};
+  add_block(world, BlockKind::B, b_at, b_slot);
+  const double radius = world.robot_kinds[0].radius;
+  const BlockKindSpec& c_spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double waiting_x = c_at.x + c_spec.half_extent.x + radius + 0.3;
+  for (double y : {c_at.y - 0.56, c_at.y, c_at.y + 0.56}) {
+    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
+  }
+  for (double y : {b_at.y - 0.28, b_at.y + 0.28}) {
+    add_robot(world, Pose2{b_at.x + 0.4 + radius + 0.02, y, std::numbers::pi});
+  }
+  add_robot(world, Pose2{9.0, 9.0, std::numbers::pi});  // the B's new member
+  coord::Mission mission = testing::find_and_push_mission(world);
+  mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
+  auto backend = make_box2d_backend(world, mission, 8);
+  std::vector<coord::Command> commands;
+  for (int rank = 0; rank < 3; ++rank)
+    commands.push_back(push_command(1, 3, rank, 0, c_at));
+  commands.push_back(push_command(5, 2, 1, 2, b_at));
+  commands.push_back(push_command(5, 2, 0, 2, b_at));
+  commands.push_back(coord::Command{});
+  for (int step = 0; step < 8; ++step)
+    backend->act(commands, nullptr);
+  backend->crash(3);
+  commands[3] = coord::Command{};
+  commands[5] = push_command(5, 2, 1, 2, b_at);
+  double closest = 1e9;  // m between the C's pushers and the B's centre
+  for (int step = 0; step < 60; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    for (int r = 0; r < 3; ++r)
+      closest = std::min(closest, distance(now.robots[r].pose, now.blocks[2].pose));
+  }
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(closest, 1.5) << "the C's coalition came to the B";
+  EXPECT_LT(distance(b_slot, end.blocks[2].pose), 1.0)
+      << "the B is at (" << end.blocks[2].pose.x << ", " << end.blocks[2].pose.y << ")";
+}
+
 TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   // As above, but the earlier slot's A is pushed in by a robot of its own and rests there in step
   // 5, while the C's coalition is shoving the body off the C's route: the shove goes on, and the
@@ -269,6 +345,54 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
       << "the body is still on the C's route";
   EXPECT_GT(closest, 1.0);
   EXPECT_LT(end.blocks[0].pose.x, block.x - 3.0) << "the C did not set off";
+}
+
+// A block (0) at (9, 6) of `kind`, pushed by its coalition from 2 m behind towards its slot 6.5 m
+// to the left, with a robot (0) crashed at `dead_heading` 0.07 m ahead of the face it is pushed
+// towards, `dead_dy` off the block's centre line. With `corridor`, two walls beside the body
+// leave a corridor 2.2 m wide (y 4.9-7.1): room for one robot beside the body, not for two in a
+// column. Returns the backend after `steps` steps.
+std::unique_ptr<WorldBackend> body_ahead_of_block(BlockKind kind, double dead_heading,
+                                                  double dead_dy, bool corridor, int steps) {
+  WorldModel world = open_world();
+  const Vec2 block{9.0, 6.0};
+  add_block(world, kind, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  const double radius = world.robot_kinds[0].radius;
+  if (corridor) {
+    for (double side : {-1.0, 1.0})
+      world.obstacles.push_back(Rect{{block.x - 0.8, block.y + side * 1.4}, {0.6, 0.3}});
+  }
+  add_robot(world,
+            Pose2{block.x - spec.half_extent.x - radius - 0.07, block.y + dead_dy, dead_heading});
+  const int pushers = spec.robots_needed;
+  for (int i = 0; i < pushers; ++i)
+    add_robot(world, Pose2{11.0, block.y + 0.6 * (i - (pushers - 1) / 2.0), std::numbers::pi});
+  return testing::push_past_crashed_robot(world, pushers, block, 23, steps);
+}
+
+TEST(Box2dCrash, OneRobotShovesACrashedRobotOffTheRouteWhereTheColumnHasNoRoomForTwo) {
+  // A B's two pushers and a body facing north in a corridor ahead of the B: its wheels roll it
+  // north and south, so one robot can shove it. The column is only as long as the shove needs and
+  // there is room for; the other pusher waits at the block. The body comes off the B's route and
+  // the B goes by. (With the whole coalition in the column there was room for no way, and the B
+  // was pushed into the body until it stalled.)
+  const auto backend = body_ahead_of_block(BlockKind::B, std::numbers::pi / 2, 0.0, true, 60);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(std::abs(end.robots[0].pose.y - 6.0), 0.4 + 0.25) << "the body is on the B's route";
+  EXPECT_LT(end.blocks[0].pose.x, 9.0 - 3.0) << "the B did not get past the body";
+}
+
+TEST(Box2dCrash, CrashedRobotWhoseWheelsWouldRollItIntoTheBlockIsShovedTheOtherWay) {
+  // As above, but the body faces south-east, a little south of the B's centre line. Shoved south
+  // (the short way off the route) by the one robot there is room for, its wheels would roll it
+  // into the B it lies against, and one robot cannot make its tyres skid along the B's face: it
+  // is shoved north, where it rolls away from the B. (Shoved south, it stayed pinned against the
+  // B until the shove was given up.)
+  const auto backend = body_ahead_of_block(BlockKind::B, -0.65, -0.1, true, 60);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(end.robots[0].pose.y, 6.0 + 0.4 + 0.25) << "the body is not north of the B's route";
+  EXPECT_LT(end.blocks[0].pose.x, 9.0 - 3.0) << "the B did not get past the body";
 }
 
 TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
