@@ -57,6 +57,8 @@ constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a bl
 constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
 constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
 constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its stall clock restarts
+constexpr double kShoveLineUp = 40.0;   // s a column may take to get to the body and line up
+constexpr double kPlaceSlack = 0.05;    // m a column's place may overlap a built block
 constexpr double kRankWay = 1.0;        // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
@@ -781,16 +783,27 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     robot.shoving = false;
     return false;
   }
-  // The stall clock runs only while the coalition works at the shove: one that left the task and
-  // came back later (or a new one) starts it afresh.
-  const bool tended = ctx.time - plan.shove_tended_at < kShoveUntended;
+  // The stall clock runs only while the column drives into the body: not while it makes its way
+  // there and lines up (a coalition waiting far off takes a while), nor while the coalition is
+  // away from the task (one that comes back, or a new one, starts it afresh). A column that does
+  // not get there in time gives up as well.
+  bool engaged = false;
+  for (const RobotRuntime& other : ctx.robots)
+    engaged = engaged || (other.alive && other.task == task.id && other.shoving);
+  const double since_tended = ctx.time - plan.shove_tended_at;
+  const bool tended = since_tended < kShoveUntended;
   plan.shove_tended_at = ctx.time;
-  if (plan.shove_robot == blocker &&
-      (!tended || dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1)) {
-    plan.shove_progress_at = position(ctx.robots[blocker]);
-    plan.shove_since = ctx.time;
+  if (plan.shove_robot == blocker) {
+    if (!tended || dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1) {
+      plan.shove_progress_at = position(ctx.robots[blocker]);
+      plan.shove_since = ctx.time;
+    } else if (!engaged) {
+      plan.shove_since += since_tended;  // the clock stands
+    }
+    if (!tended || engaged) plan.shove_engaged_at = ctx.time;
   }
-  if (plan.shove_robot == blocker && ctx.time - plan.shove_since > kShoveStall) {
+  if (plan.shove_robot == blocker && (ctx.time - plan.shove_since > kShoveStall ||
+                                      ctx.time - plan.shove_engaged_at > kShoveLineUp)) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
     plan.shove_given_up = blocker;
     plan.shove_retry_at = ctx.time + kShoveRetry;
@@ -845,6 +858,16 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   // since (or beside) that line, the way is chosen again, not the block knocked out of its slot.
   const bool shove_was_on = plan.shove_robot == blocker;
   const Vec2 shove_was = plan.shove_direction;
+  // The column must find room between the blocks as they lie, built or not (in the site with its
+  // full width: it has to get in there between them).
+  const GridMap& map = ctx.robot_maps[robot.kind_index];
+  const bool in_site = within(ctx.model.site.area, q);
+  const auto room = [&](Vec2 at, double radius) {
+    return map.free_at(at) && clear_of_blocks(ctx, at, in_site ? radius : 0.9 * radius);
+  };
+  const auto column_place = [&](Vec2 way, std::size_t j) {
+    return along_line(q, way, -(lead + static_cast<double>(j) * spacing));
+  };
   if (shove_was_on) {
     for (double t = 0.05; t <= kShoveLookAhead + 1e-9; t += 0.05) {
       if (!clear_of_blocks(ctx, along_line(q, plan.shove_direction, t), 0.9 * dead.kind->radius,
@@ -854,10 +877,23 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       }
     }
   }
+  if (plan.shove_robot == blocker) {
+    // A block built since the way was chosen may stand where the column's tail lines up: the
+    // column leaves those places, as long as it stays strong enough. (A place the body's drift
+    // takes a few centimetres into a block is no reason to.)
+    std::size_t fits = 0;
+    while (fits < plan.shove_column &&
+           clear_of_blocks(ctx, column_place(plan.shove_direction, fits),
+                           robot.kind->radius - kPlaceSlack, true)) {
+      ++fits;
+    }
+    if (fits < plan.shove_needed) {
+      plan.shove_robot = -1;
+    } else {
+      plan.shove_column = fits;
+    }
+  }
   if (plan.shove_robot != blocker) {
-    const GridMap& map = ctx.robot_maps[robot.kind_index];
-    const Rect& site = ctx.model.site.area;
-    const bool in_site = within(site, q);
     const double h = heading(dead);
     const Vec2 own{std::cos(h), std::sin(h)};
     std::vector<Vec2> ways = {g.face_normal, Vec2{-g.face_normal.x, -g.face_normal.y}};
@@ -903,26 +939,20 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       while (needed < forces.size() && force < resistance)
         force += forces[needed++];
       if (force < resistance) continue;
-      // The column must find room between the blocks as they lie, built or not (in the site
-      // with its full width: it has to get in there between them).
-      const auto room = [&](Vec2 at, double radius) {
-        return map.free_at(at) && clear_of_blocks(ctx, at, in_site ? radius : 0.9 * radius);
-      };
       bool free = room(along_line(q, way, travel), dead.kind->radius);
       // Not along a path into a block (a built one would be knocked out of its slot).
       for (double t = 0.05; t <= travel + 1e-9 && free; t += 0.05) {
         free = clear_of_blocks(ctx, along_line(q, way, t), 0.9 * dead.kind->radius);
       }
       std::size_t fits = 0;
-      while (free && fits < column.size() &&
-             room(along_line(q, way, -(lead + static_cast<double>(fits) * spacing)),
-                  robot.kind->radius)) {
+      while (free && fits < column.size() && room(column_place(way, fits), robot.kind->radius)) {
         ++fits;
       }
       if (!free || fits < needed) continue;
       best_travel = travel;
       plan.shove_direction = way;
       plan.shove_column = fits;
+      plan.shove_needed = needed;
     }
     if (best_travel >= kNoShove) {
       robot.shoving = false;
@@ -944,6 +974,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     // The same way chosen again keeps its stall clock: a body it cannot move is still given up.
     if (!shove_was_on || dist(shove_was, plan.shove_direction) > 1e-9) {
       plan.shove_since = ctx.time;
+      plan.shove_engaged_at = ctx.time;
       plan.shove_progress_at = q;
     }
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
@@ -991,7 +1022,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     robot.shoving = false;  // slipped off: line up again
     reset_navigation(robot);
   }
-  const Vec2 start = along_line(q, s, -(lead + static_cast<double>(place) * spacing));
+  const Vec2 start = column_place(s, place);
   if (!navigate(ctx, robot, start, 0.15, plan.block, out)) return true;
   const double shove_heading = std::atan2(s.y, s.x);
   if (std::abs(wrap(shove_heading - heading(robot))) > 0.15) {

@@ -53,11 +53,13 @@ struct PushPlan {
   double regrip_at = -1.0;           // s, last time a pusher left its lane: everyone re-grips
   int shove_robot = -1;              // crashed robot the coalition shoves off its lanes, -1 none
   std::vector<RobotId> shove_order;  // the shoving column, head first
-  std::size_t shove_column = 0;      // how many of them it takes: the others wait at the block
+  std::size_t shove_column = 0;      // how many of them it takes: the others go on at the block
+  std::size_t shove_needed = 0;      // how many it takes at the least, to be strong enough
   Vec2 shove_direction;              // unit, where it is shoved
-  double shove_since = 0.0;          // s, last time the shove moved it 0.1 m (or began)
+  double shove_since = 0.0;          // s, last 0.1 m of progress (or start), less time not pushing
   Vec2 shove_progress_at;            // where it was then
   double shove_tended_at = -1e9;     // s, last time a member worked at the shove
+  double shove_engaged_at = 0.0;     // s, last time the column drove into the body (or began)
   int shove_given_up = -1;           // crashed robot the coalition could not shove off, -1 none
   double shove_retry_at = 0.0;       // s, when it tries that one again
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove

@@ -303,6 +303,37 @@ TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalit
       << "the B is at (" << end.blocks[2].pose.x << ", " << end.blocks[2].pose.y << ")";
 }
 
+TEST(Box2dCrash, ShoveIsNotGivenUpWhileTheColumnIsStillOnItsWayToTheBody) {
+  // As above, with the body 9 m ahead of the waiting C: the column takes longer than the shove's
+  // stall time to get there. Its stall clock stands until the column drives into the body, and
+  // the body is shoved off the route. (Counted from when the shove began, it ran out as the
+  // column lined up, and the body was left on the route.)
+  WorldModel world = open_world(16.0);
+  const Vec2 block{14.4, 6.0};
+  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
+  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 8.0});  // the earlier slot's block
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  const double radius = world.robot_kinds[0].radius;
+  add_robot(world, Pose2{5.0, block.y + 0.4, std::numbers::pi / 2});
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
+    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
+  }
+  coord::Mission mission = testing::find_and_push_mission(world);
+  mission.tasks[1].soft_deps = {3};
+  auto backend = make_box2d_backend(world, mission, 8);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < 3; ++rank)
+    commands.push_back(push_command(1, 3, rank, 0, block));
+  for (int step = 0; step < 60; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+      << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
+      << end.robots[0].pose.y << ")";
+}
+
 TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   // As above, but the earlier slot's A is pushed in by a robot of its own and rests there in step
   // 5, while the C's coalition is shoving the body off the C's route: the shove goes on, and the
@@ -490,6 +521,41 @@ TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes
   }
   ASSERT_GE(block_to_slot_when_cleared, 0.0) << "the crashed robot is still in the slot";
   EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
+}
+
+TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) {
+  // A B's two pushers set out to shove a body facing north out of the B's slot (north: one robot
+  // would do, the column takes both). Meanwhile an A is pushed into its slot just south of it,
+  // where the column's tail would line up. The tail leaves the column rather than drive into the
+  // A, which stays in its slot, and the body comes out. (The tail went on to its place and
+  // shoved the A out of its slot.)
+  WorldModel world = open_world();
+  const Vec2 b_at{10.0, 10.0};
+  const Vec2 b_slot{2.5, 6.6};
+  add_block(world, BlockKind::B, b_at, b_slot);
+  const Vec2 a_at{5.0, 5.3};
+  const Vec2 a_slot{2.5, 5.3};
+  add_block(world, BlockKind::A, a_at, a_slot);
+  add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
+  add_robot(world, Pose2{10.0, 6.3, std::numbers::pi});
+  add_robot(world, Pose2{10.0, 6.9, std::numbers::pi});
+  add_robot(world, Pose2{a_at.x + 0.8, a_at.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 12);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
+                                                push_command(1, 2, 1, 0, b_at),
+                                                push_command(3, 1, 0, 1, a_at)};
+  int a_built = -1;
+  for (int step = 1; step <= 50; ++step) {
+    backend->act(commands, nullptr);
+    if (a_built < 0 && backend->tasks_done()[3]) a_built = step;
+  }
+  const WorldSnapshot end = backend->snapshot();
+  ASSERT_GT(a_built, 0) << "the A did not get into its slot";
+  EXPECT_TRUE(backend->tasks_done()[3]) << "the A was shoved out of its slot";
+  EXPECT_LT(distance(a_slot, end.blocks[1].pose), 0.1);
+  EXPECT_GT(end.robots[0].pose.y, b_slot.y + 0.4 + 0.25) << "the body is still in the B's slot";
 }
 
 }  // namespace
