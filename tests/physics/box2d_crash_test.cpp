@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <vector>
 
 #include "box2d_test_world.hpp"
 
@@ -219,35 +221,56 @@ TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock)
       << "the B was not pushed on";
 }
 
+// A C (block 0) at `block` in an arena `width` wide, waiting for an earlier slot (the A's, block
+// 1, at `earlier` with its slot at `earlier_slot`), with a robot (0) crashed at `dead` and the C's
+// three pushers (1-3) on its waiting line. `commands` has the C's coalition on its push (task 1).
+struct WaitingC {
+  WorldModel world;
+  Vec2 block;
+  BlockKindSpec spec;
+  double radius = 0.0;  // m, a robot's
+  std::vector<coord::Command> commands;
+};
+WaitingC waiting_c(double width, Vec2 block, Pose2 dead, Vec2 earlier = {8.0, 10.5},
+                   Vec2 earlier_slot = {2.5, 8.0}) {
+  WaitingC t{open_world(width), block, {}, 0.0, {}};
+  add_block(t.world, BlockKind::C, block, Vec2{2.5, 6.0});
+  add_block(t.world, BlockKind::A, earlier, earlier_slot);
+  t.spec = t.world.block_kinds[static_cast<int>(BlockKind::C)];
+  t.radius = t.world.robot_kinds[0].radius;
+  add_robot(t.world, dead);
+  const double waiting_x = block.x + t.spec.half_extent.x + t.radius + 0.3;
+  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
+    add_robot(t.world, Pose2{waiting_x, y, std::numbers::pi});
+  }
+  t.commands.resize(1);
+  for (int rank = 0; rank < 3; ++rank)
+    t.commands.push_back(push_command(1, 3, rank, 0, block));
+  return t;
+}
+
+// The backend for `t`'s world, the C's push waiting for the A's slot, robot 0 crashed.
+std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t) {
+  coord::Mission mission = testing::find_and_push_mission(t.world);
+  mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
+  auto backend = make_box2d_backend(t.world, mission, 8);
+  backend->crash(0);
+  return backend;
+}
+
 TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocksRoute) {
   // A C waits for an earlier slot (an A's, still empty) with its three pushers behind it, and a
   // robot crashed 4 m ahead on the C's route. A C is pushed along its lane only (its pushers fit
   // on its long faces alone), so it would meet the body mid-push: the waiting coalition shoves
   // the body off the route meanwhile, and the C stays where it waits. (The body used to lie
   // there until the C ran into it.)
-  WorldModel world = open_world(13.0);
   const Vec2 block{11.15, 6.0};
-  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
-  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 8.0});  // the earlier slot's block
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
-  const double radius = world.robot_kinds[0].radius;
-  const Pose2 dead{7.0, block.y + 0.4, std::numbers::pi / 2};
-  add_robot(world, dead);
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
-  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
-    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
-  }
-  coord::Mission mission = testing::find_and_push_mission(world);
-  mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
-  auto backend = make_box2d_backend(world, mission, 8);
-  backend->crash(0);
-  std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < 3; ++rank)
-    commands.push_back(push_command(1, 3, rank, 0, block));
+  const WaitingC t = waiting_c(13.0, block, Pose2{7.0, block.y + 0.4, std::numbers::pi / 2});
+  auto backend = waiting_c_backend(t);
   for (int step = 0; step < 40; ++step)
-    backend->act(commands, nullptr);
+    backend->act(t.commands, nullptr);
   const WorldSnapshot end = backend->snapshot();
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
       << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
       << end.robots[0].pose.y << ")";
   EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
@@ -308,28 +331,13 @@ TEST(Box2dCrash, ShoveIsNotGivenUpWhileTheColumnIsStillOnItsWayToTheBody) {
   // stall time to get there. Its stall clock stands until the column drives into the body, and
   // the body is shoved off the route. (Counted from when the shove began, it ran out as the
   // column lined up, and the body was left on the route.)
-  WorldModel world = open_world(16.0);
   const Vec2 block{14.4, 6.0};
-  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
-  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 8.0});  // the earlier slot's block
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
-  const double radius = world.robot_kinds[0].radius;
-  add_robot(world, Pose2{5.0, block.y + 0.4, std::numbers::pi / 2});
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
-  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
-    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
-  }
-  coord::Mission mission = testing::find_and_push_mission(world);
-  mission.tasks[1].soft_deps = {3};
-  auto backend = make_box2d_backend(world, mission, 8);
-  backend->crash(0);
-  std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < 3; ++rank)
-    commands.push_back(push_command(1, 3, rank, 0, block));
+  const WaitingC t = waiting_c(16.0, block, Pose2{5.0, block.y + 0.4, std::numbers::pi / 2});
+  auto backend = waiting_c_backend(t);
   for (int step = 0; step < 60; ++step)
-    backend->act(commands, nullptr);
+    backend->act(t.commands, nullptr);
   const WorldSnapshot end = backend->snapshot();
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
       << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
       << end.robots[0].pose.y << ")";
 }
@@ -339,31 +347,16 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   // 5, while the C's coalition is shoving the body off the C's route: the shove goes on, and the
   // C set off behind it passes the body more than 1 m off. (Dropped when the C could set off, the
   // shove left the body on the route, and the C stopped 0.7 m from it.)
-  WorldModel world = open_world(13.0);
   const Vec2 block{11.15, 6.0};
-  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
   const Vec2 earlier{3.2, 8.0};
-  add_block(world, BlockKind::A, earlier, Vec2{2.5, 8.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
-  const double radius = world.robot_kinds[0].radius;
-  add_robot(world, Pose2{7.0, block.y + 0.3, std::numbers::pi / 2});  // crashed
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
-  for (double y : {block.y - 0.56, block.y, block.y + 0.56}) {
-    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
-  }
-  add_robot(world, Pose2{earlier.x + 1.0, earlier.y, std::numbers::pi});  // the A's pusher
-  coord::Mission mission = testing::find_and_push_mission(world);
-  mission.tasks[1].soft_deps = {3};
-  auto backend = make_box2d_backend(world, mission, 8);
-  backend->crash(0);
-  std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < 3; ++rank)
-    commands.push_back(push_command(1, 3, rank, 0, block));
-  commands.push_back(push_command(3, 1, 0, 1, earlier));
+  WaitingC t = waiting_c(13.0, block, Pose2{7.0, block.y + 0.3, std::numbers::pi / 2}, earlier);
+  add_robot(t.world, Pose2{earlier.x + 1.0, earlier.y, std::numbers::pi});  // the A's pusher
+  t.commands.push_back(push_command(3, 1, 0, 1, earlier));
+  auto backend = waiting_c_backend(t);
   int earlier_built = -1;
   double closest = 1e9;  // m between the C's centre and the body
   for (int step = 1; step <= 40; ++step) {
-    backend->act(commands, nullptr);
+    backend->act(t.commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
     if (earlier_built < 0 && backend->tasks_done()[3]) earlier_built = step;
     closest = std::min(
@@ -372,7 +365,7 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   const WorldSnapshot end = backend->snapshot();
   ASSERT_GT(earlier_built, 0);
   ASSERT_LT(earlier_built, 10) << "the C did not wait only a few steps";
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), spec.half_extent.y + radius)
+  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
       << "the body is still on the C's route";
   EXPECT_GT(closest, 1.0);
   EXPECT_LT(end.blocks[0].pose.x, block.x - 3.0) << "the C did not set off";
