@@ -516,6 +516,44 @@ TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes
   EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
 }
 
+TEST(Box2dCrash, CrashedRobotOnASlotsRunInInsideTheSiteIsShovedOffBeforeTheBlockComes) {
+  // As above, in an alcove (walls on three sides), with the body out of the slot but on its
+  // straight run in, still in the site: it is cleared as early as one in the slot (its
+  // neighbours built, there may be no room left to shove it off either), not when the block comes
+  // and meets it.
+  WorldModel world = open_world();
+  world.site.area = Rect{{2.0, 6.0}, {1.5, 2.0}};
+  world.obstacles.push_back(Rect{{0.25, 6.0}, {0.25, 2.3}});  // the site's back and side walls
+  for (double y : {3.85, 8.15})
+    world.obstacles.push_back(Rect{{2.0, y}, {1.5, 0.15}});
+  const Vec2 block{10.0, 6.0};
+  const Vec2 slot{1.2, 6.0};
+  add_block(world, BlockKind::B, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const Pose2 dead{2.6, slot.y, std::numbers::pi / 2};
+  add_robot(world, dead);
+  add_robot(world, Pose2{11.2, 5.7, std::numbers::pi});
+  add_robot(world, Pose2{11.2, 6.3, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 17);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                                push_command(1, 2, 1, 0, block)};
+  double block_to_slot_when_cleared = -1.0;  // m
+  for (int step = 0; step < 150 && block_to_slot_when_cleared < 0.0; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    if (std::abs(now.robots[0].pose.y - slot.y) > spec.half_extent.y + radius) {
+      block_to_slot_when_cleared = distance(slot, now.blocks[0].pose);
+    }
+  }
+  ASSERT_GE(block_to_slot_when_cleared, 0.0) << "the crashed robot is still on the run in";
+  EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
+  EXPECT_LT(distance(dead, backend->snapshot().robots[0].pose), 1.5)
+      << "shoved further than off the run in";
+}
+
 TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) {
   // A B's two pushers set out to shove a body facing north out of the B's slot (north: one robot
   // would do, the column takes both). Meanwhile an A is pushed into its slot just south of it,
