@@ -249,13 +249,22 @@ WaitingC waiting_c(double width, Vec2 block, Pose2 dead, Vec2 earlier = {8.0, 10
   return t;
 }
 
-// The backend for `t`'s world, the C's push waiting for the A's slot, robot 0 crashed.
-std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t) {
+// The backend for `t`'s world, the C's push waiting for the A's slot, robot 0 crashed (unless
+// `crash_now` is false: the test crashes it later).
+std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t, bool crash_now = true) {
   coord::Mission mission = testing::find_and_push_mission(t.world);
   mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
   auto backend = make_box2d_backend(t.world, mission, 8);
-  backend->crash(0);
+  if (crash_now) backend->crash(0);
   return backend;
+}
+
+// `t` run for `steps` steps with its commands: the world then.
+WorldSnapshot waiting_c_after(const WaitingC& t, int steps) {
+  auto backend = waiting_c_backend(t);
+  for (int step = 0; step < steps; ++step)
+    backend->act(t.commands, nullptr);
+  return backend->snapshot();
 }
 
 TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocksRoute) {
@@ -266,64 +275,11 @@ TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocks
   // there until the C ran into it.)
   const Vec2 block{11.15, 6.0};
   const WaitingC t = waiting_c(13.0, block, Pose2{7.0, block.y + 0.4, std::numbers::pi / 2});
-  auto backend = waiting_c_backend(t);
-  for (int step = 0; step < 40; ++step)
-    backend->act(t.commands, nullptr);
-  const WorldSnapshot end = backend->snapshot();
+  const WorldSnapshot end = waiting_c_after(t, 40);
   EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
       << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
       << end.robots[0].pose.y << ")";
   EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
-}
-
-TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalition) {
-  // A C waits for an earlier slot with its three pushers behind it, while a B's two pushers push
-  // the B past it towards the site. The B's lower pusher crashes behind the B, on the C's route
-  // as well, and a third robot takes its place. The C's coalition leaves the body to the B's,
-  // which shoves it off its lanes and pushes the B on. (The C's coalition shoved the body off its
-  // route, onto the B's lanes; the B's shoved it back; and the B stood there for the whole run.)
-  WorldModel world = open_world(13.0);
-  const Vec2 c_at{11.15, 6.0};
-  add_block(world, BlockKind::C, c_at, Vec2{2.5, 6.0});
-  add_block(world, BlockKind::A, Vec2{8.0, 10.5}, Vec2{2.5, 4.5});  // the earlier slot's block
-  const Vec2 b_at{8.5, 7.1};
-  const Vec2 b_slot{2.5, 7.4};
-  add_block(world, BlockKind::B, b_at, b_slot);
-  const double radius = world.robot_kinds[0].radius;
-  const BlockKindSpec& c_spec = world.block_kinds[static_cast<int>(BlockKind::C)];
-  const double waiting_x = c_at.x + c_spec.half_extent.x + radius + 0.3;
-  for (double y : {c_at.y - 0.56, c_at.y, c_at.y + 0.56}) {
-    add_robot(world, Pose2{waiting_x, y, std::numbers::pi});
-  }
-  for (double y : {b_at.y - 0.28, b_at.y + 0.28}) {
-    add_robot(world, Pose2{b_at.x + 0.4 + radius + 0.02, y, std::numbers::pi});
-  }
-  add_robot(world, Pose2{9.0, 9.0, std::numbers::pi});  // the B's new member
-  coord::Mission mission = testing::find_and_push_mission(world);
-  mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
-  auto backend = make_box2d_backend(world, mission, 8);
-  std::vector<coord::Command> commands;
-  for (int rank = 0; rank < 3; ++rank)
-    commands.push_back(push_command(1, 3, rank, 0, c_at));
-  commands.push_back(push_command(5, 2, 1, 2, b_at));
-  commands.push_back(push_command(5, 2, 0, 2, b_at));
-  commands.push_back(coord::Command{});
-  for (int step = 0; step < 8; ++step)
-    backend->act(commands, nullptr);
-  backend->crash(3);
-  commands[3] = coord::Command{};
-  commands[5] = push_command(5, 2, 1, 2, b_at);
-  double closest = 1e9;  // m between the C's pushers and the B's centre
-  for (int step = 0; step < 60; ++step) {
-    backend->act(commands, nullptr);
-    const WorldSnapshot now = backend->snapshot();
-    for (int r = 0; r < 3; ++r)
-      closest = std::min(closest, distance(now.robots[r].pose, now.blocks[2].pose));
-  }
-  const WorldSnapshot end = backend->snapshot();
-  EXPECT_GT(closest, 1.5) << "the C's coalition came to the B";
-  EXPECT_LT(distance(b_slot, end.blocks[2].pose), 1.0)
-      << "the B is at (" << end.blocks[2].pose.x << ", " << end.blocks[2].pose.y << ")";
 }
 
 TEST(Box2dCrash, ShoveIsNotGivenUpWhileTheColumnIsStillOnItsWayToTheBody) {
@@ -333,13 +289,47 @@ TEST(Box2dCrash, ShoveIsNotGivenUpWhileTheColumnIsStillOnItsWayToTheBody) {
   // column lined up, and the body was left on the route.)
   const Vec2 block{14.4, 6.0};
   const WaitingC t = waiting_c(16.0, block, Pose2{5.0, block.y + 0.4, std::numbers::pi / 2});
-  auto backend = waiting_c_backend(t);
-  for (int step = 0; step < 60; ++step)
-    backend->act(t.commands, nullptr);
-  const WorldSnapshot end = backend->snapshot();
+  const WorldSnapshot end = waiting_c_after(t, 60);
   EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
       << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
       << end.robots[0].pose.y << ")";
+}
+
+TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalition) {
+  // A C waits for an earlier slot with its three pushers behind it, while a B's two pushers push
+  // the B past it towards the site. The B's lower pusher crashes behind the B, on the C's route
+  // as well, and a third robot takes its place. The C's coalition leaves the body to the B's,
+  // which shoves it off its lanes and pushes the B on. (The C's coalition shoved the body off its
+  // route, onto the B's lanes; the B's shoved it back; and the B stood there for the whole run.)
+  const Vec2 c_at{11.15, 6.0};
+  const Vec2 b_at{8.5, 7.1};
+  const Vec2 b_slot{2.5, 7.4};
+  const double behind = b_at.x + 0.4 + 0.25 + 0.02;  // m, x of the B's pushers
+  WaitingC t = waiting_c(13.0, c_at, Pose2{behind, b_at.y - 0.28, std::numbers::pi},
+                         Vec2{8.0, 10.5}, Vec2{2.5, 4.5});
+  add_block(t.world, BlockKind::B, b_at, b_slot);                      // its push is task 5
+  add_robot(t.world, Pose2{behind, b_at.y + 0.28, std::numbers::pi});  // the B's other pusher
+  add_robot(t.world, Pose2{9.0, 9.0, std::numbers::pi});               // the B's new member
+  t.commands[0] = push_command(5, 2, 1, 2, b_at);
+  t.commands.push_back(push_command(5, 2, 0, 2, b_at));
+  t.commands.push_back(coord::Command{});
+  auto backend = waiting_c_backend(t, false);
+  for (int step = 0; step < 8; ++step)
+    backend->act(t.commands, nullptr);
+  backend->crash(0);
+  t.commands[0] = coord::Command{};
+  t.commands[5] = push_command(5, 2, 1, 2, b_at);
+  double closest = 1e9;  // m between the C's pushers and the B's centre
+  for (int step = 0; step < 60; ++step) {
+    backend->act(t.commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    for (int r = 1; r <= 3; ++r)
+      closest = std::min(closest, distance(now.robots[r].pose, now.blocks[2].pose));
+  }
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_GT(closest, 1.5) << "the C's coalition came to the B";
+  EXPECT_LT(distance(b_slot, end.blocks[2].pose), 1.0)
+      << "the B is at (" << end.blocks[2].pose.x << ", " << end.blocks[2].pose.y << ")";
 }
 
 TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
