@@ -720,10 +720,11 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     if (on_lanes(robot, g, q, r)) return static_cast<int>(i);
     // In the site, a slot's straight run in is as good as the slot: once its neighbours are built
     // there may be no room left to shove a body off it either.
-    const bool in_slot = in_unbuilt_slot(ctx, q, r) ||
-                         (within(ctx.model.site.area, q) && on_unbuilt_entry_lane(ctx, q, r));
-    if (!in_slot && (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), q, r) ||
-                     by_another_coalitions_block(ctx, task.id, q, r))) {
+    const bool in_slot_or_run_in = in_unbuilt_slot(ctx, q, r) || (within(ctx.model.site.area, q) &&
+                                                                  on_unbuilt_entry_lane(ctx, q, r));
+    if (!in_slot_or_run_in &&
+        (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), q, r) ||
+         by_another_coalitions_block(ctx, task.id, q, r))) {
       continue;
     }
     // Claimed by another coalition still at work on it. Two that claimed it in the same instant

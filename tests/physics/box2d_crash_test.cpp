@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -259,6 +260,15 @@ std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t, bool crash_no
   return backend;
 }
 
+// The body (robot 0) lies off the C's route (its swath along the C's centre line) in `end`.
+::testing::AssertionResult body_off_c_route(const WorldSnapshot& end, const WaitingC& t) {
+  const Pose2 body = end.robots[0].pose;
+  if (std::abs(body.y - t.block.y) > t.spec.half_extent.y + t.radius)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "the body is still on the C's route, at (" << body.x << ", " << body.y << ")";
+}
+
 // `t` run for `steps` steps with its commands: the world then.
 WorldSnapshot waiting_c_after(const WaitingC& t, int steps) {
   auto backend = waiting_c_backend(t);
@@ -276,9 +286,7 @@ TEST(Box2dCrash, CoalitionWaitingForAnEarlierSlotShovesACrashedRobotOffItsBlocks
   const Vec2 block{11.15, 6.0};
   const WaitingC t = waiting_c(13.0, block, Pose2{7.0, block.y + 0.4, std::numbers::pi / 2});
   const WorldSnapshot end = waiting_c_after(t, 40);
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
-      << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
-      << end.robots[0].pose.y << ")";
+  EXPECT_TRUE(body_off_c_route(end, t));
   EXPECT_LT(distance(block, end.blocks[0].pose), 0.3) << "the C did not wait";
 }
 
@@ -290,9 +298,7 @@ TEST(Box2dCrash, ShoveIsNotGivenUpWhileTheColumnIsStillOnItsWayToTheBody) {
   const Vec2 block{14.4, 6.0};
   const WaitingC t = waiting_c(16.0, block, Pose2{5.0, block.y + 0.4, std::numbers::pi / 2});
   const WorldSnapshot end = waiting_c_after(t, 60);
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
-      << "the body is still on the C's route, at (" << end.robots[0].pose.x << ", "
-      << end.robots[0].pose.y << ")";
+  EXPECT_TRUE(body_off_c_route(end, t));
 }
 
 TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalition) {
@@ -355,8 +361,7 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   const WorldSnapshot end = backend->snapshot();
   ASSERT_GT(earlier_built, 0);
   ASSERT_LT(earlier_built, 10) << "the C did not wait only a few steps";
-  EXPECT_GT(std::abs(end.robots[0].pose.y - block.y), t.spec.half_extent.y + t.radius)
-      << "the body is still on the C's route";
+  EXPECT_TRUE(body_off_c_route(end, t));
   EXPECT_GT(closest, 1.0);
   EXPECT_LT(end.blocks[0].pose.x, block.x - 3.0) << "the C did not set off";
 }
@@ -474,6 +479,27 @@ TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThi
   EXPECT_LT(end.blocks[1].pose.x, dead.x - 1.0) << "the second A did not get past the body";
 }
 
+// `world` with robot 0 (crashed) and a B (block 0) at `block`, pushed by two robots from 1.2 m
+// behind towards `slot`: how far the B was from its slot when `cleared` first held for the body
+// (-1: not within 150 steps), and where the body then lay (in `body`).
+double block_to_slot_when_cleared(WorldModel world, Vec2 block, Vec2 slot,
+                                  const std::function<bool(Pose2)>& cleared, Pose2& body) {
+  add_robot(world, Pose2{block.x + 1.2, block.y - 0.3, std::numbers::pi});
+  add_robot(world, Pose2{block.x + 1.2, block.y + 0.3, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 17);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                                push_command(1, 2, 1, 0, block)};
+  for (int step = 0; step < 150; ++step) {
+    backend->act(commands, nullptr);
+    const WorldSnapshot now = backend->snapshot();
+    body = now.robots[0].pose;
+    if (cleared(body)) return distance(slot, now.blocks[0].pose);
+  }
+  return -1.0;
+}
+
 TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes) {
   // A robot crashed where a B will rest in its slot: the coalition clears it out of the slot
   // first, while there is room around it (beside slots built later there may be none), not when
@@ -485,25 +511,16 @@ TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes
   const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
   const double radius = world.robot_kinds[0].radius;
   add_robot(world, Pose2{slot.x, slot.y, std::numbers::pi});
-  add_robot(world, Pose2{11.2, 5.7, std::numbers::pi});
-  add_robot(world, Pose2{11.2, 6.3, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 17);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
-                                                push_command(1, 2, 1, 0, block)};
-  double block_to_slot_when_cleared = -1.0;  // m
-  for (int step = 0; step < 150 && block_to_slot_when_cleared < 0.0; ++step) {
-    backend->act(commands, nullptr);
-    const WorldSnapshot now = backend->snapshot();
-    const Pose2 dead = now.robots[0].pose;
-    if (std::abs(dead.x - slot.x) > spec.half_extent.x + radius ||
-        std::abs(dead.y - slot.y) > spec.half_extent.y + radius) {
-      block_to_slot_when_cleared = distance(slot, now.blocks[0].pose);
-    }
-  }
-  ASSERT_GE(block_to_slot_when_cleared, 0.0) << "the crashed robot is still in the slot";
-  EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
+  Pose2 body;
+  const double when_cleared = block_to_slot_when_cleared(
+      world, block, slot,
+      [&](Pose2 dead) {
+        return std::abs(dead.x - slot.x) > spec.half_extent.x + radius ||
+               std::abs(dead.y - slot.y) > spec.half_extent.y + radius;
+      },
+      body);
+  ASSERT_GE(when_cleared, 0.0) << "the crashed robot is still in the slot";
+  EXPECT_GT(when_cleared, 5.0) << "cleared only when the block came";
 }
 
 TEST(Box2dCrash, CrashedRobotOnASlotsRunInInsideTheSiteIsShovedOffBeforeTheBlockComes) {
@@ -523,25 +540,13 @@ TEST(Box2dCrash, CrashedRobotOnASlotsRunInInsideTheSiteIsShovedOffBeforeTheBlock
   const double radius = world.robot_kinds[0].radius;
   const Pose2 dead{2.6, slot.y, std::numbers::pi / 2};
   add_robot(world, dead);
-  add_robot(world, Pose2{11.2, 5.7, std::numbers::pi});
-  add_robot(world, Pose2{11.2, 6.3, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 17);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
-                                                push_command(1, 2, 1, 0, block)};
-  double block_to_slot_when_cleared = -1.0;  // m
-  for (int step = 0; step < 150 && block_to_slot_when_cleared < 0.0; ++step) {
-    backend->act(commands, nullptr);
-    const WorldSnapshot now = backend->snapshot();
-    if (std::abs(now.robots[0].pose.y - slot.y) > spec.half_extent.y + radius) {
-      block_to_slot_when_cleared = distance(slot, now.blocks[0].pose);
-    }
-  }
-  ASSERT_GE(block_to_slot_when_cleared, 0.0) << "the crashed robot is still on the run in";
-  EXPECT_GT(block_to_slot_when_cleared, 5.0) << "cleared only when the block came";
-  EXPECT_LT(distance(dead, backend->snapshot().robots[0].pose), 1.5)
-      << "shoved further than off the run in";
+  Pose2 body;
+  const double when_cleared = block_to_slot_when_cleared(
+      world, block, slot,
+      [&](Pose2 now) { return std::abs(now.y - slot.y) > spec.half_extent.y + radius; }, body);
+  ASSERT_GE(when_cleared, 0.0) << "the crashed robot is still on the run in";
+  EXPECT_GT(when_cleared, 5.0) << "cleared only when the block came";
+  EXPECT_LT(distance(dead, body), 1.5) << "shoved further than off the run in";
 }
 
 TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) {
