@@ -54,12 +54,9 @@ constexpr double kShoveLookAhead = 0.3;  // m ahead of a shoved body kept clear 
 constexpr double kNoShove = 1e9;
 constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the routes are planned anew
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
-constexpr double kShoveStall = 20.0;  // s without 0.1 m of a shove's progress: it does not come off
-constexpr double kShoveRetry = 40.0;  // s before a given-up shove is tried again
-constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its stall clock restarts
-constexpr double kShoveLineUp = 40.0;   // s a column may take to get to the body and line up
-constexpr double kPlaceSlack = 0.05;    // m a column's place may overlap a built block
-constexpr double kRankWay = 1.0;        // m of way to the shoving column's head one rank is worth
+constexpr double kShoveRetry = 40.0;   // s before a given-up shove is tried again
+constexpr double kPlaceSlack = 0.05;   // m a column's place may overlap a built block
+constexpr double kRankWay = 1.0;       // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -771,6 +768,31 @@ bool push_disc(const RobotRuntime& robot, Vec2 target, double reach, Vec2 s, Dri
   return true;
 }
 
+}  // namespace
+
+void restart_shove_clock(ShoveClock& clock, double time, Vec2 body) {
+  clock.stall_since = time;
+  clock.moved_at = time;
+  clock.progress_at = body;
+}
+
+bool shove_gets_nowhere(ShoveClock& clock, double time, Vec2 body, bool engaged) {
+  const double since_tended = time - clock.tended_at;
+  clock.tended_at = time;
+  if (since_tended >= kShoveUntended || dist(body, clock.progress_at) > kShoveProgress) {
+    restart_shove_clock(clock, time, body);
+  } else if (!engaged) {
+    clock.stall_since += since_tended;  // the stall clock stands
+  }
+  return time - clock.stall_since > kShoveStall || time - clock.moved_at > kShoveLineUp;
+}
+
+void tend_without_shove(ShoveClock& clock, double time) {
+  clock.tended_at = time;
+}
+
+namespace {
+
 // The coalition shoves a crashed robot off its lanes: the live members line up in a column
 // behind it (the one with the shortest way to its head first) and drive into it together. The
 // way out is along the pushed face, or along the dead robot's own heading, where its unpowered
@@ -787,27 +809,13 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     robot.shoving = false;
     return false;
   }
-  // The stall clock runs only while the column drives into the body: not while it makes its way
-  // there and lines up (a coalition waiting far off takes a while), nor while the coalition is
-  // away from the task (one that comes back, or a new one, starts it afresh). A column that does
-  // not get there in time gives up as well.
   bool engaged = false;
   for (const RobotRuntime& other : ctx.robots)
     engaged = engaged || (other.alive && other.task == task.id && other.shoving);
-  const double since_tended = ctx.time - plan.shove_tended_at;
-  const bool tended = since_tended < kShoveUntended;
-  plan.shove_tended_at = ctx.time;
-  if (plan.shove_robot == blocker) {
-    if (!tended || dist(position(ctx.robots[blocker]), plan.shove_progress_at) > 0.1) {
-      plan.shove_progress_at = position(ctx.robots[blocker]);
-      plan.shove_since = ctx.time;
-    } else if (!engaged) {
-      plan.shove_since += since_tended;  // the clock stands
-    }
-    if (!tended || engaged) plan.shove_engaged_at = ctx.time;
-  }
-  if (plan.shove_robot == blocker && (ctx.time - plan.shove_since > kShoveStall ||
-                                      ctx.time - plan.shove_engaged_at > kShoveLineUp)) {
+  if (plan.shove_robot != blocker) {
+    tend_without_shove(plan.shove_clock, ctx.time);
+  } else if (shove_gets_nowhere(plan.shove_clock, ctx.time, position(ctx.robots[blocker]),
+                                engaged)) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
     plan.shove_given_up = blocker;
     plan.shove_retry_at = ctx.time + kShoveRetry;
@@ -977,9 +985,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     plan.shove_robot = blocker;
     // The same way chosen again keeps its stall clock: a body it cannot move is still given up.
     if (!shove_was_on || dist(shove_was, plan.shove_direction) > 1e-9) {
-      plan.shove_since = ctx.time;
-      plan.shove_engaged_at = ctx.time;
-      plan.shove_progress_at = q;
+      restart_shove_clock(plan.shove_clock, ctx.time, q);
     }
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
     // rank order, a leader on the far side of the block would have to squeeze past its partners.

@@ -44,6 +44,32 @@ enum class PushPhase : std::uint8_t {
   done
 };
 
+// When a shove that does not get a crashed robot off is given up. The stall clock runs only
+// while the column drives into the body: not while it makes its way there and lines up (a
+// coalition waiting far off takes a while), nor while the coalition is away from the task (one
+// that comes back, or a new one, starts it afresh). A shove that gets nowhere for longer, the
+// column there or not, is given up as well: a column that cannot line up touches the body now and
+// then, and each touch would stop its stall clock again.
+constexpr double kShoveStall = 20.0;    // s driving into the body without 0.1 m of progress
+constexpr double kShoveLineUp = 40.0;   // s without 0.1 m of progress, all time counted
+constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its clocks restart
+constexpr double kShoveProgress = 0.1;  // m the body moves to count as progress
+struct ShoveClock {
+  double stall_since = 0.0;  // s, last progress (or start), less the time not driving into it
+  double moved_at = 0.0;     // s, last progress (or start)
+  Vec2 progress_at;          // where the body was then
+  double tended_at = -1e9;   // s, last time a member worked at the shove
+};
+
+// The shove begins (or takes a new way) at `time` with the body at `body`.
+void restart_shove_clock(ShoveClock& clock, double time, Vec2 body);
+// A member works at the shove at `time`, with the body at `body` and the column driving into it
+// (`engaged`) or not. True once the shove gets nowhere: it is to be given up.
+bool shove_gets_nowhere(ShoveClock& clock, double time, Vec2 body, bool engaged);
+// A member works at the task with no shove on: a shove begun later starts afresh only if the
+// coalition was away meanwhile.
+void tend_without_shove(ShoveClock& clock, double time);
+
 // Where the coalition pushes its block: shared by every robot on the task.
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
@@ -56,12 +82,9 @@ struct PushPlan {
   std::size_t shove_column = 0;      // how many of them it takes: the others go on at the block
   std::size_t shove_needed = 0;      // how many it takes at the least, to be strong enough
   Vec2 shove_direction;              // unit, where it is shoved
-  double shove_since = 0.0;          // s, last 0.1 m of progress (or start), less time not pushing
-  Vec2 shove_progress_at;            // where it was then
-  double shove_tended_at = -1e9;     // s, last time a member worked at the shove
-  double shove_engaged_at = 0.0;     // s, last time the column drove into the body (or began)
-  int shove_given_up = -1;           // crashed robot the coalition could not shove off, -1 none
-  double shove_retry_at = 0.0;       // s, when it tries that one again
+  ShoveClock shove_clock;
+  int shove_given_up = -1;      // crashed robot the coalition could not shove off, -1 none
+  double shove_retry_at = 0.0;  // s, when it tries that one again
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;
