@@ -702,6 +702,23 @@ bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const 
                            Rect{q, {radius, radius}});
 }
 
+// How far the crashed robot `body`, at `q`, has to go along `way` to be out of the way: off the
+// lanes, out of every slot still to be built and off their straight runs in (a body shoved from
+// one block's lane onto another's is shoved again). kShoveMaxTravel if it is farther.
+double way_out(const BehaviourContext& ctx, const RobotRuntime& robot, const PushGeometry& g,
+               const PushPlan& plan, int body, Vec2 q, Vec2 way) {
+  const double radius = ctx.robots[body].kind->radius;
+  const auto in_the_way = [&](Vec2 at) {
+    return on_lanes(robot, g, at, radius) || in_unbuilt_slot(ctx, at, radius) ||
+           on_unbuilt_entry_lane(ctx, at, radius) ||
+           on_waiting_route(ctx, g, plan, body, at, radius);
+  };
+  double travel = 0.0;
+  while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel)))
+    travel += 0.05;
+  return travel;
+}
+
 // The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
 // built (the earlier the better: once the slots beside it are built there may be no room left to
 // shove it out, so any coalition clears it, one at a time), or on the route of this block while
@@ -770,17 +787,17 @@ bool push_disc(const RobotRuntime& robot, Vec2 target, double reach, Vec2 s, Dri
 
 }  // namespace
 
-void restart_shove_clock(ShoveClock& clock, double time, Vec2 body) {
+void restart_shove_clock(ShoveClock& clock, double time, double way_left) {
   clock.stall_since = time;
   clock.moved_at = time;
-  clock.progress_at = body;
+  clock.way_left = way_left;
 }
 
-bool shove_gets_nowhere(ShoveClock& clock, double time, Vec2 body, bool engaged) {
+bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged) {
   const double since_tended = time - clock.tended_at;
   clock.tended_at = time;
-  if (since_tended >= kShoveUntended || dist(body, clock.progress_at) > kShoveProgress) {
-    restart_shove_clock(clock, time, body);
+  if (since_tended >= kShoveUntended || way_left < clock.way_left - kShoveProgress) {
+    restart_shove_clock(clock, time, way_left);
   } else if (!engaged) {
     clock.stall_since += since_tended;  // the stall clock stands
   }
@@ -814,7 +831,9 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     engaged = engaged || (other.alive && other.task == task.id && other.shoving);
   if (plan.shove_robot != blocker) {
     tend_without_shove(plan.shove_clock, ctx.time);
-  } else if (shove_gets_nowhere(plan.shove_clock, ctx.time, position(ctx.robots[blocker]),
+  } else if (shove_gets_nowhere(plan.shove_clock, ctx.time,
+                                way_out(ctx, robot, g, plan, blocker, position(ctx.robots[blocker]),
+                                        plan.shove_direction),
                                 engaged)) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
     plan.shove_given_up = blocker;
@@ -923,18 +942,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     std::sort(forces.begin(), forces.end());
     double best_travel = kNoShove;
     for (const Vec2 way : ways) {
-      // Off the lanes, out of every slot still to be built and off their straight runs in (a
-      // body shoved from one block's lane onto another's is shoved again).
-      const auto in_the_way = [&](Vec2 at) {
-        return on_lanes(robot, g, at, dead.kind->radius) ||
-               in_unbuilt_slot(ctx, at, dead.kind->radius) ||
-               on_unbuilt_entry_lane(ctx, at, dead.kind->radius) ||
-               on_waiting_route(ctx, g, plan, blocker, at, dead.kind->radius);
-      };
-      double travel = 0.0;
-      while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel))) {
-        travel += 0.05;
-      }
+      const double travel = way_out(ctx, robot, g, plan, blocker, q, way);
       if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
       // Rolling it that far along its heading must not run it into a block, or it has to skid.
       const double along_own = way.x * own.x + way.y * own.y;
@@ -985,7 +993,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     plan.shove_robot = blocker;
     // The same way chosen again keeps its stall clock: a body it cannot move is still given up.
     if (!shove_was_on || dist(shove_was, plan.shove_direction) > 1e-9) {
-      restart_shove_clock(plan.shove_clock, ctx.time, q);
+      restart_shove_clock(plan.shove_clock, ctx.time, best_travel);
     }
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
     // rank order, a leader on the far side of the block would have to squeeze past its partners.
@@ -1033,6 +1041,18 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     reset_navigation(robot);
   }
   const Vec2 start = column_place(s, place);
+  // An idle robot stands in this place (one just released, say): it keeps clear of robots that
+  // come close, so go up to it and wait for it to go, rather than drive it into whatever lies
+  // beyond (a built block perhaps).
+  for (const RobotRuntime& other : ctx.robots) {
+    if (!other.alive || other.task != coord::kNone) continue;
+    const double touching = robot.kind->radius + other.kind->radius;
+    if (dist(position(other), start) < touching &&
+        dist(position(other), position(robot)) < touching + kKeepClear) {
+      out = DriveCommand{};
+      return true;
+    }
+  }
   if (!navigate(ctx, robot, start, 0.15, plan.block, out)) return true;
   const double shove_heading = std::atan2(s.y, s.x);
   if (std::abs(wrap(shove_heading - heading(robot))) > 0.15) {

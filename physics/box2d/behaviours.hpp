@@ -53,19 +53,20 @@ enum class PushPhase : std::uint8_t {
 constexpr double kShoveStall = 20.0;    // s driving into the body without 0.1 m of progress
 constexpr double kShoveLineUp = 40.0;   // s without 0.1 m of progress, all time counted
 constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its clocks restart
-constexpr double kShoveProgress = 0.1;  // m the body moves to count as progress
+constexpr double kShoveProgress = 0.1;  // m the body's way out shrinks by to count as progress
 struct ShoveClock {
   double stall_since = 0.0;  // s, last progress (or start), less the time not driving into it
   double moved_at = 0.0;     // s, last progress (or start)
-  Vec2 progress_at;          // where the body was then
+  double way_left = 0.0;     // m the body had to go then to be out of the way
   double tended_at = -1e9;   // s, last time a member worked at the shove
 };
 
-// The shove begins (or takes a new way) at `time` with the body at `body`.
-void restart_shove_clock(ShoveClock& clock, double time, Vec2 body);
-// A member works at the shove at `time`, with the body at `body` and the column driving into it
-// (`engaged`) or not. True once the shove gets nowhere: it is to be given up.
-bool shove_gets_nowhere(ShoveClock& clock, double time, Vec2 body, bool engaged);
+// The shove begins (or takes a new way) at `time`, the body `way_left` from out of the way. Its
+// progress is that way shrinking: a body dragged along by a block, say, makes none.
+void restart_shove_clock(ShoveClock& clock, double time, double way_left);
+// A member works at the shove at `time`, the body `way_left` from out of the way and the column
+// driving into it (`engaged`) or not. True once the shove gets nowhere: it is to be given up.
+bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged);
 // A member works at the task with no shove on: a shove begun later starts afresh only if the
 // coalition was away meanwhile.
 void tend_without_shove(ShoveClock& clock, double time);

@@ -584,5 +584,37 @@ TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) 
   EXPECT_GT(end.robots[0].pose.y, b_slot.y + 0.4 + 0.25) << "the body is still in the B's slot";
 }
 
+TEST(Box2dCrash, ShovingColumnWaitsForAnIdleRobotInItsPlaceInsteadOfDrivingItIntoABuiltBlock) {
+  // A body facing north in a B's slot, an A built just beside where the column's head lines up,
+  // and an idle robot standing in that place. The head comes up to the idle robot and waits for
+  // it to keep clear; the A stays in its slot and the body is shoved out. (The head drove the idle
+  // robot into the A and knocked it out of its slot, for good: its push was done.)
+  WorldModel world = open_world();
+  const Vec2 b_at{8.0, 6.6};
+  const Vec2 b_slot{2.5, 6.6};
+  add_block(world, BlockKind::B, b_at, b_slot);
+  const double radius = world.robot_kinds[0].radius;
+  const double a_half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  const Vec2 place{b_slot.x, b_slot.y + 2.0 * radius + 0.02};  // the head's, above the body
+  const Vec2 a_slot{place.x - radius - a_half - 0.03, place.y};
+  add_block(world, BlockKind::A, a_slot, a_slot);
+  add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
+  add_robot(world, Pose2{3.5, place.y + 0.3, std::numbers::pi});
+  add_robot(world, Pose2{3.5, place.y + 0.9, std::numbers::pi});
+  add_robot(world, Pose2{place.x, place.y, 0.0});  // idle
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 12);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
+                                                push_command(1, 2, 1, 0, b_at), coord::Command{}};
+  ASSERT_TRUE(backend->tasks_done()[3]) << "the A is not in its slot to begin with";
+  for (int step = 1; step <= 40; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_TRUE(backend->tasks_done()[3]) << "the A was knocked out of its slot";
+  EXPECT_LT(distance(a_slot, end.blocks[1].pose), 0.05);
+  EXPECT_LT(end.robots[0].pose.y, b_slot.y - 0.4 - radius) << "the body is still in the B's slot";
+}
+
 }  // namespace
 }  // namespace cobuild::physics

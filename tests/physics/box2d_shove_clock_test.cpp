@@ -11,38 +11,37 @@ namespace {
 
 constexpr double kStep = 1.0 / 60.0;  // s, one physics step
 
-// Runs `clock` from `from` to `to` with a member at work every step, the body at `body`, and the
-// column driving into it when `engaged(t)`. Returns when the shove got nowhere, or -1 if it never
-// did in that time.
+// Runs `clock` from `from` to `to` with a member at work every step, the body `way_left` from out
+// of the way, and the column driving into it when `engaged(t)`. Returns when the shove got
+// nowhere, or -1 if it never did in that time.
 template <typename Engaged>
-double gets_nowhere_at(ShoveClock& clock, double from, double to, Vec2 body, Engaged engaged) {
+double gets_nowhere_at(ShoveClock& clock, double from, double to, double way_left,
+                       Engaged engaged) {
   for (double t = from; t < to; t += kStep) {
-    if (shove_gets_nowhere(clock, t, body, engaged(t))) return t;
+    if (shove_gets_nowhere(clock, t, way_left, engaged(t))) return t;
   }
   return -1.0;
 }
 
 TEST(Box2dShoveClock, ColumnDrivingIntoABodyThatDoesNotMoveGivesUpAfterTheStallTime) {
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
-  const double at = gets_nowhere_at(clock, 0.0, 100.0, Vec2{5.0, 5.0}, [](double) { return true; });
+  restart_shove_clock(clock, 0.0, 1.0);
+  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double) { return true; });
   EXPECT_NEAR(at, kShoveStall, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, StallClockStandsWhileTheColumnMakesItsWayToTheBody) {
   // 15 s on the way, then driving into it: given up after the stall time of driving.
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
-  const double at =
-      gets_nowhere_at(clock, 0.0, 100.0, Vec2{5.0, 5.0}, [](double t) { return t >= 15.0; });
+  restart_shove_clock(clock, 0.0, 1.0);
+  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double t) { return t >= 15.0; });
   EXPECT_NEAR(at, 15.0 + kShoveStall, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, ShoveWhoseColumnNeverGetsThereIsGivenUpAfterTheLineUpTime) {
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
-  const double at =
-      gets_nowhere_at(clock, 0.0, 100.0, Vec2{5.0, 5.0}, [](double) { return false; });
+  restart_shove_clock(clock, 0.0, 1.0);
+  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double) { return false; });
   EXPECT_NEAR(at, kShoveLineUp, 2.0 * kStep);
 }
 
@@ -52,29 +51,41 @@ TEST(Box2dShoveClock, ShoveThatGetsNowhereIsGivenUpThoughTheColumnTouchesTheBody
   // body for a second in every ten. Given up once the line-up time has gone by without progress.
   // (The stall clock alone ran a tenth as fast, and the shove went on for the rest of the run.)
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
-  const double at = gets_nowhere_at(clock, 0.0, 200.0, Vec2{5.0, 5.0},
-                                    [](double t) { return std::fmod(t, 10.0) < 1.0; });
+  restart_shove_clock(clock, 0.0, 1.0);
+  const double at =
+      gets_nowhere_at(clock, 0.0, 200.0, 1.0, [](double t) { return std::fmod(t, 10.0) < 1.0; });
   EXPECT_NEAR(at, kShoveLineUp, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, BodyThatKeepsComingOffIsNeverGivenUp) {
-  // 0.1 m more every 15 s while the column drives into it: both clocks restart each time.
+  // Its way out shrinks by 0.1 m every 15 s while the column drives into it: both clocks restart
+  // each time.
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
+  restart_shove_clock(clock, 0.0, 2.0);
   for (double t = 0.0; t < 200.0; t += kStep) {
-    const Vec2 body{5.0, 5.0 + 0.101 * std::floor(t / 15.0)};
-    ASSERT_FALSE(shove_gets_nowhere(clock, t, body, true)) << "given up at " << t << " s";
+    const double way_left = 2.0 - 0.101 * std::floor(t / 15.0);
+    ASSERT_FALSE(shove_gets_nowhere(clock, t, way_left, true)) << "given up at " << t << " s";
   }
+}
+
+TEST(Box2dShoveClock, BodyWhoseWayOutGrowsMakesNoProgress) {
+  // Driven the wrong way, or dragged along a block's face: its way out grows, never shrinks.
+  ShoveClock clock;
+  restart_shove_clock(clock, 0.0, 0.5);
+  double at = -1.0;
+  for (double t = 0.0; t < 100.0 && at < 0.0; t += kStep) {
+    if (shove_gets_nowhere(clock, t, 0.5 + 0.01 * t, true)) at = t;
+  }
+  EXPECT_NEAR(at, kShoveStall, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, CoalitionBackAtTheShoveAfterABreakStartsItsClocksAfresh) {
   // 15 s of driving into it, away for 30 s, then back: given up only after the stall time more.
   ShoveClock clock;
-  restart_shove_clock(clock, 0.0, Vec2{5.0, 5.0});
+  restart_shove_clock(clock, 0.0, 1.0);
   const auto driving = [](double) { return true; };
-  ASSERT_LT(gets_nowhere_at(clock, 0.0, 15.0, Vec2{5.0, 5.0}, driving), 0.0);
-  const double at = gets_nowhere_at(clock, 45.0, 200.0, Vec2{5.0, 5.0}, driving);
+  ASSERT_LT(gets_nowhere_at(clock, 0.0, 15.0, 1.0, driving), 0.0);
+  const double at = gets_nowhere_at(clock, 45.0, 200.0, 1.0, driving);
   EXPECT_NEAR(at, 45.0 + kShoveStall, 2.0 * kStep);
 }
 
@@ -84,9 +95,8 @@ TEST(Box2dShoveClock, MemberAtTheTaskWithNoShoveOnKeepsTheClockTended) {
   ShoveClock clock;
   for (double t = 0.0; t < 10.0; t += kStep)
     tend_without_shove(clock, t);
-  restart_shove_clock(clock, 10.0, Vec2{5.0, 5.0});
-  const double at =
-      gets_nowhere_at(clock, 10.0, 100.0, Vec2{5.0, 5.0}, [](double) { return true; });
+  restart_shove_clock(clock, 10.0, 1.0);
+  const double at = gets_nowhere_at(clock, 10.0, 100.0, 1.0, [](double) { return true; });
   EXPECT_NEAR(at, 10.0 + kShoveStall, 2.0 * kStep);
 }
 
