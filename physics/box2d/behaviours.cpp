@@ -808,6 +808,11 @@ void tend_without_shove(ShoveClock& clock, double time) {
   clock.tended_at = time;
 }
 
+bool may_join_shove(PushPhase phase) {
+  return phase == PushPhase::approach || phase == PushPhase::align || phase == PushPhase::ready ||
+         phase == PushPhase::push || phase == PushPhase::paused;
+}
+
 namespace {
 
 // The coalition shoves a crashed robot off its lanes: the live members line up in a column
@@ -845,7 +850,8 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   const RobotRuntime& dead = ctx.robots[blocker];
   std::vector<const RobotRuntime*> column;
   for (const RobotRuntime& other : ctx.robots) {
-    if (other.alive && other.task == task.id) column.push_back(&other);
+    if (other.alive && other.task == task.id && may_join_shove(other.phase))
+      column.push_back(&other);
   }
   // In the order the shove fixed when it began (nearest to the head of the column first), then
   // rank order for robots that joined later.

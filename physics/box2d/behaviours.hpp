@@ -71,6 +71,11 @@ bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool en
 // coalition was away meanwhile.
 void tend_without_shove(ShoveClock& clock, double time);
 
+// Whether a member in `phase` comes to a shove its partners begin, and so counts for the column:
+// one on its way to the block, at it or pushing it does; one holding the block until its partners
+// are back (it does not push alone then), settling it in its slot or backing off does not.
+bool may_join_shove(PushPhase phase);
+
 // Where the coalition pushes its block: shared by every robot on the task.
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves

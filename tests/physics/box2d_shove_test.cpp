@@ -1,5 +1,6 @@
-// When the survivors give up shoving a crashed robot that does not come off its lanes (issue 3,
-// "A crashed robot stops dead and stays as an obstacle"): the shove's clocks, driven step by step.
+// How the survivors shove a crashed robot off their block's lanes (issue 3, "A crashed robot
+// stops dead and stays as an obstacle"): who comes to the shove, and when it is given up (the
+// shove's clocks, driven step by step).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -98,6 +99,20 @@ TEST(Box2dShoveClock, MemberAtTheTaskWithNoShoveOnKeepsTheClockTended) {
   restart_shove_clock(clock, 10.0, 1.0);
   const double at = gets_nowhere_at(clock, 10.0, 100.0, 1.0, [](double) { return true; });
   EXPECT_NEAR(at, 10.0 + kShoveStall, 2.0 * kStep);
+}
+
+TEST(Box2dShoveColumn, MemberHoldingTheBlockForItsPartnersDoesNotCountForTheColumn) {
+  // Seen in a run (0.2 loss, 2 crashes, seed 91): a B's pusher held the B for its partner, who
+  // counted it for the column, set off alone to shove a body in the site that takes two, and
+  // drove into it for the shove's stall time while the B stood.
+  EXPECT_FALSE(may_join_shove(PushPhase::hold));
+  EXPECT_FALSE(may_join_shove(PushPhase::settle));
+  EXPECT_FALSE(may_join_shove(PushPhase::back_off));
+  EXPECT_FALSE(may_join_shove(PushPhase::done));
+  for (PushPhase phase : {PushPhase::approach, PushPhase::align, PushPhase::ready, PushPhase::push,
+                          PushPhase::paused}) {
+    EXPECT_TRUE(may_join_shove(phase)) << static_cast<int>(phase);
+  }
 }
 
 }  // namespace
