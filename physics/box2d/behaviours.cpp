@@ -87,6 +87,7 @@ const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
 }
 
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
+bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false);
 
 // Turn towards `target` and drive at up to `speed`, slowing for large heading errors.
 DriveCommand steer_to(const RobotRuntime& robot, Vec2 target, double speed) {
@@ -522,21 +523,47 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   const auto against = [&](int k) {
     return -(outward_normals[k].x * wanted.x + outward_normals[k].y * wanted.y);
   };
+  const int size = std::max(1, robot.command.coalition_size);
+  const double lane = 2.0 * robot.kind->radius + 0.06;
+  // A face whose pushers would stand in a built block or a wall cannot be pushed on (a block that
+  // drifted up against a built one near its slot, say): the best face the pushers fit behind is,
+  // as long as it pushes towards the slot at all.
+  const GridMap& map = ctx.robot_maps[robot.kind_index];
+  const auto pushers_fit = [&](int k) {
+    const Vec2 o = outward_normals[k];
+    const Vec2 along{-o.y, o.x};
+    const double behind = depths[k] + robot.kind->radius + 0.02;
+    for (int i = 0; i < size; ++i) {
+      const double off = (i - (size - 1) / 2.0) * lane;
+      const Vec2 at{g.block.x + o.x * behind + along.x * off,
+                    g.block.y + o.y * behind + along.y * off};
+      if (!map.free_at(at) || !clear_of_blocks(ctx, at, robot.kind->radius - kPlaceSlack, true))
+        return false;
+    }
+    return true;
+  };
   int face = 0;
   for (int i = 1; i < 4; ++i) {
     if (against(i) > against(face)) face = i;
   }
+  if (!pushers_fit(face)) {
+    for (int i = 0; i < 4; ++i) {
+      if (i != face && against(i) > 0.0 && pushers_fit(i) &&
+          (!pushers_fit(face) || against(i) > against(face)))
+        face = i;
+    }
+  }
   // The coalition keeps its face until another is clearly better (no flipping on diagonals).
-  if (plan.face >= 0 && against(plan.face) > against(face) - kFaceHysteresis) face = plan.face;
+  if (plan.face >= 0 && against(plan.face) > against(face) - kFaceHysteresis &&
+      (pushers_fit(plan.face) || !pushers_fit(face)))
+    face = plan.face;
   plan.face = face;
   const Vec2 out = outward_normals[face];
   g.direction = Vec2{-out.x, -out.y};
   const Vec2 normal{-g.direction.y, g.direction.x};  // left of the push direction
   const double turn =
       wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
-  const int size = std::max(1, robot.command.coalition_size);
   const int rank = std::clamp(robot.command.coalition_rank, 0, size - 1);
-  const double lane = 2.0 * robot.kind->radius + 0.06;
   const double formation_half = (size - 1) / 2.0 * lane + 0.5 * robot.kind->radius;
   const double room = std::max(0.0, widths[face] - formation_half);
   const double shift = std::clamp(-kTurnShift * turn, -room, room);
@@ -667,7 +694,7 @@ double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
 
 // A disc of `radius` at `at` overlaps no block as they lie now (of those built into the site only,
 // with `built_only`).
-bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false) {
+bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only) {
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
     if (built_only && !ctx.block_in_site(static_cast<int>(b))) continue;
     if (distance_to_block(ctx, static_cast<int>(b), at) < radius) return false;

@@ -376,5 +376,29 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
       0.5);
 }
 
+TEST(Box2dPush, BlockAgainstABuiltOneBesideItsSlotIsPushedOnAFaceItsPushersFitBehind) {
+  // A B drifted off its lane against a built B just short of its slot: the face that pushes it
+  // straight at its slot has the built B behind it. Its pushers take the face they fit behind and
+  // push it towards the slot on that, and the built B stays in its slot. (They made for poses
+  // inside the built B and never pushed.)
+  WorldModel world = open_world();
+  const Vec2 built{2.0, 5.0};
+  add_block(world, BlockKind::B, built, built);
+  const Vec2 at{2.4, 5.85};
+  const Vec2 slot{2.0, 6.4};
+  add_block(world, BlockKind::B, at, slot);
+  add_robot(world, Pose2{3.3, 5.6, std::numbers::pi});
+  add_robot(world, Pose2{3.3, 6.1, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 4);
+  const std::vector<coord::Command> commands = {push_command(3, 2, 0, 1, at),
+                                                push_command(3, 2, 1, 1, at)};
+  for (int step = 0; step < 30; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_LT(distance(built, end.blocks[0].pose), 0.05) << "the built B was shoved";
+  EXPECT_LT(end.blocks[1].pose.x, at.x - 0.2) << "the B was not pushed";
+}
+
 }  // namespace
 }  // namespace cobuild::physics
