@@ -525,9 +525,9 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   };
   const int size = std::max(1, robot.command.coalition_size);
   const double lane = 2.0 * robot.kind->radius + 0.06;
-  // A face whose pushers would stand in a built block or a wall cannot be pushed on (a block that
-  // drifted up against a built one near its slot, say): the best face the pushers fit behind is,
-  // as long as it pushes towards the slot at all.
+  // A face whose pushers would stand in another block or a wall cannot be pushed on (a block that
+  // drifted up against a built one near its slot, or against one waiting outside the site): the
+  // best face the pushers fit behind is, as long as it pushes towards the slot at all.
   const GridMap& map = ctx.robot_maps[robot.kind_index];
   const auto pushers_fit = [&](int k) {
     const Vec2 o = outward_normals[k];
@@ -537,7 +537,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
       const double off = (i - (size - 1) / 2.0) * lane;
       const Vec2 at{g.block.x + o.x * behind + along.x * off,
                     g.block.y + o.y * behind + along.y * off};
-      if (!map.free_at(at) || !clear_of_blocks(ctx, at, robot.kind->radius - kPlaceSlack, true))
+      if (!map.free_at(at) || !clear_of_blocks(ctx, at, robot.kind->radius - kPlaceSlack))
         return false;
     }
     return true;

@@ -376,28 +376,42 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
       0.5);
 }
 
-TEST(Box2dPush, BlockAgainstABuiltOneBesideItsSlotIsPushedOnAFaceItsPushersFitBehind) {
-  // A B drifted off its lane against a built B just short of its slot: the face that pushes it
-  // straight at its slot has the built B behind it. Its pushers take the face they fit behind and
-  // push it towards the slot on that, and the built B stays in its slot. (They made for poses
-  // inside the built B and never pushed.)
+// A B (block 1) that drifted off its lane against another B (block 0) at `other`, 0.85 m below
+// and 0.4 m to the right of it, with its slot `ahead` of it (0.4 m left, 0.55 m up): the face
+// that pushes it straight at its slot has the other B behind it. Its two pushers push it for 30
+// steps from 0.9 m to the right. Returns the world then.
+WorldSnapshot push_b_beside_another(Vec2 other, Vec2 other_slot) {
   WorldModel world = open_world();
-  const Vec2 built{2.0, 5.0};
-  add_block(world, BlockKind::B, built, built);
-  const Vec2 at{2.4, 5.85};
-  const Vec2 slot{2.0, 6.4};
-  add_block(world, BlockKind::B, at, slot);
-  add_robot(world, Pose2{3.3, 5.6, std::numbers::pi});
-  add_robot(world, Pose2{3.3, 6.1, std::numbers::pi});
+  add_block(world, BlockKind::B, other, other_slot);
+  const Vec2 at{other.x + 0.4, other.y + 0.85};
+  add_block(world, BlockKind::B, at, Vec2{at.x - 0.4, at.y + 0.55});
+  add_robot(world, Pose2{at.x + 0.9, at.y - 0.25, std::numbers::pi});
+  add_robot(world, Pose2{at.x + 0.9, at.y + 0.25, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 4);
   const std::vector<coord::Command> commands = {push_command(3, 2, 0, 1, at),
                                                 push_command(3, 2, 1, 1, at)};
   for (int step = 0; step < 30; ++step)
     backend->act(commands, nullptr);
-  const WorldSnapshot end = backend->snapshot();
+  return backend->snapshot();
+}
+
+TEST(Box2dPush, BlockAgainstABuiltOneBesideItsSlotIsPushedOnAFaceItsPushersFitBehind) {
+  // Its pushers take the face they fit behind and push it left, towards the slot, on that; the
+  // built B stays in its slot. (They made for poses inside the built B and never pushed.)
+  const Vec2 built{2.0, 5.0};
+  const WorldSnapshot end = push_b_beside_another(built, built);
   EXPECT_LT(distance(built, end.blocks[0].pose), 0.05) << "the built B was shoved";
-  EXPECT_LT(end.blocks[1].pose.x, at.x - 0.2) << "the B was not pushed";
+  EXPECT_LT(end.blocks[1].pose.x, built.x + 0.4 - 0.2) << "the B was not pushed";
+}
+
+TEST(Box2dPush, BlockAgainstAWaitingOneOutsideTheSiteIsPushedOnAFaceItsPushersFitBehind) {
+  // As above, out in the open, the other B waiting there for its push. (Its pushers made for
+  // poses inside the other B: seen in a run, 0.5 loss, 2 crashes, seed 42.)
+  const Vec2 other{6.0, 4.0};
+  const WorldSnapshot end = push_b_beside_another(other, Vec2{2.0, 5.0});
+  EXPECT_LT(distance(other, end.blocks[0].pose), 0.05) << "the other B was shoved";
+  EXPECT_LT(end.blocks[1].pose.x, other.x + 0.4 - 0.2) << "the B was not pushed";
 }
 
 }  // namespace
