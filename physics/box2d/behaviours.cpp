@@ -529,7 +529,10 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   // drifted up against a built one near its slot, or against one waiting outside the site): the
   // best face the pushers fit behind is, as long as it pushes towards the slot at all.
   const GridMap& map = ctx.robot_maps[robot.kind_index];
+  int fit[4] = {-1, -1, -1, -1};  // per face: not looked at yet, no, yes
   const auto pushers_fit = [&](int k) {
+    if (fit[k] >= 0) return fit[k] == 1;
+    fit[k] = 0;
     const Vec2 o = outward_normals[k];
     const Vec2 along{-o.y, o.x};
     const double behind = depths[k] + robot.kind->radius + 0.02;
@@ -540,6 +543,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
       if (!map.free_at(at) || !clear_of_blocks(ctx, at, robot.kind->radius - kPlaceSlack))
         return false;
     }
+    fit[k] = 1;
     return true;
   };
   int face = 0;
@@ -547,11 +551,12 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
     if (against(i) > against(face)) face = i;
   }
   if (!pushers_fit(face)) {
+    int fitting = -1;
     for (int i = 0; i < 4; ++i) {
-      if (i != face && against(i) > 0.0 && pushers_fit(i) &&
-          (!pushers_fit(face) || against(i) > against(face)))
-        face = i;
+      if (against(i) > 0.0 && pushers_fit(i) && (fitting < 0 || against(i) > against(fitting)))
+        fitting = i;
     }
+    if (fitting >= 0) face = fitting;
   }
   // The coalition keeps its face until another is clearly better (no flipping on diagonals).
   if (plan.face >= 0 && against(plan.face) > against(face) - kFaceHysteresis &&
