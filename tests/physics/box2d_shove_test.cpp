@@ -24,25 +24,28 @@ double gets_nowhere_at(ShoveClock& clock, double from, double to, double way_lef
   return -1.0;
 }
 
-TEST(Box2dShoveClock, ColumnDrivingIntoABodyThatDoesNotMoveGivesUpAfterTheStallTime) {
+// A shove begun at 0 s whose body stays 1 m from out of the way: when it is given up (-1: not
+// within `until` s).
+template <typename Engaged>
+double still_body_given_up_at(double until, Engaged engaged) {
   ShoveClock clock;
   restart_shove_clock(clock, 0.0, 1.0);
-  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double) { return true; });
+  return gets_nowhere_at(clock, 0.0, until, 1.0, engaged);
+}
+
+TEST(Box2dShoveClock, ColumnDrivingIntoABodyThatDoesNotMoveGivesUpAfterTheStallTime) {
+  const double at = still_body_given_up_at(100.0, [](double) { return true; });
   EXPECT_NEAR(at, kShoveStall, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, StallClockStandsWhileTheColumnMakesItsWayToTheBody) {
   // 15 s on the way, then driving into it: given up after the stall time of driving.
-  ShoveClock clock;
-  restart_shove_clock(clock, 0.0, 1.0);
-  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double t) { return t >= 15.0; });
+  const double at = still_body_given_up_at(100.0, [](double t) { return t >= 15.0; });
   EXPECT_NEAR(at, 15.0 + kShoveStall, 2.0 * kStep);
 }
 
 TEST(Box2dShoveClock, ShoveWhoseColumnNeverGetsThereIsGivenUpAfterTheLineUpTime) {
-  ShoveClock clock;
-  restart_shove_clock(clock, 0.0, 1.0);
-  const double at = gets_nowhere_at(clock, 0.0, 100.0, 1.0, [](double) { return false; });
+  const double at = still_body_given_up_at(100.0, [](double) { return false; });
   EXPECT_NEAR(at, kShoveLineUp, 2.0 * kStep);
 }
 
@@ -51,10 +54,8 @@ TEST(Box2dShoveClock, ShoveThatGetsNowhereIsGivenUpThoughTheColumnTouchesTheBody
   // coalition's own block, and the head's place lay in the block's corner). It drives into the
   // body for a second in every ten. Given up once the line-up time has gone by without progress.
   // (The stall clock alone ran a tenth as fast, and the shove went on for the rest of the run.)
-  ShoveClock clock;
-  restart_shove_clock(clock, 0.0, 1.0);
   const double at =
-      gets_nowhere_at(clock, 0.0, 200.0, 1.0, [](double t) { return std::fmod(t, 10.0) < 1.0; });
+      still_body_given_up_at(200.0, [](double t) { return std::fmod(t, 10.0) < 1.0; });
   EXPECT_NEAR(at, kShoveLineUp, 2.0 * kStep);
 }
 
