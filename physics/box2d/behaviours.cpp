@@ -868,7 +868,8 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     engaged = engaged || (other.alive && other.task == task.id && other.shoving);
   if (plan.shove_robot != blocker) {
     tend_without_shove(plan.shove_clock, ctx.time);
-  } else if (shove_gets_nowhere(plan.shove_clock, ctx.time,
+  } else if (plan.shove_clock.tended_at != ctx.time &&  // once a step, for the whole column
+             shove_gets_nowhere(plan.shove_clock, ctx.time,
                                 way_out(ctx, robot, g, plan, blocker, position(ctx.robots[blocker]),
                                         plan.shove_direction),
                                 engaged)) {
