@@ -840,6 +840,12 @@ void tend_without_shove(ShoveClock& clock, double time) {
   clock.tended_at = time;
 }
 
+bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
+                      bool pushing_through) {
+  return at_block && !pushing_through && std::abs(lane_along) <= half_width &&
+         std::abs(along) > half_width + kCornerSlip;
+}
+
 bool may_join_shove(PushPhase phase) {
   return phase == PushPhase::approach || phase == PushPhase::align || phase == PushPhase::ready ||
          phase == PushPhase::push || phase == PushPhase::paused;
@@ -1192,6 +1198,12 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   const Vec2 normal{-g.direction.y, g.direction.x};
   const double lateral_error =
       std::abs((p.x - g.contact.x) * normal.x + (p.y - g.contact.y) * normal.y);
+  const double lane_along =
+      (g.contact.x - g.block.x) * g.face_normal.x + (g.contact.y - g.block.y) * g.face_normal.y;
+  const double along = (p.x - g.block.x) * g.face_normal.x + (p.y - g.block.y) * g.face_normal.y;
+  const bool off_face =
+      rides_the_corner(along, lane_along, g.half_width, robot.in_contact, plan.spacer >= 0);
+  const bool off_lane = lateral_error > kLaneSlip || off_face;
   const double behind = (p.x - g.block.x) * g.direction.x + (p.y - g.block.y) * g.direction.y;
   const double push_heading = std::atan2(g.direction.y, g.direction.x);
   const bool stalled_out = robot.stalls >= kStallsBeforeStuck;
@@ -1330,7 +1342,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       // its partners are at the block (as from the waiting pose), without first backing off to
       // the waiting pose and closing the gap again.
       set_state(BodyTaskState::ready);
-      if (lateral_error > kLaneSlip || behind > -0.05 || plan.regrip_at >= robot.push_started) {
+      if (off_lane || behind > -0.05 || plan.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
@@ -1361,9 +1373,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase = PushPhase::hold;
         return DriveCommand{};
       }
-      // Off its lane (the route turned, the block slewed): the coalition re-grips together. A
-      // partner stepping back is plain to see, so the others stop and re-take their poses too.
-      if (lateral_error > kLaneSlip || behind > -0.05) plan.regrip_at = ctx.time;
+      // Off its lane (the route turned, the block slewed) or on the block's corner: the
+      // coalition re-grips together. A partner stepping back is plain to see, so the others stop
+      // and re-take their poses too.
+      if (off_lane || behind > -0.05) plan.regrip_at = ctx.time;
       if (plan.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;

@@ -71,6 +71,16 @@ bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool en
 // coalition was away meanwhile.
 void tend_without_shove(ShoveClock& clock, double time);
 
+// Whether a pusher at the block (`at_block`: its bumper has met it since the push began),
+// `along` m from the middle of the pushed face along it, its lane at `lane_along`, has slid past
+// the face's edge (`half_width` m from the middle) onto the block's corner. Pushing there shoves
+// the block sideways, off its lane: the coalition re-grips. A lane off the face (a formation
+// wider than it) does not count, nor a push through a crashed robot (the lanes are where the body
+// is then).
+constexpr double kCornerSlip = 0.05;  // m past the face's edge
+bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
+                      bool pushing_through);
+
 // Whether a member in `phase` comes to a shove its partners begin, and so counts for the column:
 // one on its way to the block, at it or pushing it does; one holding the block until its partners
 // are back (it does not push alone then), settling it in its slot or backing off does not.

@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 
+#include "box2d/behaviours.hpp"
 #include "box2d_test_world.hpp"
 
 namespace cobuild::physics {
@@ -412,6 +413,26 @@ TEST(Box2dPush, BlockAgainstAWaitingOneOutsideTheSiteIsPushedOnAFaceItsPushersFi
   const WorldSnapshot end = push_b_beside_another(other, Vec2{2.0, 5.0});
   EXPECT_LT(distance(other, end.blocks[0].pose), 0.05) << "the other B was shoved";
   EXPECT_LT(end.blocks[1].pose.x, other.x + 0.4 - 0.2) << "the B was not pushed";
+}
+
+TEST(Box2dPush, PusherThatSlidPastTheFaceEdgeOntoTheCornerMakesTheCoalitionRegrip) {
+  // A B's face is 0.4 m wide either side of its middle, its pushers' lanes 0.28 m out. Seen in
+  // runs (0.1 loss, 1 crash, seeds 97 and 128): a block knocked aside left a pusher at 0.55 m,
+  // 0.27 m off its lane (within the 0.3 m a pusher may slip), pressing on the corner for 10 s. The
+  // block went 0.6 m off its lane and came to rest against a built B short of its slot.
+  using box2d::rides_the_corner;
+  const double half = 0.4;
+  EXPECT_TRUE(rides_the_corner(0.55, 0.28, half, true, false));
+  EXPECT_TRUE(rides_the_corner(-0.55, -0.28, half, true, false));
+  // On its lane, or off it but still on the face: it pushes the face.
+  EXPECT_FALSE(rides_the_corner(0.28, 0.28, half, true, false));
+  EXPECT_FALSE(rides_the_corner(half + 0.5 * box2d::kCornerSlip, 0.28, half, true, false));
+  // Still closing in on its lane (its bumper has not met the block since the push began).
+  EXPECT_FALSE(rides_the_corner(0.55, 0.28, half, false, false));
+  // A lane past the edge (a formation wider than the face), or pushing through a crashed robot,
+  // where the lanes are where the body is.
+  EXPECT_FALSE(rides_the_corner(0.62, 0.56, half, true, false));
+  EXPECT_FALSE(rides_the_corner(-0.55, -0.36, half, true, true));
 }
 
 }  // namespace
