@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 namespace cobuild::physics::box2d {
 namespace {
@@ -39,6 +40,7 @@ constexpr double kPushCone = 0.2;      // rad off the face normal a pusher may p
 constexpr double kTurnShift = 0.6;     // m of formation shift per radian the block must turn
 constexpr double kCarrot = 0.8;        // m, how far ahead on its route a block is steered to
 constexpr double kLaneSlip = 0.3;      // m off its lane before a pusher re-approaches
+constexpr double kLaneTrade = 0.3;     // m both ways must shrink by for partners to trade lanes
 constexpr double kSiteKeepOut = 1.0;   // m around the site that idle robots leave
 constexpr double kSpinRate = 1.5;      // rad/s, looking around on the spot
 constexpr double kGiveWayRange = 0.9;  // m, a robot of another task this close to a waiting pusher
@@ -487,6 +489,10 @@ struct PushGeometry {
   bool pushes_spacer = false;  // this pusher's bumper meets the crashed robot pushed through
 };
 
+int lane_of(const PushPlan& plan, int rank, int size) {
+  return static_cast<int>(plan.lanes.size()) == size ? plan.lanes[rank] : rank;
+}
+
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const coord::Task& task, PushPlan& plan) {
   PushGeometry g;
@@ -568,7 +574,8 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   const Vec2 normal{-g.direction.y, g.direction.x};  // left of the push direction
   const double turn =
       wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
-  const int rank = std::clamp(robot.command.coalition_rank, 0, size - 1);
+  // The lane this robot takes, counted along the face (its rank's, unless partners traded).
+  const int rank = lane_of(plan, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
   const double formation_half = (size - 1) / 2.0 * lane + 0.5 * robot.kind->radius;
   const double room = std::max(0.0, widths[face] - formation_half);
   const double shift = std::clamp(-kTurnShift * turn, -room, room);
@@ -628,6 +635,41 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
 
 Vec2 along_line(Vec2 from, Vec2 direction, double length) {
   return Vec2{from.x + direction.x * length, from.y + direction.y * length};
+}
+
+// Two partners on their way to each other's waiting poses (the face changed under them, say)
+// meet head on along the waiting line and jam there for good: once this robot has jammed, it
+// trades lanes with a partner on its way when that makes both ways clearly shorter. Returns
+// whether it traded.
+bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
+                 PushPlan& plan, const PushGeometry& g) {
+  if (g.lanes < 2 || plan.spacer >= 0 || robot.nav.jams == 0) return false;
+  if (static_cast<int>(plan.lanes.size()) != g.lanes) {
+    plan.lanes.resize(static_cast<std::size_t>(g.lanes));
+    std::iota(plan.lanes.begin(), plan.lanes.end(), 0);
+  }
+  const auto ready_of = [&](int lane) {
+    return along_line(along_line(g.lane_origin, g.face_normal, g.first_lane + lane * g.lane),
+                      g.direction, -kReadyGap);
+  };
+  const int mine = std::clamp(robot.command.coalition_rank, 0, g.lanes - 1);
+  const Vec2 p = position(robot);
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.id == robot.id || !other.alive || other.task != task.id ||
+        other.phase != PushPhase::approach)
+      continue;
+    const int theirs = std::clamp(other.command.coalition_rank, 0, g.lanes - 1);
+    if (theirs == mine) continue;
+    const Vec2 q = position(other);
+    const Vec2 my_pose = ready_of(plan.lanes[mine]);
+    const Vec2 their_pose = ready_of(plan.lanes[theirs]);
+    if (dist(p, their_pose) + dist(q, my_pose) + kLaneTrade <
+        dist(p, my_pose) + dist(q, their_pose)) {
+      std::swap(plan.lanes[mine], plan.lanes[theirs]);
+      return true;
+    }
+  }
+  return false;
 }
 
 // Whether a crashed robot of radius `other_radius` at `q` stands on the formation's lanes
@@ -1260,6 +1302,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
             other.phase != PushPhase::done) {
           partners_standing |= std::uint64_t{1} << other.id;
         }
+      }
+      if (trade_lanes(ctx, robot, task, plan, g)) {
+        reset_navigation(robot);
+        return DriveCommand{};
       }
       DriveCommand out;
       if (navigate(ctx, robot, g.ready, 0.25, plan.block, out, partners_standing)) {

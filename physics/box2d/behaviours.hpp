@@ -112,6 +112,9 @@ struct PushPlan {
   std::uint64_t route_around = 0;
   bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
   bool around_bodies = true;  // the route keeps clear of the bodies asked (false: none was found)
+  // The lane (counted along the face) of each coalition rank: in rank order, unless partners on
+  // their way to each other's lanes traded them.
+  std::vector<int> lanes;
 };
 
 struct RobotRuntime {

@@ -76,6 +76,24 @@ TEST(Box2dApproach, MiddlePusherOfALongBlockGetsInBetweenPartnersWaitingAgainstA
   EXPECT_LE(moved, 16);
 }
 
+TEST(Box2dApproach, PartnersOnTheirWayToEachOthersLanesTradeThemInsteadOfJammingHeadOn) {
+  // A B's two pushers each stand on the other's lane behind the block, between it and the
+  // arena's east wall, with no room to pass each other. Once jammed head on they trade lanes
+  // and push. (Without the trade they jammed, backed off and met again: the push began in step
+  // 34, not 7. In the construction scene two B pushers did so for 70 s, in 0.1/1/97.)
+  WorldModel world = open_world(11.45);
+  const Vec2 block{10.0, 6.0};
+  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  const double radius = world.robot_kinds[0].radius;
+  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  add_robot(world, Pose2{waiting_x, block.y - 0.28, std::numbers::pi});  // rank 0: upper lane
+  add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // rank 1: lower lane
+  const int moved = first_step_block_moved(world, 0.3, 60);
+  ASSERT_GT(moved, 0) << "the push never began";
+  EXPECT_LE(moved, 15);
+}
+
 TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {
   // An A rests in its slot between a robot and the block it is to push. The robot has not seen
   // the built A when it plans its way, but the team built it there: the way goes around it and
