@@ -90,6 +90,7 @@ const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
 
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false);
+bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius);
 
 // Turn towards `target` and drive at up to `speed`, slowing for large heading errors.
 DriveCommand steer_to(const RobotRuntime& robot, Vec2 target, double speed) {
@@ -493,6 +494,32 @@ int lane_of(const PushPlan& plan, int rank, int size) {
   return static_cast<int>(plan.lanes.size()) == size ? plan.lanes[rank] : rank;
 }
 
+// Whether another coalition's shoving column stands, or lines up, in the slot of `task`'s block:
+// built in now, the block would take the column's places, and the body it clears (out of a slot
+// beside, say) could not be cleared any more. The block waits as for an earlier slot.
+bool slot_kept_for_a_shove(const BehaviourContext& ctx, const coord::Task& task) {
+  const ObjectSpec& object = ctx.model.objects[task.object];
+  const double radius = ctx.model.robot_kinds[0].radius;
+  for (std::size_t t = 0; t < ctx.plans.size(); ++t) {
+    const PushPlan& other = ctx.plans[t];
+    if (static_cast<coord::TaskId>(t) == task.id || other.shove_robot < 0) continue;
+    bool at_work = false;
+    for (const RobotRuntime& r : ctx.robots)
+      at_work = at_work || (r.alive && r.task == static_cast<coord::TaskId>(t));
+    if (!at_work) continue;
+    const RobotRuntime& dead = ctx.robots[other.shove_robot];
+    const Vec2 q = position(dead);
+    const double lead = radius + dead.kind->radius + kShoveGap;
+    const double spacing = 2.0 * radius + kShoveGap;
+    for (std::size_t j = 0; j < other.shove_column; ++j) {
+      const double back = lead + static_cast<double>(j) * spacing;
+      const Vec2 place{q.x - other.shove_direction.x * back, q.y - other.shove_direction.y * back};
+      if (in_slot_of(ctx, object, place, radius)) return true;
+    }
+  }
+  return false;
+}
+
 PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const coord::Task& task, PushPlan& plan) {
   PushGeometry g;
@@ -502,7 +529,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   const bool deps_filled = ctx.soft_deps_filled(task.id);
   // Soft dependencies are physical: while an earlier slot is empty the way in is not free, so the
   // block waits where it is (parked near the mouth it would stand in the earlier blocks' way).
-  g.wait_for_deps = !deps_filled;
+  g.wait_for_deps = !deps_filled || slot_kept_for_a_shove(ctx, task);
   Vec2 carrot = segment_carrot(plan.route.points, plan.segment, g.block, kCarrot);
   if (dist(g.block, slot) < 1.0) carrot = slot;
   double dx = carrot.x - g.block.x;

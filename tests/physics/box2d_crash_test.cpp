@@ -616,5 +616,36 @@ TEST(Box2dCrash, ShovingColumnWaitsForAnIdleRobotInItsPlaceInsteadOfDrivingItInt
   EXPECT_LT(end.robots[0].pose.y, b_slot.y - 0.4 - radius) << "the body is still in the B's slot";
 }
 
+TEST(Box2dCrash, BlockWhoseSlotAShovingColumnStandsInWaitsTillTheShoveIsDone) {
+  // A body facing north in a B's slot; the B's coalition, coming from afar, shoves it south, its
+  // column lining up north of it, where an A's slot is. The A, close to its slot, waits until the
+  // shove is done, then is placed. (Built in first, in step 10, it took the column's places and
+  // the body was never cleared. Seen in 0.3/1/70: the A pusher's body between the A and B2, in
+  // B2's slot, the column's places in B1's slot, B1 built a second before the column lined up.)
+  WorldModel world = open_world();
+  const Vec2 b_at{8.0, 6.6};
+  const Vec2 b_slot{2.5, 6.6};
+  add_block(world, BlockKind::B, b_at, b_slot);
+  const double radius = world.robot_kinds[0].radius;
+  const Vec2 a_at{4.6, 7.45};
+  const Vec2 a_slot{b_slot.x, b_slot.y + 2.0 * radius + 0.4};  // over the column's places
+  add_block(world, BlockKind::A, a_at, a_slot);
+  add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
+  add_robot(world, Pose2{9.0, 4.6, std::numbers::pi});
+  add_robot(world, Pose2{9.0, 4.0, std::numbers::pi});
+  add_robot(world, Pose2{a_at.x + 0.9, a_at.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 12);
+  backend->crash(0);
+  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
+                                                push_command(1, 2, 1, 0, b_at),
+                                                push_command(3, 1, 0, 1, a_at)};
+  for (int step = 1; step <= 60; ++step)
+    backend->act(commands, nullptr);
+  const WorldSnapshot end = backend->snapshot();
+  EXPECT_LT(end.robots[0].pose.y, b_slot.y - 0.4 - radius) << "the body is still in the B's slot";
+  EXPECT_TRUE(backend->tasks_done()[3]) << "the A was not placed";
+}
+
 }  // namespace
 }  // namespace cobuild::physics
