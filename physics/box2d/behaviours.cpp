@@ -88,6 +88,15 @@ const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
   return ctx.model.block_kinds[static_cast<int>(ctx.model.objects[object].kind)];
 }
 
+// Where member `j` of a shoving column stands (0: the head, up against the body at `body`), the
+// column driving along the unit `way`: robots of `pusher_radius`, a body of `body_radius`.
+Vec2 shove_column_place(Vec2 body, Vec2 way, double pusher_radius, double body_radius,
+                        std::size_t j) {
+  const double back = pusher_radius + body_radius + kShoveGap +
+                      static_cast<double>(j) * (2.0 * pusher_radius + kShoveGap);
+  return Vec2{body.x - way.x * back, body.y - way.y * back};
+}
+
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false);
 bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius);
@@ -508,12 +517,9 @@ bool slot_kept_for_a_shove(const BehaviourContext& ctx, const coord::Task& task)
       at_work = at_work || (r.alive && r.task == static_cast<coord::TaskId>(t));
     if (!at_work) continue;
     const RobotRuntime& dead = ctx.robots[other.shove_robot];
-    const Vec2 q = position(dead);
-    const double lead = radius + dead.kind->radius + kShoveGap;
-    const double spacing = 2.0 * radius + kShoveGap;
     for (std::size_t j = 0; j < other.shove_column; ++j) {
-      const double back = lead + static_cast<double>(j) * spacing;
-      const Vec2 place{q.x - other.shove_direction.x * back, q.y - other.shove_direction.y * back};
+      const Vec2 place =
+          shove_column_place(position(dead), other.shove_direction, radius, dead.kind->radius, j);
       if (in_slot_of(ctx, object, place, radius)) return true;
     }
   }
@@ -976,8 +982,6 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   for (const RobotRuntime* member : column)
     drive_force += 2.0 * member->kind->max_wheel_force;
   const Vec2 q = position(dead);
-  const double lead = robot.kind->radius + dead.kind->radius + kShoveGap;
-  const double spacing = 2.0 * robot.kind->radius + kShoveGap;
   // The whole coalition behind it, strong enough for the body and the block together, pushes
   // the block with one pusher's bumper on the body: no line-up, and the body rolls along its
   // heading when it died pushing this way.
@@ -1011,7 +1015,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     return map.free_at(at) && clear_of_blocks(ctx, at, in_site ? radius : 0.9 * radius);
   };
   const auto column_place = [&](Vec2 way, std::size_t j) {
-    return along_line(q, way, -(lead + static_cast<double>(j) * spacing));
+    return shove_column_place(q, way, robot.kind->radius, dead.kind->radius, j);
   };
   if (shove_was_on) {
     for (double t = 0.05; t <= kShoveLookAhead + 1e-9; t += 0.05) {
@@ -1112,8 +1116,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
     // rank order, a leader on the far side of the block would have to squeeze past its partners.
     const GridMap around = navigation_map(ctx, robot, plan.block, false, 0);
-    const std::vector<float> field =
-        around.distance_field(along_line(q, plan.shove_direction, -lead));
+    const std::vector<float> field = around.distance_field(column_place(plan.shove_direction, 0));
     std::vector<std::pair<double, const RobotRuntime*>> by_way;
     for (const RobotRuntime* member : column) {
       const double way = around.field_length(field, position(*member));

@@ -36,6 +36,14 @@ int first_step_block_moved(const WorldModel& world, double moved, int steps) {
   return -1;
 }
 
+// Adds a `kind` block at `block`, its slot to the left (x = 2.5 m), and returns the x of the
+// waiting line behind its right face, where its pushers wait (m).
+double add_block_pushed_left(WorldModel& world, BlockKind kind, Vec2 block) {
+  add_block(world, kind, block, Vec2{2.5, block.y});
+  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  return block.x + spec.half_extent.x + world.robot_kinds[0].radius + 0.3;
+}
+
 TEST(Box2dApproach, PusherComingToItsLaneGoesAroundThePartnerWaitingOnTheNextLane) {
   // A B's leader waits at its pose on the upper lane behind the block; its partner comes from
   // the upper left to the lower lane. The way along the face passes between the leader and the
@@ -44,10 +52,7 @@ TEST(Box2dApproach, PusherComingToItsLaneGoesAroundThePartnerWaitingOnTheNextLan
   // the block's far end: the push began in step 15, not 9.)
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  const double radius = world.robot_kinds[0].radius;
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  const double waiting_x = add_block_pushed_left(world, BlockKind::B, block);
   add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // leader, rank 0
   add_robot(world, Pose2{block.x + 0.2, block.y + 1.4, 0.0});            // rank 1
   const int moved = first_step_block_moved(world, 0.3, 40);
@@ -64,10 +69,7 @@ TEST(Box2dApproach, MiddlePusherOfALongBlockGetsInBetweenPartnersWaitingAgainstA
   // step 23, not 12. In the construction scene it lost 55 s that way, in 0.4/2/15.)
   WorldModel world = open_world(13.0);
   const Vec2 block{11.15, 6.0};
-  add_block(world, BlockKind::C, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
-  const double radius = world.robot_kinds[0].radius;
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
+  const double waiting_x = add_block_pushed_left(world, BlockKind::C, block);
   add_robot(world, Pose2{block.x, block.y - 1.6, 0.0});                  // rank 0, the middle
   add_robot(world, Pose2{waiting_x, block.y + 0.56, std::numbers::pi});  // rank 1
   add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 2
@@ -83,12 +85,9 @@ TEST(Box2dApproach, PartnersOnTheirWayToEachOthersLanesTradeThemInsteadOfJamming
   // 34, not 7. In the construction scene two B pushers did so for 70 s, in 0.1/1/97.)
   WorldModel world = open_world(11.45);
   const Vec2 block{10.0, 6.0};
-  add_block(world, BlockKind::B, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
-  const double radius = world.robot_kinds[0].radius;
-  const double waiting_x = block.x + spec.half_extent.x + radius + 0.3;
-  add_robot(world, Pose2{waiting_x, block.y - 0.28, std::numbers::pi});  // rank 0: upper lane
-  add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // rank 1: lower lane
+  const double waiting_x = add_block_pushed_left(world, BlockKind::B, block);
+  add_robot(world, Pose2{waiting_x, block.y - 0.28, std::numbers::pi});  // rank 0, on rank 1's lane
+  add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // rank 1, on rank 0's
   const int moved = first_step_block_moved(world, 0.3, 60);
   ASSERT_GT(moved, 0) << "the push never began";
   EXPECT_LE(moved, 15);
