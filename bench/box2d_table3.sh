@@ -1,9 +1,10 @@
 #!/bin/bash
 # Regenerates the box2d Table 3 results in one command:
 #   bench/box2d_table3.sh            (env: SCENE, BUILD, JOBS, RUNS, SEED_BASE to override)
-# Builds Release, runs the no-loss/no-failure completion check (100 seeds), the full box2d Table 3
-# sweep (11 loss rates x 0/1/2 failures x RUNS seeds, robust protocol), the box2d real-time-factor
-# benchmark, and writes bench/results/box2d/{loss0_failures0,table3}/, the Figs. 8-10 plots,
+# Builds Release, runs the box2d real-time-factor benchmark (5 repetitions), the no-loss/no-failure
+# completion check (100 seeds) and the full box2d Table 3 sweep (11 loss rates x 0/1/2 failures x
+# RUNS seeds, robust protocol), and writes bench/results/box2d/{loss0_failures0,table3}/, the
+# Figs. 8-10 plots,
 # bench/results/box2d/box2d_bench.json and bench/results/table3_box2d.md (the paper, the
 # kinematic backend and box2d side by side; run bench/table3.sh first for the kinematic columns).
 set -euo pipefail
@@ -18,6 +19,11 @@ cd "$ROOT"
 
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$BUILD" -j2 --target cobuild box2d_bench
+
+# The real-time factor first, on a rested machine: after the sweeps these 2 cores run up to a
+# third slower for minutes (the same binary, measured both ways).
+COBUILD_BOX2D_SCENE="$ROOT/$SCENE" "$BUILD/bench/box2d_bench" \
+  --benchmark_repetitions=5 --benchmark_out="$OUT/box2d_bench.json" --benchmark_out_format=json
 
 "$BUILD/src/cobuild" sweep "$SCENE" --backend box2d --loss 0 --failures 0 --runs 100 \
   --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/loss0_failures0"
@@ -34,6 +40,4 @@ COMMAND="bench/box2d_table3.sh (cobuild sweep $SCENE --backend box2d --loss 0:1:
   --command "$COMMAND" --out bench/results/table3_box2d.md
 /usr/bin/python3 bench/plot_sweep.py "$OUT/table3/runs.csv" --out "$OUT"
 
-COBUILD_BOX2D_SCENE="$ROOT/$SCENE" "$BUILD/bench/box2d_bench" \
-  --benchmark_out="$OUT/box2d_bench.json" --benchmark_out_format=json
 echo "wrote $OUT and bench/results/table3_box2d.md"
