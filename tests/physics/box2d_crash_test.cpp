@@ -549,29 +549,46 @@ TEST(Box2dCrash, CrashedRobotOnASlotsRunInInsideTheSiteIsShovedOffBeforeTheBlock
   EXPECT_LT(distance(dead, body), 1.5) << "shoved further than off the run in";
 }
 
+// A B (object 0, push task 1) whose slot holds robot 0's body, crashed facing north; an A
+// (object 1, push task 3). Robots 1 and 2, the B's coalition, start facing west at
+// `b_pushers`; robot 3, the A's pusher, `a_pusher_behind` m east of the A.
+struct ShoveBesideAnA {
+  Vec2 b_at;
+  Vec2 b_slot;
+  Vec2 a_at;
+  Vec2 a_slot;
+  Vec2 b_pushers[2];
+  double a_pusher_behind = 0.8;  // m
+};
+
+std::unique_ptr<WorldBackend> start_shove_beside_an_a(const ShoveBesideAnA& layout,
+                                                      std::vector<coord::Command>& commands) {
+  WorldModel world = open_world();
+  add_block(world, BlockKind::B, layout.b_at, layout.b_slot);
+  add_block(world, BlockKind::A, layout.a_at, layout.a_slot);
+  add_robot(world, Pose2{layout.b_slot.x, layout.b_slot.y, std::numbers::pi / 2});
+  for (const Vec2 at : layout.b_pushers)
+    add_robot(world, Pose2{at.x, at.y, std::numbers::pi});
+  add_robot(world, Pose2{layout.a_at.x + layout.a_pusher_behind, layout.a_at.y, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 12);
+  backend->crash(0);
+  commands = {coord::Command{}, push_command(1, 2, 0, 0, layout.b_at),
+              push_command(1, 2, 1, 0, layout.b_at), push_command(3, 1, 0, 1, layout.a_at)};
+  return backend;
+}
+
 TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) {
   // A B's two pushers set out to shove a body facing north out of the B's slot (north: one robot
   // would do, the column takes both). Meanwhile an A is pushed into its slot just south of it,
   // where the column's tail would line up. The tail leaves the column rather than drive into the
   // A, which stays in its slot, and the body comes out. (The tail went on to its place and
   // shoved the A out of its slot.)
-  WorldModel world = open_world();
-  const Vec2 b_at{10.0, 10.0};
   const Vec2 b_slot{2.5, 6.6};
-  add_block(world, BlockKind::B, b_at, b_slot);
-  const Vec2 a_at{5.0, 5.3};
   const Vec2 a_slot{2.5, 5.3};
-  add_block(world, BlockKind::A, a_at, a_slot);
-  add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
-  add_robot(world, Pose2{10.0, 6.3, std::numbers::pi});
-  add_robot(world, Pose2{10.0, 6.9, std::numbers::pi});
-  add_robot(world, Pose2{a_at.x + 0.8, a_at.y, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 12);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
-                                                push_command(1, 2, 1, 0, b_at),
-                                                push_command(3, 1, 0, 1, a_at)};
+  std::vector<coord::Command> commands;
+  auto backend = start_shove_beside_an_a(
+      {{10.0, 10.0}, b_slot, {5.0, 5.3}, a_slot, {{10.0, 6.3}, {10.0, 6.9}}}, commands);
   int a_built = -1;
   for (int step = 1; step <= 50; ++step) {
     backend->act(commands, nullptr);
@@ -622,24 +639,12 @@ TEST(Box2dCrash, BlockWhoseSlotAShovingColumnStandsInWaitsTillTheShoveIsDone) {
   // shove is done, then is placed. (Built in first, in step 10, it took the column's places and
   // the body was never cleared. Seen in 0.3/1/70: the A pusher's body between the A and B2, in
   // B2's slot, the column's places in B1's slot, B1 built a second before the column lined up.)
-  WorldModel world = open_world();
-  const Vec2 b_at{8.0, 6.6};
   const Vec2 b_slot{2.5, 6.6};
-  add_block(world, BlockKind::B, b_at, b_slot);
-  const double radius = world.robot_kinds[0].radius;
-  const Vec2 a_at{4.6, 7.45};
+  const double radius = testing::pioneer().radius;
   const Vec2 a_slot{b_slot.x, b_slot.y + 2.0 * radius + 0.4};  // over the column's places
-  add_block(world, BlockKind::A, a_at, a_slot);
-  add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
-  add_robot(world, Pose2{9.0, 4.6, std::numbers::pi});
-  add_robot(world, Pose2{9.0, 4.0, std::numbers::pi});
-  add_robot(world, Pose2{a_at.x + 0.9, a_at.y, std::numbers::pi});
-  const coord::Mission mission = testing::find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, 12);
-  backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
-                                                push_command(1, 2, 1, 0, b_at),
-                                                push_command(3, 1, 0, 1, a_at)};
+  std::vector<coord::Command> commands;
+  auto backend = start_shove_beside_an_a(
+      {{8.0, 6.6}, b_slot, {4.6, 7.45}, a_slot, {{9.0, 4.6}, {9.0, 4.0}}, 0.9}, commands);
   for (int step = 1; step <= 60; ++step)
     backend->act(commands, nullptr);
   const WorldSnapshot end = backend->snapshot();
