@@ -509,13 +509,11 @@ int lane_of(const PushPlan& plan, int rank, int size) {
 bool slot_kept_for_a_shove(const BehaviourContext& ctx, const coord::Task& task) {
   const ObjectSpec& object = ctx.model.objects[task.object];
   const double radius = ctx.model.robot_kinds[0].radius;
-  for (std::size_t t = 0; t < ctx.plans.size(); ++t) {
-    const PushPlan& other = ctx.plans[t];
-    if (static_cast<coord::TaskId>(t) == task.id || other.shove_robot < 0) continue;
-    bool at_work = false;
-    for (const RobotRuntime& r : ctx.robots)
-      at_work = at_work || (r.alive && r.task == static_cast<coord::TaskId>(t));
-    if (!at_work) continue;
+  // The other coalitions at work, through their live members (as for a shove's claim).
+  for (const RobotRuntime& member : ctx.robots) {
+    if (!member.alive || member.task == coord::kNone || member.task == task.id) continue;
+    const PushPlan& other = ctx.plans[member.task];
+    if (other.shove_robot < 0) continue;
     const RobotRuntime& dead = ctx.robots[other.shove_robot];
     for (std::size_t j = 0; j < other.shove_column; ++j) {
       const Vec2 place =
