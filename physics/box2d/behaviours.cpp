@@ -58,7 +58,12 @@ constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the rou
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
 constexpr double kShoveRetry = 40.0;   // s before a given-up shove is tried again
 constexpr double kPlaceSlack = 0.05;   // m a column's place may overlap a built block
-constexpr double kRankWay = 1.0;       // m of way to the shoving column's head one rank is worth
+// rad off its push heading: pressing further askew, a pusher drives the block sideways harder
+// than the slant within kPushCone steers it back
+constexpr double kAskew = 0.25;
+// s pressing askew before the coalition re-grips (a swing at contact settles sooner)
+constexpr double kAskewTime = kStallTime;
+constexpr double kRankWay = 1.0;  // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -1397,6 +1402,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place()) {
         robot.phase = PushPhase::push;
         robot.push_started = ctx.time + ctx.dt * 0.5;
+        robot.facing_at = ctx.time;
         robot.in_contact = false;
         robot.progress_time = ctx.time;
         robot.progress_block = g.block;
@@ -1428,6 +1434,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       if (!robot.command.push_enabled) robot.ready_since = ctx.time;
       if (!robot.command.push_enabled || !partners_in_place()) return DriveCommand{};
       robot.phase = PushPhase::push;
+      robot.facing_at = ctx.time;
       robot.progress_time = ctx.time;
       robot.progress_block = g.block;
       return DriveCommand{};
@@ -1447,10 +1454,15 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase = PushPhase::hold;
         return DriveCommand{};
       }
-      // Off its lane (the route turned, the block slewed) or on the block's corner: the
-      // coalition re-grips together. A partner stepping back is plain to see, so the others stop
-      // and re-take their poses too.
-      if (off_lane || behind > -0.05) plan.regrip_at = ctx.time;
+      // A pusher that met the block askew and presses on at the angle (its wheels at their force
+      // bound have nothing left to turn it with) drives the block off its lane.
+      const bool askew = robot.in_contact && std::abs(wrap(push_heading - heading(robot))) > kAskew;
+      if (!askew || g.pushes_spacer) robot.facing_at = ctx.time;
+      // Off its lane (the route turned, the block slewed), on the block's corner or pressing
+      // askew: the coalition re-grips together. A partner stepping back is plain to see, so the
+      // others stop and re-take their poses too.
+      if (off_lane || behind > -0.05 || ctx.time - robot.facing_at > kAskewTime)
+        plan.regrip_at = ctx.time;
       if (plan.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;

@@ -145,6 +145,7 @@ struct RobotRuntime {
   int stalls = 0;
   bool in_contact = false;    // touched the block since the push phase began
   double push_started = 0.0;  // s
+  double facing_at = 0.0;     // s, since then pushing without pressing on the block askew
   double ready_since = 0.0;   // s, synchronised at the push pose since
   bool shoving = false;       // in the column shoving a crashed robot off the lanes
 
