@@ -58,12 +58,12 @@ constexpr double kBodyMoved = 0.3;     // m a crashed robot moves before the rou
 constexpr double kSpacerMargin = 1.1;  // drive force over the load to push a block through a body
 constexpr double kShoveRetry = 40.0;   // s before a given-up shove is tried again
 constexpr double kPlaceSlack = 0.05;   // m a column's place may overlap a built block
+constexpr double kRankWay = 1.0;       // m of way to the shoving column's head one rank is worth
 // rad off its push heading: pressing further askew, a pusher drives the block sideways harder
 // than the slant within kPushCone steers it back
 constexpr double kAskew = 0.25;
 // s pressing askew before the coalition re-grips (a swing at contact settles sooner)
 constexpr double kAskewTime = kStallTime;
-constexpr double kRankWay = 1.0;  // m of way to the shoving column's head one rank is worth
 
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
