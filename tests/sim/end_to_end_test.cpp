@@ -105,12 +105,12 @@ TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushers) {
 }
 
 TEST(EndToEnd, Box2dPusherPressingOnItsBlockAskewMakesTheCoalitionRegrip) {
-  // The construction scene at 50 % loss with one crash, seeds 131 and 145: a C pusher met the C
-  // 0.33 and 0.30 rad off its push heading (it began the push still turning) and, both wheels at
-  // their force bound, could not turn. It drove the C off its lane: at the site's mouth the C
-  // stood 0.46 and 0.36 m beside its slot, where no push moves it sideways (the built B's hold it,
-  // and its 0.8 m end face has room for too few pushers), up to step 200. Once the coalition
-  // re-grips, the C is placed and the mission completes.
+  // The construction scene at 50 % loss with one crash, seeds 131 and 145: a C pusher pressed on
+  // the C 0.33 and 0.30 rad off its push heading (in 145 it began the push still turning) and,
+  // both wheels at their force bound, could not turn. It drove the C off its lane: at the site's
+  // mouth the C stood 0.46 and 0.36 m beside its slot, where no push moves it sideways (the built
+  // B's hold it, and its 0.8 m end face has room for too few pushers), up to step 200. Once the
+  // coalition re-grips, the C is placed and the mission completes.
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const std::uint64_t seed : {131u, 145u}) {
     RunConfig config = default_config(scene);
