@@ -1231,6 +1231,15 @@ DriveCommand back_off(const RobotRuntime& robot) {
   return DriveCommand{-0.5 * robot.kind->max_wheel_speed, 0.0};
 }
 
+// Into the push phase (from the waiting pose or paused at the block): the progress and askew
+// clocks count pushing time only.
+void begin_pushing(RobotRuntime& robot, double time, Vec2 block) {
+  robot.phase = PushPhase::push;
+  robot.facing_at = time;
+  robot.progress_time = time;
+  robot.progress_block = block;
+}
+
 DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
   ensure_plan(ctx, robot, task);
   PushPlan& plan = ctx.plans[task.id];
@@ -1400,12 +1409,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       if (!robot.command.push_enabled || robot.phase == PushPhase::hold)
         robot.ready_since = ctx.time;
       if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place()) {
-        robot.phase = PushPhase::push;
         robot.push_started = ctx.time + ctx.dt * 0.5;
-        robot.facing_at = ctx.time;
         robot.in_contact = false;
-        robot.progress_time = ctx.time;
-        robot.progress_block = g.block;
+        begin_pushing(robot, ctx.time, g.block);
         return DriveCommand{};
       }
       // Keep station at the waiting pose, facing the push direction.
@@ -1433,10 +1439,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       }
       if (!robot.command.push_enabled) robot.ready_since = ctx.time;
       if (!robot.command.push_enabled || !partners_in_place()) return DriveCommand{};
-      robot.phase = PushPhase::push;
-      robot.facing_at = ctx.time;
-      robot.progress_time = ctx.time;
-      robot.progress_block = g.block;
+      begin_pushing(robot, ctx.time, g.block);
       return DriveCommand{};
     }
     case PushPhase::push: {

@@ -84,6 +84,16 @@ TEST(EndToEnd, InvariantsHoldUnderLossAndCrashes) {
   }
 }
 
+// The construction scene's run on the physics backend.
+RunConfig box2d_config(const Scene& scene, double loss, int failures, std::uint64_t seed) {
+  RunConfig config = default_config(scene);
+  config.backend = BackendKind::box2d;
+  config.loss = loss;
+  config.failures = failures;
+  config.seed = seed;
+  return config;
+}
+
 TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushers) {
   // The construction scene on the physics backend. At 10 % loss lost syncs pause pushers at their
   // blocks, and a paused pusher must not go on pushing (its wheel loops once did, wound up). At
@@ -92,10 +102,7 @@ TEST(EndToEnd, Box2dPushesOnlyWithSynchronisedPushers) {
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const auto& [loss, first_seed] : {std::pair{0.1, 1}, std::pair{0.0, 91}}) {
     for (int seed = first_seed; seed < first_seed + 10; ++seed) {
-      RunConfig config = default_config(scene);
-      config.backend = BackendKind::box2d;
-      config.loss = loss;
-      config.seed = static_cast<std::uint64_t>(seed);
+      RunConfig config = box2d_config(scene, loss, 0, static_cast<std::uint64_t>(seed));
       config.check_invariants = true;
       const RunMetrics m = run_mission(scene, config);
       EXPECT_TRUE(m.violations.empty())
@@ -113,12 +120,7 @@ TEST(EndToEnd, Box2dPusherPressingOnItsBlockAskewMakesTheCoalitionRegrip) {
   // coalition re-grips, the C is placed and the mission completes.
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const std::uint64_t seed : {131u, 145u}) {
-    RunConfig config = default_config(scene);
-    config.backend = BackendKind::box2d;
-    config.loss = 0.5;
-    config.failures = 1;
-    config.seed = seed;
-    const RunMetrics m = run_mission(scene, config);
+    const RunMetrics m = run_mission(scene, box2d_config(scene, 0.5, 1, seed));
     EXPECT_TRUE(m.completed) << "seed " << seed;
     EXPECT_GT(m.task_completed_step[9], 0) << "seed " << seed << ": the C is not placed";
   }
