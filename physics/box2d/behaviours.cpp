@@ -19,7 +19,6 @@ constexpr double kAvoidRange = 0.55;       // m, sonar echo closer than this ben
 constexpr double kFrontSonarPeriod = 0.2;  // s, forward transducers while travelling
 constexpr double kCameraPeriod = 0.2;      // s, camera while searching
 constexpr double kJamTime = 3.0;           // s without 0.15 m of progress: a jam
-constexpr double kStallTime = 4.0;         // s of pushing that must move the block 0.1 m
 constexpr double kPartnerWait = 6.0;       // s synchronised at the push pose before pushing alone
 constexpr int kStallsBeforeStuck = 3;
 constexpr double kReadyGap = 0.3;      // m between bumper and block while waiting for sync
@@ -924,6 +923,10 @@ bool rides_the_corner(double along, double lane_along, double half_width, bool a
          std::abs(along) > half_width + kCornerSlip;
 }
 
+bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time) {
+  return phase == PushPhase::push && (in_contact || time - pushing_since > kStallTime);
+}
+
 bool may_join_shove(PushPhase phase) {
   return phase == PushPhase::approach || phase == PushPhase::align || phase == PushPhase::ready ||
          phase == PushPhase::push || phase == PushPhase::paused;
@@ -1206,13 +1209,13 @@ bool coalition_in_place(const BehaviourContext& ctx, const RobotRuntime& robot,
   return in_place >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
-// Every robot the coalition needs is pushing and has reached the block.
+// Every robot the coalition needs presses on the block (presses_for_stall_clock).
 bool coalition_pressing(const BehaviourContext& ctx, const RobotRuntime& robot,
                         const coord::Task& task) {
   int pressing = 0;
   for (const RobotRuntime& other : ctx.robots) {
-    if (other.alive && other.task == task.id && other.phase == PushPhase::push &&
-        other.in_contact) {
+    if (other.alive && other.task == task.id &&
+        presses_for_stall_clock(other.phase, other.in_contact, other.pushing_since, ctx.time)) {
       ++pressing;
     }
   }
@@ -1236,6 +1239,7 @@ DriveCommand back_off(const RobotRuntime& robot) {
 void begin_pushing(RobotRuntime& robot, double time, Vec2 block) {
   robot.phase = PushPhase::push;
   robot.facing_at = time;
+  robot.pushing_since = time;
   robot.progress_time = time;
   robot.progress_block = block;
 }

@@ -81,6 +81,15 @@ constexpr double kCornerSlip = 0.05;  // m past the face's edge
 bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
                       bool pushing_through);
 
+// The push's stall clock: the whole coalition pressing for this long must move the block 0.1 m,
+// or it backs off and re-approaches.
+inline constexpr double kStallTime = 4.0;  // s
+// Whether a pusher in `phase` counts as pressing on its block for the stall clock at `time`: it
+// is pushing and has met the block since this push began (at `pushing_since`), or has pushed for
+// the stall time without meeting it (pressing on a crashed robot between them, say). That one
+// gets no nearer, and waiting for it would hold the clock still for good.
+bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time);
+
 // Whether a member in `phase` comes to a shove its partners begin, and so counts for the column:
 // one on its way to the block, at it or pushing it does; one holding the block until its partners
 // are back (it does not push alone then), settling it in its slot or backing off does not.
@@ -143,11 +152,12 @@ struct RobotRuntime {
   double progress_time = 0.0;  // s, last progress check
   Vec2 progress_block;         // block position at that check
   int stalls = 0;
-  bool in_contact = false;    // touched the block since the push phase began
-  double push_started = 0.0;  // s
-  double facing_at = 0.0;     // s, since then pushing without pressing on the block askew
-  double ready_since = 0.0;   // s, synchronised at the push pose since
-  bool shoving = false;       // in the column shoving a crashed robot off the lanes
+  bool in_contact = false;     // touched the block since the push phase began
+  double push_started = 0.0;   // s
+  double facing_at = 0.0;      // s, since then pushing without pressing on the block askew
+  double pushing_since = 0.0;  // s, this push phase began (from the waiting pose or paused)
+  double ready_since = 0.0;    // s, synchronised at the push pose since
+  bool shoving = false;        // in the column shoving a crashed robot off the lanes
 
   Navigation nav;
   DriveState drive;

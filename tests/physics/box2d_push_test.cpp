@@ -103,6 +103,26 @@ TEST(Box2dPush, BlockNeedingKRobotsStaysForKMinusOneRobotsAtFullForce) {
   }
 }
 
+TEST(Box2dPushStallClock, PusherThatNeverMeetsItsBlockCountsAsPressingAfterTheStallTime) {
+  // Seen in 0/2/143 (no loss, two crashes) with a trial block-position estimate: a crashed robot
+  // lay on one pusher's lane against the B's face, and that pusher drove into it and never
+  // touched the B. While the stall clock waited for it to press on the block, the coalition
+  // pushed for 140 s without moving it, to the run's end.
+  using box2d::kStallTime;
+  using box2d::presses_for_stall_clock;
+  using box2d::PushPhase;
+  const double began = 10.0;  // s
+  EXPECT_FALSE(presses_for_stall_clock(PushPhase::push, false, began, began + 1.0))
+      << "still closing in on the block";
+  EXPECT_TRUE(presses_for_stall_clock(PushPhase::push, false, began, began + kStallTime + 0.1));
+  EXPECT_TRUE(presses_for_stall_clock(PushPhase::push, true, began, began + 0.1));
+  for (const PushPhase phase : {PushPhase::approach, PushPhase::align, PushPhase::ready,
+                                PushPhase::paused, PushPhase::hold}) {
+    EXPECT_FALSE(presses_for_stall_clock(phase, true, began, began + 2.0 * kStallTime))
+        << "not pushing";
+  }
+}
+
 TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
   // One robot against a B (needs two) and two against a C (needs three): the wheels are at
   // their force bound, the block holds and the robots neither pass into it nor shove it, also
