@@ -902,7 +902,8 @@ void restart_shove_clock(ShoveClock& clock, double time, double way_left) {
   clock.way_left = way_left;
 }
 
-bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged) {
+bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged,
+                        bool pinned) {
   const double since_tended = time - clock.tended_at;
   clock.tended_at = time;
   if (since_tended >= kShoveUntended || way_left < clock.way_left - kShoveProgress) {
@@ -910,7 +911,8 @@ bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool en
   } else if (!engaged) {
     clock.stall_since += since_tended;  // the stall clock stands
   }
-  return time - clock.stall_since > kShoveStall || time - clock.moved_at > kShoveLineUp;
+  return time - clock.stall_since > (pinned ? kPinnedStall : kShoveStall) ||
+         time - clock.moved_at > kShoveLineUp;
 }
 
 void tend_without_shove(ShoveClock& clock, double time) {
@@ -925,6 +927,18 @@ bool rides_the_corner(double along, double lane_along, double half_width, bool a
 
 bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time) {
   return phase == PushPhase::push && (in_contact || time - pushing_since > kStallTime);
+}
+
+bool pinned_against_block(const b2Body& body, Vec2 s) {
+  for (const b2ContactEdge* edge = body.GetContactList(); edge != nullptr; edge = edge->next) {
+    if (!edge->contact->IsTouching() || body_ref(edge->other).tag != BodyTag::block) continue;
+    b2WorldManifold manifold;
+    edge->contact->GetWorldManifold(&manifold);
+    // Box2D's normal points from fixture A's body to fixture B's.
+    const double sign = edge->contact->GetFixtureA()->GetBody() == &body ? 1.0 : -1.0;
+    if (sign * (manifold.normal.x * s.x + manifold.normal.y * s.y) > 0.5) return true;
+  }
+  return false;
 }
 
 bool may_join_shove(PushPhase phase) {
@@ -956,10 +970,11 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   if (plan.shove_robot != blocker) {
     tend_without_shove(plan.shove_clock, ctx.time);
   } else if (plan.shove_clock.tended_at != ctx.time &&  // once a step, for the whole column
-             shove_gets_nowhere(plan.shove_clock, ctx.time,
-                                way_out(ctx, robot, g, plan, blocker, position(ctx.robots[blocker]),
-                                        plan.shove_direction),
-                                engaged)) {
+             shove_gets_nowhere(
+                 plan.shove_clock, ctx.time,
+                 way_out(ctx, robot, g, plan, blocker, position(ctx.robots[blocker]),
+                         plan.shove_direction),
+                 engaged, pinned_against_block(*ctx.robots[blocker].body, plan.shove_direction))) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
     plan.shove_given_up = blocker;
     plan.shove_retry_at = ctx.time + kShoveRetry;

@@ -54,6 +54,9 @@ constexpr double kShoveStall = 20.0;    // s driving into the body without 0.1 m
 constexpr double kShoveLineUp = 40.0;   // s without 0.1 m of progress, all time counted
 constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its clocks restart
 constexpr double kShoveProgress = 0.1;  // m the body's way out shrinks by to count as progress
+// A body pressed against a block along the way it is shoved (pinned) does not slide off it by
+// and by: the column driving into it this long without progress gives it up.
+constexpr double kPinnedStall = 4.0;  // s, the push's stall time
 struct ShoveClock {
   double stall_since = 0.0;  // s, last progress (or start), less the time not driving into it
   double moved_at = 0.0;     // s, last progress (or start)
@@ -65,8 +68,13 @@ struct ShoveClock {
 // progress is that way shrinking: a body dragged along by a block, say, makes none.
 void restart_shove_clock(ShoveClock& clock, double time, double way_left);
 // A member works at the shove at `time`, the body `way_left` from out of the way and the column
-// driving into it (`engaged`) or not. True once the shove gets nowhere: it is to be given up.
-bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged);
+// driving into it (`engaged`) or not, the body pressed against a block along the shove
+// (`pinned`) or not. True once the shove gets nowhere: it is to be given up.
+bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged,
+                        bool pinned = false);
+// Whether a (crashed robot's) body is pressed against a block along the unit vector `s`: it
+// touches the block, the contact's normal (from the body to the block) within 60 degrees of `s`.
+bool pinned_against_block(const b2Body& body, Vec2 s);
 // A member works at the task with no shove on: a shove begun later starts afresh only if the
 // coalition was away meanwhile.
 void tend_without_shove(ShoveClock& clock, double time);

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "box2d/behaviours.hpp"
+#include "box2d/box2d_world.hpp"
+#include "box2d_test_world.hpp"
 
 namespace cobuild::physics::box2d {
 namespace {
@@ -100,6 +102,45 @@ TEST(Box2dShoveClock, MemberAtTheTaskWithNoShoveOnKeepsTheClockTended) {
   restart_shove_clock(clock, 10.0, 1.0);
   const double at = gets_nowhere_at(clock, 10.0, 100.0, 1.0, [](double) { return true; });
   EXPECT_NEAR(at, 10.0 + kShoveStall, 2.0 * kStep);
+}
+
+TEST(Box2dShoveClock, BodyPinnedAgainstABlockIsGivenUpAfterThePushStallTime) {
+  // Seen in 0.5/2/91: a column shoved a body north past a B's corner; rolling as it went, the
+  // body drifted onto the corner and stuck there, and the column drove into it for the full
+  // stall time (20 s) before it gave up, while the B behind it stood.
+  ShoveClock clock;
+  restart_shove_clock(clock, 0.0, 1.0);
+  double at = -1.0;
+  for (double t = 0.0; t < 100.0 && at < 0.0; t += kStep) {
+    if (shove_gets_nowhere(clock, t, 1.0, true, true)) at = t;
+  }
+  EXPECT_NEAR(at, kPinnedStall, 2.0 * kStep);
+  EXPECT_LT(kPinnedStall, kShoveStall);
+  // The clock stands while the column makes its way there, pinned body or not.
+  ShoveClock waiting;
+  restart_shove_clock(waiting, 0.0, 1.0);
+  at = -1.0;
+  for (double t = 0.0; t < 100.0 && at < 0.0; t += kStep) {
+    if (shove_gets_nowhere(waiting, t, 1.0, t >= 10.0, true)) at = t;
+  }
+  EXPECT_NEAR(at, 10.0 + kPinnedStall, 2.0 * kStep);
+}
+
+TEST(Box2dShoveClock, BodyIsPinnedOnlyWhenPressedAgainstABlockAlongTheShove) {
+  // A crashed robot resting against a B's south face: pinned for a shove north (into the B) or
+  // north-east, not for one south or east (along the face), and not with no block touching.
+  WorldModel world = testing::open_world();
+  testing::add_robot(world, Pose2{6.0, 5.0 - 0.4 - 0.25, 0.0});
+  testing::add_robot(world, Pose2{9.0, 3.0, 0.0});  // touches nothing
+  testing::add_block(world, BlockKind::B, Vec2{6.0, 5.0}, Vec2{1.0, 5.0});
+  PhysicsWorld physics = build_world(world, {Vec2{6.0, 5.0}});
+  physics.world->Step(1.0f / 60.0f, 8, 3);
+  const b2Body& against = *physics.robots[0].body;
+  ASSERT_TRUE(pinned_against_block(against, Vec2{0.0, 1.0}));
+  EXPECT_TRUE(pinned_against_block(against, Vec2{std::sqrt(0.5), std::sqrt(0.5)}));
+  EXPECT_FALSE(pinned_against_block(against, Vec2{0.0, -1.0}));
+  EXPECT_FALSE(pinned_against_block(against, Vec2{1.0, 0.0}));
+  EXPECT_FALSE(pinned_against_block(*physics.robots[1].body, Vec2{0.0, 1.0}));
 }
 
 TEST(Box2dShoveColumn, MemberHoldingTheBlockForItsPartnersDoesNotCountForTheColumn) {

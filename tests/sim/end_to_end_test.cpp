@@ -126,6 +126,18 @@ TEST(EndToEnd, Box2dPusherPressingOnItsBlockAskewMakesTheCoalitionRegrip) {
   }
 }
 
+TEST(EndToEnd, Box2dShovedBodyPinnedAgainstABlockIsGivenUpAfterThePushStallTime) {
+  // The construction scene at 50 % loss with two crashes, seed 91: B2 met a crashed robot on its
+  // way to the site, and its column shoved the body north, where it stuck on B3's corner. The
+  // column drove into it for the shove's 20 s stall time; with B1 and B3 still to push after B2
+  // by the same two robots, the C was not placed by step 200. Pinned, the shove is given up after
+  // the push's stall time, and the mission completes.
+  const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
+  const RunMetrics m = run_mission(scene, box2d_config(scene, 0.5, 2, 91));
+  EXPECT_TRUE(m.completed);
+  EXPECT_GT(m.task_completed_step[9], 0) << "the C is not placed";
+}
+
 TEST(EndToEnd, TraceHashIsTheSameOnRepetitionAndDiffersAcrossSeeds) {
   const Scene scene = testing::paper_scene();
   const RunMetrics a = run_mission(scene, config_with(0.2, 1, 4));
