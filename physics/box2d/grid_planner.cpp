@@ -1,8 +1,10 @@
 #include "box2d/grid_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <queue>
+#include <utility>
 
 namespace cobuild::physics::box2d {
 namespace {
@@ -185,28 +187,43 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
   std::vector<float> dist(blocked_.size(), -1.0f);
   const int goal = nearest_free(index(cell_x(target.x), cell_y(target.y)));
   if (goal < 0) return dist;
-  OpenQueue open;
+  // Dijkstra with Dial's buckets, one straight step wide: a step to a neighbour lands in a later
+  // bucket, so the cells of one bucket cannot shorten each other's paths and are settled in any
+  // order, with the same distances a heap gives. No step is longer than two buckets' width, so
+  // four buckets go round. (A rounding that lands a step in the bucket being settled just puts
+  // the cell back in it, to be settled again.)
+  const float straight = static_cast<float>(resolution_);
+  const float diagonal = static_cast<float>(resolution_ * kDiagonal);
+  constexpr std::size_t kRing = 4;
+  std::array<std::vector<std::pair<float, int>>, kRing> ring;
   dist[goal] = 0.0f;
-  open.push({0.0f, goal});
-  while (!open.empty()) {
-    const auto [d, c] = open.top();
-    open.pop();
-    if (d > dist[c]) continue;
-    const int x = c % nx_;
-    const int y = c / nx_;
-    for (int k = 0; k < 8; ++k) {
-      const int ax = x + kDx[k];
-      const int ay = y + kDy[k];
-      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
-      const int n = index(ax, ay);
-      if (blocked_[n]) continue;
-      if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
-      const float nd = d + static_cast<float>(resolution_ * (k >= 4 ? kDiagonal : 1.0));
-      if (dist[n] < 0.0f || nd < dist[n]) {
-        dist[n] = nd;
-        open.push({nd, n});
+  ring[0].push_back({0.0f, goal});
+  std::size_t pending = 1;
+  for (std::size_t bucket = 0; pending > 0; ++bucket) {
+    std::vector<std::pair<float, int>>& settling = ring[bucket % kRing];
+    for (std::size_t i = 0; i < settling.size(); ++i) {
+      const auto [d, c] = settling[i];
+      --pending;
+      if (d > dist[c]) continue;
+      const int x = c % nx_;
+      const int y = c / nx_;
+      for (int k = 0; k < 8; ++k) {
+        const int ax = x + kDx[k];
+        const int ay = y + kDy[k];
+        if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+        const int n = index(ax, ay);
+        if (blocked_[n]) continue;
+        if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
+        const float nd = d + (k >= 4 ? diagonal : straight);
+        if (dist[n] < 0.0f || nd < dist[n]) {
+          dist[n] = nd;
+          const std::size_t later = std::max(bucket, static_cast<std::size_t>(nd / straight));
+          ring[later % kRing].push_back({nd, n});
+          ++pending;
+        }
       }
     }
+    settling.clear();
   }
   return dist;
 }
