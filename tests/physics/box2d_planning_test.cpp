@@ -46,6 +46,64 @@ TEST(GridPlanner, PathToAFreeGoalEndsExactlyThere) {
   EXPECT_LT(length(path->front(), Vec2{2.0, 2.0}), 1e-9);
 }
 
+// Path lengths to the cell nearest `target` by plain relaxation until nothing changes (the same
+// float steps as the planner: 8-connected, no corner cutting): what any exact shortest-path search
+// must give.
+std::vector<float> relaxed_field(const GridMap& map, const WorldModel& world, Vec2 target) {
+  const double r = map.resolution();
+  const int nx = static_cast<int>(std::ceil(world.width / r));
+  const int ny = static_cast<int>(std::ceil(world.height / r));
+  const auto free = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < nx && y < ny && map.free_at(Vec2{(x + 0.5) * r, (y + 0.5) * r});
+  };
+  std::vector<float> dist(static_cast<std::size_t>(nx) * ny, -1.0f);
+  dist[static_cast<std::size_t>(static_cast<int>(target.y / r) * nx +
+                                static_cast<int>(target.x / r))] = 0.0f;
+  const float straight = static_cast<float>(r);
+  const float diagonal = static_cast<float>(r * 1.4142135623730951);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        const float d = dist[static_cast<std::size_t>(y * nx + x)];
+        if (d < 0.0f) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || !free(x + dx, y + dy)) continue;
+            if (dx != 0 && dy != 0 && (!free(x + dx, y) || !free(x, y + dy))) continue;
+            float& n = dist[static_cast<std::size_t>((y + dy) * nx + x + dx)];
+            const float nd = d + (dx != 0 && dy != 0 ? diagonal : straight);
+            if (n < 0.0f || nd < n) {
+              n = nd;
+              changed = true;
+            }
+          }
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+TEST(GridPlanner, DistanceFieldIsTheExactShortestPathLengthAroundObstacles) {
+  // The field settles cells by buckets of one straight step, not by a heap: it must still give
+  // every cell its shortest path's length, bit for bit, and mark walled-in cells unreachable.
+  WorldModel world = open_world();
+  world.obstacles.push_back(Rect{{8.0, 6.0}, {0.2, 4.0}});   // a wall with a way round each end
+  world.obstacles.push_back(Rect{{13.0, 3.0}, {1.5, 0.1}});  // a box around (13, 2) ...
+  world.obstacles.push_back(Rect{{13.0, 1.0}, {1.5, 0.1}});
+  world.obstacles.push_back(Rect{{11.6, 2.0}, {0.1, 1.1}});
+  world.obstacles.push_back(Rect{{14.4, 2.0}, {0.1, 1.1}});
+  GridMap map(world, 0.25, 0.3);
+  map.block_disc(Vec2{4.0, 6.0}, 0.6);
+  const Vec2 target{3.1, 6.1};  // a cell centre
+  const std::vector<float> field = map.distance_field(target);
+  EXPECT_EQ(field, relaxed_field(map, world, target));
+  EXPECT_LT(map.field_length(field, Vec2{13.0, 2.0}), 0.0) << "inside the box";
+  const double around = map.field_length(field, Vec2{12.0, 6.0});
+  EXPECT_GT(around, length(target, Vec2{12.0, 6.0}) + 1.0) << "through the wall";
+}
+
 struct RouteCase {
   WorldModel world = open_world();
   Vec2 slot{2.5, 6.0};
