@@ -5,7 +5,7 @@
 # completion check (100 seeds) and the full box2d Table 3 sweep (11 loss rates x 0/1/2 failures x
 # RUNS seeds, robust protocol), and writes bench/results/box2d/{loss0_failures0,table3}/, the
 # Figs. 8-10 plots,
-# bench/results/box2d/box2d_bench.json and bench/results/table3_box2d.md (the paper, the
+# bench/results/box2d/box2d_bench_cpu*.json and bench/results/table3_box2d.md (the paper, the
 # kinematic backend and box2d side by side; run bench/table3.sh first for the kinematic columns).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -20,10 +20,14 @@ cd "$ROOT"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$BUILD" -j2 --target cobuild box2d_bench
 
-# The real-time factor first, on a rested machine: after the sweeps these 2 cores run up to a
-# third slower for minutes (the same binary, measured both ways).
-COBUILD_BOX2D_SCENE="$ROOT/$SCENE" "$BUILD/bench/box2d_bench" \
-  --benchmark_repetitions=5 --benchmark_out="$OUT/box2d_bench.json" --benchmark_out_format=json
+# The real-time factor first, on a rested machine, pinned to each core in turn: on this 2-core
+# machine one core at a time has run a third slower than the other for hours (the same binary,
+# both ways), and an unpinned run lands on either.
+for cpu in $(seq 0 $(($(nproc) - 1))); do
+  COBUILD_BOX2D_SCENE="$ROOT/$SCENE" taskset -c "$cpu" "$BUILD/bench/box2d_bench" \
+    --benchmark_repetitions=5 --benchmark_out="$OUT/box2d_bench_cpu$cpu.json" \
+    --benchmark_out_format=json
+done
 
 "$BUILD/src/cobuild" sweep "$SCENE" --backend box2d --loss 0 --failures 0 --runs 100 \
   --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/loss0_failures0"
