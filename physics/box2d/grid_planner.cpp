@@ -23,6 +23,21 @@ struct Open {
 using OpenQueue = std::priority_queue<Open, std::vector<Open>, std::greater<Open>>;
 }  // namespace
 
+template <typename Step>
+void GridMap::for_each_step(int c, Step step) const {
+  const int x = c % nx_;
+  const int y = c / nx_;
+  for (int k = 0; k < 8; ++k) {
+    const int ax = x + kDx[k];
+    const int ay = y + kDy[k];
+    if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+    const int n = index(ax, ay);
+    if (blocked_[n]) continue;
+    if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
+    step(n, static_cast<float>(resolution_ * (k >= 4 ? kDiagonal : 1.0)));
+  }
+}
+
 GridMap::GridMap(const WorldModel& model, double resolution, double inflation)
     : resolution_(resolution),
       nx_(std::max(1, static_cast<int>(std::ceil(model.width / resolution)))),
@@ -139,23 +154,15 @@ std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
       reached = true;
       break;
     }
-    const int x = c % nx_;
-    const int y = c / nx_;
-    for (int k = 0; k < 8; ++k) {
-      const int ax = x + kDx[k];
-      const int ay = y + kDy[k];
-      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
-      const int n = index(ax, ay);
-      if (blocked_[n] || closed[n]) continue;
-      if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
-      const float step = static_cast<float>(resolution_ * (k >= 4 ? kDiagonal : 1.0));
+    for_each_step(c, [&](int n, float step) {
+      if (closed[n]) return;
       const float g = cost[c] + step;
       if (cost[n] < 0.0f || g < cost[n]) {
         cost[n] = g;
         parent[n] = c;
         open.push({g + heuristic(n), n});
       }
-    }
+    });
   }
   if (!reached) return std::nullopt;
   std::vector<Vec2> cells;
@@ -193,7 +200,6 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
   // four buckets go round. (A rounding that lands a step in the bucket being settled just puts
   // the cell back in it, to be settled again.)
   const float straight = static_cast<float>(resolution_);
-  const float diagonal = static_cast<float>(resolution_ * kDiagonal);
   constexpr std::size_t kRing = 4;
   std::array<std::vector<std::pair<float, int>>, kRing> ring;
   dist[goal] = 0.0f;
@@ -205,23 +211,15 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
       const auto [d, c] = settling[i];
       --pending;
       if (d > dist[c]) continue;
-      const int x = c % nx_;
-      const int y = c / nx_;
-      for (int k = 0; k < 8; ++k) {
-        const int ax = x + kDx[k];
-        const int ay = y + kDy[k];
-        if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
-        const int n = index(ax, ay);
-        if (blocked_[n]) continue;
-        if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
-        const float nd = d + (k >= 4 ? diagonal : straight);
+      for_each_step(c, [&](int n, float step) {
+        const float nd = d + step;
         if (dist[n] < 0.0f || nd < dist[n]) {
           dist[n] = nd;
           const std::size_t later = std::max(bucket, static_cast<std::size_t>(nd / straight));
           ring[later % kRing].push_back({nd, n});
           ++pending;
         }
-      }
+      });
     }
     settling.clear();
   }

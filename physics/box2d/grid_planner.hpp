@@ -35,6 +35,10 @@ class GridMap {
   int cell_y(double y) const;
   Vec2 cell_centre(int i) const;
   int nearest_free(int start) const;
+  // Calls step(n, length) for each free 8-neighbour n of cell `c` reached without cutting a
+  // blocked corner, `length` (m) the step's.
+  template <typename Step>
+  void for_each_step(int c, Step step) const;
 
   double resolution_;
   int nx_;
