@@ -44,6 +44,10 @@ enum class PushPhase : std::uint8_t {
   done
 };
 
+// The push's stall clock: the whole coalition pressing for this long must move the block 0.1 m,
+// or it backs off and re-approaches.
+inline constexpr double kStallTime = 4.0;  // s
+
 // When a shove that does not get a crashed robot off is given up. The stall clock runs only
 // while the column drives into the body: not while it makes its way there and lines up (a
 // coalition waiting far off takes a while), nor while the coalition is away from the task (one
@@ -56,7 +60,7 @@ constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its 
 constexpr double kShoveProgress = 0.1;  // m the body's way out shrinks by to count as progress
 // A body pressed against a block along the way it is shoved (pinned) does not slide off it by
 // and by: the column driving into it this long without progress gives it up.
-constexpr double kPinnedStall = 4.0;  // s, the push's stall time
+constexpr double kPinnedStall = kStallTime;  // s
 struct ShoveClock {
   double stall_since = 0.0;  // s, last progress (or start), less the time not driving into it
   double moved_at = 0.0;     // s, last progress (or start)
@@ -89,9 +93,6 @@ constexpr double kCornerSlip = 0.05;  // m past the face's edge
 bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
                       bool pushing_through);
 
-// The push's stall clock: the whole coalition pressing for this long must move the block 0.1 m,
-// or it backs off and re-approaches.
-inline constexpr double kStallTime = 4.0;  // s
 // Whether a pusher in `phase` counts as pressing on its block for the stall clock at `time`: it
 // is pushing and has met the block since this push began (at `pushing_since`), or has pushed for
 // the stall time without meeting it (pressing on a crashed robot between them, say). That one
