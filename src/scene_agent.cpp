@@ -45,6 +45,7 @@ const AgentField kAgentFields[] = {
     {"busy_cost", &AgentParams::busy_cost, Bounds::non_negative()},
     {"soft_wait_cost", &AgentParams::soft_wait_cost, Bounds::non_negative()},
     {"auction_retry_jitter", &AgentParams::auction_retry_jitter, kStepsOrNone},
+    {"sync_hold", &AgentParams::sync_hold, kSteps},
 };
 
 const RobustField kRobustFields[] = {
@@ -59,7 +60,7 @@ const RobustField kRobustFields[] = {
     {"sync_as_offer", &RobustOptions::sync_as_offer},
     {"completed_repeats", &RobustOptions::completed_repeats, kSteps},
     {"answer_queries_with_completions", &RobustOptions::answer_queries_with_completions},
-    {"sync_window", &RobustOptions::sync_window, kSteps},
+    {"sync_window", &RobustOptions::sync_window, kStepsOrNone},
     {"leader_alive_resets_countdown", &RobustOptions::leader_alive_resets_countdown},
     {"yield_parallel", &RobustOptions::yield_parallel},
     {"open_slots", &RobustOptions::open_slots},
@@ -69,6 +70,15 @@ const RobustField kRobustFields[] = {
     {"release_failed_always", &RobustOptions::release_failed_always},
     {"broadcast_leave", &RobustOptions::broadcast_leave},
     {"deny_stale_leader_queries", &RobustOptions::deny_stale_leader_queries},
+    {"release_for_blocking_dependency", &RobustOptions::release_for_blocking_dependency},
+    {"retry_jitter", &RobustOptions::retry_jitter},
+    {"busy_cost_term", &RobustOptions::busy_cost_term},
+    {"soft_wait_cost_term", &RobustOptions::soft_wait_cost_term},
+    {"rejoin_guard", &RobustOptions::rejoin_guard},
+    {"stale_evidence_filter", &RobustOptions::stale_evidence_filter},
+    {"distrust_stuck_estimate", &RobustOptions::distrust_stuck_estimate},
+    {"ignore_stale_updates", &RobustOptions::ignore_stale_updates},
+    {"stable_leader", &RobustOptions::stable_leader},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
 

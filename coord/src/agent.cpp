@@ -23,6 +23,39 @@ AgentState make_agent_state(const AgentModel& model) {
   return state;
 }
 
+RobustOptions RobustOptions::paper_equivalent() {
+  RobustOptions o;
+  for (bool* option : {&o.adaptive_timeouts,
+                       &o.repeat_auction,
+                       &o.repeat_offers,
+                       &o.sync_as_offer,
+                       &o.answer_queries_with_completions,
+                       &o.leader_alive_resets_countdown,
+                       &o.yield_parallel,
+                       &o.open_slots,
+                       &o.busy_no_bid,
+                       &o.yield_concurrent_auctions,
+                       &o.merge_understaffed,
+                       &o.release_failed_always,
+                       &o.broadcast_leave,
+                       &o.deny_stale_leader_queries,
+                       &o.release_for_blocking_dependency,
+                       &o.retry_jitter,
+                       &o.busy_cost_term,
+                       &o.soft_wait_cost_term,
+                       &o.rejoin_guard,
+                       &o.stale_evidence_filter,
+                       &o.distrust_stuck_estimate,
+                       &o.ignore_stale_updates,
+                       &o.stable_leader}) {
+    *option = false;
+  }
+  o.auction_extensions = 0;
+  o.completed_repeats = 1;
+  o.sync_window = 0;
+  return o;
+}
+
 StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInput& input) {
   StepOutput output;
   detail::Agent agent(model, state, input, output);
@@ -44,7 +77,7 @@ void Agent::run() {
   if (st_.role == Role::auctioneer) auction_duties();
   if (st_.role == Role::member) member_duties();
   if (st_.role == Role::leader) leader_duties();
-  if (!executing_role()) select_action();
+  if (!executing_role() || st_.released) select_action();
   if (robust(ro().repeat_auction)) resend_open_bids();
   send_queries();
   send_announcements();
@@ -96,6 +129,7 @@ void Agent::compute_timeouts() {
   to_.member_timeout = p.member_timeout;
   to_.understaffed_timeout = p.understaffed_timeout;
   to_.sync_window = robust(true) ? std::max(1, ro().sync_window) : 1;
+  to_.sync_hold = std::max(1, p.sync_hold);
   if (!robust(ro().adaptive_timeouts)) return;
   const int heartbeat = steps_for_heartbeat(ro().false_alarm);
   // A bidder first hears one of the repeated announcements, then one of its repeated bids must
@@ -114,6 +148,7 @@ void Agent::compute_timeouts() {
   to_.member_timeout = std::max(p.member_timeout, heartbeat);
   to_.understaffed_timeout = std::max(p.understaffed_timeout, 2 * heartbeat);
   to_.sync_window = std::max(to_.sync_window, steps_for_heartbeat(ro().sync_miss));
+  to_.sync_hold = std::max(to_.sync_hold, to_.sync_window);
 }
 
 // Events of the robot's own task: done (find: object found, push: block in its slot) completes
@@ -133,7 +168,9 @@ void Agent::absorb_body() {
     const TaskId stuck_task = body.task;
     if (st_.role == Role::leader) cancel_coalition();
     if (st_.role == Role::member) leave_coalition(true);
-    if (task(stuck_task).kind == TaskKind::push) distrust_object(task(stuck_task).object);
+    if (task(stuck_task).kind == TaskKind::push && robust(ro().distrust_stuck_estimate)) {
+      distrust_object(task(stuck_task).object);
+    }
   }
 }
 

@@ -23,6 +23,7 @@ struct Timeouts {
   int member_timeout = 6;
   int understaffed_timeout = 8;
   int sync_window = 1;
+  int sync_hold = 2;
 };
 
 // Cost a leader advertises when its coalition has open slots (robust open_slots).
@@ -111,6 +112,10 @@ class Agent {
   void leave_coalition(bool tell_leader);
   void drop_role();
   void release_member(std::size_t index);
+  bool release_surplus(int required);
+  void hand_over();
+  void on_handover(const Message& m);
+  bool handover_implied(const Message& m) const;
   void add_member(RobotId robot_id, double cost);
   void on_coalition_message(const Message& m);
   void adopt_standing_offer(const Message& m);
@@ -123,6 +128,7 @@ class Agent {
 
   // selection.cpp
   void select_action();
+  bool switch_from_current_task(double best_cost);
   bool can_do(TaskId id) const;
   double cost_for(TaskId id) const;
   void send_queries();

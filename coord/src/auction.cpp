@@ -38,6 +38,9 @@ void Agent::announce_auction() {
 void Agent::on_auction(const Message& m) {
   const TaskId id = m.task;
   infer_hard_deps(id);
+  // "The world knowledge is updated as the robot is not executing a task": an auctioneer holds
+  // no executor role.
+  robot(m.sender).executing = kNone;
   // Precaution (auction validity): warn an auctioneer whose model is behind.
   const TaskBelief& b = belief(id);
   Message warning = make(MessageType::warning, id, m.sender);
@@ -56,8 +59,10 @@ void Agent::on_auction(const Message& m) {
   }
   // Evidence older than the execution timeout is no basis for a warning: it would keep a
   // stale execution alive by bouncing between robots.
+  const bool fresh =
+      !robust(ro().stale_evidence_filter) || step_ - b.since_step <= to_.execution_timeout;
   if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != m.sender &&
-      step_ - b.since_step <= to_.execution_timeout) {
+      fresh) {
     warning.status = TaskStatus::under_execution;
     warning.leader = b.holder;
     warning.evidence_step = b.since_step;
@@ -285,8 +290,12 @@ void Agent::cancel_auction(bool broadcast) {
 }
 
 // Robots that start auctions in the same step can pick each other for their coalitions forever;
-// a random wait before the next auction breaks the symmetry (cobuild's choice, both variants).
+// a random wait before the next auction breaks the symmetry (robust retry_jitter).
 void Agent::back_off() {
+  if (!robust(ro().retry_jitter)) {
+    st_.auction_ready_step = step_ + 1;
+    return;
+  }
   const auto jitter = static_cast<std::uint64_t>(std::max(0, model_.params.auction_retry_jitter));
   st_.auction_ready_step = step_ + 1 + static_cast<int>(st_.rng.below(jitter + 1));
 }

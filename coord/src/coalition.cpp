@@ -22,7 +22,8 @@ void Agent::become_leader(TaskId id, const std::vector<RobotId>& coalition) {
   st_.role_task = id;
   st_.executing = id;
   st_.leader = self();
-  st_.released = false;
+  st_.released = task(id).required_robots <= 1;  // a coalition of one locks nobody in
+  st_.handed_from = kNone;
   st_.members.clear();
   for (RobotId r : coalition) {
     if (r == self() || !valid_robot(r)) continue;
@@ -72,10 +73,94 @@ void Agent::become_member(TaskId id, RobotId leader, const std::vector<RobotId>&
 }
 
 double Agent::coalition_max_cost() const {
-  double max_cost = st_.current_cost;
+  double max_cost = robust(ro().stable_leader) ? 0.0 : st_.current_cost;
   for (const CoalitionMember& c : st_.members)
     max_cost = std::max(max_cost, c.cost);
   return max_cost;
+}
+
+// Surplus (III.F): the robot with the maximum cost leaves, the leader included, so what the
+// leader advertises as the coalition's max cost (coalition_max_cost) is what a cheaper joiner
+// replaces (Fig. 5). A costliest leader hands the coalition over. Returns true when it did.
+bool Agent::release_surplus(int required) {
+  while (static_cast<int>(st_.members.size()) + 1 > required) {
+    std::size_t costliest = 0;
+    for (std::size_t i = 1; i < st_.members.size(); ++i) {
+      const CoalitionMember& c = st_.members[i];
+      const CoalitionMember& worst = st_.members[costliest];
+      if (c.cost > worst.cost || (c.cost == worst.cost && c.robot > worst.robot)) costliest = i;
+    }
+    const CoalitionMember& worst = st_.members[costliest];
+    const bool leader_costliest =
+        st_.current_cost > worst.cost || (st_.current_cost == worst.cost && self() > worst.robot);
+    if (leader_costliest && !robust(ro().stable_leader)) {
+      hand_over();
+      return true;
+    }
+    release_member(costliest);
+  }
+  return false;
+}
+
+// The leader releases itself: a broadcast release naming the cheapest member as the new leader
+// and the coalition that stays (new leader first), so members follow it and bystanders update.
+void Agent::hand_over() {
+  const TaskId id = st_.role_task;
+  std::size_t cheapest = 0;
+  for (std::size_t i = 1; i < st_.members.size(); ++i) {
+    const CoalitionMember& c = st_.members[i];
+    const CoalitionMember& best = st_.members[cheapest];
+    if (c.cost < best.cost || (c.cost == best.cost && c.robot < best.robot)) cheapest = i;
+  }
+  const RobotId successor = st_.members[cheapest].robot;
+  Message handover = make(MessageType::release, id);
+  handover.leader = successor;
+  handover.members.push_back(successor);
+  for (const CoalitionMember& c : st_.members) {
+    if (c.robot != successor) handover.members.push_back(c.robot);
+  }
+  attach_object(handover, id);
+  send(std::move(handover));
+  drop_role();
+  set_status(id, TaskStatus::under_execution, successor);
+  belief(id).left_step = step_;
+}
+
+// A handover (broadcast release naming another leader) for this robot's coalition: the named
+// member leads, the others follow it; bystanders move the task's holder.
+void Agent::on_handover(const Message& m) {
+  const TaskId id = m.task;
+  const bool mine = executing_role() && st_.role_task == id;
+  robot(m.sender).executing = kNone;
+  if (mine && st_.role == Role::member && st_.leader == m.sender) {
+    if (m.leader == self()) {
+      become_leader(id, m.members);
+      st_.handed_from = m.sender;
+    } else if (contains(m.members, self())) {
+      st_.leader = m.leader;
+      st_.coalition = m.members;
+      std::sort(st_.coalition.begin(), st_.coalition.end());
+      st_.countdown = to_.coalition_countdown;
+      st_.last_leader_contact_step = step_;
+    } else {
+      drop_role();
+      belief(id).left_step = step_;
+    }
+    return;
+  }
+  if (mine) return;
+  const TaskBelief& b = belief(id);
+  if (b.status == TaskStatus::under_execution && b.holder == m.sender) {
+    set_status(id, TaskStatus::under_execution, m.leader);
+  }
+}
+
+// A member that missed its leader's handover learns it from the new leader's sync: sent by a
+// robot of its coalition that names itself leader and lists this robot but not the old leader.
+bool Agent::handover_implied(const Message& m) const {
+  return st_.role == Role::member && m.type == MessageType::sync && m.sender == m.leader &&
+         m.sender != st_.leader && contains(st_.coalition, m.sender) &&
+         contains(m.members, self()) && !contains(m.members, st_.leader);
 }
 
 void Agent::refresh_coalition_summary() {
@@ -122,18 +207,9 @@ void Agent::leader_duties() {
     const bool enough_without = static_cast<int>(st_.members.size()) >= required;
     if (robust(ro().release_failed_always) || enough_without) release_member(i);
   }
-  // Surplus: release the member with the maximum cost (the leader itself stays).
-  while (static_cast<int>(st_.members.size()) + 1 > required) {
-    std::size_t costliest = 0;
-    for (std::size_t i = 1; i < st_.members.size(); ++i) {
-      const CoalitionMember& c = st_.members[i];
-      const CoalitionMember& worst = st_.members[costliest];
-      if (c.cost > worst.cost || (c.cost == worst.cost && c.robot > worst.robot)) costliest = i;
-    }
-    release_member(costliest);
-  }
+  if (release_surplus(required)) return;
   refresh_coalition_summary();
-  if (release_for_blocking_dependency()) return;
+  if (robust(ro().release_for_blocking_dependency) && release_for_blocking_dependency()) return;
 
   if (required == 1) {
     Message heartbeat = make(MessageType::execution, id);
@@ -291,8 +367,9 @@ void Agent::member_duties() {
   update.cost = st_.current_cost;
   attach_object(update, id);
   send(std::move(update));
-  // Push only while synchronised: a sync arrived within the countdown.
-  st_.synchronised = step_ - st_.last_sync_step < to_.coalition_countdown;
+  // Push only while synchronised: the last sync is at most sync_hold steps old, so a member
+  // stops soon after its leader stopped synchronising (cancelled, crashed or out of touch).
+  st_.synchronised = step_ - st_.last_sync_step < to_.sync_hold;
 }
 
 void Agent::cancel_coalition() {
@@ -336,7 +413,7 @@ void Agent::drop_role() {
 void Agent::adopt_standing_offer(const Message& m) {
   const TaskId id = m.task;
   if (executing_role() || completed(id) || !can_do(id) || !hard_deps_done(id)) return;
-  if (step_ - belief(id).left_step <= to_.coalition_countdown) return;
+  if (robust(ro().rejoin_guard) && step_ - belief(id).left_step <= to_.coalition_countdown) return;
   if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
     if (m.sender != m.leader || !contains(m.members, self())) return;
     become_member(id, m.sender, m.members);
@@ -366,9 +443,17 @@ void Agent::on_coalition_message(const Message& m) {
         if (robust(ro().sync_as_offer)) adopt_standing_offer(m);
         return;
       }
+      if (handover_implied(m)) {
+        st_.leader = m.sender;
+        st_.coalition = m.members;
+        std::sort(st_.coalition.begin(), st_.coalition.end());
+      }
+      // A member that missed the handover still names the old leader: an update, not a rival.
+      const bool names_old_leader = st_.role == Role::leader && m.leader == st_.handed_from &&
+                                    m.leader != kNone && m.sender != m.leader;
       // Parallel execution: the message names another leader for our task. Robust: only the
       // other leader's own messages count, a straggler of a dissolved coalition does not.
-      if (m.leader != kNone && m.leader != st_.leader) {
+      if (m.leader != kNone && m.leader != st_.leader && !names_old_leader) {
         if (!robust(ro().yield_parallel) || sender == m.leader) {
           resolve_parallel_execution(m.leader);
         }
@@ -379,7 +464,9 @@ void Agent::on_coalition_message(const Message& m) {
             std::any_of(st_.members.begin(), st_.members.end(),
                         [&](const CoalitionMember& c) { return c.robot == sender; });
         // A message sent before the member got its release is stale: it does not re-add it.
-        if (member || (robust(ro().sync_as_offer) && m.step > robot(sender).released_step)) {
+        const bool fresh =
+            !robust(ro().ignore_stale_updates) || m.step > robot(sender).released_step;
+        if (member || (robust(ro().sync_as_offer) && fresh)) {
           add_member(sender, m.cost);
         }
       } else if (st_.role == Role::member && sender == st_.leader) {
@@ -400,7 +487,8 @@ void Agent::on_coalition_message(const Message& m) {
       return;
     }
     case MessageType::accept:
-      if (mine && st_.role == Role::leader && m.step > robot(sender).released_step) {
+      if (mine && st_.role == Role::leader &&
+          (!robust(ro().ignore_stale_updates) || m.step > robot(sender).released_step)) {
         add_member(sender, m.cost);
       } else if (!mine && robust(ro().sync_as_offer)) {
         adopt_standing_offer(m);
@@ -450,7 +538,9 @@ void Agent::on_coalition_message(const Message& m) {
       }
       return;
     case MessageType::release:
-      if (mine && st_.role == Role::member && sender == st_.leader) {
+      if (m.receiver == kBroadcast && m.leader != kNone && m.leader != sender) {
+        on_handover(m);
+      } else if (mine && st_.role == Role::member && sender == st_.leader) {
         drop_role();
         set_status(id, TaskStatus::under_execution, sender);
         belief(id).max_cost = 0.0;

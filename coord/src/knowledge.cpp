@@ -169,7 +169,10 @@ void Agent::on_execution_news(const Message& m) {
   infer_hard_deps(m.task);
   set_status(m.task, TaskStatus::under_execution, m.leader);
   note_executor(m.sender, m.task);
-  if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
+  // A single-robot task's executor is its coalition: its heartbeat's cost is the max cost.
+  const bool sole_executor = m.type == MessageType::execution && m.sender == m.leader &&
+                             task(m.task).required_robots <= 1 && !robust(ro().stable_leader);
+  if (m.type == MessageType::sync || m.type == MessageType::max_cost || sole_executor) {
     TaskBelief& b = belief(m.task);
     b.max_cost = m.cost;
     b.max_cost_step = step_;
@@ -209,7 +212,8 @@ void Agent::on_warning(const Message& m) {
   if (m.status == TaskStatus::completed) {
     mark_completed(m.task);
   } else if (m.status == TaskStatus::under_execution) {
-    if (step_ - m.evidence_step > to_.execution_timeout) return;  // stale gossip, not evidence
+    const bool stale = step_ - m.evidence_step > to_.execution_timeout;
+    if (stale && robust(ro().stale_evidence_filter)) return;  // stale gossip, not evidence
     if (st_.role == Role::auctioneer && st_.auction.task == m.task && !st_.auction.offering) {
       cancel_auction(true);
     }
@@ -222,6 +226,10 @@ void Agent::on_warning(const Message& m) {
 void Agent::second_hand_execution(const Message& m) {
   TaskBelief& b = belief(m.task);
   if (b.status == TaskStatus::completed) return;
+  if (!robust(ro().stale_evidence_filter)) {
+    set_status(m.task, TaskStatus::under_execution, m.leader);  // paper: news is news
+    return;
+  }
   if (b.status == TaskStatus::under_execution && b.since_step >= m.evidence_step) return;
   b.status = TaskStatus::under_execution;
   b.holder = m.leader;

@@ -28,10 +28,13 @@ double Agent::cost_for(TaskId id) const {
   const TaskEstimate estimate = static_cast<std::size_t>(id) < estimates.size()
                                     ? estimates[static_cast<std::size_t>(id)]
                                     : TaskEstimate{};
-  const bool locked_elsewhere = executing_role() && st_.role_task != id;
+  const bool locked_elsewhere =
+      robust(ro().busy_cost_term) && executing_role() && st_.role_task != id;
   int open_soft_deps = 0;
-  for (TaskId dep : task(id).soft_deps)
-    open_soft_deps += completed(dep) ? 0 : 1;
+  if (robust(ro().soft_wait_cost_term)) {
+    for (TaskId dep : task(id).soft_deps)
+      open_soft_deps += completed(dep) ? 0 : 1;
+  }
   return task_cost(model_.params, estimate, st_.executing == id, locked_elsewhere, open_soft_deps);
 }
 
@@ -43,7 +46,7 @@ const Message* Agent::valid_offer(TaskId id) const {
 }
 
 void Agent::select_action() {
-  if (executing_role()) return;  // locked until the leader releases it or the coalition ends
+  if (executing_role() && !st_.released) return;  // locked until released or the coalition ends
   using Key = std::tuple<int, double, std::size_t, int, TaskId>;
   bool found = false;
   Key best{};
@@ -53,9 +56,11 @@ void Agent::select_action() {
     const TaskBelief& b = belief(id);
     const double cost = cost_for(id);
     int priority = -1;
-    if (t.required_robots > 1 && b.status == TaskStatus::under_execution && b.holder != kNone &&
-        b.holder != self() && step_ - b.max_cost_step <= to_.execution_timeout &&
-        cost < b.max_cost && step_ - b.left_step > to_.coalition_countdown) {
+    if (executing_role() && id == st_.role_task) continue;  // its current task is the yardstick
+    const bool rejoin_ok =
+        !robust(ro().rejoin_guard) || step_ - b.left_step > to_.coalition_countdown;
+    if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != self() &&
+        step_ - b.max_cost_step <= to_.execution_timeout && cost < b.max_cost && rejoin_ok) {
       priority = 0;
     } else if (valid_offer(id) != nullptr) {
       priority = 1;
@@ -73,6 +78,7 @@ void Agent::select_action() {
   if (!found) return;
   const int priority = std::get<0>(best);
   const TaskId id = std::get<4>(best);
+  if (executing_role() && !switch_from_current_task(std::get<1>(best))) return;
   if (priority == 0) {
     const RobotId leader = belief(id).holder;
     if (st_.role == Role::auctioneer) cancel_auction(true);
@@ -96,6 +102,18 @@ void Agent::select_action() {
   } else {
     start_auction(id);
   }
+}
+
+// Fig. 4, in a coalition: a released executor (of a single-robot task) leaves its task for a
+// candidate only when that is cheaper than going on; then it cancels and tells the team.
+bool Agent::switch_from_current_task(double best_cost) {
+  if (!(best_cost < cost_for(st_.role_task))) return false;
+  if (st_.role == Role::leader) {
+    cancel_coalition();
+  } else {
+    leave_coalition(true);
+  }
+  return true;
 }
 
 void Agent::send_queries() {
@@ -142,6 +160,11 @@ void Agent::build_command() {
   if (!executing_role()) st_.synchronised = false;
   c.push_enabled = st_.synchronised;
   c.coalition_size = c.task != kNone ? task(c.task).required_robots : 0;
+  c.soft_deps_completed = true;
+  if (c.task != kNone) {
+    for (TaskId dep : task(c.task).soft_deps)
+      c.soft_deps_completed = c.soft_deps_completed && completed(dep);
+  }
   c.coalition_rank = 0;
   if (st_.role == Role::member) {
     int rank = 1;

@@ -237,8 +237,8 @@ TEST(Precaution, AuctionForATaskUnderExecutionGetsAWarningAndTheAuctionIsCancell
 
 // Regression: gossip about an execution older than the execution timeout used to bounce between
 // robots as warnings, cancelling every new auction of a task nobody executed (a livelock).
-TEST(Precaution, StaleExecutionGossipIsNoEvidenceAndRaisesNoWarning) {
-  const AgentParams params = paper_params();
+TEST(Precaution, RobustStaleExecutionGossipIsNoEvidenceAndRaisesNoWarning) {
+  const AgentParams params = testing::fixed_robust();
   Driver bystander(1, single_task(TaskKind::find, 1), uniform_team(3), params);
   bystander.set_reach({-1.0});  // cannot do the task itself, so it never auctions it
   for (int i = 0; i < params.execution_timeout + 5; ++i)
@@ -258,6 +258,24 @@ TEST(Precaution, StaleExecutionGossipIsNoEvidenceAndRaisesNoWarning) {
   fresh.evidence_step = params.execution_timeout + 5;
   const StepOutput warned = bystander.step({fresh, auction});
   EXPECT_EQ(of_type(warned.outbox, MessageType::warning).size(), 1u);
+}
+
+// The paper has no evidence age: a warning is news, so the stale gossip warns again.
+TEST(Precaution, PaperWarningOfAnExecutionIsBelievedWhateverItsEvidenceAge) {
+  const AgentParams params = paper_params();
+  Driver bystander(1, single_task(TaskKind::find, 1), uniform_team(3), params);
+  bystander.set_reach({-1.0});
+  for (int i = 0; i < params.execution_timeout + 5; ++i)
+    bystander.step();
+  Message gossip = msg(MessageType::warning, 2, 0, 1);
+  gossip.status = TaskStatus::under_execution;
+  gossip.leader = 2;
+  gossip.evidence_step = 0;
+  Message auction = msg(MessageType::auction, 0, 0);
+  auction.deadline_step = params.execution_timeout + 8;
+  const StepOutput out = bystander.step({gossip, auction});
+  EXPECT_EQ(of_type(out.outbox, MessageType::warning).size(), 1u);
+  EXPECT_EQ(bystander.state().tasks[0].status, TaskStatus::under_execution);
 }
 
 Mission chain() {
@@ -619,8 +637,8 @@ TEST(ActionSelection, EqualCostsPreferFewerSoftDependenciesThenFewerRequiredRobo
   m.tasks.push_back(make_task(1, TaskKind::push, 2));           // two robots
   m.tasks.push_back(make_task(2, TaskKind::push, 1));           // one robot, no soft deps
   m.tasks.push_back(make_task(3, TaskKind::find, 1));           // not for this robot
-  auto auctioned = [&](std::vector<double> reach, double soft_wait_cost) {
-    AgentParams p = paper_params();
+  auto auctioned = [&](std::vector<double> reach, double soft_wait_cost,
+                       AgentParams p = paper_params()) {
     p.soft_wait_cost = soft_wait_cost;
     Driver d(0, m, uniform_team(3), p);
     d.set_reach(std::move(reach));
@@ -631,8 +649,11 @@ TEST(ActionSelection, EqualCostsPreferFewerSoftDependenciesThenFewerRequiredRobo
   EXPECT_EQ(auctioned({1.0, 1.0, 1.0, -1.0}, 0.0), 2);
   EXPECT_EQ(auctioned({1.0, 1.0, -1.0, -1.0}, 0.0), 1);  // fewer soft dependencies wins
   EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 0.0), 0);   // cost comes first
-  // cobuild's cost adds the expected wait for open soft dependencies, which outweighs 1 m here.
-  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0), 2);
+  // The paper's cost has no expected-wait term, whatever its weight.
+  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0), 0);
+  // The robust soft_wait_cost_term adds the expected wait for open soft dependencies, which
+  // outweighs 1 m here.
+  EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0, testing::fixed_robust()), 2);
 }
 
 TEST(ActionSelection, TasksWithOpenHardDependenciesOrMissingCapabilitiesAreNotConsidered) {
@@ -666,7 +687,8 @@ TEST(Roles, LockedCoalitionMemberIgnoresOffersButStillBidsInThePaperVariant) {
   Message auction = msg(MessageType::auction, 3, 2);
   const StepOutput out = d.step({auction, offer(5, 1, {1, 2})});
   EXPECT_EQ(of_type(out.outbox, MessageType::bid, 2).size(), 1u);  // bidder for many
-  EXPECT_DOUBLE_EQ(of_type(out.outbox, MessageType::bid, 2)[0].cost, 0.0 + 1.0 + 5.0 + 20.0);
+  // The paper's cost: energy (reach 0 + work 1) + exchange cost; no busy term.
+  EXPECT_DOUBLE_EQ(of_type(out.outbox, MessageType::bid, 2)[0].cost, 0.0 + 1.0 + 5.0);
   EXPECT_EQ(d.state().role, Role::member);
   EXPECT_EQ(d.state().role_task, 0);
 }

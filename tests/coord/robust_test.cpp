@@ -37,9 +37,13 @@ TEST(SoftDependencies, LeaderReleasesAMemberForAFreeTaskItsCoalitionWaitsOn) {
     d.step({offer(2, 0, {0, 1})});
     ASSERT_EQ(d.state().role, Role::leader);
     const auto releases = of_type(d.step().outbox, MessageType::release);
+    EXPECT_EQ(d.state().role, Role::leader);
+    if (p.variant == ProtocolVariant::paper) {
+      EXPECT_TRUE(releases.empty());  // the paper's coalition waits
+      continue;
+    }
     ASSERT_EQ(releases.size(), 1u);
     EXPECT_EQ(releases[0].receiver, 1);
-    EXPECT_EQ(d.state().role, Role::leader);
   }
 }
 
@@ -169,8 +173,8 @@ TEST(Robust, AnOfferNeverAnsweredGoesToTheNextBidders) {
   EXPECT_EQ(next_leader, 2);
 }
 
-TEST(WorldKnowledge, SecondHandExecutionBeliefsAgeFromTheirEvidence) {
-  const AgentParams p = paper_params();
+TEST(WorldKnowledge, RobustSecondHandExecutionBeliefsAgeFromTheirEvidence) {
+  const AgentParams p = fixed_robust();
   Driver d(0, single_task(TaskKind::find, 1), uniform_team(3), p);
   d.set_reach({-1.0});  // only listens
   for (int i = 0; i < 6; ++i)

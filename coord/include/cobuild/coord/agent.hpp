@@ -51,7 +51,7 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   that leader free the task at once (paper: the leave goes to the leader only).
 // - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
 //   cancel, so the member stops waiting (paper: no answer).
-// - sync_window <= 0 restores the paper's "every member updated since the last sync" rule;
+// - sync_window = 0 restores the paper's "every member updated since the last sync" rule;
 //   auction_extensions = 0 and completed_repeats = 1 restore the paper's single tries.
 // - yield_concurrent_auctions: an auctioneer of a multi-robot task that hears a winning (more
 //   robot models, then smaller id) auction of another task it can bid on gives its own up, so two
@@ -60,6 +60,26 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - merge_understaffed: the leader of an understaffed coalition that hears another understaffed
 //   coalition (open slots) of a task it can do, led by a smaller id, cancels its own and joins
 //   that one (paper: both wait for the understaffed timeout).
+// - release_for_blocking_dependency: a leader whose coalition waits on a free dependency (soft
+//   or hard, transitively) releases the member that can do it, or cancels when only it can
+//   (paper: the coalition waits).
+// - retry_jitter: a failed auction or cancelled coalition waits 0..auction_retry_jitter steps
+//   before the robot auctions again, which breaks lockstep symmetry (paper: next step).
+// - busy_cost_term / soft_wait_cost_term: the bid adds busy_cost while the robot is locked in
+//   another coalition and soft_wait_cost per open soft dependency (paper: energy + exchange cost).
+// - rejoin_guard: a robot does not join or adopt a coalition of a task it left or was released
+//   from in the last coalition_countdown steps (paper: it may at once).
+// - stale_evidence_filter: second-hand execution beliefs (warnings, status replies) age from the
+//   step of their evidence, and no warning is raised on evidence older than the execution
+//   timeout (paper: any such message refreshes the belief).
+// - distrust_stuck_estimate: a push that got stuck demotes its object estimate and asks the
+//   finders (paper: silent; the estimate stays).
+// - ignore_stale_updates: a leader ignores accepts and updates its released member sent before
+//   the release (paper: the leader directly adds a robot that asks).
+// - stable_leader: the leader is never replaced: it advertises the max cost of its members only,
+//   so a joiner replaces the costliest member, and a single-robot executor advertises none; a
+//   handover lost at high loss would break the coalition (paper: the max cost counts the leader,
+//   and a costliest leader hands the coalition to its cheapest member).
 struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
@@ -72,7 +92,7 @@ struct RobustOptions {
   bool sync_as_offer = true;
   int completed_repeats = 4;  // steps a completion is broadcast
   bool answer_queries_with_completions = true;
-  int sync_window = 1;  // steps; 1 = heard this step, <= 0 the paper rule; adaptive may widen it
+  int sync_window = 1;  // steps; 1 = heard this step, 0 the paper rule; adaptive may widen it
   bool leader_alive_resets_countdown = true;
   bool yield_parallel = true;
   bool open_slots = true;
@@ -82,21 +102,35 @@ struct RobustOptions {
   bool release_failed_always = true;
   bool broadcast_leave = true;
   bool deny_stale_leader_queries = true;
+  bool release_for_blocking_dependency = true;
+  bool retry_jitter = true;
+  bool busy_cost_term = true;
+  bool soft_wait_cost_term = true;
+  bool rejoin_guard = true;
+  bool stale_evidence_filter = true;
+  bool distrust_stuck_estimate = true;
+  bool ignore_stale_updates = true;
+  bool stable_leader = true;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
+
+  // Every addition off and every repeat count at the paper's single try: the robust variant then
+  // runs the paper's protocol (a test holds this), the baseline of the ablation.
+  static RobustOptions paper_equivalent();
 };
 
 // Choices where the paper is silent, in both variants (see the .cpp files for details):
-// - cost (cost.hpp): energy (reach + work) + task exchange cost + busy cost while locked in
-//   another coalition + expected wait per open soft dependency;
-// - a failed auction or cancelled coalition waits 0..auction_retry_jitter steps before the robot
-//   auctions again (symmetry breaking);
-// - a coalition leader releases a member for a free task its coalition waits on (transitively
-//   over soft and hard dependencies), reading "the robot considers the soft dependencies of the
-//   current task"; if only the leader can do it, the coalition is cancelled;
-// - second-hand execution beliefs (warnings, status replies) age from their evidence step;
-// - object estimates travel with task messages, the most recently sensed wins; a stuck push
-//   distrusts its estimate and asks the finders;
-// - a leader ignores accepts and updates sent before it released their sender.
+// - cost (cost.hpp): energy (reach + work) + task exchange cost; the robust variant adds its
+//   situation terms (busy_cost_term, soft_wait_cost_term);
+// - object estimates travel with task messages, the most recently sensed wins;
+// - the coalition's max cost is the largest cost of its robots, leader included; when the leader
+//   is the costliest surplus robot it hands the coalition to its cheapest member (`handover`);
+// - a single-robot task's executor advertises its cost in its execution heartbeat, so a cheaper
+//   robot may join and take it over (the paper's Fig. 5 for coalitions of one);
+// - locking: robots in a coalition of a multi-robot task are locked; an idle robot and the
+//   executor of a single-robot task are released and run action selection every step, and the
+//   executor switches (Fig. 4: cancel, leave) only to a candidate cheaper than its current task;
+// - a member pushes while its last sync is at most sync_hold steps old (the robust variant
+//   widens this to its adapted sync window).
 // Timeouts are in steps (one step = one coordination period). The paper leaves their values open;
 // these are cobuild's choices, each a scene parameter.
 struct AgentParams {
@@ -118,9 +152,10 @@ struct AgentParams {
   double work_weight = 1.0;     // cost units per m-equivalent of work
   double busy_cost = 20.0;      // cost units added while locked in another coalition
   double soft_wait_cost = 5.0;  // cost units per soft dependency not completed (expected wait)
-  // The paper is silent on retries; robots that start auctions in lockstep would pick each other
-  // for their coalitions forever, so a failed auction waits a random 0..this many steps.
+  // Robust retry_jitter: robots that start auctions in lockstep would pick each other for their
+  // coalitions forever, so a failed auction waits a random 0..this many steps.
   int auction_retry_jitter = 3;
+  int sync_hold = 2;  // member: steps a sync keeps it pushing (1: only the step it arrived)
   RobustOptions robust;
 };
 
@@ -229,7 +264,9 @@ struct AgentState {
   int understaffed_steps = 0;            // leader: consecutive steps below required count
   std::vector<Message> pending_offers;   // offers received and not yet decided
   double current_cost = 0.0;             // its cost for the executing task
-  bool released = true;                  // free to leave its task for a better one
+  // Free to leave its task for a better one: idle, or executing a single-robot task. Robots in a
+  // coalition of a multi-robot task are locked until their leader releases them.
+  bool released = true;
   // Added by coord.
   std::vector<ObjectBelief> objects;  // indexed by object id
   std::vector<OpenBid> open_bids;
@@ -242,6 +279,7 @@ struct AgentState {
   long expected_broadcasts = 0;         // broadcasts peers sent since first heard
   int leader_since_step = 0;            // leader/member: step the role began
   int dependency_release_step = -1000;  // leader: last release for a blocking dependency
+  RobotId handed_from = kNone;          // leader: the leader that handed it the coalition
   int auction_ready_step = 0;           // no new auction before this step (retry jitter)
   Rng rng;                              // jitter of auction retries (Stream::robot_agent)
 };

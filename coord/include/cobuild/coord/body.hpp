@@ -53,6 +53,9 @@ struct Command {
   bool push_enabled = false;
   int coalition_size = 0;  // robots the task requires
   int coalition_rank = 0;  // 0 leader, 1.. members in id order: where to stand at the block
+  // Every soft dependency of `task` is completed in the agent's model: the body may complete the
+  // task (a push places its block, a find reports its object); otherwise it holds short and waits.
+  bool soft_deps_completed = true;
   // Objects the agent knows of (from its finds and from messages), for navigation and estimates.
   std::vector<ObjectSighting> known_objects;
 };
