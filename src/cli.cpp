@@ -42,7 +42,10 @@ const char* const kMainHelp =
     "\n"
     "usage: cobuild run SCENE [options]     one run, readable summary or --json\n"
     "       cobuild sweep SCENE [options]   loss x failures x seeds, runs.csv and table3.md\n"
-    "       cobuild COMMAND --help          the options of a command\n";
+    "       cobuild COMMAND --help          the options of a command\n"
+    "\n"
+    "exit codes: 0 ok; 1 a bad scene file or an output that cannot be written; 2 a bad flag or\n"
+    "value; 3 --strict and an invariant was violated.\n";
 
 const char* const kRunHelp =
     "usage: cobuild run SCENE [options]\n"
@@ -57,7 +60,9 @@ const char* const kRunHelp =
     "  --variant paper|robust     protocol variant (default: the scene's)\n"
     "  --trace FILE               write the event trace (messages, roles, beliefs) to FILE\n"
     "  --json                     print one JSON object instead of the summary\n"
-    "  --check-invariants         check the run's invariants every step (exit 3 if violated)\n"
+    "  --check-invariants         check the safety invariants every step and liveness at the\n"
+    "                             end; violations are listed in the summary (and --json)\n"
+    "  --strict                   as --check-invariants, and exit 3 if any is violated\n"
     "recording:\n"
     "  --video FILE.mp4           write a video of the run\n"
     "  --frames DIR               write one PNG per frame to DIR\n"
@@ -315,7 +320,8 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config,
     out << (i ? "," : "") << "{\"step\":" << v.step << ",\"robots\":[";
     for (std::size_t r = 0; r < v.robots.size(); ++r)
       out << (r ? "," : "") << v.robots[r];
-    out << "],\"what\":\"" << json_escape(v.what) << "\"}";
+    out << "],\"invariant\":\"" << json_escape(v.invariant) << "\",\"what\":\""
+        << json_escape(v.what) << "\"}";
   }
   out << "],\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
 }
@@ -358,7 +364,7 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
       out << "    step " << v.step << " robots [";
       for (std::size_t r = 0; r < v.robots.size(); ++r)
         out << (r ? " " : "") << v.robots[r];
-      out << "]: " << v.what << '\n';
+      out << "] " << v.invariant << ": " << v.what << '\n';
     }
   }
   out << "  trace hash   " << hex64(m.trace_hash) << '\n';
@@ -387,6 +393,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   std::string trace_path;
   bool json = false;
   bool check = false;
+  bool strict = false;
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
@@ -404,6 +411,8 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       json = true;
     } else if (flag == "--check-invariants") {
       check = true;
+    } else if (flag == "--strict") {
+      strict = true;
     } else if (flag == "--video") {
       common.record.video_path = args.value(flag);
     } else if (flag == "--frames") {
@@ -424,7 +433,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   if (common.loss) config.loss = *common.loss;
   if (common.failures) config.failures = *common.failures;
   if (seed) config.seed = *seed;
-  if (check) config.check_invariants = true;
+  config.check_invariants = check || strict;
   check_failures(scene, config, config.failures);
 
   std::unique_ptr<RunObserver> recorder;
@@ -457,7 +466,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   } else {
     print_summary(out, scene, config, metrics);
   }
-  return config.check_invariants && !metrics.violations.empty() ? kExitViolations : kExitOk;
+  return strict && !metrics.violations.empty() ? kExitViolations : kExitOk;
 }
 
 std::string video_name(const SweepRun& run) {

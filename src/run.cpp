@@ -33,7 +33,7 @@ RunConfig default_config(const Scene& scene) {
   config.failures = scene.faults.failures;
   config.fail_step = scene.faults.fail_step;
   config.max_steps = scene.limits.max_steps;
-  config.check_invariants = kDebugBuild;
+  config.check_invariants = true;  // sweeps and tests; `cobuild run` asks for it
   return config;
 }
 
@@ -142,7 +142,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
 
   Medium medium(robots, std::make_unique<IndependentLoss>(config.loss), config.seed);
   const std::vector<coord::RobotId> doomed = pick_crashes(config.seed, robots, config.failures);
-  InvariantChecker checker(scene.mission);
+  InvariantChecker checker(scene.mission, scene.team, params);
+  const bool check = config.check_invariants || kDebugBuild;
   TraceHasher hasher;
 
   RunMetrics metrics;
@@ -151,6 +152,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   Flags done_before(tasks);
   Flags done_after(tasks);
   done_after.assign(world->tasks_done());
+  const bool initially_feasible =
+      coord::mission_feasible(scene.mission, scene.team, world->tasks_done());
   std::vector<coord::Command> commands(robots);
   std::vector<coord::Message> sent;
   std::vector<coord::Pose2> poses;  // for range-aware loss models
@@ -160,6 +163,14 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
 
   if (observer) observer->on_start(scene, config, snapshot);
   physics::SubstepSink* sink = observer ? observer->substep_sink() : nullptr;
+
+  auto record_violation = [&](InvariantViolation violation) {
+    if (trace) {
+      trace->push_back(std::to_string(violation.step) + " VIOLATION " + violation.invariant + ": " +
+                       violation.what);
+    }
+    metrics.violations.push_back(std::move(violation));
+  };
 
   auto all_done = [&] {
     for (int t = 0; t < tasks; ++t) {
@@ -276,7 +287,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     metrics.completed = all_done();
 
     const std::vector<physics::PushProgress> pushes = world->last_push_progress();
-    if (config.check_invariants || kDebugBuild) {
+    if (check) {
       StepFacts facts;
       facts.step = step;
       facts.agents = agents;
@@ -285,13 +296,10 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       facts.done_before = done_before.view();
       facts.done_after = done_after.view();
       facts.pushes = pushes;
-      facts.receptions = delivery.receptions;
-      facts.delivered = delivery.delivered;
-      facts.lost = delivery.lost;
-      for (InvariantViolation& violation : checker.check(facts)) {
-        if (trace) trace->push_back(std::to_string(step) + " VIOLATION " + violation.what);
-        metrics.violations.push_back(std::move(violation));
-      }
+      facts.messages = medium.delivered_messages();
+      facts.receptions = medium.receptions();
+      for (InvariantViolation& violation : checker.check(facts))
+        record_violation(std::move(violation));
     }
     metrics.trace_hash = hasher.value();
 
@@ -312,6 +320,20 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   }
   metrics.completed = all_done();
   metrics.trace_hash = hasher.value();
+  if (check) {
+    // Bounded liveness: no loss, no crash, the whole budget: a feasible mission completes.
+    LivenessFacts end;
+    end.completed = metrics.completed;
+    end.steps = metrics.steps;
+    end.max_steps = config.max_steps;
+    end.budget = scene.limits.max_steps;
+    end.loss = config.loss;
+    end.crashed = static_cast<int>(metrics.crashed.size());
+    end.feasible = initially_feasible;
+    end.done = done_after.view();
+    for (InvariantViolation& violation : check_liveness(scene.mission, end))
+      record_violation(std::move(violation));
+  }
   if (observer) observer->on_end(metrics);
   return metrics;
 }

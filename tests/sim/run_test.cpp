@@ -2,6 +2,7 @@
 // metrics bookkeeping, observers and sweeps that do not depend on the number of jobs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "cobuild/sim/run.hpp"
@@ -52,6 +53,37 @@ TEST(RunLoop, MediumCountersAddUp) {
   const RunMetrics m = run_mission(testing::paper_scene(), config_with(0.4, 0, 3));
   EXPECT_EQ(m.receptions, m.delivered + m.lost);
   EXPECT_TRUE(m.violations.empty()) << m.violations[0].what;
+}
+
+// Bounded liveness: without loss and crashes a feasible mission completes within its budget.
+TEST(RunLoop, LivenessIsCheckedAtTheEndOfAFullBudgetRunWithoutLossOrCrash) {
+  Scene scene = testing::paper_scene();
+  scene.limits.max_steps = 5;  // far too few steps for the mission
+  RunConfig config = default_config(scene);
+  std::vector<std::string> trace;
+  const RunMetrics m = run_mission(scene, config, nullptr, &trace);
+  EXPECT_FALSE(m.completed);
+  ASSERT_EQ(m.violations.size(), 1u) << m.violations[0].what;
+  EXPECT_EQ(m.violations[0].invariant, "liveness");
+  EXPECT_EQ(m.violations[0].step, 5);
+  EXPECT_NE(std::find(trace.begin(), trace.end(), "5 VIOLATION liveness: " + m.violations[0].what),
+            trace.end());
+  // With loss, or a run cut short of the scene's budget, there is no such promise.
+  config.loss = 0.1;
+  EXPECT_TRUE(run_mission(scene, config).violations.empty());
+  const Scene full = testing::paper_scene();
+  RunConfig short_run = default_config(full);
+  short_run.max_steps = 5;
+  EXPECT_TRUE(run_mission(full, short_run).violations.empty());
+  // The whole budget: the mission completes and liveness holds.
+  const RunMetrics done = run_mission(full, default_config(full));
+  EXPECT_TRUE(done.completed);
+  EXPECT_TRUE(done.violations.empty()) << done.violations[0].invariant;
+}
+
+TEST(RunLoop, InvariantsAreCheckedByDefault) {
+  EXPECT_TRUE(RunConfig{}.check_invariants);
+  EXPECT_TRUE(default_config(testing::paper_scene()).check_invariants);
 }
 
 TEST(RunLoop, RejectsBadConfigurations) {

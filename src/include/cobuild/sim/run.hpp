@@ -22,7 +22,7 @@ struct RunConfig {
   int fail_step = 25;
   std::uint64_t seed = 1;
   int max_steps = 200;
-  bool check_invariants = false;                  // tests and debug builds turn this on
+  bool check_invariants = true;                   // sweeps, tests; `cobuild run` on request
   std::optional<coord::ProtocolVariant> variant;  // unset: the scene's agent.variant
 };
 
@@ -36,10 +36,13 @@ struct Reception {
   bool delivered = false;
 };
 
+// One broken invariant (see invariants.hpp): the step it was seen in, the robots involved (id
+// order; none when it is about the world), its short name and what exactly happened.
 struct InvariantViolation {
   int step = 0;
   std::vector<coord::RobotId> robots;
-  std::string what;
+  std::string invariant;  // e.g. "two_leaders" (cobuild::sim::invariant)
+  std::string what;       // the detail
 };
 
 struct RunMetrics {
