@@ -76,9 +76,14 @@ const char* const kRunHelp =
 const char* const kSweepHelp =
     "usage: cobuild sweep SCENE --out DIR [options]\n"
     "\n"
-    "Runs every (loss, failures, seed) of the grid and writes DIR/runs.csv (one row per run) and\n"
-    "DIR/table3.md (the paper's Table 3 and the Figs. 8-10 data). Output does not depend on "
-    "--jobs.\n"
+    "Runs every (loss, failures, seed) of the grid and writes DIR/runs.csv (one row per run),\n"
+    "DIR/table3.md (the paper's Table 3 and the Figs. 8-10 data) and DIR/violations.csv (one row\n"
+    "per invariant violation: backend, variant, loss, failures, seed, step, robots, invariant,\n"
+    "detail). Output does not depend on --jobs. The safety invariants are checked every step of\n"
+    "every run (two_leaders, two_coalitions, member_follows_crashed_leader, false_completion,\n"
+    "execution_role, capability, hard_dependency, soft_dependency, completed_twice,\n"
+    "push_without_sync) and liveness at the end of runs without loss and crash; the summary\n"
+    "prints their count per invariant and the first few.\n"
     "  --loss SPEC                loss rates: START:STOP:STEP (inclusive), A,B,C or A (default 0)\n"
     "  --failures LIST            failure counts: A,B,C, FIRST:LAST or A (default 0)\n"
     "  --runs N                   seeds per cell (default 100)\n"
@@ -89,6 +94,7 @@ const char* const kSweepHelp =
     "  --variant paper|robust     protocol variant (default: the scene's)\n"
     "  --fail-step S --max-steps N   as for `cobuild run`\n"
     "  --no-invariants            skip the invariant checks (they are on in sweeps)\n"
+    "  --strict                   exit 3 if any invariant is violated (after writing DIR)\n"
     "  --videos DIR               render chosen runs to DIR (with --videos-of)\n"
     "  --videos-of failed|all|none   which runs to render (default none; failed: not completed)\n"
     "  --width PX --height PX --fps F --speed S   video options as for `cobuild run`\n";
@@ -485,6 +491,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   std::string videos_dir;
   std::string videos_of = "none";
   bool invariants = true;
+  bool strict = false;
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
@@ -521,6 +528,8 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
       }
     } else if (flag == "--no-invariants") {
       invariants = false;
+    } else if (flag == "--strict") {
+      strict = true;
     } else if (parse_common_flag(flag, args, common)) {
     } else if (flag.rfind("-", 0) == 0) {
       throw UsageError("unknown flag '" + flag + "' (see cobuild sweep --help)");
@@ -534,6 +543,10 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     throw UsageError("--videos: expected a directory when --videos-of is " + videos_of);
   }
   if (!videos_dir.empty() && videos_of == "none") videos_of = "failed";
+  if (strict && !invariants) {
+    throw UsageError(
+        "--strict: expected the invariant checks on (it cannot go with --no-invariants)");
+  }
   const Scene scene = load_scene_or_throw(*scene_arg.path);
   sweep.base = default_config(scene);
   apply_common(common, sweep.base);
@@ -555,12 +568,15 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
 
   const std::string csv_path = (std::filesystem::path(out_dir) / "runs.csv").string();
   const std::string table_path = (std::filesystem::path(out_dir) / "table3.md").string();
+  const std::string violations_path = (std::filesystem::path(out_dir) / "violations.csv").string();
   {
     std::ofstream csv(csv_path);
     write_runs_csv(csv, scene, sweep, runs);
     std::ofstream table(table_path);
     write_table3(table, scene, sweep, runs);
-    if (!csv || !table) {
+    std::ofstream violations_csv(violations_path);
+    write_violations_csv(violations_csv, scene, sweep, runs);
+    if (!csv || !table || !violations_csv) {
       err << "cobuild sweep: error: --out: cannot write into '" << out_dir << "'\n";
       return kExitFailure;
     }
@@ -571,13 +587,30 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     completed += run.metrics.completed ? 1 : 0;
     violations += static_cast<long>(run.metrics.violations.size());
   }
+  constexpr long kShownViolations = 5;
   out << "cobuild sweep " << scene.path << ": " << runs.size() << " runs (" << sweep.losses.size()
       << " loss rates x " << sweep.failures.size() << " failure counts x " << sweep.runs
       << " seeds), " << backend_name(sweep.base.backend) << ", protocol "
       << variant_label(scene, sweep.base) << ", " << sweep.jobs << " job(s), " << fixed(seconds, 2)
       << " s\n";
   out << "  completed " << completed << " of " << runs.size() << "; invariant violations "
-      << violations << (invariants ? "" : " (not checked)") << '\n';
+      << violation_summary(runs) << (invariants ? "" : " (not checked)") << '\n';
+  long shown = 0;
+  for (const SweepRun& run : runs) {
+    for (const InvariantViolation& v : run.metrics.violations) {
+      if (shown == kShownViolations) break;
+      ++shown;
+      out << "    loss " << run.loss << ", " << run.failures << " failure(s), seed " << run.seed
+          << ", step " << v.step << " robots [";
+      for (std::size_t r = 0; r < v.robots.size(); ++r)
+        out << (r ? " " : "") << v.robots[r];
+      out << "] " << v.invariant << ": " << v.what << '\n';
+    }
+    if (shown >= kShownViolations) break;
+  }
+  if (violations > kShownViolations) {
+    out << "    ... " << violations - kShownViolations << " more in " << violations_path << '\n';
+  }
   for (std::size_t f = 0; f < sweep.failures.size(); ++f) {
     out << "  " << sweep.failures[f] << " failure(s), completed per loss rate:";
     for (std::size_t l = 0; l < sweep.losses.size(); ++l) {
@@ -589,7 +622,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     }
     out << '\n';
   }
-  out << "  wrote " << csv_path << " and " << table_path << '\n';
+  out << "  wrote " << csv_path << ", " << table_path << " and " << violations_path << '\n';
 
   if (videos_of != "none") {
     std::filesystem::create_directories(videos_dir, ec);
@@ -615,7 +648,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     }
     out << "  rendered " << rendered << " video(s) into " << videos_dir << '\n';
   }
-  return kExitOk;
+  return strict && violations > 0 ? kExitViolations : kExitOk;
 }
 
 std::string trim(const std::string& text) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <span>
 #include <stdexcept>
@@ -141,6 +142,55 @@ void write_runs_csv(std::ostream& out, const Scene& scene, const SweepConfig& co
   }
 }
 
+namespace {
+
+std::string csv_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + '"';
+}
+
+}  // namespace
+
+void write_violations_csv(std::ostream& out, const Scene& scene, const SweepConfig& config,
+                          const std::vector<SweepRun>& runs) {
+  out << "backend,variant,loss,failures,seed,step,robots,invariant,detail\n";
+  const std::string backend(backend_name(config.base.backend));
+  const std::string variant = variant_label(scene, config.base);
+  for (const SweepRun& run : runs) {
+    for (const InvariantViolation& v : run.metrics.violations) {
+      std::string robots;
+      for (coord::RobotId robot : v.robots)
+        robots += (robots.empty() ? "" : ";") + std::to_string(robot);
+      out << backend << ',' << variant << ',' << loss_text(run.loss) << ',' << run.failures << ','
+          << run.seed << ',' << v.step << ',' << robots << ',' << v.invariant << ','
+          << csv_quoted(v.what) << '\n';
+    }
+  }
+}
+
+std::vector<std::pair<std::string, long>> violation_counts(const std::vector<SweepRun>& runs) {
+  std::map<std::string, long> counts;
+  for (const SweepRun& run : runs) {
+    for (const InvariantViolation& v : run.metrics.violations)
+      ++counts[v.invariant];
+  }
+  return {counts.begin(), counts.end()};
+}
+
+std::string violation_summary(const std::vector<SweepRun>& runs) {
+  long total = 0;
+  std::string parts;
+  for (const auto& [name, count] : violation_counts(runs)) {
+    total += count;
+    parts += (parts.empty() ? "" : ", ") + name + ' ' + std::to_string(count);
+  }
+  return std::to_string(total) + (parts.empty() ? "" : " (" + parts + ")");
+}
+
 void write_table3(std::ostream& out, const Scene& scene, const SweepConfig& config,
                   const std::vector<SweepRun>& runs) {
   const std::size_t cells_per_loss = config.failures.size();
@@ -171,7 +221,6 @@ void write_table3(std::ostream& out, const Scene& scene, const SweepConfig& conf
   for (int failures : config.failures)
     out << (failures == 0 ? "---|" : "---|---|---|");
   out << '\n';
-  long violations = 0;
   for (std::size_t l = 0; l < config.losses.size(); ++l) {
     out << "| " << general(config.losses[l] * 100.0) << " |";
     for (std::size_t f = 0; f < config.failures.size(); ++f) {
@@ -180,14 +229,13 @@ void write_table3(std::ostream& out, const Scene& scene, const SweepConfig& conf
         completed += run.metrics.completed ? 1 : 0;
         leader += run.metrics.failed_leader ? 1 : 0;
         feasible += run.metrics.feasible ? 1 : 0;
-        violations += static_cast<long>(run.metrics.violations.size());
       }
       out << ' ' << completed << " |";
       if (config.failures[f] != 0) out << ' ' << leader << " | " << feasible << " |";
     }
     out << '\n';
   }
-  out << "\nInvariant violations over all runs: " << violations
+  out << "\nInvariant violations over all runs: " << violation_summary(runs)
       << (config.base.check_invariants ? "" : " (checks were off)") << ".\n\n";
 
   out << "# Steps, active time, messages (the data of Figs. 8-10)\n\n";

@@ -63,6 +63,16 @@ TEST_F(Cli, HelpOnEveryCommand) {
   }
 }
 
+TEST_F(Cli, HelpDocumentsTheInvariantChecksAndStrict) {
+  const Result run = cobuild("run --help");
+  EXPECT_NE(run.output.find("--strict"), std::string::npos) << run.output;
+  const Result sweep = cobuild("sweep --help");
+  EXPECT_NE(sweep.output.find("--strict"), std::string::npos) << sweep.output;
+  EXPECT_NE(sweep.output.find("violations.csv"), std::string::npos) << sweep.output;
+  EXPECT_NE(sweep.output.find("two_leaders"), std::string::npos) << sweep.output;
+  EXPECT_NE(cobuild("--help").output.find("3 --strict"), std::string::npos);
+}
+
 TEST_F(Cli, NoCommandOrAnUnknownOneIsAUsageError) {
   EXPECT_EQ(cobuild("").code, 2);
   expect_usage_error("frobnicate", "unknown command 'frobnicate'");
@@ -171,6 +181,60 @@ TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
   const std::size_t at = r.output.find("\"trace_hash\":\"") + 14;
   EXPECT_NE(again.output.find("trace hash   " + r.output.substr(at, 16)), std::string::npos)
       << again.output;
+}
+
+// A scene whose step budget is too short for its mission breaks bounded liveness at no loss.
+std::string short_budget_scene() {
+  const std::string path = ::testing::TempDir() + "cobuild_cli_short_budget.toml";
+  std::FILE* in = std::fopen(COBUILD_SOURCE_DIR "/scenes/small.toml", "r");
+  if (in == nullptr) return "";
+  std::string text;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, in)) > 0)
+    text.append(buffer, n);
+  std::fclose(in);
+  const std::size_t run = text.find("\n[run]");
+  if (run == std::string::npos) return "";
+  const std::size_t key = text.find("max_steps", run);
+  const std::size_t end = text.find('\n', key);
+  if (key == std::string::npos || end == std::string::npos) return "";
+  text.replace(key, end - key, "max_steps = 3");
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (out == nullptr) return "";
+  std::fwrite(text.data(), 1, text.size(), out);
+  std::fclose(out);
+  return path;
+}
+
+TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
+  const std::string scene = short_budget_scene();
+  ASSERT_FALSE(scene.empty());
+  Result r = cobuild("run " + scene + " --json --check-invariants");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"invariant\":\"liveness\""), std::string::npos) << r.output;
+  r = cobuild("run " + scene + " --strict");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("liveness: no loss, no crash"), std::string::npos) << r.output;
+  EXPECT_EQ(cobuild("run " + scene).code, 0);  // not checked without a flag
+
+  const std::string dir = ::testing::TempDir() + "cobuild_cli_strict_sweep";
+  r = cobuild("sweep " + scene + " --runs 2 --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("invariant violations 2 (liveness 2)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("seed 1, step 3 robots [] liveness"), std::string::npos) << r.output;
+  std::FILE* csv = std::fopen((dir + "/violations.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  char line[1024];
+  ASSERT_NE(std::fgets(line, sizeof line, csv), nullptr);
+  EXPECT_STREQ(line, "backend,variant,loss,failures,seed,step,robots,invariant,detail\n");
+  ASSERT_NE(std::fgets(line, sizeof line, csv), nullptr);
+  EXPECT_EQ(std::string(line).rfind("kinematic,robust,0,0,1,3,,liveness,\"no loss", 0), 0u) << line;
+  std::fclose(csv);
+  EXPECT_EQ(cobuild("sweep " + scene + " --runs 2 --strict --out " + dir).code, 3);
+  expect_usage_error("sweep " + scene + " --runs 2 --strict --no-invariants --out " + dir,
+                     "--strict");
+  std::remove(scene.c_str());
 }
 
 }  // namespace

@@ -169,6 +169,31 @@ TEST(Sweep, Table3HasARowPerLossRateAndTheFigureData) {
   EXPECT_NE(table.find("active time"), std::string::npos);
 }
 
+TEST(Sweep, ViolationsCsvHasOneRowPerViolationWithTheRunsKey) {
+  const Scene scene = testing::paper_scene();
+  SweepConfig sweep;
+  sweep.base = config_with(0.0, 0, 1);
+  sweep.base.variant = coord::ProtocolVariant::paper;
+  std::vector<SweepRun> runs(3);
+  runs[0].loss = 0.3;
+  runs[0].failures = 1;
+  runs[0].seed = 7;
+  runs[0].metrics.violations = {{12, {2, 5}, "two_leaders", "robots 2 and 5, \"both\""},
+                                {40, {}, "soft_dependency", "task 6 completed"}};
+  runs[2].loss = 0.5;
+  runs[2].seed = 9;
+  runs[2].metrics.violations = {{3, {1}, "two_leaders", "x"}};
+  std::ostringstream out;
+  write_violations_csv(out, scene, sweep, runs);
+  EXPECT_EQ(out.str(),
+            "backend,variant,loss,failures,seed,step,robots,invariant,detail\n"
+            "kinematic,paper,0.3,1,7,12,2;5,two_leaders,\"robots 2 and 5, \"\"both\"\"\"\n"
+            "kinematic,paper,0.3,1,7,40,,soft_dependency,\"task 6 completed\"\n"
+            "kinematic,paper,0.5,0,9,3,1,two_leaders,\"x\"\n");
+  EXPECT_EQ(violation_summary(runs), "3 (soft_dependency 1, two_leaders 2)");
+  EXPECT_EQ(violation_summary({}), "0");
+}
+
 TEST(Sweep, MeanAndStandardDeviation) {
   const MeanStd s = mean_std({2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0});
   EXPECT_DOUBLE_EQ(s.mean, 5.0);

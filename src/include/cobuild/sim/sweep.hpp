@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 #include <ostream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "cobuild/sim/run.hpp"
@@ -43,6 +45,15 @@ void write_runs_csv(std::ostream& out, const Scene& scene, const SweepConfig& co
                     const std::vector<SweepRun>& runs);
 void write_table3(std::ostream& out, const Scene& scene, const SweepConfig& config,
                   const std::vector<SweepRun>& runs);
+// One row per invariant violation, in run order: the run's key (backend, variant, loss,
+// failures, seed as in runs.csv), then step, robots (';'-joined), invariant, detail (quoted).
+void write_violations_csv(std::ostream& out, const Scene& scene, const SweepConfig& config,
+                          const std::vector<SweepRun>& runs);
+
+// Violations per invariant name over all runs, names in alphabetical order.
+std::vector<std::pair<std::string, long>> violation_counts(const std::vector<SweepRun>& runs);
+// "3 (false_completion 1, two_leaders 2)", or "0".
+std::string violation_summary(const std::vector<SweepRun>& runs);
 
 // Mean and (population) standard deviation.
 struct MeanStd {
