@@ -17,6 +17,10 @@
 //   position whose turns are spaced like the find sweep's lanes, for at most block_search_time
 //   of driving, reporting `searching`; only then does it report `stuck`. A new belief starts
 //   over.
+// - Bodies report only what they can know. A push is `done` for a body only when its block is
+//   within its sensor range and placed (in its slot within the site tolerance): a body whose
+//   block was placed while it was away keeps travelling to its believed push pose (and searches
+//   there) until it sees the block in its slot. Its agent may learn it sooner by message.
 // - A block whose soft dependencies are not placed stops one block half size plus the site
 //   tolerance short of its slot.
 // - Estimates: find reach = distance to the search area's centre, work = half the coverage sweep
@@ -402,9 +406,10 @@ class KinematicBackend final : public WorldBackend {
 
   void advance_push(Body& body, const coord::Task& task, double budget) {
     const Block& block = blocks_[task.object];
-    if (block.placed) {
-      body.state = BodyTaskState::done;
+    if (block.placed && sees(body, block)) {
+      body.state = BodyTaskState::done;  // it sees its block in its slot
       body.at_block = false;
+      end_block_search(body);
       return;
     }
     const Vec2 here{body.pose.x, body.pose.y};
@@ -545,8 +550,9 @@ class KinematicBackend final : public WorldBackend {
       }
       if (hold == 0.0 && distance(block.position, slot) <= world_.site.tolerance) {
         block.placed = true;
+        // Done for the bodies that see it placed; the others learn it by sensing it later.
         for (Body& body : bodies_) {
-          if (body.alive && body.task == task.id) {
+          if (body.alive && body.task == task.id && sees(body, block)) {
             body.state = BodyTaskState::done;
             body.at_block = false;
           }

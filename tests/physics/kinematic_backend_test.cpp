@@ -327,6 +327,44 @@ TEST(KinematicBackend, SoftDependencyHoldsTheBlockJustShortOfItsSlot) {
   EXPECT_TRUE(world->tasks_done()[2]);
 }
 
+// Bodies report only what they can know: a placed block is done for a body that sees it.
+TEST(KinematicBackend, PushIsDoneOnlyForBodiesThatSeeTheirBlockPlaced) {
+  Fixture f;
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, a}}, true);
+  const int used = push_until_done(*world, commands, 1, 400);
+  ASSERT_TRUE(world->tasks_done()[1]);
+  EXPECT_EQ(world->sense(0, used).task_state, BodyTaskState::done);  // it pushed it in
+  // Robot 1 is told to push A with the old belief of where A was: far from the slot. It travels
+  // there and searches; it does not report done while the block is out of its sight.
+  commands[1] = task_command(1, {{0, a}}, true);
+  const Vec2 slot{17.0, 12.0};
+  int step = used;
+  for (; step < used + 40; ++step) {
+    world->act(commands, nullptr);
+    const coord::BodyReport report = world->sense(1, step + 1);
+    const bool sees = dist({report.pose.x, report.pose.y}, block_position(*world, 0)) <=
+                      f.world.params.sensor_range;
+    ASSERT_FALSE(sees) << "step " << step;
+    EXPECT_NE(report.task_state, BodyTaskState::done) << "step " << step;
+  }
+  const Pose2 away = world->sense(1, step).pose;
+  EXPECT_GT(dist({away.x, away.y}, slot), 5.0);
+  // Told where A is now, it goes there and sees it placed: done.
+  commands[1] = task_command(1, {{0, block_position(*world, 0)}}, true);
+  BodyTaskState state = BodyTaskState::idle;
+  for (int s = 0; s < 60 && state != BodyTaskState::done; ++s) {
+    world->act(commands, nullptr);
+    state = world->sense(1, ++step).task_state;
+  }
+  EXPECT_EQ(state, BodyTaskState::done);
+  const Pose2 there = world->sense(1, step).pose;
+  EXPECT_LE(dist({there.x, there.y}, block_position(*world, 0)),
+            f.world.params.sensor_range + 1e-9);
+}
+
 TEST(KinematicBackend, CrashedRobotStopsWhereItIsAndStopsPushing) {
   Fixture f;
   f.mission.tasks[2].soft_deps.clear();
