@@ -317,17 +317,30 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
     // Blocks already in the site are built, not found; known ones belong to other finds.
     const Rect& site = ctx.model.site.area;
     if (within(site, estimate) || known_as_other(ctx, robot, estimate, task.object)) continue;
-    robot.has_estimate = true;
     robot.estimate = estimate;
-    robot.state = BodyTaskState::done;
+    // Soft dependencies hold for finds too: found, it reports `ready` and waits until its agent
+    // knows them completed (has_estimate, and so the world's found flag, only then).
+    robot.has_estimate = robot.command.soft_deps_completed;
+    robot.state = robot.has_estimate ? BodyTaskState::done : BodyTaskState::ready;
     return;
   }
 }
 
 DriveCommand step_find(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
   if (robot.state == BodyTaskState::done) return keep_clear(ctx, robot);
+  if (robot.state == BodyTaskState::ready) {  // found, waiting for its soft dependencies
+    if (robot.command.soft_deps_completed) {
+      robot.has_estimate = true;
+      robot.state = BodyTaskState::done;
+    } else {
+      look_for_object(ctx, robot, task);  // keeps the estimate fresh while it can see it
+    }
+    return DriveCommand{};
+  }
   look_for_object(ctx, robot, task);
-  if (robot.state == BodyTaskState::done) return DriveCommand{};
+  if (robot.state == BodyTaskState::done || robot.state == BodyTaskState::ready) {
+    return DriveCommand{};
+  }
   if (robot.spin_left > 0.0) {
     robot.spin_left -= kSpinRate * ctx.dt;
     return DriveCommand{0.0, kSpinRate};

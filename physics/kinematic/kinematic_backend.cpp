@@ -21,13 +21,19 @@
 //   within its sensor range and placed (in its slot within the site tolerance): a body whose
 //   block was placed while it was away keeps travelling to its believed push pose (and searches
 //   there) until it sees the block in its slot. Its agent may learn it sooner by message.
-// - A block whose soft dependencies are not placed stops one block half size plus the site
-//   tolerance short of its slot.
+// - Soft dependencies are the agents' knowledge, not world truth: a body pushes its block past the
+//   hold line (one block half size plus the site tolerance short of its slot) only when its
+//   command says soft_deps_completed, and a block moves past it only with at least the task's
+//   required number of such pushers. A find that has found its object reports `ready` (found,
+//   waiting: it stays where it saw the object) until its command says soft_deps_completed, then
+//   `done`; the world's find_done_ is set at that moment, so the physical truth of a find is the
+//   report of it.
 // - Estimates: find reach = distance to the search area's centre, work = half the coverage sweep
 //   (expected search path); push reach = distance to the believed block position, work = the
 //   block's distance to its slot scaled by robot_speed / push_speed (the same time driving).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -61,6 +67,7 @@ struct Body {
   TaskId task = coord::kNone;
   BodyTaskState state = BodyTaskState::idle;
   bool push_enabled = false;
+  bool soft_deps_completed = true;  // the command's: the agent knows every soft dependency done
   int coalition_size = 0;
   int coalition_rank = 0;
   std::vector<coord::ObjectSighting> known;  // from the last command
@@ -157,6 +164,7 @@ class KinematicBackend final : public WorldBackend {
       const Command& command = i < commands.size() ? commands[i] : none;
       if (command.task != body.task) start_task(body, command.task);
       body.push_enabled = command.push_enabled;
+      body.soft_deps_completed = command.soft_deps_completed;
       body.coalition_size = std::max(1, command.coalition_size);
       body.coalition_rank = command.coalition_rank;
       body.known = command.known_objects;
@@ -362,12 +370,25 @@ class KinematicBackend final : public WorldBackend {
     if (distance({body.pose.x, body.pose.y}, truth) > world_.params.sensor_range) return;
     body.found = true;
     body.estimate = noisy(body, truth);
+    finish_find(body, task);
+  }
+
+  // A find that has found its object completes only once its agent knows the soft dependencies
+  // completed; until then it reports `ready` and waits where it is.
+  void finish_find(Body& body, const coord::Task& task) {
+    if (!body.soft_deps_completed) {
+      body.state = BodyTaskState::ready;
+      return;
+    }
     body.state = BodyTaskState::done;
     find_done_[task.id] = true;
   }
 
   void advance_find(Body& body, const coord::Task& task, double budget) {
-    if (body.found) return;
+    if (body.found) {
+      if (body.state != BodyTaskState::done) finish_find(body, task);
+      return;
+    }
     check_sighting(body, task);
     const std::vector<Vec2>& points = sweeps_[task.id];
     const Rect& region = world_.objects[task.object].region;
@@ -503,11 +524,6 @@ class KinematicBackend final : public WorldBackend {
     return task.kind == TaskKind::find ? find_done_[id] : blocks_[task.object].placed;
   }
 
-  bool soft_deps_done(const coord::Task& task) const {
-    return std::all_of(task.soft_deps.begin(), task.soft_deps.end(),
-                       [this](TaskId dep) { return task_done(dep); });
-  }
-
   void advance_blocks(double dt) {
     for (const coord::Task& task : mission_.tasks) {
       if (task.kind != TaskKind::push) continue;
@@ -527,12 +543,15 @@ class KinematicBackend final : public WorldBackend {
         }
       }
       if (static_cast<int>(pushers.size()) < task.required_robots) continue;
-      for (RobotId id : pushers)
+      int willing = 0;  // pushers whose agents know the soft dependencies completed
+      for (RobotId id : pushers) {
         bodies_[id].state = BodyTaskState::pushing;
+        willing += bodies_[id].soft_deps_completed ? 1 : 0;
+      }
       const Vec2 slot = slot_of(task.object);
       const double gap = distance(block.position, slot);
       const double hold =
-          soft_deps_done(task)
+          willing >= task.required_robots
               ? 0.0
               : world_.site.tolerance + std::max(block.half_extent.x, block.half_extent.y);
       const double travel = std::min(world_.params.push_speed * dt, std::max(0.0, gap - hold));

@@ -301,30 +301,57 @@ TEST(KinematicBackend, PushNeedsRequiredRobotsSynchronised) {
   EXPECT_TRUE(world->tasks_done()[2]);
 }
 
-TEST(KinematicBackend, SoftDependencyHoldsTheBlockJustShortOfItsSlot) {
+// Soft dependencies are what the agents know (Command::soft_deps_completed), not world truth.
+TEST(KinematicBackend, SoftDependencyHoldsTheBlockShortUntilItsPushersKnowItCompleted) {
   Fixture f;
   auto world = f.make();
   const Vec2 b = block_position(*world, 1);
   std::vector<Command> commands(3);
   commands[0] = task_command(2, {{1, b}}, true, 2, 0);
   commands[1] = task_command(2, {{1, b}}, true, 2, 1);
+  commands[0].soft_deps_completed = commands[1].soft_deps_completed = false;
   for (int s = 0; s < 300; ++s)
     world->act(commands, nullptr);
   EXPECT_FALSE(world->tasks_done()[2]);
-  const double gap = dist(block_position(*world, 1), {17.0, 8.0});
+  const Vec2 held = block_position(*world, 1);
+  const double gap = dist(held, {17.0, 8.0});
   EXPECT_GT(gap, f.world.site.tolerance);
   EXPECT_LT(gap, 1.0);
-  // Push A (the soft dependency) with robot 2? It lacks the prod; place A by teleport-free means:
-  // robots 0 and 1 leave B, robot 0 pushes A into its slot, then both finish B.
+  // Robots 0 and 1 leave B, robot 0 pushes A (the soft dependency) into its slot.
   const Vec2 a = block_position(*world, 0);
   commands[0] = task_command(1, {{0, a}}, true);
   commands[1] = Command{};
   push_until_done(*world, commands, 1, 600);
   ASSERT_TRUE(world->tasks_done()[1]);
-  commands[0] = task_command(2, {{1, block_position(*world, 1)}}, true, 2, 0);
-  commands[1] = task_command(2, {{1, block_position(*world, 1)}}, true, 2, 1);
+  // A is placed, but neither agent knows it: B stays held.
+  commands[0] = task_command(2, {{1, held}}, true, 2, 0);
+  commands[1] = task_command(2, {{1, held}}, true, 2, 1);
+  commands[0].soft_deps_completed = commands[1].soft_deps_completed = false;
+  for (int s = 0; s < 100; ++s)
+    world->act(commands, nullptr);
+  EXPECT_FALSE(world->tasks_done()[2]);
+  EXPECT_NEAR(dist(block_position(*world, 1), held), 0.0, 1e-9);
+  // One of the two required pushers knows: still held (the other stops at the line).
+  commands[0].soft_deps_completed = true;
+  for (int s = 0; s < 50; ++s)
+    world->act(commands, nullptr);
+  EXPECT_FALSE(world->tasks_done()[2]);
+  // Both know: B goes in.
+  commands[1].soft_deps_completed = true;
   push_until_done(*world, commands, 2, 200);
   EXPECT_TRUE(world->tasks_done()[2]);
+}
+
+TEST(KinematicBackend, PushersThatBelieveTheSoftDependencyDonePlaceTheBlockWhateverTheWorld) {
+  Fixture f;
+  auto world = f.make();
+  const Vec2 b = block_position(*world, 1);
+  std::vector<Command> commands(3);  // soft_deps_completed defaults to true; A is not placed
+  commands[0] = task_command(2, {{1, b}}, true, 2, 0);
+  commands[1] = task_command(2, {{1, b}}, true, 2, 1);
+  push_until_done(*world, commands, 2, 400);
+  EXPECT_TRUE(world->tasks_done()[2]);  // the run's invariant checker flags such a completion
+  EXPECT_FALSE(world->tasks_done()[1]);
 }
 
 // Bodies report only what they can know: a placed block is done for a body that sees it.
@@ -363,6 +390,42 @@ TEST(KinematicBackend, PushIsDoneOnlyForBodiesThatSeeTheirBlockPlaced) {
   const Pose2 there = world->sense(1, step).pose;
   EXPECT_LE(dist({there.x, there.y}, block_position(*world, 0)),
             f.world.params.sensor_range + 1e-9);
+}
+
+// Soft dependencies hold for finds too: found, the find waits `ready` until its agent knows.
+TEST(KinematicBackend, FindWithAnOpenSoftDependencyReportsReadyUntilItsAgentKnowsItCompleted) {
+  Fixture f;
+  f.mission.tasks[0].soft_deps = {1};  // find A may not complete before push A
+  auto world = f.make(3);
+  std::vector<Command> commands(3);
+  commands[0] = task_command(0);
+  commands[0].soft_deps_completed = false;
+  int step = 0;
+  BodyTaskState state = BodyTaskState::idle;
+  for (; step < 300 && state != BodyTaskState::ready; ++step) {
+    world->act(commands, nullptr);
+    state = world->sense(0, step + 1).task_state;
+  }
+  ASSERT_EQ(state, BodyTaskState::ready);
+  const Pose2 found_at = world->sense(0, step).pose;
+  EXPECT_LE(dist({found_at.x, found_at.y}, block_position(*world, 0)),
+            f.world.params.sensor_range + 1e-9);
+  for (int s = 0; s < 20; ++s) {
+    world->act(commands, nullptr);
+    const coord::BodyReport report = world->sense(0, ++step);
+    EXPECT_EQ(report.task_state, BodyTaskState::ready);
+    EXPECT_EQ(report.pose.x, found_at.x);  // waits where it saw the object
+    EXPECT_EQ(report.pose.y, found_at.y);
+    EXPECT_FALSE(world->tasks_done()[0]);
+    EXPECT_FALSE(world->snapshot().blocks[0].found);
+  }
+  commands[0].soft_deps_completed = true;
+  world->act(commands, nullptr);
+  const coord::BodyReport report = world->sense(0, ++step);
+  EXPECT_EQ(report.task_state, BodyTaskState::done);
+  EXPECT_TRUE(report.has_object_estimate);
+  EXPECT_TRUE(world->tasks_done()[0]);
+  EXPECT_TRUE(world->snapshot().blocks[0].found);
 }
 
 TEST(KinematicBackend, CrashedRobotStopsWhereItIsAndStopsPushing) {
