@@ -124,6 +124,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
   void on_start(const Scene& scene, const RunConfig& config,
                 const physics::WorldSnapshot& initial) override {
     world_ = scene.world;
+    capability_names_ = scene.mission.capability_names;
     config_ = config;
     task_names_.clear();
     for (const auto& task : scene.mission.tasks)
@@ -225,6 +226,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
     timeline.max_steps = config_.max_steps;
     timeline.first_step = first_step_ < 0 ? 1 : first_step_;
     timeline.task_names = task_names_;
+    timeline.capability_names = capability_names_;
     for (const auto& robot : world_.robots)
       timeline.robots.push_back(robot.caps);
     timeline.steps = timeline_steps_;
@@ -251,6 +253,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
     input.messages = messages_;
     input.hud = hud_;
     input.hud.time = snapshot.time;
+    input.capability_names = capability_names_;
     const cv::Mat& frame = renderer_.draw(input);
     if (video_) video_->write(frame);
     if (!options_.frames_dir.empty()) {
@@ -341,6 +344,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
   physics::WorldModel world_;
   RunConfig config_;
   std::vector<std::string> task_names_;
+  std::vector<std::string> capability_names_;  // the mission's
   std::string title_;
   double start_time_ = 0.0;  // s
   int frame_index_ = 0;

@@ -90,7 +90,8 @@ std::vector<Table> read_dense_entries(const Table& parent, std::string_view key,
   return tables;
 }
 
-coord::CapabilitySet read_capabilities(const Table& table, std::string_view key) {
+coord::CapabilitySet read_capabilities(const Table& table, std::string_view key,
+                                       const CapabilityNames& declaration) {
   const std::string what = "an array of capability names";
   const toml::array* array = table.array(key, what);
   if (array == nullptr) table.fail_missing(key, what + " like [\"blob_finder\", \"sonar\"]");
@@ -98,12 +99,12 @@ coord::CapabilitySet read_capabilities(const Table& table, std::string_view key)
   for (std::size_t i = 0; i < array->size(); ++i) {
     const std::string field = element_field(table, key, i);
     const std::string name = read_string(table.source(), (*array)[i], field);
-    const auto capability = coord::capability_from_name(name);
+    const auto capability = coord::find_capability(declaration.names, name);
     if (!capability) {
       std::string known;
-      for (int c = 0; c < coord::kCapabilityCount; ++c) {
+      for (const std::string& declared : declaration.names) {
         if (!known.empty()) known += ", ";
-        known += coord::capability_name(static_cast<coord::Capability>(c));
+        known += declared;
       }
       table.source().fail(line_of((*array)[i]), field,
                           "unknown capability '" + name + "'; known capabilities: " + known);
@@ -309,7 +310,8 @@ void read_robot_kinds(const Table& top, WorldModel& world) {
   }
 }
 
-void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSpec>& team) {
+void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSpec>& team,
+                 const CapabilityNames& capabilities) {
   const auto tables = read_dense_entries(top, "robot", "robots", kMaxRobots,
                                          {"id", "kind", "capabilities", "start"});
   if (tables.empty()) top.fail_missing("robot", "at least one [[robot]] table");
@@ -330,7 +332,7 @@ void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSp
                              "'; the scene's [[robot_kind]] names are " + known);
     }
     robot.kind = static_cast<int>(kind - world.robot_kinds.begin());
-    robot.caps = read_capabilities(table, "capabilities");
+    robot.caps = read_capabilities(table, "capabilities", capabilities);
     const auto start =
         read_numbers(table.source(), table.required("start", "an array [x, y, theta]"),
                      table.field("start"), 3, "[x, y, theta]", Bounds::any());
@@ -558,14 +560,15 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
   scene.name = top.required_string("name");
   if (scene.name.empty()) top.fail("name", "expected a non-empty scene name");
 
+  const CapabilityNames capabilities{coord::paper_capability_names(), false};
   read_arena(top, scene.world);
   read_obstacles(top, scene.world);
   read_robot_kinds(top, scene.world);
-  read_robots(top, scene.world, scene.team);
+  read_robots(top, scene.world, scene.team, capabilities);
   read_block_kinds(top, scene.world);
   read_site(top, scene.world);
   read_objects(top, scene.world);
-  scene.mission = read_mission(top, scene.world, scene.team);
+  scene.mission = read_mission(top, scene.world, scene.team, capabilities);
   read_world_params(top, scene.world.params);
   read_agent(top, scene.agent);
   read_run_setup(top, scene);

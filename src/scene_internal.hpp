@@ -3,6 +3,7 @@
 #include <initializer_list>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -36,8 +37,15 @@ std::vector<Table> read_dense_entries(const Table& parent, std::string_view key,
                                       std::string_view noun_plural, int limit,
                                       std::initializer_list<std::string_view> known_keys);
 
-// An array of capability names ("blob_finder", ...), each known and listed once.
-coord::CapabilitySet read_capabilities(const Table& table, std::string_view key);
+// The capability names a scene's robots and tasks may use (the paper's four).
+struct CapabilityNames {
+  std::vector<std::string> names;  // Capability{i} is names[i]
+  bool declared = false;           // false: the paper's four, implied
+};
+
+// An array of capability names ("blob_finder", ...), each declared and listed once.
+coord::CapabilitySet read_capabilities(const Table& table, std::string_view key,
+                                       const CapabilityNames& declaration);
 
 // Line and field of element `index` of the array `key` in `table`.
 int element_line(const Table& table, std::string_view key, std::size_t index);
@@ -45,7 +53,8 @@ std::string element_field(const Table& table, std::string_view key, std::size_t 
 
 // The [[task]] array: reads and validates the mission against the world and the team.
 coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
-                            std::span<const coord::RobotSpec> team);
+                            std::span<const coord::RobotSpec> team,
+                            const CapabilityNames& capabilities);
 
 // The [agent] table: coord::AgentParams, its robust options in [agent.robust].
 void read_agent(const Table& top, coord::AgentParams& params);

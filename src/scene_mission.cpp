@@ -56,7 +56,7 @@ std::vector<TaskId> read_dependencies(const Table& table, std::string_view key,
 }
 
 Task read_task(const Table& table, TaskId id, const physics::WorldModel& world,
-               std::size_t task_count) {
+               std::size_t task_count, const CapabilityNames& capabilities) {
   Task task;
   task.id = id;
   const std::string kind = table.required_string("kind");
@@ -84,7 +84,7 @@ Task read_task(const Table& table, TaskId id, const physics::WorldModel& world,
                               " is already a hard dependency; list it in one of hard or soft");
     }
   }
-  task.required_caps = read_capabilities(table, "capabilities");
+  task.required_caps = read_capabilities(table, "capabilities", capabilities);
   task.required_robots =
       table.integer("robots", task.required_robots, Bounds::closed(1, kMaxRobots));
   return task;
@@ -143,7 +143,7 @@ void reject_infeasible_tasks(const Mission& mission, std::span<const coord::Robo
       ++count;
     }
     std::string caps(1, '[');
-    caps += coord::capability_list(task.required_caps);
+    caps += mission.capability_list(task.required_caps);
     caps += ']';
     if (count == 0) {
       table.fail("capabilities", "no robot of the team has all of the capabilities " + caps +
@@ -252,14 +252,17 @@ std::string_view scene_key_of(std::string_view mission_field) {
 }  // namespace
 
 coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
-                            std::span<const coord::RobotSpec> team) {
+                            std::span<const coord::RobotSpec> team,
+                            const CapabilityNames& capabilities) {
   const auto tables = read_dense_entries(
       top, "task", "tasks", kMaxTasks,
       {"id", "name", "kind", "object", "hard", "soft", "capabilities", "robots"});
   if (tables.empty()) top.fail_missing("task", "at least one [[task]] table");
   Mission mission;
+  mission.capability_names = capabilities.names;
   for (std::size_t id = 0; id < tables.size(); ++id) {
-    mission.tasks.push_back(read_task(tables[id], static_cast<TaskId>(id), world, tables.size()));
+    mission.tasks.push_back(
+        read_task(tables[id], static_cast<TaskId>(id), world, tables.size(), capabilities));
   }
   reject_dependency_cycles(mission, tables);
   reject_infeasible_tasks(mission, team, tables);

@@ -1,5 +1,5 @@
-// Task model checks of the paper's section III.A: dense ids, known and acyclic dependencies,
-// positive robot counts, and a team that can do every task.
+// Task model checks of the paper's section III.A: declared capabilities, dense ids, known and
+// acyclic dependencies, positive robot counts, and a team that can do every task.
 #include "cobuild/coord/mission.hpp"
 
 #include <string>
@@ -60,6 +60,30 @@ int capable_robot_count(const Task& task, std::span<const RobotSpec> team) {
 std::vector<MissionIssue> validate_mission(const Mission& mission,
                                            std::span<const RobotSpec> team) {
   std::vector<MissionIssue> issues;
+  const auto& names = mission.capability_names;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty()) {
+      issues.push_back(
+          {kNone, "capability_names", "capability " + std::to_string(i) + " has an empty name"});
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i]) {
+        issues.push_back({kNone, "capability_names",
+                          "capability '" + names[i] + "' is declared twice (capabilities " +
+                              std::to_string(j) + " and " + std::to_string(i) + ")"});
+        break;
+      }
+    }
+  }
+  const auto declared = static_cast<int>(names.size());
+  for (const RobotSpec& robot : team) {
+    if (robot.caps.end_index() > declared) {
+      issues.push_back({kNone, "team",
+                        "robot " + std::to_string(robot.id) + " has capability " +
+                            std::to_string(robot.caps.end_index() - 1) + " but the mission " +
+                            "declares only " + std::to_string(declared) + " capabilities"});
+    }
+  }
   for (std::size_t i = 0; i < mission.tasks.size(); ++i) {
     const Task& task = mission.tasks[i];
     if (task.id != static_cast<TaskId>(i)) {
@@ -77,6 +101,12 @@ std::vector<MissionIssue> validate_mission(const Mission& mission,
         }
       }
     }
+    if (task.required_caps.end_index() > declared) {
+      issues.push_back(
+          {task.id, "required_caps",
+           "requires capability " + std::to_string(task.required_caps.end_index() - 1) +
+               " but the mission declares only " + std::to_string(declared) + " capabilities"});
+    }
     if (task.required_robots < 1) {
       issues.push_back(
           {task.id, "required_robots",
@@ -87,11 +117,11 @@ std::vector<MissionIssue> validate_mission(const Mission& mission,
     if (capable == 0) {
       issues.push_back({task.id, "required_caps",
                         "no robot of the team has the capabilities {" +
-                            capability_list(task.required_caps) + "}"});
+                            mission.capability_list(task.required_caps) + "}"});
     } else if (capable < task.required_robots) {
       issues.push_back({task.id, "required_robots",
                         "needs " + std::to_string(task.required_robots) + " robots with {" +
-                            capability_list(task.required_caps) + "} but the team has " +
+                            mission.capability_list(task.required_caps) + "} but the team has " +
                             std::to_string(capable)});
     }
   }

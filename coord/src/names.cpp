@@ -1,5 +1,6 @@
 // Readable names of coord's enums, used in scene files, traces, CSVs and frames.
 #include <array>
+#include <bit>
 
 #include "cobuild/coord/agent.hpp"
 #include "cobuild/coord/body.hpp"
@@ -8,29 +9,52 @@
 #include "cobuild/coord/types.hpp"
 
 namespace cobuild::coord {
-namespace {
-constexpr std::array<std::string_view, kCapabilityCount> kCapabilityNames = {"blob_finder", "sonar",
-                                                                             "prod_ac", "prod_b"};
-}  // namespace
 
-std::string_view capability_name(Capability capability) {
-  return kCapabilityNames[static_cast<std::size_t>(capability)];
+std::vector<std::string> paper_capability_names() {
+  return {kPaperCapabilityNames.begin(), kPaperCapabilityNames.end()};
 }
 
-std::optional<Capability> capability_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < kCapabilityNames.size(); ++i) {
-    if (kCapabilityNames[i] == name) return static_cast<Capability>(i);
+int CapabilitySet::size() const {
+  int n = std::popcount(low_);
+  for (const std::uint64_t w : high_)
+    n += std::popcount(w);
+  return n;
+}
+
+int CapabilitySet::end_index() const {
+  if (!high_.empty()) {
+    return static_cast<int>(high_.size() + 1) * kWordBits - std::countl_zero(high_.back());
+  }
+  return kWordBits - std::countl_zero(low_);
+}
+
+std::vector<Capability> CapabilitySet::members() const {
+  std::vector<Capability> out;
+  const int end = end_index();
+  for (int i = 0; i < end; ++i) {
+    if (has(Capability(i))) out.push_back(Capability(i));
+  }
+  return out;
+}
+
+std::optional<Capability> find_capability(std::span<const std::string> names,
+                                          std::string_view name) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return Capability(static_cast<int>(i));
   }
   return std::nullopt;
 }
 
-std::string capability_list(CapabilitySet set) {
+std::string capability_list(const CapabilitySet& set, std::span<const std::string> names) {
   std::string out;
-  for (int i = 0; i < kCapabilityCount; ++i) {
-    const auto c = static_cast<Capability>(i);
-    if (!set.has(c)) continue;
+  for (const Capability c : set.members()) {
     if (!out.empty()) out += ',';
-    out += capability_name(c);
+    if (static_cast<std::size_t>(c.index) < names.size()) {
+      out += names[static_cast<std::size_t>(c.index)];
+    } else {
+      out += '#';
+      out += std::to_string(c.index);
+    }
   }
   return out;
 }

@@ -387,7 +387,7 @@ class Box2dBackend final : public WorldBackend {
   std::vector<coord::TaskEstimate> estimates(RobotRuntime& robot) {
     std::vector<coord::TaskEstimate> out(mission_.tasks.size());
     const Vec2 p = from_b2(robot.body->GetPosition());
-    const CapabilitySet caps = model_.robots[robot.id].caps;
+    const CapabilitySet& caps = model_.robots[robot.id].caps;
     const BehaviourContext ctx = context();
     for (const coord::Task& task : mission_.tasks) {
       coord::TaskEstimate& e = out[task.id];

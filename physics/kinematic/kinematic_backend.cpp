@@ -8,8 +8,9 @@
 // - A step is simulated in internal sub-steps of at most kInternalDt; motion and pushing are
 //   resolved per sub-step, sub-step samples for video are linear interpolations inside one.
 // - Only robots whose capabilities cover a task's make progress on it; others report `stuck`.
-// - Sightings need the blob finder capability; estimates carry Gaussian noise of kEstimateNoise
-//   from the robot's own sensor stream (Stream::robot_sensors, robot id).
+// - Sightings need the capability named "blob_finder" (kBlobFinderCapability, resolved once
+//   here); estimates carry Gaussian noise of kEstimateNoise from the robot's own sensor stream
+//   (Stream::robot_sensors, robot id).
 // - Push pose: behind the block on the slot's far side, at block half size + robot radius,
 //   coalition ranks spread sideways by one robot diameter. A robot within sensor range of its
 //   block perceives the true position. One that reaches the believed pose without seeing the
@@ -96,7 +97,7 @@ struct Block {
 class KinematicBackend final : public WorldBackend {
  public:
   KinematicBackend(const WorldModel& world, const coord::Mission& mission, std::uint64_t seed)
-      : world_(world), mission_(mission) {
+      : world_(world), mission_(mission), blob_finder_(mission.capability(kBlobFinderCapability)) {
     validate();
     coord::Rng world_rng(coord::derive_seed(seed, coord::Stream::world));
     for (const ObjectSpec& object : world_.objects) {
@@ -144,7 +145,7 @@ class KinematicBackend final : public WorldBackend {
     report.estimates.reserve(mission_.tasks.size());
     for (const coord::Task& task : mission_.tasks)
       report.estimates.push_back(estimate(body, task));
-    if (body.caps.has(coord::Capability::blob_finder)) {
+    if (blob_finder_ && body.caps.has(*blob_finder_)) {
       const Vec2 here{body.pose.x, body.pose.y};
       for (std::size_t i = 0; i < blocks_.size(); ++i) {
         if (distance(here, blocks_[i].position) > world_.params.sensor_range) continue;
@@ -642,6 +643,7 @@ class KinematicBackend final : public WorldBackend {
 
   WorldModel world_;
   coord::Mission mission_;
+  std::optional<coord::Capability> blob_finder_;  // the camera, if the mission declares it
   std::vector<Body> bodies_;
   std::vector<Block> blocks_;
   std::vector<bool> find_done_;

@@ -1,11 +1,13 @@
 #include "cobuild/render/frame.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -55,15 +57,6 @@ const physics::RobotKind& robot_kind(const physics::WorldModel& world, std::size
   const int kind = world.robots[robot].kind;
   if (kind < 0 || static_cast<std::size_t>(kind) >= world.robot_kinds.size()) return fallback;
   return world.robot_kinds[static_cast<std::size_t>(kind)];
-}
-
-std::string capability_letters(coord::CapabilitySet caps) {
-  static constexpr char letters[coord::kCapabilityCount] = {'B', 'S', 'a', 'b'};
-  std::string out;
-  for (int i = 0; i < coord::kCapabilityCount; ++i) {
-    out += caps.has(static_cast<coord::Capability>(i)) ? letters[i] : '-';
-  }
-  return out;
 }
 
 // Robot labels name tasks by id; the task panel maps ids to names.
@@ -266,9 +259,12 @@ void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
                                                 palette::kBlockC, palette::kDetectionRobot};
   constexpr int kArcPoints = 9;
   const double marker = std::max(2.5, 4.0 * ui_scale(layout.size));
+  const auto blob_finder =
+      coord::find_capability(input.capability_names, physics::kBlobFinderCapability);
+  if (!blob_finder) return;
   for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
     const auto& robot = input.snapshot.robots[i];
-    if (!robot.alive || !input.robots[i].caps.has(coord::Capability::blob_finder)) continue;
+    if (!robot.alive || !input.robots[i].caps.has(*blob_finder)) continue;
     const auto& camera = robot_kind(*input.world, i).camera;
     const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y);
     const double range_px = camera.max_range * layout.scale;
@@ -391,7 +387,8 @@ void draw_robots(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
     const cv::Point2d centre = layout.to_pixel(snapshot.pose.x, snapshot.pose.y);
     const int line_height = draw::text_size("R", label_font).height + 4;
     const bool alive = snapshot.alive && view.alive;
-    const std::string id_line = format("R%d %s", view.id, capability_letters(view.caps).c_str());
+    const std::string id_line =
+        format("R%d %s", view.id, capability_letters(view.caps, input.capability_names).c_str());
     const std::string role = role_line(view);
     // Right of the body, or left of it where the right would run past the arena's edge.
     const int width = std::max(draw::text_size(id_line, label_font).width,
@@ -545,6 +542,34 @@ const cv::Mat& FrameRenderer::draw(const FrameInput& input) {
 cv::Mat draw_frame(const FrameInput& input, const DrawOptions& options) {
   FrameRenderer renderer(options);
   return renderer.draw(input).clone();
+}
+
+std::string capability_letters(const coord::CapabilitySet& caps,
+                               std::span<const std::string> names) {
+  static constexpr std::array<std::pair<std::string_view, char>, 4> kPaperLetters = {
+      {{"blob_finder", 'B'}, {"sonar", 'S'}, {"prod_ac", 'a'}, {"prod_b", 'b'}}};
+  std::string out;
+  const std::size_t shown = std::min(names.size(), kLabelCapabilities);
+  for (std::size_t i = 0; i < shown; ++i) {
+    if (!caps.has(coord::Capability(static_cast<int>(i)))) {
+      out += '-';
+      continue;
+    }
+    char letter = names[i].empty() ? '?' : names[i].front();
+    for (const auto& [name, paper_letter] : kPaperLetters) {
+      if (names[i] == name) letter = paper_letter;
+    }
+    out += letter;
+  }
+  int more = 0;
+  for (const coord::Capability c : caps.members()) {
+    if (static_cast<std::size_t>(c.index) >= shown) ++more;
+  }
+  if (more > 0) {
+    out += '+';
+    out += std::to_string(more);
+  }
+  return out;
 }
 
 }  // namespace cobuild::render

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "cobuild/render/frame.hpp"
 #include "cobuild/render/palette.hpp"
 #include "draw.hpp"
 
@@ -197,19 +198,14 @@ cv::Mat draw_timeline(const TimelineInput& input, int width) {
 
   const int steps = static_cast<int>(input.steps.size());
   const int robots = static_cast<int>(input.robots.size());
-  static constexpr char letters[coord::kCapabilityCount] = {'B', 'S', 'a', 'b'};
   for (int r = 0; r < robots; ++r) {
     const cv::Rect row = layout.row(r);
     cv::rectangle(image, row, kRowBackground, cv::FILLED);
     std::string robot_label = "R";
     robot_label += std::to_string(r);
     robot_label += ' ';
-    for (int c = 0; c < coord::kCapabilityCount; ++c) {
-      robot_label +=
-          input.robots[static_cast<std::size_t>(r)].has(static_cast<coord::Capability>(c))
-              ? letters[c]
-              : '-';
-    }
+    robot_label +=
+        capability_letters(input.robots[static_cast<std::size_t>(r)], input.capability_names);
     draw::text(image, robot_label, cv::Point(px(8 * k), row.y + row.height - px(7 * k)), small,
                kInk);
 

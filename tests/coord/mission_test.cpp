@@ -79,7 +79,7 @@ TEST(TaskModel, ValidationRejectsNonPositiveRobotCounts) {
 TEST(TaskModel, ValidationRejectsTasksNoRobotOfTheTeamCanDo) {
   std::vector<RobotSpec> team = table2();
   for (RobotSpec& r : team)
-    r.caps.bits &= ~caps({kProdB}).bits;  // nobody can push B
+    r.caps.remove(kProdB);  // nobody can push B
   const auto issues = validate_mission(table1(), team);
   EXPECT_TRUE(has_issue(issues, "required_caps", "no robot"));
 }
@@ -127,8 +127,115 @@ TEST(Names, RolesStatusesAndMessagesHaveReadableNames) {
   EXPECT_EQ(task_status_name(TaskStatus::under_execution), "under_execution");
   EXPECT_EQ(message_type_name(MessageType::join_request), "join_request");
   EXPECT_EQ(protocol_variant_name(ProtocolVariant::paper), "paper");
-  EXPECT_EQ(capability_from_name(capability_name(Capability::prod_b)), Capability::prod_b);
-  EXPECT_FALSE(capability_from_name("laser").has_value());
+  const Mission paper;
+  EXPECT_EQ(paper.capability("prod_b"), Capability::prod_b);
+  EXPECT_FALSE(paper.capability("laser").has_value());
+  EXPECT_EQ(paper.capability_list(caps({kProdB, kBlob})), "blob_finder,prod_b");
+}
+
+// Capabilities are names a mission declares; a set holds any number of their indices.
+TEST(Capabilities, AMissionWithoutADeclarationHasThePapersFour) {
+  const Mission m;
+  EXPECT_EQ(m.capability_names,
+            (std::vector<std::string>{"blob_finder", "sonar", "prod_ac", "prod_b"}));
+  EXPECT_EQ(m.capability("blob_finder"), Capability::blob_finder);
+  EXPECT_EQ(m.capability("sonar"), Capability::sonar);
+  EXPECT_EQ(m.capability("prod_ac"), Capability::prod_ac);
+  EXPECT_EQ(m.capability("prod_b"), Capability::prod_b);
+}
+
+TEST(Capabilities, SetsHoldMoreThanSixtyFourCapabilities) {
+  CapabilitySet set;
+  for (const int i : {0, 63, 64, 127, 128, 199})
+    set.add(Capability(i));
+  for (const int i : {0, 63, 64, 127, 128, 199})
+    EXPECT_TRUE(set.has(Capability(i))) << i;
+  for (const int i : {1, 62, 65, 126, 129, 198, 200, 1000, -1})
+    EXPECT_FALSE(set.has(Capability(i))) << i;
+  EXPECT_EQ(set.size(), 6);
+  EXPECT_EQ(set.end_index(), 200);
+  std::vector<int> members;
+  for (const Capability c : set.members())
+    members.push_back(c.index);
+  EXPECT_EQ(members, (std::vector<int>{0, 63, 64, 127, 128, 199}));
+}
+
+TEST(Capabilities, CoversComparesEveryWord) {
+  const CapabilitySet robot{Capability(1), Capability(70), Capability(140)};
+  EXPECT_TRUE(robot.covers(CapabilitySet{}));
+  EXPECT_TRUE(robot.covers(CapabilitySet{Capability(70)}));
+  EXPECT_TRUE(robot.covers(CapabilitySet{Capability(1), Capability(140)}));
+  EXPECT_FALSE(robot.covers(CapabilitySet{Capability(71)}));
+  EXPECT_FALSE(robot.covers(CapabilitySet{Capability(1), Capability(200)}));  // beyond its words
+  EXPECT_FALSE(robot.covers(CapabilitySet{Capability(0)}));
+  EXPECT_FALSE(CapabilitySet{}.covers(robot));
+}
+
+TEST(Capabilities, EqualSetsCompareEqualWhateverTheirHistory) {
+  CapabilitySet a{Capability(2), Capability(65)};
+  CapabilitySet b{Capability(2)};
+  EXPECT_NE(a, b);
+  b.add(Capability(300));
+  b.add(Capability(65));
+  b.remove(Capability(300));  // trims the words it no longer needs
+  EXPECT_EQ(a, b);
+  a.remove(Capability(65));
+  b.remove(Capability(65));
+  EXPECT_EQ(a, (CapabilitySet{Capability(2)}));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(b.end_index(), 3);
+  EXPECT_THROW(a.add(Capability(-1)), std::out_of_range);
+}
+
+TEST(Capabilities, ListsNameEachCapabilityInIndexOrder) {
+  const std::vector<std::string> names = {"gripper", "sonar", "laser"};
+  EXPECT_EQ(capability_list(CapabilitySet{Capability(2), Capability(0)}, names), "gripper,laser");
+  EXPECT_EQ(capability_list(CapabilitySet{Capability(1), Capability(70)}, names), "sonar,#70");
+  EXPECT_EQ(capability_list(CapabilitySet{}, names), "");
+  EXPECT_EQ(find_capability(names, "laser"), Capability(2));
+  EXPECT_FALSE(find_capability(names, "blob_finder").has_value());
+}
+
+TEST(TaskModel, ValidationRejectsUndeclaredCapabilities) {
+  Mission m = table1();
+  m.capability_names = {"blob_finder", "sonar", "prod_ac"};  // prod_b missing
+  EXPECT_TRUE(has_issue(validate_mission(m, table2()), "required_caps", "declares only 3"));
+  std::vector<RobotSpec> team = table2();
+  for (RobotSpec& r : team)
+    r.caps.remove(kProdB);
+  for (Task& t : m.tasks)
+    t.required_caps.remove(kProdB);
+  EXPECT_TRUE(validate_mission(m, team).empty());
+  team[0].caps.add(Capability(3));
+  EXPECT_TRUE(has_issue(validate_mission(m, team), "team", "robot 0 has capability 3"));
+}
+
+TEST(TaskModel, ValidationRejectsDuplicateOrEmptyCapabilityNames) {
+  Mission m = table1();
+  m.capability_names = {"blob_finder", "sonar", "prod_ac", "prod_b", "sonar"};
+  EXPECT_TRUE(
+      has_issue(validate_mission(m, table2()), "capability_names", "'sonar' is declared twice"));
+  m.capability_names = {"blob_finder", "sonar", "prod_ac", "prod_b", ""};
+  EXPECT_TRUE(has_issue(validate_mission(m, table2()), "capability_names", "empty name"));
+  m.capability_names.back() = "gripper";  // declared, used by nobody: fine
+  EXPECT_TRUE(validate_mission(m, table2()).empty());
+}
+
+TEST(TaskModel, ManyCapabilitiesDecideFeasibility) {
+  // 100 capabilities; the task needs the last one, which only robot 1 has.
+  Mission m;
+  m.capability_names.clear();
+  for (int i = 0; i < 100; ++i) {
+    m.capability_names.emplace_back("cap");
+    m.capability_names.back() += std::to_string(i);
+  }
+  m.tasks.push_back(make_task(0, TaskKind::find, 1, {}, {}, CapabilitySet{Capability(99)}));
+  const std::vector<RobotSpec> team = {{0, CapabilitySet{Capability(0), Capability(98)}},
+                                       {1, CapabilitySet{Capability(99)}}};
+  EXPECT_TRUE(validate_mission(m, team).empty());
+  EXPECT_EQ(capable_robot_count(m.tasks[0], team), 1);
+  EXPECT_FALSE(mission_feasible(m, std::span(team).first(1), {false}));
+  EXPECT_TRUE(mission_feasible(m, team, {false}));
 }
 
 }  // namespace

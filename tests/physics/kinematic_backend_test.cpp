@@ -467,6 +467,27 @@ TEST(KinematicBackend, SightingsReportObjectsWithinSensorRange) {
   EXPECT_TRUE(world->sense(2, 60).sightings.empty());  // robot 2 is far away
 }
 
+// The camera is the capability named "blob_finder" (kBlobFinderCapability), wherever the mission
+// declares it: the same robot capabilities see or not as the names say.
+TEST(KinematicBackend, SightingsNeedTheCapabilityNamedBlobFinderWhereverItIsDeclared) {
+  const auto sees_its_block = [](std::vector<std::string> names) {
+    Fixture f;
+    f.mission.capability_names = std::move(names);
+    auto world = f.make();
+    const Vec2 a = block_position(*world, 0);
+    std::vector<Command> commands(3);
+    commands[0] = task_command(1, {{0, a}}, false);
+    for (int s = 0; s < 60; ++s)
+      world->act(commands, nullptr);
+    return !world->sense(0, 60).sightings.empty();
+  };
+  // Robot 0 has capabilities 0, 1 and 2.
+  EXPECT_TRUE(sees_its_block({"blob_finder", "sonar", "prod_ac", "prod_b"}));
+  EXPECT_TRUE(sees_its_block({"sonar", "gripper", "blob_finder", "prod_b"}));
+  EXPECT_FALSE(sees_its_block({"gripper", "sonar", "prod_ac", "blob_finder"}));
+  EXPECT_FALSE(sees_its_block({"camera", "sonar", "prod_ac", "prod_b"}));
+}
+
 class CountingSink final : public SubstepSink {
  public:
   double sample_period() const override { return 0.25; }

@@ -1,6 +1,7 @@
 // Frames drawn from synthetic plain data: what is at a robot's position, crashes, blocks, switches,
 // determinism. Everything runs with DISPLAY unset.
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -190,6 +191,45 @@ TEST_F(FrameTest, SonarAndCameraLayersAreSwitchable) {
     }
   }
   EXPECT_GT(camera_on, camera_off + 200);
+}
+
+// The camera is the capability named "blob_finder", wherever the mission declares it.
+TEST_F(FrameTest, CameraWedgesAreDrawnForTheCapabilityNamedBlobFinder) {
+  Fixture f;
+  FrameInput input = render_test::busy_frame(f.world, f.mission);
+  input.messages.clear();
+  const auto wedge_pixels = [&](std::vector<std::string> names) {
+    input.capability_names = std::move(names);
+    const cv::Mat image = draw_frame(input, DrawOptions{});
+    int count = 0;
+    for (int y = 0; y < image.rows; ++y) {
+      for (int x = 0; x < image.cols; ++x)
+        count += near(image.at<cv::Vec3b>(y, x), palette::kCameraFovEdge, 30) ? 1 : 0;
+    }
+    return count;
+  };
+  // Robots 0 and 2 have capabilities 0, 1, 2; robots 1 and 3 have 1 and 3.
+  const int paper = wedge_pixels({"blob_finder", "sonar", "prod_ac", "prod_b"});
+  const int everyone = wedge_pixels({"gripper", "blob_finder", "prod_ac", "prod_b"});
+  const int nobody = wedge_pixels({"gripper", "sonar", "prod_ac", "prod_b"});
+  EXPECT_GT(paper, nobody + 200);
+  EXPECT_GT(everyone, paper + 200);
+}
+
+TEST(CapabilityLetters, OneCharacterPerDeclaredNameThePapersFourWithTheirLetters) {
+  const std::vector<std::string> paper = {"blob_finder", "sonar", "prod_ac", "prod_b"};
+  using coord::Capability;
+  EXPECT_EQ(capability_letters({Capability(0), Capability(1), Capability(2)}, paper), "BSa-");
+  EXPECT_EQ(capability_letters({Capability(1), Capability(3)}, paper), "-S-b");
+  const std::vector<std::string> named = {"gripper", "blob_finder", "laser"};
+  EXPECT_EQ(capability_letters({Capability(0), Capability(1)}, named), "gB-");
+  EXPECT_EQ(capability_letters({}, named), "---");
+  std::vector<std::string> many;
+  for (int i = 0; i < 100; ++i) {
+    many.emplace_back("c");
+    many.back() += std::to_string(i);
+  }
+  EXPECT_EQ(capability_letters({Capability(1), Capability(8), Capability(99)}, many), "-c------+2");
 }
 
 TEST_F(FrameTest, DeliveredAndLostMessagesAreToldApart) {

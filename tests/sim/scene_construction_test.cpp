@@ -67,7 +67,7 @@ TEST(SceneConstruction, TasksAreExactlyThePapersTableOne) {
     EXPECT_EQ(task.kind, row.kind);
     EXPECT_THAT(task.hard_deps, ElementsAreArray(row.hard));
     EXPECT_THAT(task.soft_deps, ElementsAreArray(row.soft));
-    EXPECT_EQ(task.required_caps, row.caps) << coord::capability_list(task.required_caps);
+    EXPECT_EQ(task.required_caps, row.caps) << scene.mission.capability_list(task.required_caps);
     EXPECT_EQ(task.required_robots, row.robots);
     EXPECT_EQ(task.object, row.object);
   }
@@ -84,7 +84,8 @@ TEST(SceneConstruction, RobotsAreExactlyThePapersTableTwo) {
   for (std::size_t i = 0; i < table_two.size(); ++i) {
     SCOPED_TRACE("robot " + std::to_string(i));
     EXPECT_EQ(scene.team[i].id, static_cast<int>(i));
-    EXPECT_EQ(scene.team[i].caps, table_two[i]) << coord::capability_list(scene.team[i].caps);
+    EXPECT_EQ(scene.team[i].caps, table_two[i])
+        << scene.mission.capability_list(scene.team[i].caps);
     EXPECT_EQ(scene.world.robots[i].id, static_cast<int>(i));
     EXPECT_EQ(scene.world.robots[i].caps, table_two[i]);
     // A column facing +x.
@@ -162,6 +163,9 @@ TEST(SceneSmall, LoadsWithStructDefaultsForOmittedFields) {
   EXPECT_EQ(scene.mission.tasks[1].required_robots, 2);
   EXPECT_THAT(scene.mission.tasks[1].hard_deps, ElementsAre(0));
   EXPECT_THAT(scene.mission.tasks[1].soft_deps, IsEmpty());
+  // The paper's four capabilities.
+  EXPECT_THAT(scene.mission.capability_names,
+              ElementsAre("blob_finder", "sonar", "prod_ac", "prod_b"));
   // Omitted sections and keys keep the C++ structs' defaults.
   const physics::RobotKind default_kind;
   const auto& kind = scene.world.robot_kinds.at(0);

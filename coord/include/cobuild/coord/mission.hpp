@@ -1,7 +1,9 @@
 #pragma once
 // Task model of the paper's section III.A: capabilities, robot counts, hard and soft dependencies.
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cobuild/coord/types.hpp"
@@ -34,6 +36,18 @@ struct RobotSpec {
 // tasks[i].id == i.
 struct Mission {
   std::vector<Task> tasks;
+  // The capability names tasks and team refer to: Capability{i} is capability_names[i]. Unique
+  // and non-empty. A mission that declares none has the paper's four (kPaperCapabilityNames).
+  std::vector<std::string> capability_names = paper_capability_names();
+
+  // The capability called `name`, if the mission declares it.
+  std::optional<Capability> capability(std::string_view name) const {
+    return find_capability(capability_names, name);
+  }
+  // "blob_finder,sonar" with this mission's names.
+  std::string capability_list(const CapabilitySet& set) const {
+    return coord::capability_list(set, capability_names);
+  }
 };
 
 struct MissionIssue {
@@ -42,8 +56,9 @@ struct MissionIssue {
   std::string message;  // what is wrong and what was expected
 };
 
-// Ids dense and in order, dependencies known and acyclic (hard and soft together), counts
-// positive, and every task doable by the team (enough robots with the capabilities).
+// Capability names unique and non-empty, every capability of the tasks and the team declared, ids
+// dense and in order, dependencies known and acyclic (hard and soft together), counts positive,
+// and every task doable by the team (enough robots with the capabilities).
 std::vector<MissionIssue> validate_mission(const Mission& mission, std::span<const RobotSpec> team);
 
 // Whether `live` robots can still finish every task not in `done` (done[i] for task i).

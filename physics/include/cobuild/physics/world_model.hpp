@@ -2,6 +2,7 @@
 // The immutable description of a world: arena, obstacles, robots and their kinds, blocks and the
 // construction site. Filled by the scene loader, read by every backend and by the renderer.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cobuild/coord/types.hpp"
@@ -13,6 +14,13 @@ using coord::ObjectId;
 using coord::Pose2;
 using coord::RobotId;
 using coord::Vec2;
+
+// Capability names the backends give a physical meaning (documented in scenes/construction.toml);
+// each backend resolves them to the mission's capability indices once, at construction. Every
+// other name, the paper's sonar, prod_ac and prod_b included, is a pure task requirement.
+// "blob_finder": a camera. The kinematic backend reports sightings of blocks (within
+// sensor_range) only to robots with it; the renderer draws its field of view only for them.
+inline constexpr std::string_view kBlobFinderCapability = "blob_finder";
 
 // Axis-aligned rectangle.
 struct Rect {

@@ -10,14 +10,17 @@
 // - Blocks in their kind's colour (A white, B gray, C black) with an outline that reads on the
 //   floor, their name as label ('?' until found); a placed block gets a thick green outline.
 // - Robots: body filled with the role colour (idle, auctioneer, leader, member), a heading nose,
-//   a label "R<id> <caps>" (B blob finder, S sonar, a prod A/C, b prod B, - missing) and the role
-//   with its task id ("lead T5"); a crashed robot is a near-black body under a red X and ring.
+//   a label "R<id> <caps>" (one character per declared capability: B blob_finder, S sonar,
+//   a prod_ac, b prod_b, another name its first letter, - missing) and the role with its task
+//   id ("lead T5"); a crashed robot is a near-black body under a red X and ring.
 // - Sonar cones (translucent, to the measured range) with echo dots; the blob finder's field of
-//   view wedge with lines to its detections. Coalition links leader -> members (thick purple).
+//   view wedge with lines to its detections (robots with the capability "blob_finder"). Coalition
+//   links leader -> members (thick purple).
 // - The step's deliveries as arrows sender -> receiver: solid green delivered, dashed red lost.
 // - Task panel: per task its id, name, true state (chip colour) and how many live robots believe
 //   it free / under auction / under execution / completed; legend below.
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -81,6 +84,8 @@ struct FrameInput {
   std::vector<TaskView> tasks;    // id order
   std::vector<MessageView> messages;
   HudView hud;
+  // The mission's capability names (index order): robot labels, and which robots have a camera.
+  std::vector<std::string> capability_names = coord::paper_capability_names();
 };
 
 struct DrawOptions {
@@ -105,6 +110,14 @@ struct FrameLayout {
 };
 
 FrameLayout frame_layout(const physics::WorldModel& world, cv::Size size);
+
+// A robot's capabilities as its label reads them: one character per declared capability (`names`,
+// the mission's, index order), its letter where the robot has it and '-' where not; the paper's
+// four read B (blob_finder), S (sonar), a (prod_ac), b (prod_b), any other name its first
+// character. Past kLabelCapabilities declared names, "+N" counts the robot's further ones.
+inline constexpr std::size_t kLabelCapabilities = 8;
+std::string capability_letters(const coord::CapabilitySet& caps,
+                               std::span<const std::string> names);
 
 // Throws std::invalid_argument on an input it cannot draw (no world, size too small, robot views
 // not matching the snapshot).

@@ -25,6 +25,8 @@ struct TimelineInput {
   int first_step = 1;                   // the step steps[0] shows
   std::vector<std::string> task_names;  // id order
   std::vector<coord::CapabilitySet> robots;  // id order
+  // The mission's capability names (index order), for the robot labels.
+  std::vector<std::string> capability_names = coord::paper_capability_names();
   // steps[s][r]: robot r during step first_step + s.
   std::vector<std::vector<TimelineSample>> steps;
   std::vector<int> task_completed_step;  // per task, -1 when never completed
