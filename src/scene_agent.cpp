@@ -79,6 +79,9 @@ const RobustField kRobustFields[] = {
     {"distrust_stuck_estimate", &RobustOptions::distrust_stuck_estimate},
     {"ignore_stale_updates", &RobustOptions::ignore_stale_updates},
     {"stable_leader", &RobustOptions::stable_leader},
+    {"focused_queries", &RobustOptions::focused_queries},
+    {"observe_completions", &RobustOptions::observe_completions},
+    {"relay_dependency_completions", &RobustOptions::relay_dependency_completions},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
 

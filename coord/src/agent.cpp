@@ -47,7 +47,10 @@ RobustOptions RobustOptions::paper_equivalent() {
                        &o.stale_evidence_filter,
                        &o.distrust_stuck_estimate,
                        &o.ignore_stale_updates,
-                       &o.stable_leader}) {
+                       &o.stable_leader,
+                       &o.focused_queries,
+                       &o.observe_completions,
+                       &o.relay_dependency_completions}) {
     *option = false;
   }
   o.auction_extensions = 0;
@@ -148,7 +151,7 @@ void Agent::compute_timeouts() {
   to_.member_timeout = std::max(p.member_timeout, heartbeat);
   to_.understaffed_timeout = std::max(p.understaffed_timeout, 2 * heartbeat);
   to_.sync_window = std::max(to_.sync_window, steps_for_heartbeat(ro().sync_miss));
-  to_.sync_hold = std::max(to_.sync_hold, to_.sync_window);
+  to_.sync_hold = std::max(to_.sync_hold, heartbeat);  // syncs of a live leader may miss so long
 }
 
 // Events of the robot's own task: done (find: object found, push: block in its slot) completes
@@ -158,6 +161,20 @@ void Agent::absorb_body() {
   for (const ObjectSighting& sighting : body.sightings) {
     learn_object_position(sighting.object, sighting.position, step_);
   }
+  absorb_own_task_event();
+  if (!robust(ro().observe_completions)) return;
+  for (TaskId seen : body.observed_done) {
+    if (!valid_task(seen) || completed(seen)) continue;
+    if (seen == st_.executing) {
+      finish_own_task(seen);  // its own goal, seen: announced as the body's done would be
+    } else {
+      mark_completed(seen);
+    }
+  }
+}
+
+void Agent::absorb_own_task_event() {
+  const BodyReport& body = in_.body;
   if (body.task == kNone || body.task != st_.executing || !valid_task(body.task)) return;
   if (body.task_state == BodyTaskState::done) {
     if (body.has_object_estimate) {

@@ -58,6 +58,7 @@ class Agent {
   int steps_for_heartbeat(double miss) const;
   void compute_timeouts();
   void absorb_body();
+  void absorb_own_task_event();
   void finish_own_task(TaskId id);
   void distrust_object(ObjectId object);
   bool executing_role() const { return st_.role == Role::leader || st_.role == Role::member; }
@@ -68,6 +69,7 @@ class Agent {
   void learn_object(const Message& m);
   void learn_object_position(ObjectId object, Vec2 position, int sensed_step);
   void attach_object(Message& m, TaskId id) const;
+  void attach_completed_deps(Message& m, TaskId id) const;
   bool object_known(ObjectId object) const {
     return object >= 0 && object < static_cast<ObjectId>(st_.objects.size()) &&
            st_.objects[static_cast<std::size_t>(object)].known;
@@ -132,6 +134,7 @@ class Agent {
   bool can_do(TaskId id) const;
   double cost_for(TaskId id) const;
   void send_queries();
+  bool soft_dependency_of_own_task(TaskId id) const;
   void send_announcements();
   void build_command();
   const Message* valid_offer(TaskId id) const;

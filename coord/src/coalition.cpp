@@ -216,6 +216,7 @@ void Agent::leader_duties() {
     heartbeat.leader = self();
     heartbeat.cost = st_.current_cost;
     attach_object(heartbeat, id);
+    attach_completed_deps(heartbeat, id);
     send(std::move(heartbeat));
     st_.synchronised = true;
     return;
@@ -234,6 +235,7 @@ void Agent::leader_duties() {
   news.leader = self();
   news.cost = advertised;
   attach_object(news, id);
+  attach_completed_deps(news, id);
   news.members.reserve(st_.members.size() + 1);
   news.members.push_back(self());
   for (const CoalitionMember& c : st_.members)
@@ -366,6 +368,7 @@ void Agent::member_duties() {
   update.leader = st_.leader;
   update.cost = st_.current_cost;
   attach_object(update, id);
+  attach_completed_deps(update, id);
   send(std::move(update));
   // Push only while synchronised: the last sync is at most sync_hold steps old, so a member
   // stops soon after its leader stopped synchronising (cancelled, crashed or out of touch).

@@ -107,6 +107,16 @@ void Agent::learn_object_position(ObjectId object, Vec2 position, int sensed_ste
   }
 }
 
+// Robust relay_dependency_completions: a coalition's messages say which soft dependencies of its
+// task its sender knows completed, so every robot that must wait for them learns it from any of
+// them, not only from the completion broadcasts.
+void Agent::attach_completed_deps(Message& m, TaskId id) const {
+  if (!robust(ro().relay_dependency_completions)) return;
+  for (TaskId dep : task(id).soft_deps) {
+    if (completed(dep)) m.completed_deps.push_back(dep);
+  }
+}
+
 void Agent::attach_object(Message& m, TaskId id) const {
   const ObjectId object = task(id).object;
   if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
@@ -167,6 +177,12 @@ void Agent::note_executor(RobotId robot_id, TaskId id) {
 // Execution messages are heartbeats: the task stays under execution while they arrive.
 void Agent::on_execution_news(const Message& m) {
   infer_hard_deps(m.task);
+  if (robust(ro().relay_dependency_completions)) {
+    for (TaskId dep : m.completed_deps) {
+      const std::vector<TaskId>& soft = task(m.task).soft_deps;
+      if (std::find(soft.begin(), soft.end(), dep) != soft.end()) mark_completed(dep);
+    }
+  }
   set_status(m.task, TaskStatus::under_execution, m.leader);
   note_executor(m.sender, m.task);
   // A single-robot task's executor is its coalition: its heartbeat's cost is the max cost.

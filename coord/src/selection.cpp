@@ -116,12 +116,20 @@ bool Agent::switch_from_current_task(double best_cost) {
   return true;
 }
 
+bool Agent::soft_dependency_of_own_task(TaskId id) const {
+  if (st_.executing == kNone) return false;
+  const std::vector<TaskId>& deps = task(st_.executing).soft_deps;
+  return std::find(deps.begin(), deps.end(), id) != deps.end();
+}
+
 void Agent::send_queries() {
   const int period = std::max(1, model_.params.query_period);
   for (const Task& t : model_.mission.tasks) {
     TaskBelief& b = belief(t.id);
     if (step_ - b.last_query_step < period) continue;
-    bool ask = b.status == TaskStatus::free && model_.self.caps.covers(t.required_caps);
+    bool ask = b.status == TaskStatus::free &&
+               (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
+                soft_dependency_of_own_task(t.id));
     // Robust: a find inferred completed without its object estimate is asked for it when the
     // robot could push that object.
     if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&

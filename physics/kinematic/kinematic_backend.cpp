@@ -152,6 +152,12 @@ class KinematicBackend final : public WorldBackend {
         report.sightings.push_back(
             {static_cast<coord::ObjectId>(i), noisy(body, blocks_[i].position)});
       }
+      for (const coord::Task& task : mission_.tasks) {
+        if (task.kind == TaskKind::push && blocks_[task.object].placed &&
+            distance(here, blocks_[task.object].position) <= world_.params.sensor_range) {
+          report.observed_done.push_back(task.id);
+        }
+      }
     }
     return report;
   }

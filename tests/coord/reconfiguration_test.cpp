@@ -239,5 +239,69 @@ TEST(Variants, RobustWithEverySwitchOffIsThePapersProtocol) {
   EXPECT_GT(messages, 1000);
 }
 
+// --- What a robot may learn besides the paper's messages (robust) ---
+
+Mission push_after_push() {
+  Mission m;
+  m.tasks.push_back(testing::make_task(0, TaskKind::push, 1));
+  m.tasks.push_back(testing::make_task(1, TaskKind::push, 2, {}, {0}));
+  return m;
+}
+
+TEST(WorldKnowledge, RobustRobotThatSeesABlockInItsSlotTakesItsPushAsCompleted) {
+  for (const AgentParams& p : {paper_params(), fixed_robust()}) {
+    Driver d(1, push_after_push(), uniform_team(3), p);
+    d.set_reach({-1.0, -1.0});
+    BodyReport body = testing::idle_body({-1.0, -1.0});
+    body.observed_done = {0};
+    d.set_body(body);
+    d.step();
+    const bool robust = p.variant == ProtocolVariant::robust;
+    EXPECT_EQ(d.state().tasks[0].status == TaskStatus::completed, robust);  // paper: no eyes
+  }
+}
+
+TEST(WorldKnowledge, RobustCoalitionMessagesRelayTheCompletedSoftDependenciesOfTheirTask) {
+  for (const AgentParams& p : {paper_params(), fixed_robust()}) {
+    // The leader knows task 0 completed and says so in its coalition's messages.
+    Driver leader(0, push_after_push(), uniform_team(3), p);
+    leader.step({msg(MessageType::completed, 2, 0)});
+    leader.step({offer(2, 1, {0, 1})});
+    ASSERT_EQ(leader.state().role, Role::leader);
+    Message member_update = update(1, 0, 3.0);
+    member_update.task = 1;
+    const StepOutput out = leader.step({member_update});
+    std::vector<Message> news = of_type(out.outbox, MessageType::sync, 1);
+    ASSERT_EQ(news.size(), 1u);
+    const bool robust = p.variant == ProtocolVariant::robust;
+    EXPECT_EQ(news[0].completed_deps, robust ? std::vector<TaskId>{0} : std::vector<TaskId>{});
+
+    // A member that missed the completion learns it from its leader's sync.
+    Driver member(1, push_after_push(), uniform_team(3), p);
+    member.step({offer(2, 1, {0, 1})});
+    news[0].completed_deps = {0};
+    member.step({news[0]});
+    EXPECT_EQ(member.state().tasks[0].status == TaskStatus::completed, robust);
+    EXPECT_EQ(member.last().command.soft_deps_completed, robust);
+  }
+}
+
+TEST(Queries, PaperQueriesEveryFreeTaskRobustItsOwnAndTheSoftDependenciesOfItsTask) {
+  Mission m = push_after_push();
+  m.tasks[0].required_caps = testing::caps({Capability::blob_finder, Capability::prod_b});
+  for (const AgentParams& p : {paper_params(), fixed_robust()}) {
+    Driver d(1, m, uniform_team(3), p);
+    const auto idle_queries = of_type(d.step().outbox, MessageType::query, 0);
+    const bool robust = p.variant == ProtocolVariant::robust;
+    EXPECT_EQ(idle_queries.size(), robust ? 0u : 1u);  // robust: not a task it can do
+    d.step({offer(2, 1, {2, 1})});
+    ASSERT_EQ(d.state().role, Role::member);
+    bool asked = false;
+    for (int i = 0; i < p.query_period && !asked; ++i)
+      asked = !of_type(d.step().outbox, MessageType::query, 0).empty();
+    EXPECT_TRUE(asked);  // its own task waits for task 0: it asks about it
+  }
+}
+
 }  // namespace
 }  // namespace cobuild::coord

@@ -392,6 +392,21 @@ TEST(KinematicBackend, PushIsDoneOnlyForBodiesThatSeeTheirBlockPlaced) {
             f.world.params.sensor_range + 1e-9);
 }
 
+// A camera that sees a block resting in its slot reports that push's goal holding; out of sight,
+// nothing is reported, whoever placed it.
+TEST(KinematicBackend, BodiesReportThePushesWhoseBlocksTheySeeInTheirSlots) {
+  Fixture f;
+  auto world = f.make();
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, block_position(*world, 0)}}, true);
+  const int used = push_until_done(*world, commands, 1, 400);
+  ASSERT_TRUE(world->tasks_done()[1]);
+  EXPECT_EQ(world->sense(0, used).observed_done, (std::vector<coord::TaskId>{1}));
+  const coord::BodyReport far = world->sense(1, used);
+  ASSERT_GT(dist({far.pose.x, far.pose.y}, block_position(*world, 0)), f.world.params.sensor_range);
+  EXPECT_TRUE(far.observed_done.empty());
+}
+
 // Soft dependencies hold for finds too: found, the find waits `ready` until its agent knows.
 TEST(KinematicBackend, FindWithAnOpenSoftDependencyReportsReadyUntilItsAgentKnowsItCompleted) {
   Fixture f;

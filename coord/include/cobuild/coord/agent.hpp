@@ -80,6 +80,14 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   so a joiner replaces the costliest member, and a single-robot executor advertises none; a
 //   handover lost at high loss would break the coalition (paper: the max cost counts the leader,
 //   and a costliest leader hands the coalition to its cheapest member).
+// - observe_completions: a push task whose block the robot's own sensors see resting in its
+//   slot is completed in its model (paper: "robots are not able to infer the state of others by
+//   observation", only messages inform).
+// - relay_dependency_completions: execution, sync and max-cost messages list the soft
+//   dependencies of their task that the sender knows completed, and receivers take them as
+//   completed (paper: only completion broadcasts and query answers inform).
+// - focused_queries: a robot queries only the free tasks it can do and the soft dependencies of
+//   its own task (paper: "send query messages for the tasks which are free", every one).
 struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
@@ -111,6 +119,9 @@ struct RobustOptions {
   bool distrust_stuck_estimate = true;
   bool ignore_stale_updates = true;
   bool stable_leader = true;
+  bool focused_queries = true;
+  bool observe_completions = true;
+  bool relay_dependency_completions = true;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 
   // Every addition off and every repeat count at the paper's single try: the robust variant then
@@ -130,7 +141,7 @@ struct RobustOptions {
 //   executor of a single-robot task are released and run action selection every step, and the
 //   executor switches (Fig. 4: cancel, leave) only to a candidate cheaper than its current task;
 // - a member pushes while its last sync is at most sync_hold steps old (the robust variant
-//   widens this to its adapted sync window).
+//   widens this to the silence after which its adapted timeouts give a live peer up).
 // Timeouts are in steps (one step = one coordination period). The paper leaves their values open;
 // these are cobuild's choices, each a scene parameter.
 struct AgentParams {

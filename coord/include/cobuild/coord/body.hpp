@@ -41,6 +41,9 @@ struct BodyReport {
   Vec2 object_estimate;                   // m
   std::vector<TaskEstimate> estimates;    // indexed by task id, one per mission task
   std::vector<ObjectSighting> sightings;  // objects the sensors recognised this step
+  // Push tasks whose goal the sensors see holding this step (their block resting in its slot),
+  // in task id order: evidence of completion by the robot's own eyes.
+  std::vector<TaskId> observed_done;
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };

@@ -61,6 +61,9 @@ struct Message {
   // second-hand belief ages from when it was first-hand instead of being refreshed by gossip.
   int evidence_step = 0;
   int object_step = 0;  // added by coord: step the object estimate was sensed (newest wins)
+  // Added by coord: execution, sync, max_cost: the soft dependencies of `task` its sender knows
+  // completed (robust relay_dependency_completions), in id order.
+  std::vector<TaskId> completed_deps;
 };
 
 }  // namespace cobuild::coord
