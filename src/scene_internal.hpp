@@ -21,6 +21,8 @@ inline constexpr int kMaxTasks = 256;
 inline constexpr int kMaxObjects = 256;
 inline constexpr int kMaxObstacles = 1024;
 inline constexpr int kMaxSlots = 256;
+inline constexpr int kMaxCapabilities = 1024;
+inline constexpr std::size_t kMaxCapabilityNameLength = 64;
 inline constexpr int kMaxSteps = 100000;
 inline constexpr int kMaxSubsteps = 10000;       // physics sub-steps per coordination step
 inline constexpr double kMaxArenaSide = 1000.0;  // m
@@ -37,11 +39,13 @@ std::vector<Table> read_dense_entries(const Table& parent, std::string_view key,
                                       std::string_view noun_plural, int limit,
                                       std::initializer_list<std::string_view> known_keys);
 
-// The capability names a scene's robots and tasks may use (the paper's four).
+// The scene's capability declaration: the top-level `capabilities = [...]`, or the paper's four
+// when the scene has none.
 struct CapabilityNames {
   std::vector<std::string> names;  // Capability{i} is names[i]
   bool declared = false;           // false: the paper's four, implied
 };
+CapabilityNames read_capability_names(const Table& top);
 
 // An array of capability names ("blob_finder", ...), each declared and listed once.
 coord::CapabilitySet read_capabilities(const Table& table, std::string_view key,

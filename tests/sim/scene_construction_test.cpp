@@ -73,6 +73,12 @@ TEST(SceneConstruction, TasksAreExactlyThePapersTableOne) {
   }
 }
 
+TEST(SceneConstruction, DeclaresThePapersFourCapabilitiesInTableOneOrder) {
+  const Scene scene = load_scene(scene_path("construction.toml"));
+  EXPECT_THAT(scene.mission.capability_names,
+              ElementsAre("blob_finder", "sonar", "prod_ac", "prod_b"));
+}
+
 TEST(SceneConstruction, RobotsAreExactlyThePapersTableTwo) {
   const Scene scene = load_scene(scene_path("construction.toml"));
   // Table 2: robots 0 and 8 have 0,1; robots 1-4 have 0,1,2; robots 5-7 have 0,1,3.
@@ -163,7 +169,7 @@ TEST(SceneSmall, LoadsWithStructDefaultsForOmittedFields) {
   EXPECT_EQ(scene.mission.tasks[1].required_robots, 2);
   EXPECT_THAT(scene.mission.tasks[1].hard_deps, ElementsAre(0));
   EXPECT_THAT(scene.mission.tasks[1].soft_deps, IsEmpty());
-  // The paper's four capabilities.
+  // No capabilities = [...]: the paper's four are implied.
   EXPECT_THAT(scene.mission.capability_names,
               ElementsAre("blob_finder", "sonar", "prod_ac", "prod_b"));
   // Omitted sections and keys keep the C++ structs' defaults.

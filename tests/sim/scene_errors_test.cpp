@@ -154,6 +154,87 @@ TEST(SceneErrors, UnknownCapabilityListsTheKnownOnes) {
                      {"unknown capability 'sonr'", "blob_finder, sonar, prod_ac, prod_b"});
 }
 
+TEST(SceneErrors, AnUndeclaredGripperIsUnknownAndTheMessageSaysWhereToDeclareIt) {
+  const std::string text =
+      replaced(kValidScene, "capabilities = [\"blob_finder\", \"sonar\"]\nstart",
+               "capabilities = [\"blob_finder\", \"gripper\"]\nstart");
+  expect_scene_error(text, line_containing(text, "\"gripper\""), "robot[2].capabilities[1]",
+                     {"unknown capability 'gripper'", "blob_finder, sonar, prod_ac, prod_b",
+                      "implied", "capabilities = [...]"});
+}
+
+// kValidScene declaring its capabilities and a gripper.
+std::string declaring_gripper(std::string text = kValidScene) {
+  return replaced(std::move(text), "name = \"test\"\n",
+                  "name = \"test\"\ncapabilities = [\"blob_finder\", \"sonar\", \"prod_b\", "
+                  "\"gripper\"]\n");
+}
+
+TEST(SceneErrors, UnknownCapabilityOfARobotNamesItsFieldAndTheDeclaration) {
+  const std::string text =
+      declaring_gripper(replaced(kValidScene, "capabilities = [\"blob_finder\", \"sonar\"]\nstart",
+                                 "capabilities = [\"blob_finder\", \"sonar\", \"grip\"]\nstart"));
+  expect_scene_error(text, line_containing(text, "\"grip\""), "robot[2].capabilities[2]",
+                     {"unknown capability 'grip'",
+                      "capabilities = [...] declares: blob_finder, sonar, prod_b, gripper"});
+}
+
+TEST(SceneErrors, UnknownCapabilityOfATaskNamesItsField) {
+  // A declaring scene drops the implied four: prod_ac is unknown here.
+  const std::string text = declaring_gripper(
+      replaced(kValidScene, "capabilities = [\"blob_finder\", \"sonar\", \"prod_b\"]\nrobots",
+               "capabilities = [\"blob_finder\", \"sonar\", \"prod_ac\"]\nrobots"));
+  expect_scene_error(
+      text, line_containing(text, "\"prod_ac\""), "task[1].capabilities[2]",
+      {"unknown capability 'prod_ac'", "declares: blob_finder, sonar, prod_b, gripper"});
+}
+
+TEST(SceneErrors, ACapabilityDeclaredTwiceNamesBothEntries) {
+  const std::string text =
+      replaced(kValidScene, "name = \"test\"\n",
+               "name = \"test\"\ncapabilities = [\n  \"blob_finder\",\n  \"sonar\",\n  "
+               "\"prod_b\",\n  \"sonar\",\n]\n");
+  expect_scene_error(
+      text, line_containing(text, "\"sonar\"", 1), "capabilities[3]",
+      {"capability 'sonar' is declared twice",
+       "capabilities[1] at line " + std::to_string(line_containing(text, "\"sonar\""))});
+}
+
+TEST(SceneErrors, ACapabilityNameIsOneWord) {
+  for (const std::string_view bad : {"\"\"", "\"two words\"", "\"a,b\""}) {
+    const std::string text =
+        replaced(kValidScene, "name = \"test\"\n",
+                 "name = \"test\"\ncapabilities = [\"blob_finder\", " + std::string(bad) + "]\n");
+    expect_scene_error(text, line_containing(text, "capabilities = [\"blob"), "capabilities[1]",
+                       {"expected a capability name of 1 to 64 letters, digits, '_' or '-'"});
+  }
+}
+
+TEST(SceneErrors, TheCapabilityDeclarationIsAnArrayOfStrings) {
+  std::string text =
+      replaced(kValidScene, "name = \"test\"\n", "name = \"test\"\ncapabilities = \"gripper\"\n");
+  expect_scene_error(text, line_containing(text, "capabilities = \"gripper\""), "capabilities",
+                     {"expected an array of capability names", "got a string"});
+  text = replaced(kValidScene, "name = \"test\"\n",
+                  "name = \"test\"\ncapabilities = [\"sonar\", 3]\n");
+  expect_scene_error(text, line_containing(text, "capabilities = [\"sonar\", 3]"),
+                     "capabilities[1]", {"expected a string", "got an integer"});
+}
+
+TEST(SceneErrors, AtMost1024CapabilitiesMayBeDeclared) {
+  std::string names = "[\"blob_finder\", \"sonar\", \"prod_b\"";
+  for (int i = 3; i < 1025; ++i) {
+    names += ",\n\"c";
+    names += std::to_string(i);
+    names += '"';
+  }
+  names += "]";
+  const std::string text =
+      replaced(kValidScene, "name = \"test\"\n", "name = \"test\"\ncapabilities = " + names + "\n");
+  expect_scene_error(text, line_containing(text, "\"c1024\""), "capabilities[1024]",
+                     {"too many capabilities: 1025", "limit is 1024"});
+}
+
 TEST(SceneErrors, UnknownRobotKind) {
   const std::string text = replaced(kValidScene, "kind = \"pioneer\"", "kind = \"peoneer\"");
   expect_scene_error(text, line_containing(text, "peoneer"), "robot[0].kind",
