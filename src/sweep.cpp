@@ -163,8 +163,10 @@ void write_violations_csv(std::ostream& out, const Scene& scene, const SweepConf
   for (const SweepRun& run : runs) {
     for (const InvariantViolation& v : run.metrics.violations) {
       std::string robots;
-      for (coord::RobotId robot : v.robots)
-        robots += (robots.empty() ? "" : ";") + std::to_string(robot);
+      for (coord::RobotId robot : v.robots) {
+        if (!robots.empty()) robots += ';';
+        robots += std::to_string(robot);
+      }
       out << backend << ',' << variant << ',' << loss_text(run.loss) << ',' << run.failures << ','
           << run.seed << ',' << v.step << ',' << robots << ',' << v.invariant << ','
           << csv_quoted(v.what) << '\n';

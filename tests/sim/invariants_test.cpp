@@ -98,7 +98,7 @@ struct History {
   }
   void idle(RobotId robot) {
     const std::vector<coord::TaskBelief> beliefs = agents[robot].tasks;
-    agents[robot] = coord::AgentState{};
+    agents[robot] = coord::AgentState();
     agents[robot].tasks = beliefs;
     commands[robot] = coord::Command{};
   }

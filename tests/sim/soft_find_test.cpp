@@ -38,7 +38,9 @@ TEST(SoftDependencies, AFindCompletesOnlyAfterItsSoftDependencyKinematic) {
       const RunMetrics m = run_mission(scene, config);
       EXPECT_TRUE(m.violations.empty()) << "loss " << loss << " seed " << seed << "\n"
                                         << violations_text(m);
-      if (loss == 0.0) EXPECT_TRUE(m.completed) << "seed " << seed;
+      if (loss == 0.0) {
+        EXPECT_TRUE(m.completed) << "seed " << seed;
+      }
       ASSERT_GT(m.task_completed_step[4], 0);
       EXPECT_GE(m.task_completed_step[1], m.task_completed_step[4]) << "seed " << seed;
       const RunMetrics free = run_mission(plain, config);
