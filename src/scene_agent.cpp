@@ -48,6 +48,8 @@ const AgentField kAgentFields[] = {
     {"sync_hold", &AgentParams::sync_hold, kSteps},
 };
 
+// Switches merged after the ablation keep their old names as aliases, so files that set them keep
+// loading; of several aliases of one switch set in one file, the one listed last here counts.
 const RobustField kRobustFields[] = {
     {"adaptive_timeouts", &RobustOptions::adaptive_timeouts},
     {"false_alarm", &RobustOptions::false_alarm, kProbability},
@@ -62,26 +64,28 @@ const RobustField kRobustFields[] = {
     {"answer_queries_with_completions", &RobustOptions::answer_queries_with_completions},
     {"sync_window", &RobustOptions::sync_window, kStepsOrNone},
     {"leader_alive_resets_countdown", &RobustOptions::leader_alive_resets_countdown},
-    {"yield_parallel", &RobustOptions::yield_parallel},
+    {"resolve_contention", &RobustOptions::resolve_contention},
+    {"yield_parallel", &RobustOptions::resolve_contention},
+    {"yield_concurrent_auctions", &RobustOptions::resolve_contention},
+    {"merge_understaffed", &RobustOptions::resolve_contention},
+    {"retry_jitter", &RobustOptions::resolve_contention},
     {"open_slots", &RobustOptions::open_slots},
+    {"stable_leader", &RobustOptions::open_slots},
     {"busy_no_bid", &RobustOptions::busy_no_bid},
-    {"yield_concurrent_auctions", &RobustOptions::yield_concurrent_auctions},
-    {"merge_understaffed", &RobustOptions::merge_understaffed},
     {"release_failed_always", &RobustOptions::release_failed_always},
     {"broadcast_leave", &RobustOptions::broadcast_leave},
     {"deny_stale_leader_queries", &RobustOptions::deny_stale_leader_queries},
     {"release_for_blocking_dependency", &RobustOptions::release_for_blocking_dependency},
-    {"retry_jitter", &RobustOptions::retry_jitter},
-    {"busy_cost_term", &RobustOptions::busy_cost_term},
-    {"soft_wait_cost_term", &RobustOptions::soft_wait_cost_term},
+    {"situation_costs", &RobustOptions::situation_costs},
+    {"busy_cost_term", &RobustOptions::situation_costs},
+    {"soft_wait_cost_term", &RobustOptions::situation_costs},
     {"rejoin_guard", &RobustOptions::rejoin_guard},
     {"stale_evidence_filter", &RobustOptions::stale_evidence_filter},
-    {"distrust_stuck_estimate", &RobustOptions::distrust_stuck_estimate},
-    {"ignore_stale_updates", &RobustOptions::ignore_stale_updates},
-    {"stable_leader", &RobustOptions::stable_leader},
+    {"ignore_stale_updates", &RobustOptions::stale_evidence_filter},
+    {"distrust_stuck_estimate", &RobustOptions::stale_evidence_filter},
     {"focused_queries", &RobustOptions::focused_queries},
-    {"observe_completions", &RobustOptions::observe_completions},
     {"relay_dependency_completions", &RobustOptions::relay_dependency_completions},
+    {"observe_completions", &RobustOptions::relay_dependency_completions},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
 

@@ -25,32 +25,13 @@ AgentState make_agent_state(const AgentModel& model) {
 
 RobustOptions RobustOptions::paper_equivalent() {
   RobustOptions o;
-  for (bool* option : {&o.adaptive_timeouts,
-                       &o.repeat_auction,
-                       &o.repeat_offers,
-                       &o.sync_as_offer,
-                       &o.answer_queries_with_completions,
-                       &o.leader_alive_resets_countdown,
-                       &o.yield_parallel,
-                       &o.open_slots,
-                       &o.busy_no_bid,
-                       &o.yield_concurrent_auctions,
-                       &o.merge_understaffed,
-                       &o.release_failed_always,
-                       &o.broadcast_leave,
-                       &o.deny_stale_leader_queries,
-                       &o.release_for_blocking_dependency,
-                       &o.retry_jitter,
-                       &o.busy_cost_term,
-                       &o.soft_wait_cost_term,
-                       &o.rejoin_guard,
-                       &o.stale_evidence_filter,
-                       &o.distrust_stuck_estimate,
-                       &o.ignore_stale_updates,
-                       &o.stable_leader,
-                       &o.focused_queries,
-                       &o.observe_completions,
-                       &o.relay_dependency_completions}) {
+  for (bool* option :
+       {&o.adaptive_timeouts, &o.repeat_auction, &o.repeat_offers, &o.sync_as_offer,
+        &o.answer_queries_with_completions, &o.leader_alive_resets_countdown, &o.open_slots,
+        &o.busy_no_bid, &o.resolve_contention, &o.release_failed_always, &o.broadcast_leave,
+        &o.deny_stale_leader_queries, &o.release_for_blocking_dependency, &o.situation_costs,
+        &o.rejoin_guard, &o.stale_evidence_filter, &o.focused_queries,
+        &o.relay_dependency_completions}) {
     *option = false;
   }
   o.auction_extensions = 0;
@@ -162,7 +143,7 @@ void Agent::absorb_body() {
     learn_object_position(sighting.object, sighting.position, step_);
   }
   absorb_own_task_event();
-  if (!robust(ro().observe_completions)) return;
+  if (!robust(ro().relay_dependency_completions)) return;
   for (TaskId seen : body.observed_done) {
     if (!valid_task(seen) || completed(seen)) continue;
     if (seen == st_.executing) {
@@ -185,7 +166,7 @@ void Agent::absorb_own_task_event() {
     const TaskId stuck_task = body.task;
     if (st_.role == Role::leader) cancel_coalition();
     if (st_.role == Role::member) leave_coalition(true);
-    if (task(stuck_task).kind == TaskKind::push && robust(ro().distrust_stuck_estimate)) {
+    if (task(stuck_task).kind == TaskKind::push && robust(ro().stale_evidence_filter)) {
       distrust_object(task(stuck_task).object);
     }
   }

@@ -87,9 +87,8 @@ void Agent::on_auction(const Message& m) {
     belief(id).holder_models = m.robot_models;
   }
   if (!can_do(id)) return;
-  if (robust(ro().yield_concurrent_auctions) && st_.role == Role::auctioneer &&
-      st_.auction.task != id && !st_.auction.offering &&
-      task(st_.auction.task).required_robots > 1 &&
+  if (robust(ro().resolve_contention) && st_.role == Role::auctioneer && st_.auction.task != id &&
+      !st_.auction.offering && task(st_.auction.task).required_robots > 1 &&
       wins(m.robot_models, m.sender, st_.auction.robot_models, self())) {
     cancel_auction(true);
     back_off();
@@ -230,7 +229,7 @@ void Agent::finish_auction() {
   }
   const auto required = static_cast<std::size_t>(std::max(1, task(id).required_robots));
   if (eligible.size() < required) {
-    if (robust(true) && a.extensions < ro().auction_extensions) {
+    if (robust(ro().repeat_auction) && a.extensions < ro().auction_extensions) {
       ++a.extensions;
       a.deadline_step = step_ + to_.auction_duration;
       announce_auction();
@@ -290,9 +289,9 @@ void Agent::cancel_auction(bool broadcast) {
 }
 
 // Robots that start auctions in the same step can pick each other for their coalitions forever;
-// a random wait before the next auction breaks the symmetry (robust retry_jitter).
+// a random wait before the next auction breaks the symmetry (robust resolve_contention).
 void Agent::back_off() {
-  if (!robust(ro().retry_jitter)) {
+  if (!robust(ro().resolve_contention)) {
     st_.auction_ready_step = step_ + 1;
     return;
   }

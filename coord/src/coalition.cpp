@@ -73,7 +73,7 @@ void Agent::become_member(TaskId id, RobotId leader, const std::vector<RobotId>&
 }
 
 double Agent::coalition_max_cost() const {
-  double max_cost = robust(ro().stable_leader) ? 0.0 : st_.current_cost;
+  double max_cost = robust(ro().open_slots) ? 0.0 : st_.current_cost;
   for (const CoalitionMember& c : st_.members)
     max_cost = std::max(max_cost, c.cost);
   return max_cost;
@@ -93,7 +93,7 @@ bool Agent::release_surplus(int required) {
     const CoalitionMember& worst = st_.members[costliest];
     const bool leader_costliest =
         st_.current_cost > worst.cost || (st_.current_cost == worst.cost && self() > worst.robot);
-    if (leader_costliest && !robust(ro().stable_leader)) {
+    if (leader_costliest && !robust(ro().open_slots)) {
       hand_over();
       return true;
     }
@@ -260,7 +260,7 @@ void Agent::leader_duties() {
   send(std::move(news));
 
   // Too few members for too long: the coalition is cancelled.
-  if (size < required && robust(ro().merge_understaffed) && merge_into_understaffed()) return;
+  if (size < required && robust(ro().resolve_contention) && merge_into_understaffed()) return;
   if (size < required) {
     if (++st_.understaffed_steps > to_.understaffed_timeout) {
       cancel_coalition();
@@ -321,7 +321,7 @@ TaskId Agent::free_blocking_dependency(TaskId id) const {
   return kNone;
 }
 
-// Robust merge_understaffed: two understaffed coalitions wait for each other's robots; the one
+// Robust resolve_contention: two understaffed coalitions wait for each other's robots; the one
 // with the larger leader id gives up and its robots join the other. Returns true when cancelled.
 bool Agent::merge_into_understaffed() {
   for (const Task& t : model_.mission.tasks) {
@@ -457,7 +457,7 @@ void Agent::on_coalition_message(const Message& m) {
       // Parallel execution: the message names another leader for our task. Robust: only the
       // other leader's own messages count, a straggler of a dissolved coalition does not.
       if (m.leader != kNone && m.leader != st_.leader && !names_old_leader) {
-        if (!robust(ro().yield_parallel) || sender == m.leader) {
+        if (!robust(ro().resolve_contention) || sender == m.leader) {
           resolve_parallel_execution(m.leader);
         }
         return;
@@ -468,7 +468,7 @@ void Agent::on_coalition_message(const Message& m) {
                         [&](const CoalitionMember& c) { return c.robot == sender; });
         // A message sent before the member got its release is stale: it does not re-add it.
         const bool fresh =
-            !robust(ro().ignore_stale_updates) || m.step > robot(sender).released_step;
+            !robust(ro().stale_evidence_filter) || m.step > robot(sender).released_step;
         if (member || (robust(ro().sync_as_offer) && fresh)) {
           add_member(sender, m.cost);
         }
@@ -491,7 +491,7 @@ void Agent::on_coalition_message(const Message& m) {
     }
     case MessageType::accept:
       if (mine && st_.role == Role::leader &&
-          (!robust(ro().ignore_stale_updates) || m.step > robot(sender).released_step)) {
+          (!robust(ro().stale_evidence_filter) || m.step > robot(sender).released_step)) {
         add_member(sender, m.cost);
       } else if (!mine && robust(ro().sync_as_offer)) {
         adopt_standing_offer(m);

@@ -187,7 +187,7 @@ void Agent::on_execution_news(const Message& m) {
   note_executor(m.sender, m.task);
   // A single-robot task's executor is its coalition: its heartbeat's cost is the max cost.
   const bool sole_executor = m.type == MessageType::execution && m.sender == m.leader &&
-                             task(m.task).required_robots <= 1 && !robust(ro().stable_leader);
+                             task(m.task).required_robots <= 1 && !robust(ro().open_slots);
   if (m.type == MessageType::sync || m.type == MessageType::max_cost || sole_executor) {
     TaskBelief& b = belief(m.task);
     b.max_cost = m.cost;
@@ -290,12 +290,12 @@ void Agent::on_status_reply(const Message& m) {
 }
 
 // Precaution (execution conflicts): two coalitions execute one task. Paper: every executor
-// cancels and the task is re-auctioned with everybody's costs. Robust yield_parallel: the
+// cancels and the task is re-auctioned with everybody's costs. Robust resolve_contention: the
 // coalition whose leader has the smaller id goes on, the other yields.
 void Agent::resolve_parallel_execution(RobotId other_leader) {
   const TaskId id = st_.role_task;
   const RobotId mine = st_.leader;
-  const bool yield = robust(ro().yield_parallel);
+  const bool yield = robust(ro().resolve_contention);
   if (yield && mine < other_leader) return;
   if (st_.role == Role::leader) {
     cancel_coalition();

@@ -29,9 +29,9 @@ double Agent::cost_for(TaskId id) const {
                                     ? estimates[static_cast<std::size_t>(id)]
                                     : TaskEstimate{};
   const bool locked_elsewhere =
-      robust(ro().busy_cost_term) && executing_role() && st_.role_task != id;
+      robust(ro().situation_costs) && executing_role() && st_.role_task != id;
   int open_soft_deps = 0;
-  if (robust(ro().soft_wait_cost_term)) {
+  if (robust(ro().situation_costs)) {
     for (TaskId dep : task(id).soft_deps)
       open_soft_deps += completed(dep) ? 0 : 1;
   }

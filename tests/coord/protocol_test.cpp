@@ -651,7 +651,7 @@ TEST(ActionSelection, EqualCostsPreferFewerSoftDependenciesThenFewerRequiredRobo
   EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 0.0), 0);   // cost comes first
   // The paper's cost has no expected-wait term, whatever its weight.
   EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0), 0);
-  // The robust soft_wait_cost_term adds the expected wait for open soft dependencies, which
+  // The robust situation_costs add the expected wait for open soft dependencies, which
   // outweighs 1 m here.
   EXPECT_EQ(auctioned({1.0, 3.0, 2.0, -1.0}, 5.0, testing::fixed_robust()), 2);
 }

@@ -69,14 +69,18 @@ completed_repeats = 1
 answer_queries_with_completions = false
 sync_window = 3
 leader_alive_resets_countdown = false
-yield_parallel = false
+resolve_contention = false
 open_slots = false
 busy_no_bid = false
-yield_concurrent_auctions = false
-merge_understaffed = false
 release_failed_always = false
 broadcast_leave = false
 deny_stale_leader_queries = false
+release_for_blocking_dependency = false
+situation_costs = false
+rejoin_guard = false
+stale_evidence_filter = false
+focused_queries = false
+relay_dependency_completions = false
 max_adaptive_steps = 40
 )";
   const coord::RobustOptions robust = parse_scene(text, "robust.toml").agent.robust;
@@ -93,15 +97,40 @@ max_adaptive_steps = 40
   EXPECT_FALSE(robust.answer_queries_with_completions);
   EXPECT_EQ(robust.sync_window, 3);
   EXPECT_FALSE(robust.leader_alive_resets_countdown);
-  EXPECT_FALSE(robust.yield_parallel);
+  EXPECT_FALSE(robust.resolve_contention);
   EXPECT_FALSE(robust.open_slots);
   EXPECT_FALSE(robust.busy_no_bid);
-  EXPECT_FALSE(robust.yield_concurrent_auctions);
-  EXPECT_FALSE(robust.merge_understaffed);
   EXPECT_FALSE(robust.release_failed_always);
   EXPECT_FALSE(robust.broadcast_leave);
   EXPECT_FALSE(robust.deny_stale_leader_queries);
+  EXPECT_FALSE(robust.release_for_blocking_dependency);
+  EXPECT_FALSE(robust.situation_costs);
+  EXPECT_FALSE(robust.rejoin_guard);
+  EXPECT_FALSE(robust.stale_evidence_filter);
+  EXPECT_FALSE(robust.focused_queries);
+  EXPECT_FALSE(robust.relay_dependency_completions);
   EXPECT_EQ(robust.max_adaptive_steps, 40);
+}
+
+// Switches merged after the ablation still load under their old names, as aliases.
+TEST(SceneAgent, MergedSwitchesLoadUnderTheirOldNames) {
+  const std::pair<const char*, bool coord::RobustOptions::*> aliases[] = {
+      {"yield_parallel", &coord::RobustOptions::resolve_contention},
+      {"yield_concurrent_auctions", &coord::RobustOptions::resolve_contention},
+      {"merge_understaffed", &coord::RobustOptions::resolve_contention},
+      {"retry_jitter", &coord::RobustOptions::resolve_contention},
+      {"stable_leader", &coord::RobustOptions::open_slots},
+      {"busy_cost_term", &coord::RobustOptions::situation_costs},
+      {"soft_wait_cost_term", &coord::RobustOptions::situation_costs},
+      {"ignore_stale_updates", &coord::RobustOptions::stale_evidence_filter},
+      {"distrust_stuck_estimate", &coord::RobustOptions::stale_evidence_filter},
+      {"observe_completions", &coord::RobustOptions::relay_dependency_completions},
+  };
+  for (const auto& [key, member] : aliases) {
+    const std::string text = kValidScene + "\n[agent.robust]\n" + key + " = false\n";
+    const coord::RobustOptions robust = parse_scene(text, "alias.toml").agent.robust;
+    EXPECT_FALSE(robust.*member) << key;
+  }
 }
 
 TEST(SceneAgent, ZeroStepTimeoutIsRejected) {

@@ -18,74 +18,71 @@ namespace cobuild::coord {
 enum class ProtocolVariant : std::uint8_t { paper, robust };
 std::string_view protocol_variant_name(ProtocolVariant variant);
 
-// Differences of the robust variant from the paper (each can be switched off on its own):
+// Differences of the robust variant from the paper, each a switch (bench/results/ablation_*.md
+// measures each one off alone). Switches that changed nothing alone on either backend were merged
+// into the related switch they now share; their old names still load as aliases of it.
 // - adaptive_timeouts: every robot estimates the loss rate from the gaps in its peers' broadcast
 //   sequence numbers; countdowns, heartbeat timeouts and auction deadlines grow so that a live
 //   peer is wrongly given up with probability below `false_alarm` (paper: fixed values).
-// - repeat_auction: the auctioneer re-announces every step until its deadline and bidders re-send
-//   their bid every step until the deadline (paper: one announcement, one bid).
-// - auction_extensions: an auction short of bids is extended this many times before it is
-//   cancelled (paper: cancelled at the first deadline).
+// - repeat_auction: the auctioneer re-announces every step until its deadline, bidders re-send
+//   their bid every step until the deadline, and an auction short of bids is extended
+//   auction_extensions times before it is cancelled (paper: one announcement, one bid, cancelled
+//   at the first deadline).
 // - repeat_offers: an auctioneer not in the coalition re-sends its offer until the leader is heard
-//   executing, for at most offer_timeout steps (paper: one offer).
+//   executing, for at most offer_timeout steps; an offered leader never heard has declined or is
+//   gone, and the auctioneer re-ranks the remaining bids (paper: one offer).
 // - sync_as_offer: a sync or max-cost message listing a robot as member is a standing offer, so a
 //   member that missed the offer or left too early re-joins a leader that is alive, and a leader
 //   that missed its offer adopts the coalition its members name (paper: only the offer counts).
-// - completed_repeats: completions are broadcast this many steps in a row, and every robot that
-//   knows a task is completed answers queries about it (paper: once, only the executor answers).
+// - completed_repeats: completions are broadcast this many steps in a row (paper: once); 1 is
+//   the paper's single try.
+// - answer_queries_with_completions: every robot that knows a task is completed answers queries
+//   about it (paper: only the executor answers).
 // - sync_window: the leader synchronises when every member was heard within the last window
-//   steps, not only since the previous sync (paper: since the previous sync).
+//   steps, not only since the previous sync; 0 is the paper's rule.
 // - leader_alive_resets_countdown: any message from the leader (sync, max cost, reply) keeps a
 //   member in the coalition; pushing still needs a recent sync (paper: only a sync resets it).
-// - yield_parallel: of two coalitions executing one task the one whose leader has the smaller id
-//   goes on and the other yields, and only the other leader's own messages count as evidence
-//   (paper: any executor's message; both cancel and the task is re-auctioned).
-// - open_slots: an understaffed coalition advertises an unbounded max cost, so any capable idle
-//   robot may join it (paper: only robots cheaper than the current max cost).
+// - resolve_contention (aliases yield_parallel, yield_concurrent_auctions, merge_understaffed,
+//   retry_jitter): rivals yield by id instead of all cancelling or all waiting: of two
+//   coalitions executing one task the one with the smaller leader id goes on (only the other
+//   leader's own messages count as evidence); an auctioneer of a multi-robot task that hears a
+//   winning auction (more robot models, then smaller id) of another task it can bid on gives its
+//   own up; the leader of an understaffed coalition that hears another understaffed coalition of
+//   a task it can do, led by a smaller id, cancels its own; and a failed auction or cancelled
+//   coalition waits 0..auction_retry_jitter steps before the robot auctions again (paper: both
+//   executors cancel, only auctions of one task are resolved, understaffed coalitions wait, the
+//   next auction comes the next step).
+// - open_slots (alias stable_leader): an understaffed coalition advertises an unbounded max cost,
+//   so any capable idle robot may join it, and the leader is never replaced: it advertises the max
+//   cost of its members only, so a joiner replaces the costliest member, and a single-robot
+//   executor advertises none (paper: only robots cheaper than the max cost, which counts the
+//   leader, may join; a costliest leader hands the coalition to its cheapest member).
 // - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
-// - repeat_offers also re-offers: an offered leader never heard within the offer timeout has
-//   declined or is gone, and the auctioneer re-ranks the remaining bids (paper: one offer).
 // - release_failed_always: a failed member is released even when too few members remain, so its
 //   slot reopens (paper: only "if there is enough number of members").
 // - broadcast_leave: a member leaving a silent leader tells everybody, so robots that also lost
 //   that leader free the task at once (paper: the leave goes to the leader only).
 // - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
 //   cancel, so the member stops waiting (paper: no answer).
-// - sync_window = 0 restores the paper's "every member updated since the last sync" rule;
-//   auction_extensions = 0 and completed_repeats = 1 restore the paper's single tries.
-// - yield_concurrent_auctions: an auctioneer of a multi-robot task that hears a winning (more
-//   robot models, then smaller id) auction of another task it can bid on gives its own up, so two
-//   auctions do not split the same scarce robots between them (paper: only auctions of one task
-//   are resolved).
-// - merge_understaffed: the leader of an understaffed coalition that hears another understaffed
-//   coalition (open slots) of a task it can do, led by a smaller id, cancels its own and joins
-//   that one (paper: both wait for the understaffed timeout).
 // - release_for_blocking_dependency: a leader whose coalition waits on a free dependency (soft
 //   or hard, transitively) releases the member that can do it, or cancels when only it can
 //   (paper: the coalition waits).
-// - retry_jitter: a failed auction or cancelled coalition waits 0..auction_retry_jitter steps
-//   before the robot auctions again, which breaks lockstep symmetry (paper: next step).
-// - busy_cost_term / soft_wait_cost_term: the bid adds busy_cost while the robot is locked in
-//   another coalition and soft_wait_cost per open soft dependency (paper: energy + exchange cost).
+// - situation_costs (aliases busy_cost_term, soft_wait_cost_term): the bid adds busy_cost while
+//   the robot is locked in another coalition and soft_wait_cost per open soft dependency (paper:
+//   energy + exchange cost).
 // - rejoin_guard: a robot does not join or adopt a coalition of a task it left or was released
 //   from in the last coalition_countdown steps (paper: it may at once).
-// - stale_evidence_filter: second-hand execution beliefs (warnings, status replies) age from the
-//   step of their evidence, and no warning is raised on evidence older than the execution
-//   timeout (paper: any such message refreshes the belief).
-// - distrust_stuck_estimate: a push that got stuck demotes its object estimate and asks the
-//   finders (paper: silent; the estimate stays).
-// - ignore_stale_updates: a leader ignores accepts and updates its released member sent before
-//   the release (paper: the leader directly adds a robot that asks).
-// - stable_leader: the leader is never replaced: it advertises the max cost of its members only,
-//   so a joiner replaces the costliest member, and a single-robot executor advertises none; a
-//   handover lost at high loss would break the coalition (paper: the max cost counts the leader,
-//   and a costliest leader hands the coalition to its cheapest member).
-// - observe_completions: a push task whose block the robot's own sensors see resting in its
-//   slot is completed in its model (paper: "robots are not able to infer the state of others by
-//   observation", only messages inform).
-// - relay_dependency_completions: execution, sync and max-cost messages list the soft
-//   dependencies of their task that the sender knows completed, and receivers take them as
-//   completed (paper: only completion broadcasts and query answers inform).
+// - stale_evidence_filter (aliases ignore_stale_updates, distrust_stuck_estimate): evidence is
+//   weighed by its age: second-hand execution beliefs (warnings, status replies) age from the
+//   step of their evidence, no warning is raised on evidence older than the execution timeout, a
+//   leader ignores accepts and updates its released member sent before the release, and a push
+//   that got stuck demotes its object estimate and asks the finders (paper: any such message is
+//   news, and an estimate stays until a newer one).
+// - relay_dependency_completions (alias observe_completions): execution, sync and max-cost
+//   messages list the soft dependencies of their task that the sender knows completed, receivers
+//   take them as completed, and a push whose block the robot's own sensors see resting in its
+//   slot is completed in its model (paper: only completion broadcasts and query answers inform;
+//   "robots are not able to infer the state of others by observation").
 // - focused_queries: a robot queries only the free tasks it can do and the soft dependencies of
 //   its own task (paper: "send query messages for the tasks which are free", every one).
 struct RobustOptions {
@@ -94,7 +91,7 @@ struct RobustOptions {
   double auction_miss = 0.25;  // accepted chance a bidder's bid misses the deadline
   double sync_miss = 0.02;     // accepted chance a live member falls out of the sync window
   bool repeat_auction = true;
-  int auction_extensions = 3;
+  int auction_extensions = 3;  // with repeat_auction
   bool repeat_offers = true;
   int offer_timeout = 8;  // steps an auctioneer keeps re-sending an unanswered offer
   bool sync_as_offer = true;
@@ -102,25 +99,17 @@ struct RobustOptions {
   bool answer_queries_with_completions = true;
   int sync_window = 1;  // steps; 1 = heard this step, 0 the paper rule; adaptive may widen it
   bool leader_alive_resets_countdown = true;
-  bool yield_parallel = true;
+  bool resolve_contention = true;
   bool open_slots = true;
   bool busy_no_bid = true;
-  bool yield_concurrent_auctions = true;
-  bool merge_understaffed = true;
   bool release_failed_always = true;
   bool broadcast_leave = true;
   bool deny_stale_leader_queries = true;
   bool release_for_blocking_dependency = true;
-  bool retry_jitter = true;
-  bool busy_cost_term = true;
-  bool soft_wait_cost_term = true;
+  bool situation_costs = true;
   bool rejoin_guard = true;
   bool stale_evidence_filter = true;
-  bool distrust_stuck_estimate = true;
-  bool ignore_stale_updates = true;
-  bool stable_leader = true;
   bool focused_queries = true;
-  bool observe_completions = true;
   bool relay_dependency_completions = true;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 
@@ -131,7 +120,7 @@ struct RobustOptions {
 
 // Choices where the paper is silent, in both variants (see the .cpp files for details):
 // - cost (cost.hpp): energy (reach + work) + task exchange cost; the robust variant adds its
-//   situation terms (busy_cost_term, soft_wait_cost_term);
+//   situation terms (situation_costs);
 // - object estimates travel with task messages, the most recently sensed wins;
 // - the coalition's max cost is the largest cost of its robots, leader included; when the leader
 //   is the costliest surplus robot it hands the coalition to its cheapest member (`handover`);
@@ -163,8 +152,8 @@ struct AgentParams {
   double work_weight = 1.0;     // cost units per m-equivalent of work
   double busy_cost = 20.0;      // cost units added while locked in another coalition
   double soft_wait_cost = 5.0;  // cost units per soft dependency not completed (expected wait)
-  // Robust retry_jitter: robots that start auctions in lockstep would pick each other for their
-  // coalitions forever, so a failed auction waits a random 0..this many steps.
+  // Robust resolve_contention: robots that start auctions in lockstep would pick each other for
+  // their coalitions forever, so a failed auction waits a random 0..this many steps.
   int auction_retry_jitter = 3;
   int sync_hold = 2;  // member: steps a sync keeps it pushing (1: only the step it arrived)
   RobustOptions robust;
