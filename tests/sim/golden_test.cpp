@@ -1,0 +1,56 @@
+// Golden trace hashes: the construction mission at 30 % loss with one crash, three seeds per
+// backend and the paper variant. Any change of behaviour changes a hash; update the pinned values
+// only deliberately, saying in the commit what changed and why.
+#include <gtest/gtest.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <string>
+
+#include "cobuild/sim/run.hpp"
+#include "cobuild/sim/scene.hpp"
+
+namespace cobuild::sim {
+namespace {
+
+struct Golden {
+  BackendKind backend;
+  coord::ProtocolVariant variant;
+  std::uint64_t seed;
+  std::uint64_t hash;
+};
+
+std::string hex(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016" PRIx64, value);
+  return buffer;
+}
+
+TEST(Golden, ConstructionMissionTraceHashesArePinned) {
+  using coord::ProtocolVariant;
+  const Golden pinned[] = {
+      {BackendKind::kinematic, ProtocolVariant::robust, 1, 0x56dbaf673fcab21dULL},
+      {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x46684e28e35f219aULL},
+      {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x95f14f074ac6bac1ULL},
+      {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xa9261410de9ccbbeULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x8b70ee4e4c2a53a6ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x7d64db26c54495bfULL},
+  };
+  const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
+  for (const Golden& g : pinned) {
+    RunConfig config = default_config(scene);
+    config.backend = g.backend;
+    config.variant = g.variant;
+    config.loss = 0.3;
+    config.failures = 1;
+    config.seed = g.seed;
+    const RunMetrics metrics = run_mission(scene, config);
+    EXPECT_EQ(hex(metrics.trace_hash), hex(g.hash))
+        << backend_name(g.backend) << " " << coord::protocol_variant_name(g.variant) << " seed "
+        << g.seed;
+  }
+}
+
+}  // namespace
+}  // namespace cobuild::sim
