@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -103,10 +102,21 @@ TEST(SceneCapabilities, ADeclaredButUnusedCapabilityIsFine) {
   EXPECT_TRUE(run_kinematic(scene).completed);
 }
 
+// Every `capabilities = [...]` of the scene's robots and tasks emptied to `[]`. (Plain string
+// search: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
+std::string without_capability_lists(std::string text) {
+  const std::string key = "capabilities = [";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const std::size_t open = at + key.size();
+    const std::size_t close = text.find(']', open);
+    if (close == std::string::npos) break;
+    text.erase(open, close - open);
+  }
+  return text;
+}
+
 TEST(SceneCapabilities, AnEmptyDeclarationAllowsTasksThatNeedNothing) {
-  const std::string text =
-      declaring("[]", std::regex_replace(kValidScene, std::regex(R"(capabilities = \[[^\]]*\])"),
-                                         "capabilities = []"));
+  const std::string text = declaring("[]", without_capability_lists(kValidScene));
   const Scene scene = parse_scene(text, "none.toml");
   EXPECT_TRUE(scene.mission.capability_names.empty());
   EXPECT_TRUE(scene.team[2].caps.covers(scene.mission.tasks[1].required_caps));
