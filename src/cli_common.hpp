@@ -1,0 +1,124 @@
+#pragma once
+// What the cobuild subcommands share: exit codes, usage errors, strict flag and number parsing,
+// the flags common to run and sweep.
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "cobuild/sim/recording.hpp"
+#include "cobuild/sim/run.hpp"
+#include "cobuild/sim/scene.hpp"
+
+namespace cobuild::sim::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitViolations = 3;
+constexpr int kMaxRuns = 1'000'000;
+constexpr int kMaxJobs = 256;
+constexpr int kMaxSteps = 10'000'000;
+constexpr int kMaxPixels = 8192;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Strict number parsing: the whole text must be the number.
+template <typename T>
+std::optional<T> parse_number(const std::string& text) {
+  T value{};
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (text.empty()) return std::nullopt;
+  if constexpr (std::is_floating_point_v<T>) {
+    // from_chars for double is available in GCC 12; reject "inf"/"nan" explicitly.
+    const auto result = std::from_chars(first, last, value);
+    if (result.ec != std::errc() || result.ptr != last || !std::isfinite(value)) {
+      return std::nullopt;
+    }
+  } else {
+    if (*first == '+') ++first;
+    const auto result = std::from_chars(first, last, value);
+    if (result.ec != std::errc() || result.ptr != last) return std::nullopt;
+  }
+  return value;
+}
+
+class Args {
+ public:
+  Args(std::string command, std::vector<std::string> args)
+      : command_(std::move(command)), args_(std::move(args)) {}
+
+  bool done() const { return index_ >= args_.size(); }
+  const std::string& next() { return args_[index_++]; }
+  std::string value(const std::string& flag) {
+    if (done() || (args_[index_].rfind("--", 0) == 0 && args_[index_].size() > 2 &&
+                   !std::isdigit(static_cast<unsigned char>(args_[index_][2])))) {
+      throw UsageError(flag + ": expected a value after it");
+    }
+    // A repeated flag would silently override the first value.
+    if (!given_.insert(flag).second) throw UsageError(flag + ": expected once, given twice");
+    return next();
+  }
+
+ private:
+  std::string command_;
+  std::vector<std::string> args_;
+  std::size_t index_ = 0;
+  std::set<std::string> given_;
+};
+
+double parse_probability(const std::string& flag, const std::string& text);
+long long parse_integer(const std::string& flag, const std::string& text, long long min,
+                        long long max);
+std::uint64_t parse_seed(const std::string& flag, const std::string& text);
+double parse_positive(const std::string& flag, const std::string& text, bool allow_zero);
+BackendKind parse_backend(const std::string& text);
+coord::ProtocolVariant parse_variant(const std::string& text);
+
+// Flags shared by run and sweep; returns false when `flag` is not one of them.
+struct CommonFlags {
+  std::optional<BackendKind> backend;
+  std::optional<double> loss;   // run only
+  std::optional<int> failures;  // run only
+  std::optional<int> fail_step;
+  std::optional<int> max_steps;
+  std::optional<coord::ProtocolVariant> variant;
+  RecordOptions record;
+};
+
+bool parse_record_flag(const std::string& flag, Args& args, RecordOptions& record);
+bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common);
+// Failure counts beyond the team, or a crash scheduled after the run's last step, would silently
+// give a run with fewer failures than asked for.
+void check_failures(const Scene& scene, const RunConfig& config, int failures);
+void apply_common(const CommonFlags& common, RunConfig& config);
+
+std::string json_escape(const std::string& text);
+std::string fixed(double value, int digits);
+
+Scene load_scene_or_throw(const std::string& path);
+
+struct SceneArg {
+  std::optional<std::string> path;
+  void set(const std::string& command, const std::string& text) {
+    if (path) {
+      throw UsageError("unexpected argument '" + text + "' (" + command +
+                       " takes one SCENE; flags start with --)");
+    }
+    path = text;
+  }
+};
+
+int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+
+}  // namespace cobuild::sim::cli

@@ -1,0 +1,203 @@
+// `cobuild run`: one run, a readable summary or one JSON object.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli_common.hpp"
+#include "cobuild/sim/sweep.hpp"
+#include "cobuild/sim/trace.hpp"
+
+namespace cobuild::sim::cli {
+namespace {
+
+const char* const kRunHelp =
+    "usage: cobuild run SCENE [options]\n"
+    "\n"
+    "One run of SCENE (a TOML scene file). Defaults come from the scene.\n"
+    "  --backend kinematic|box2d  world backend (default kinematic)\n"
+    "  --loss P                   probability each receiver loses each message, in [0, 1]\n"
+    "  --failures K               robots crashed, picked at random from the seed\n"
+    "  --fail-step S              step the crashes happen at (steps count from 1)\n"
+    "  --seed N                   master seed (default 1)\n"
+    "  --max-steps N              stop after N steps\n"
+    "  --variant paper|robust     protocol variant (default: the scene's)\n"
+    "  --trace FILE               write the event trace (messages, roles, beliefs) to FILE\n"
+    "  --json                     print one JSON object instead of the summary\n"
+    "  --check-invariants         check the safety invariants every step and liveness at the\n"
+    "                             end; violations are listed in the summary (and --json)\n"
+    "  --strict                   as --check-invariants, and exit 3 if any is violated\n"
+    "recording:\n"
+    "  --video FILE.mp4           write a video of the run\n"
+    "  --frames DIR               write one PNG per frame to DIR\n"
+    "  --timeline FILE.png        timeline image (default beside the video)\n"
+    "  --width PX --height PX     frame size (default 1280x720)\n"
+    "  --fps F                    frames per simulated second (default 2)\n"
+    "  --speed S                  simulated seconds per video second (default: video <= 60 s)\n"
+    "  --codec FOURCC             force one codec, e.g. mp4v (default: avc1, else mp4v)\n"
+    "  --no-sonar --no-camera --no-messages --no-coalitions   leave layers out\n";
+
+void print_json(std::ostream& out, const Scene& scene, const RunConfig& config,
+                const RunMetrics& m) {
+  out << "{\"scene\":\"" << json_escape(scene.path) << "\",\"backend\":\""
+      << backend_name(config.backend) << "\",\"variant\":\"" << variant_label(scene, config)
+      << "\",\"step_duration_s\":" << scene.world.params.step_duration
+      << ",\"loss\":" << config.loss << ",\"failures\":" << config.failures
+      << ",\"fail_step\":" << config.fail_step << ",\"seed\":" << config.seed
+      << ",\"max_steps\":" << config.max_steps
+      << ",\"completed\":" << (m.completed ? "true" : "false") << ",\"steps\":" << m.steps
+      << ",\"active_time\":" << m.active_time << ",\"messages\":" << m.messages
+      << ",\"receptions\":" << m.receptions << ",\"delivered\":" << m.delivered
+      << ",\"lost\":" << m.lost << ",\"distance_m\":" << fixed(m.distance, 3) << ",\"crashed\":[";
+  for (std::size_t i = 0; i < m.crashed.size(); ++i)
+    out << (i ? "," : "") << m.crashed[i];
+  out << "],\"failed_leader\":" << (m.failed_leader ? "true" : "false")
+      << ",\"feasible\":" << (m.feasible ? "true" : "false") << ",\"tasks\":[";
+  for (std::size_t t = 0; t < scene.mission.tasks.size(); ++t) {
+    out << (t ? "," : "") << "{\"id\":" << t << ",\"name\":\""
+        << json_escape(scene.mission.tasks[t].name) << "\",\"completed_step\":"
+        << (t < m.task_completed_step.size() ? m.task_completed_step[t] : -1) << '}';
+  }
+  out << "],\"invariants_checked\":" << (config.check_invariants ? "true" : "false")
+      << ",\"violations\":[";
+  for (std::size_t i = 0; i < m.violations.size(); ++i) {
+    const InvariantViolation& v = m.violations[i];
+    out << (i ? "," : "") << "{\"step\":" << v.step << ",\"robots\":[";
+    for (std::size_t r = 0; r < v.robots.size(); ++r)
+      out << (r ? "," : "") << v.robots[r];
+    out << "],\"invariant\":\"" << json_escape(v.invariant) << "\",\"what\":\""
+        << json_escape(v.what) << "\"}";
+  }
+  out << "],\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
+}
+
+void print_summary(std::ostream& out, const Scene& scene, const RunConfig& config,
+                   const RunMetrics& m) {
+  const double step_s = scene.world.params.step_duration;
+  out << "cobuild run " << scene.path << '\n';
+  out << "  backend      " << backend_name(config.backend) << " (one step = " << fixed(step_s, 3)
+      << " s simulated), protocol " << variant_label(scene, config) << '\n';
+  out << "  setup        loss " << config.loss << ", " << config.failures << " failure(s) at step "
+      << config.fail_step << ", seed " << config.seed << ", at most " << config.max_steps
+      << " steps\n";
+  if (m.completed) {
+    out << "  result       completed in " << m.steps << " steps (" << fixed(m.steps * step_s, 1)
+        << " s simulated)\n";
+  } else {
+    out << "  result       NOT completed after " << m.steps << " steps ("
+        << fixed(m.steps * step_s, 1) << " s simulated)\n";
+  }
+  out << "  active time  " << m.active_time << " robot-steps\n";
+  out << "  messages     " << m.messages << " sent, " << m.receptions
+      << " receptions: " << m.delivered << " delivered, " << m.lost << " lost\n";
+  out << "  distance     " << fixed(m.distance, 1) << " m\n";
+  out << "  crashed      ";
+  if (m.crashed.empty()) out << "none";
+  for (std::size_t i = 0; i < m.crashed.size(); ++i)
+    out << (i ? ", " : "") << m.crashed[i];
+  out << " (a leader among them: " << (m.failed_leader ? "yes" : "no")
+      << "; mission still feasible: " << (m.feasible ? "yes" : "no") << ")\n";
+  out << "  tasks        (step each completed, - never)\n";
+  for (std::size_t t = 0; t < scene.mission.tasks.size(); ++t) {
+    const int at = t < m.task_completed_step.size() ? m.task_completed_step[t] : -1;
+    out << "    " << t << ' ' << scene.mission.tasks[t].name << ": "
+        << (at < 0 ? std::string("-") : std::to_string(at)) << '\n';
+  }
+  if (config.check_invariants) {
+    out << "  invariants   " << m.violations.size() << " violation(s)\n";
+    for (const InvariantViolation& v : m.violations) {
+      out << "    step " << v.step << " robots [";
+      for (std::size_t r = 0; r < v.robots.size(); ++r)
+        out << (r ? " " : "") << v.robots[r];
+      out << "] " << v.invariant << ": " << v.what << '\n';
+    }
+  }
+  out << "  trace hash   " << hex64(m.trace_hash) << '\n';
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+  Args args("run", argv);
+  SceneArg scene_arg;
+  CommonFlags common;
+  std::optional<std::uint64_t> seed;
+  std::string trace_path;
+  bool json = false;
+  bool check = false;
+  bool strict = false;
+  while (!args.done()) {
+    const std::string flag = args.next();
+    if (flag == "--help" || flag == "-h") {
+      out << kRunHelp;
+      return kExitOk;
+    } else if (flag == "--loss") {
+      common.loss = parse_probability(flag, args.value(flag));
+    } else if (flag == "--failures") {
+      common.failures = static_cast<int>(parse_integer(flag, args.value(flag), 0, 1'000'000));
+    } else if (flag == "--seed") {
+      seed = parse_seed(flag, args.value(flag));
+    } else if (flag == "--trace") {
+      trace_path = args.value(flag);
+    } else if (flag == "--json") {
+      json = true;
+    } else if (flag == "--check-invariants") {
+      check = true;
+    } else if (flag == "--strict") {
+      strict = true;
+    } else if (flag == "--video") {
+      common.record.video_path = args.value(flag);
+    } else if (flag == "--frames") {
+      common.record.frames_dir = args.value(flag);
+    } else if (flag == "--timeline") {
+      common.record.timeline_path = args.value(flag);
+    } else if (parse_common_flag(flag, args, common)) {
+    } else if (flag.rfind("-", 0) == 0) {
+      throw UsageError("unknown flag '" + flag + "' (see cobuild run --help)");
+    } else {
+      scene_arg.set("run", flag);
+    }
+  }
+  if (!scene_arg.path) throw UsageError("missing SCENE (usage: cobuild run SCENE [options])");
+  const Scene scene = load_scene_or_throw(*scene_arg.path);
+  RunConfig config = default_config(scene);
+  apply_common(common, config);
+  if (common.loss) config.loss = *common.loss;
+  if (common.failures) config.failures = *common.failures;
+  if (seed) config.seed = *seed;
+  config.check_invariants = check || strict;
+  check_failures(scene, config, config.failures);
+
+  std::unique_ptr<RunObserver> recorder;
+  const bool wants_recording = !common.record.video_path.empty() ||
+                               !common.record.frames_dir.empty() ||
+                               !common.record.timeline_path.empty();
+  if (wants_recording) {
+    try {
+      recorder = make_recorder(common.record);
+    } catch (const std::exception& e) {
+      err << "cobuild run: error: " << e.what() << '\n';
+      return kExitFailure;
+    }
+  }
+  std::vector<std::string> trace;
+  const RunMetrics metrics =
+      run_mission(scene, config, recorder.get(), trace_path.empty() ? nullptr : &trace);
+  recorder.reset();  // finishes the video before the summary says it is there
+  if (!trace_path.empty()) {
+    std::ofstream file(trace_path);
+    for (const std::string& line : trace)
+      file << line << '\n';
+    if (!file) {
+      err << "cobuild run: error: --trace: cannot write '" << trace_path << "'\n";
+      return kExitFailure;
+    }
+  }
+  if (json) {
+    print_json(out, scene, config, metrics);
+  } else {
+    print_summary(out, scene, config, metrics);
+  }
+  return strict && !metrics.violations.empty() ? kExitViolations : kExitOk;
+}
+
+}  // namespace cobuild::sim::cli
