@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "cli_common.hpp"
+#include "cobuild/sim/version.hpp"
 
 namespace cobuild::sim {
 namespace cli {
@@ -169,6 +170,7 @@ const char* const kMainHelp =
     "usage: cobuild run SCENE [options]     one run, readable summary or --json\n"
     "       cobuild sweep SCENE [options]   loss x failures x seeds, runs.csv and table3.md\n"
     "       cobuild COMMAND --help          the options of a command\n"
+    "       cobuild --version               the version (git describe at build time)\n"
     "\n"
     "exit codes: 0 ok; 1 a bad scene file or an output that cannot be written; 2 a bad flag or\n"
     "value; 3 --strict and an invariant was violated.\n";
@@ -271,6 +273,10 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     (args.empty() ? err : out) << kMainHelp;
     return args.empty() ? kExitUsage : kExitOk;
+  }
+  if (args[0] == "--version") {
+    out << "cobuild " << version() << '\n';
+    return kExitOk;
   }
   const std::string command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -61,6 +62,26 @@ TEST_F(Cli, HelpOnEveryCommand) {
     EXPECT_NE(r.output.find("usage: cobuild"), std::string::npos) << commands[i];
     EXPECT_NE(r.output.find(mentions[i]), std::string::npos) << commands[i];
   }
+}
+
+TEST_F(Cli, VersionIsOneLineWithTheProjectVersion) {
+  const Result r = cobuild("--version");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  // "cobuild 0.1.0", "cobuild 0.1.0+gc3c8773-dirty" or a tag's describe: no std::regex (GCC 12's
+  // -Wmaybe-uninitialized under ASan).
+  const std::string prefix = "cobuild ";
+  ASSERT_EQ(r.output.rfind(prefix, 0), 0u) << r.output;
+  const std::string version = r.output.substr(prefix.size(), r.output.size() - prefix.size() - 1);
+  int dots = 0;
+  std::size_t i = 0;
+  for (; i < version.size() &&
+         (std::isdigit(static_cast<unsigned char>(version[i])) || version[i] == '.');
+       ++i)
+    dots += version[i] == '.' ? 1 : 0;
+  EXPECT_EQ(dots, 2) << version;
+  EXPECT_EQ(version.find_first_of(" \t"), std::string::npos) << version;
+  EXPECT_NE(cobuild("--help").output.find("--version"), std::string::npos);
 }
 
 TEST_F(Cli, HelpDocumentsTheInvariantChecksAndStrict) {
