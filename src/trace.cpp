@@ -25,6 +25,17 @@ void TraceHasher::add_message(const coord::Message& m) {
     add_length(m.object.x);
     add_length(m.object.y);
   }
+  // Formations and re-grip requests only where a body uses them (box2d), so traces without
+  // them hash as before.
+  if (m.formation.revision != 0) {
+    add(m.formation.revision);
+    add_int(m.formation.face);
+    add(m.formation.lanes.size());
+    for (int lane : m.formation.lanes)
+      add_int(lane);
+    add(m.formation.regrip);
+  }
+  if (m.regrip) add(1u);
 }
 
 void TraceHasher::add_command(const coord::Command& c) {

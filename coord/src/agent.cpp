@@ -52,6 +52,7 @@ namespace detail {
 void Agent::run() {
   compute_timeouts();
   absorb_body();
+  absorb_body_formation();
   for (const Message& m : in_.inbox)
     handle(m);
   compute_timeouts();  // the inbox refined the loss estimate

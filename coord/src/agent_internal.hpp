@@ -128,6 +128,13 @@ class Agent {
   bool coalition_can_do(TaskId id) const;
   bool merge_into_understaffed();
 
+  // formation.cpp
+  void formation_for(TaskId id);
+  void absorb_body_formation();
+  void attach_formation(Message& m) const;
+  void learn_formation(const Message& m);
+  void note_regrip_request(const Message& m);
+  void command_formation(Command& c);
   // selection.cpp
   void select_action();
   bool switch_from_current_task(double best_cost);

@@ -22,6 +22,7 @@ void Agent::become_leader(TaskId id, const std::vector<RobotId>& coalition) {
   st_.role_task = id;
   st_.executing = id;
   st_.leader = self();
+  formation_for(id);
   st_.released = task(id).required_robots <= 1;  // a coalition of one locks nobody in
   st_.handed_from = kNone;
   st_.members.clear();
@@ -52,6 +53,10 @@ void Agent::become_member(TaskId id, RobotId leader, const std::vector<RobotId>&
   st_.executing = id;
   st_.leader = leader;
   st_.released = false;
+  // A new coalition: its leader's formation comes with its first sync.
+  st_.formation = Formation{};
+  st_.formation_task = id;
+  st_.regrip_requested = false;
   st_.members.clear();
   st_.coalition = coalition;
   if (!contains(st_.coalition, leader)) st_.coalition.push_back(leader);
@@ -120,6 +125,7 @@ void Agent::hand_over() {
     if (c.robot != successor) handover.members.push_back(c.robot);
   }
   attach_object(handover, id);
+  attach_formation(handover);
   send(std::move(handover));
   drop_role();
   set_status(id, TaskStatus::under_execution, successor);
@@ -133,6 +139,7 @@ void Agent::on_handover(const Message& m) {
   const bool mine = executing_role() && st_.role_task == id;
   robot(m.sender).executing = kNone;
   if (mine && st_.role == Role::member && st_.leader == m.sender) {
+    if (contains(m.members, self())) learn_formation(m);
     if (m.leader == self()) {
       become_leader(id, m.members);
       st_.handed_from = m.sender;
@@ -236,6 +243,7 @@ void Agent::leader_duties() {
   news.cost = advertised;
   attach_object(news, id);
   attach_completed_deps(news, id);
+  attach_formation(news);
   news.members.reserve(st_.members.size() + 1);
   news.members.push_back(self());
   for (const CoalitionMember& c : st_.members)
@@ -369,6 +377,7 @@ void Agent::member_duties() {
   update.cost = st_.current_cost;
   attach_object(update, id);
   attach_completed_deps(update, id);
+  update.regrip = in_.body.task == id && in_.body.regrip_wanted;
   send(std::move(update));
   // Push only while synchronised: the last sync is at most sync_hold steps old, so a member
   // stops soon after its leader stopped synchronising (cancelled, crashed or out of touch).
@@ -409,6 +418,8 @@ void Agent::drop_role() {
   st_.released = true;
   st_.countdown = 0;
   st_.understaffed_steps = 0;
+  st_.formation_task = kNone;
+  st_.formation = Formation{};
 }
 
 // Robust sync_as_offer: a leader's sync / max cost naming this robot, or a member's accept /
@@ -471,10 +482,12 @@ void Agent::on_coalition_message(const Message& m) {
             !robust(ro().stale_evidence_filter) || m.step > robot(sender).released_step;
         if (member || (robust(ro().sync_as_offer) && fresh)) {
           add_member(sender, m.cost);
+          note_regrip_request(m);
         }
       } else if (st_.role == Role::member && sender == st_.leader) {
         leader_heard_this_step_ = true;
         st_.last_leader_contact_step = step_;
+        if (m.type != MessageType::execution) learn_formation(m);
         if (m.type == MessageType::sync) {
           if (robust(ro().sync_as_offer) && !contains(m.members, self())) {
             drop_role();  // released, the release message was lost

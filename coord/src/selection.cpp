@@ -173,6 +173,7 @@ void Agent::build_command() {
     for (TaskId dep : task(c.task).soft_deps)
       c.soft_deps_completed = c.soft_deps_completed && completed(dep);
   }
+  command_formation(c);
   c.coalition_rank = 0;
   if (st_.role == Role::member) {
     int rank = 1;

@@ -282,6 +282,11 @@ struct AgentState {
   RobotId handed_from = kNone;          // leader: the leader that handed it the coalition
   int auction_ready_step = 0;           // no new auction before this step (retry jitter)
   Rng rng;                              // jitter of auction retries (Stream::robot_agent)
+  // The coalition's formation for formation_task (leader: its body's; member: its leader's last
+  // heard), and, as leader, a re-grip asked for since the last command.
+  Formation formation;
+  TaskId formation_task = kNone;
+  bool regrip_requested = false;
 };
 
 AgentState make_agent_state(const AgentModel& model);

@@ -32,6 +32,18 @@ struct ObjectSighting {
   Vec2 position;  // m, estimated
 };
 
+// What a coalition's bodies must agree on to push together (which face, which lane each rank
+// takes, when everyone re-grips). Coordination does not read it: the leader's body sets it, the
+// leader's synchronisation carries it, and a member's body gets the last one its agent heard, so
+// it is lost and late with the radio like any message.
+struct Formation {
+  std::uint32_t revision = 0;  // 0: none; the leader's body raises it with every change
+  int face = -1;               // the body's face index, -1 none yet
+  std::vector<int> lanes;      // lane of each coalition rank (empty: rank order)
+  std::uint32_t regrip = 0;    // raised each time the whole coalition is to re-grip
+  friend bool operator==(const Formation&, const Formation&) = default;
+};
+
 struct BodyReport {
   int step = 0;
   Pose2 pose;
@@ -44,6 +56,10 @@ struct BodyReport {
   // Push tasks whose goal the sensors see holding this step (their block resting in its slot),
   // in task id order: evidence of completion by the robot's own eyes.
   std::vector<TaskId> observed_done;
+  // Push: the formation the body wants for its task (read when its agent leads the coalition),
+  // and whether it wants the coalition to re-grip (a pusher left its lane).
+  Formation formation;
+  bool regrip_wanted = false;
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };
@@ -61,6 +77,11 @@ struct Command {
   bool soft_deps_completed = true;
   // Objects the agent knows of (from its finds and from messages), for navigation and estimates.
   std::vector<ObjectSighting> known_objects;
+  // Push: the coalition's formation as the agent knows it (leader: its own body's; member: the
+  // last its leader's synchronisation brought), and, for a leader, whether a member (or its own
+  // body) asked for a re-grip since the last command.
+  Formation formation;
+  bool regrip_requested = false;
 };
 
 }  // namespace cobuild::coord

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cobuild/coord/body.hpp"
 #include "cobuild/coord/types.hpp"
 
 namespace cobuild::coord {
@@ -64,6 +65,10 @@ struct Message {
   // Added by coord: execution, sync, max_cost: the soft dependencies of `task` its sender knows
   // completed (robust relay_dependency_completions), in id order.
   std::vector<TaskId> completed_deps;
+  // Added by coord: sync, max_cost: the leader body's formation (see body.hpp); execution: the
+  // member's body asks its leader for a re-grip.
+  Formation formation;
+  bool regrip = false;
 };
 
 }  // namespace cobuild::coord

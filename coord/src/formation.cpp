@@ -1,0 +1,51 @@
+// The formation a coalition's bodies agree on (body.hpp's Formation). Coordination only carries
+// it: the leader's body sets it, the leader's synchronisation and max-cost heartbeats (and a
+// handover) carry it, a member's body gets the last one its agent heard. A member's body asks
+// for a re-grip in its execution message; the leader's body gets the request in its command.
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+
+// A role on task `id` begins: a formation of another task is forgotten. One of the same task is
+// kept (a member that leads after a handover goes on from the formation it followed).
+void Agent::formation_for(TaskId id) {
+  if (st_.formation_task == id) return;
+  st_.formation = Formation{};
+  st_.formation_task = id;
+  st_.regrip_requested = false;
+}
+
+// A leader's body decides the formation of the coalition's task.
+void Agent::absorb_body_formation() {
+  const BodyReport& body = in_.body;
+  if (st_.role != Role::leader || body.task != st_.role_task) return;
+  formation_for(st_.role_task);
+  if (body.formation.revision != 0) st_.formation = body.formation;
+  if (body.regrip_wanted) st_.regrip_requested = true;
+}
+
+void Agent::attach_formation(Message& m) const {
+  if (st_.formation_task == m.task) m.formation = st_.formation;
+}
+
+// A member takes the formation of its leader's messages, newer revisions only (a message that
+// arrives late never rolls it back).
+void Agent::learn_formation(const Message& m) {
+  formation_for(m.task);
+  if (m.formation.revision > st_.formation.revision) st_.formation = m.formation;
+}
+
+void Agent::note_regrip_request(const Message& m) {
+  if (m.regrip && st_.formation_task == m.task) st_.regrip_requested = true;
+}
+
+void Agent::command_formation(Command& c) {
+  c.formation = Formation{};
+  c.regrip_requested = false;
+  if (c.task == kNone || st_.formation_task != c.task) return;
+  c.formation = st_.formation;
+  if (st_.role == Role::leader) c.regrip_requested = st_.regrip_requested;
+  st_.regrip_requested = false;
+}
+
+}  // namespace cobuild::coord::detail

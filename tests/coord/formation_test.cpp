@@ -1,0 +1,134 @@
+// The formation a coalition's bodies agree on travels by radio, driven message by message: the
+// leader's body sets it, its synchronisation carries it, a member's body gets only what its agent
+// heard (kept through lost syncs, never rolled back by a late one), a handover passes it on, and
+// a member's re-grip request reaches the leader's body only through its execution message.
+#include <gtest/gtest.h>
+
+#include "coord/harness.hpp"
+
+namespace cobuild::coord {
+namespace {
+
+using testing::Driver;
+using testing::fixed_robust;
+using testing::msg;
+using testing::of_type;
+using testing::offer;
+using testing::single_task;
+using testing::uniform_team;
+
+Formation formation(std::uint32_t revision, int face, std::vector<int> lanes = {},
+                    std::uint32_t regrip = 0) {
+  return Formation{revision, face, std::move(lanes), regrip};
+}
+
+Message sync_from(RobotId leader, Formation f, std::vector<RobotId> members = {0, 1}) {
+  Message m = msg(MessageType::sync, leader, 0);
+  m.leader = leader;
+  m.members = std::move(members);
+  m.formation = std::move(f);
+  return m;
+}
+
+Message member_update(RobotId sender, RobotId leader, bool regrip = false) {
+  Message m = msg(MessageType::execution, sender, 0);
+  m.leader = leader;
+  m.cost = 2.0;
+  m.regrip = regrip;
+  return m;
+}
+
+BodyReport pushing_body(Formation f = {}, bool regrip_wanted = false) {
+  BodyReport body;
+  body.task = 0;
+  body.task_state = BodyTaskState::ready;
+  body.formation = std::move(f);
+  body.regrip_wanted = regrip_wanted;
+  return body;
+}
+
+// Robot 0 leads the two-robot push task 0 with member 1.
+Driver leader() {
+  Driver d(0, single_task(TaskKind::push, 2), uniform_team(5), fixed_robust());
+  d.step({offer(4, 0, {0, 1})});
+  EXPECT_EQ(d.state().role, Role::leader);
+  return d;
+}
+
+// Robot 1 is robot 0's member on task 0.
+Driver member() {
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(5), fixed_robust());
+  d.step({offer(4, 0, {0, 1})});
+  EXPECT_EQ(d.state().role, Role::member);
+  return d;
+}
+
+TEST(Formation, LeadersSynchronisationCarriesTheFormationItsBodyReports) {
+  Driver d = leader();
+  d.set_body(pushing_body(formation(1, 2, {1, 0})));
+  const StepOutput out = d.step({member_update(1, 0)});
+  const auto syncs = of_type(out.outbox, MessageType::sync);
+  ASSERT_EQ(syncs.size(), 1u);
+  EXPECT_EQ(syncs[0].formation, formation(1, 2, {1, 0}));
+  EXPECT_EQ(out.command.formation, formation(1, 2, {1, 0}));  // its own body's
+}
+
+TEST(Formation, MemberBodyGetsOnlyTheFormationOfTheSynchronisationsItsAgentHeard) {
+  Driver d = member();
+  EXPECT_EQ(d.step().command.formation.revision, 0u);  // nothing heard yet
+  EXPECT_EQ(d.step({sync_from(0, formation(1, 2))}).command.formation, formation(1, 2));
+  EXPECT_EQ(d.step().command.formation, formation(1, 2));  // the next sync was lost: kept
+  EXPECT_EQ(d.step({sync_from(0, formation(2, 3, {1, 0}))}).command.formation,
+            formation(2, 3, {1, 0}));
+  // A late copy of an older sync does not roll it back.
+  EXPECT_EQ(d.step({sync_from(0, formation(1, 2))}).command.formation, formation(2, 3, {1, 0}));
+}
+
+TEST(Formation, MemberIgnoresTheFormationOfARobotThatIsNotItsLeader) {
+  Driver d = member();
+  d.step({sync_from(0, formation(1, 2))});
+  Message stray = msg(MessageType::execution, 3, 0);  // another member of the coalition
+  stray.leader = 0;
+  stray.formation = formation(5, 0);
+  EXPECT_EQ(d.step({stray}).command.formation, formation(1, 2));
+}
+
+TEST(Formation, MemberReGripRequestReachesTheLeadersBodyThroughItsExecutionMessage) {
+  Driver m = member();
+  m.set_body(pushing_body({}, true));
+  const auto updates =
+      of_type(m.step({sync_from(0, formation(1, 2))}).outbox, MessageType::execution);
+  ASSERT_EQ(updates.size(), 1u);
+  EXPECT_TRUE(updates[0].regrip);
+
+  Driver l = leader();
+  l.set_body(pushing_body(formation(1, 2)));
+  EXPECT_FALSE(l.step({member_update(1, 0)}).command.regrip_requested);
+  EXPECT_TRUE(l.step({member_update(1, 0, true)}).command.regrip_requested);
+  EXPECT_FALSE(l.step({member_update(1, 0)}).command.regrip_requested);  // asked once, told once
+  EXPECT_FALSE(l.step({}).command.regrip_requested);  // the member's message was lost: nothing
+}
+
+TEST(Formation, SuccessorOfAHandoverGoesOnFromTheFormationTheHandoverCarried) {
+  Driver d = member();
+  d.step({sync_from(0, formation(3, 1))});
+  Message handover = msg(MessageType::release, 0, 0);
+  handover.leader = 1;
+  handover.members = {1, 3};
+  handover.formation = formation(4, 2, {0, 1});
+  const StepOutput out = d.step({handover});
+  EXPECT_EQ(d.state().role, Role::leader);
+  EXPECT_EQ(out.command.formation, formation(4, 2, {0, 1}));
+}
+
+TEST(Formation, IsForgottenWhenTheRoleEnds) {
+  Driver d = member();
+  d.step({sync_from(0, formation(3, 1))});
+  const StepOutput out = d.step({msg(MessageType::coalition_cancel, 0, 0)});
+  EXPECT_EQ(out.command.task, kNone);
+  EXPECT_EQ(out.command.formation.revision, 0u);
+  EXPECT_EQ(d.state().formation.revision, 0u);
+}
+
+}  // namespace
+}  // namespace cobuild::coord
