@@ -22,8 +22,15 @@ namespace {
 std::string error_text(const std::string& file, int line, const std::string& field,
                        const std::string& message) {
   std::string text = file;
-  if (line > 0) text += ":" + std::to_string(line);
-  if (!field.empty()) text += ": " + field;
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+  if (line > 0) {
+    text += ':';
+    text += std::to_string(line);
+  }
+  if (!field.empty()) {
+    text += ": ";
+    text += field;
+  }
   text += ": ";
   text += message;
   // One line, whatever the file's keys and strings contain.
@@ -110,78 +117,6 @@ using namespace scene_detail;
 using coord::Vec2;
 using physics::Rect;
 using physics::WorldModel;
-
-constexpr double kGeometryTolerance = 1e-9;  // m
-
-std::string format_vec(Vec2 v) {
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a "literal" + std::string&& chain.
-  std::string text(1, '[');
-  text += format_number(v.x);
-  text += ", ";
-  text += format_number(v.y);
-  text += ']';
-  return text;
-}
-
-bool rect_inside(const Rect& inner, const Rect& outer) {
-  return inner.center.x - inner.half_extent.x >=
-             outer.center.x - outer.half_extent.x - kGeometryTolerance &&
-         inner.center.x + inner.half_extent.x <=
-             outer.center.x + outer.half_extent.x + kGeometryTolerance &&
-         inner.center.y - inner.half_extent.y >=
-             outer.center.y - outer.half_extent.y - kGeometryTolerance &&
-         inner.center.y + inner.half_extent.y <=
-             outer.center.y + outer.half_extent.y + kGeometryTolerance;
-}
-
-bool point_inside(Vec2 p, const Rect& rect) {
-  return std::abs(p.x - rect.center.x) <= rect.half_extent.x + kGeometryTolerance &&
-         std::abs(p.y - rect.center.y) <= rect.half_extent.y + kGeometryTolerance;
-}
-
-// Interiors overlap (touching edges is fine: walls are built from touching rectangles).
-bool rects_overlap(const Rect& a, const Rect& b) {
-  return std::abs(a.center.x - b.center.x) <
-             a.half_extent.x + b.half_extent.x - kGeometryTolerance &&
-         std::abs(a.center.y - b.center.y) < a.half_extent.y + b.half_extent.y - kGeometryTolerance;
-}
-
-bool disc_overlaps_rect(Vec2 center, double radius, const Rect& rect) {
-  const double dx = std::max(0.0, std::abs(center.x - rect.center.x) - rect.half_extent.x);
-  const double dy = std::max(0.0, std::abs(center.y - rect.center.y) - rect.half_extent.y);
-  return dx * dx + dy * dy < (radius - kGeometryTolerance) * (radius - kGeometryTolerance);
-}
-
-Rect arena_rect(const WorldModel& world) {
-  return {{world.width / 2, world.height / 2}, {world.width / 2, world.height / 2}};
-}
-
-std::string arena_text(const WorldModel& world) {
-  return "the arena [0, " + format_number(world.width) + "] x [0, " + format_number(world.height) +
-         "]";
-}
-
-std::string rect_text(const Rect& rect) {
-  return "x in [" + format_number(rect.center.x - rect.half_extent.x) + ", " +
-         format_number(rect.center.x + rect.half_extent.x) + "], y in [" +
-         format_number(rect.center.y - rect.half_extent.y) + ", " +
-         format_number(rect.center.y + rect.half_extent.y) + "]";
-}
-
-Rect read_rect(const Table& table) {
-  Rect rect;
-  rect.center = table.required_vec2("center");
-  rect.half_extent = table.required_vec2("half_extent", Bounds::positive());
-  return rect;
-}
-
-void fail_too_many(const Table& top, const toml::array& array, const std::string& field,
-                   std::string_view noun_plural, int limit) {
-  top.source().fail(line_of(array[static_cast<std::size_t>(limit)]),
-                    field + "[" + std::to_string(limit) + "]",
-                    "too many " + std::string(noun_plural) + ": " + std::to_string(array.size()) +
-                        ", cobuild's limit is " + std::to_string(limit));
-}
 
 void read_arena(const Table& top, WorldModel& world) {
   const Table arena = top.required_table("arena", {"width", "height"});
@@ -341,132 +276,6 @@ void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSp
   }
 }
 
-void read_block_kinds(const Table& top, WorldModel& world) {
-  const auto table = top.table("block_kind", {"A", "B", "C"});
-  if (!table) return;
-  for (int k = 0; k < physics::kBlockKindCount; ++k) {
-    const auto kind_name = physics::block_kind_name(static_cast<physics::BlockKind>(k));
-    const auto kind = table->table(kind_name, {"half_extent", "mass", "friction", "robots_needed"});
-    if (!kind) continue;
-    auto& spec = world.block_kinds[k];
-    spec.half_extent = kind->vec2("half_extent", spec.half_extent, Bounds::positive());
-    spec.mass = kind->number("mass", spec.mass, Bounds::positive());
-    spec.friction = kind->number("friction", spec.friction, Bounds::non_negative());
-    spec.robots_needed =
-        kind->integer("robots_needed", spec.robots_needed, Bounds::closed(1, kMaxRobots));
-  }
-}
-
-void read_site(const Table& top, WorldModel& world) {
-  const Table site = top.required_table("site", {"area", "tolerance", "slot"});
-  const Table area = site.required_table("area", {"center", "half_extent"});
-  world.site.area = read_rect(area);
-  if (!rect_inside(world.site.area, arena_rect(world))) {
-    area.fail("center",
-              "site area " + rect_text(world.site.area) + " must lie inside " + arena_text(world));
-  }
-  world.site.tolerance = site.number("tolerance", world.site.tolerance, Bounds::positive());
-  const toml::array* slots = site.array("slot", "an array of tables ([[site.slot]])");
-  if (slots == nullptr) return;
-  if (slots->size() > static_cast<std::size_t>(kMaxSlots)) {
-    fail_too_many(top, *slots, "site.slot", "slots", kMaxSlots);
-  }
-  for (std::size_t i = 0; i < slots->size(); ++i) {
-    const Table table = array_table(top.source(), (*slots)[i],
-                                    "site.slot[" + std::to_string(i) + "]", {"position", "order"});
-    physics::SlotSpec slot;
-    slot.position = table.required_vec2("position");
-    if (!point_inside(slot.position, world.site.area)) {
-      table.fail("position", "slot " + format_vec(slot.position) +
-                                 " must lie inside the site area (" + rect_text(world.site.area) +
-                                 ")");
-    }
-    slot.order = table.integer("order", slot.order, Bounds::non_negative());
-    world.site.slots.push_back(slot);
-  }
-}
-
-std::optional<physics::BlockKind> block_kind_from_name(std::string_view name) {
-  for (int k = 0; k < physics::kBlockKindCount; ++k) {
-    const auto kind = static_cast<physics::BlockKind>(k);
-    if (physics::block_kind_name(kind) == name) return kind;
-  }
-  return std::nullopt;
-}
-
-// Where a block of `spec` may lie at its start: its region grown by the block's half extent.
-Rect block_footprint(const physics::ObjectSpec& object, const physics::BlockKindSpec& spec) {
-  return {object.region.center,
-          {object.region.half_extent.x + spec.half_extent.x,
-           object.region.half_extent.y + spec.half_extent.y}};
-}
-
-void read_objects(const Table& top, WorldModel& world) {
-  const auto tables = read_dense_entries(top, "object", "objects", kMaxObjects,
-                                         {"id", "name", "kind", "region", "slot"});
-  std::vector<int> slot_owner(world.site.slots.size(), coord::kNone);
-  for (std::size_t id = 0; id < tables.size(); ++id) {
-    const Table& table = tables[id];
-    physics::ObjectSpec object;
-    object.id = static_cast<int>(id);
-    const std::string kind_name = table.required_string("kind");
-    const auto kind = block_kind_from_name(kind_name);
-    if (!kind) {
-      table.fail("kind", "unknown object kind '" + kind_name + "'; expected \"A\", \"B\" or \"C\"");
-    }
-    object.kind = *kind;
-    object.name = table.string("name", kind_name + std::to_string(id));
-    if (object.name.empty()) table.fail("name", "expected a non-empty name");
-    const Table region = table.required_table("region", {"center", "half_extent"});
-    object.region.center = region.required_vec2("center");
-    // A zero half extent pins the start position.
-    object.region.half_extent = region.required_vec2("half_extent", Bounds::non_negative());
-    const auto& spec = world.block_kinds[static_cast<int>(object.kind)];
-    const Rect footprint = block_footprint(object, spec);
-    const std::string what =
-        "object " + std::to_string(id) + "'s region with its block (" + rect_text(footprint) + ")";
-    if (!rect_inside(footprint, arena_rect(world))) {
-      region.fail("center", what + " must lie inside " + arena_text(world));
-    }
-    for (std::size_t o = 0; o < world.obstacles.size(); ++o) {
-      if (rects_overlap(footprint, world.obstacles[o])) {
-        region.fail("center", what + " overlaps obstacle[" + std::to_string(o) + "] (" +
-                                  rect_text(world.obstacles[o]) + ")");
-      }
-    }
-    for (const auto& other : world.objects) {
-      const Rect other_footprint =
-          block_footprint(other, world.block_kinds[static_cast<int>(other.kind)]);
-      if (rects_overlap(footprint, other_footprint)) {
-        region.fail("center", what + " overlaps object " + std::to_string(other.id) + "'s (" +
-                                  rect_text(other_footprint) +
-                                  "): blocks could start on top of each other");
-      }
-    }
-    for (const auto& robot : world.robots) {
-      const double radius = world.robot_kinds[static_cast<std::size_t>(robot.kind)].radius;
-      if (disc_overlaps_rect({robot.start.x, robot.start.y}, radius, footprint)) {
-        region.fail("center", what + " overlaps robot " + std::to_string(robot.id) + "'s start");
-      }
-    }
-    const auto slot_count = static_cast<int>(world.site.slots.size());
-    object.slot = table.required_integer("slot");
-    if (object.slot < 0 || object.slot >= slot_count) {
-      table.fail("slot", "slot " + std::to_string(object.slot) + " is out of range: " +
-                             (slot_count == 0
-                                  ? std::string("the site has no [[site.slot]]")
-                                  : "the site's slots are 0.." + std::to_string(slot_count - 1)));
-    }
-    int& owner = slot_owner[static_cast<std::size_t>(object.slot)];
-    if (owner != coord::kNone) {
-      table.fail("slot", "slot " + std::to_string(object.slot) + " is already object " +
-                             std::to_string(owner) + "'s slot");
-    }
-    owner = object.id;
-    world.objects.push_back(std::move(object));
-  }
-}
-
 void read_world_params(const Table& top, physics::WorldParams& params) {
   const auto table = top.table("world", {"step_duration", "physics_dt", "robot_speed", "push_speed",
                                          "sensor_range", "block_search_time"});
@@ -539,7 +348,7 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
   read_robot_kinds(top, scene.world);
   read_robots(top, scene.world, scene.team, capabilities);
   read_block_kinds(top, scene.world);
-  read_site(top, scene.world);
+  read_sites(top, scene.world);
   read_objects(top, scene.world);
   scene.mission = read_mission(top, scene.world, scene.team, capabilities);
   read_world_params(top, scene.world.params);

@@ -8,18 +8,6 @@
 
 namespace cobuild::sim::scene_detail {
 
-namespace {
-
-bool valid_capability_name(std::string_view name) {
-  if (name.empty() || name.size() > kMaxCapabilityNameLength) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-';
-  });
-}
-
-}  // namespace
-
 CapabilityNames read_capability_names(const Table& top) {
   CapabilityNames declaration;
   const toml::array* array =
@@ -40,7 +28,7 @@ CapabilityNames read_capability_names(const Table& top) {
     const std::string field = element_field(top, "capabilities", i);
     const int line = line_of((*array)[i]);
     std::string name = read_string(top.source(), (*array)[i], field);
-    if (!valid_capability_name(name)) {
+    if (!valid_scene_name(name)) {
       top.source().fail(line, field,
                         "expected a capability name of 1 to " +
                             std::to_string(kMaxCapabilityNameLength) +

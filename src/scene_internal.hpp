@@ -31,6 +31,29 @@ inline constexpr int kMaxRaysPerCone = 32;
 inline constexpr int kMaxImageWidth = 8192;             // px
 inline constexpr double kStepMultipleTolerance = 1e-9;  // s
 inline constexpr std::size_t kMaxFileBytes = 4u << 20;
+inline constexpr int kMaxSites = 64;
+inline constexpr double kGeometryTolerance = 1e-9;  // m
+
+// Geometry of the arena's rectangles (axis-aligned) and discs, and their wording in errors.
+std::string format_vec(coord::Vec2 v);
+bool rect_inside(const physics::Rect& inner, const physics::Rect& outer);
+bool point_inside(coord::Vec2 p, const physics::Rect& rect);
+// Interiors overlap (touching edges is fine: walls are built from touching rectangles).
+bool rects_overlap(const physics::Rect& a, const physics::Rect& b);
+bool disc_overlaps_rect(coord::Vec2 center, double radius, const physics::Rect& rect);
+physics::Rect arena_rect(const physics::WorldModel& world);
+std::string arena_text(const physics::WorldModel& world);
+std::string rect_text(const physics::Rect& rect);
+physics::Rect read_rect(const Table& table);
+[[noreturn]] void fail_too_many(const Table& top, const toml::array& array,
+                                const std::string& field, std::string_view noun_plural, int limit);
+// A name of a capability or a block kind: 1-64 letters, digits, '_' or '-'.
+bool valid_scene_name(std::string_view name);
+
+// [block_kind.NAME] tables, [site] or [[site]] with their slots, and the [[object]] array.
+void read_block_kinds(const Table& top, physics::WorldModel& world);
+void read_sites(const Table& top, physics::WorldModel& world);
+void read_objects(const Table& top, physics::WorldModel& world);
 
 // An array of tables `[[key]]` whose elements carry dense ids 0..n-1 in any order, with at most
 // `limit` elements. Returns the element tables indexed by id; each table's path is its position

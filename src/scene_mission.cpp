@@ -212,22 +212,22 @@ void reject_inconsistent_objects(const Mission& mission, const physics::WorldMod
                              ") must have its find task " + std::to_string(find) +
                              " among its hard dependencies, directly or indirectly");
     }
-    const auto& block = world.block_kinds[static_cast<int>(object.kind)];
+    const auto& block = physics::kind_of(world, object);
     if (task.required_robots < block.robots_needed) {
       table.fail("robots", "expected at least " + std::to_string(block.robots_needed) +
                                " robots: object " + std::to_string(task.object) + " (" +
-                               object.name + ") is a block of kind " +
-                               std::string(physics::block_kind_name(object.kind)) +
+                               object.name + ") is a block of kind " + block.name +
                                ", which needs " + std::to_string(block.robots_needed) +
                                " to move; got " + std::to_string(task.required_robots));
     }
-    const int order = world.site.slots[static_cast<std::size_t>(object.slot)].order;
+    // Construction order is per site: pushes into another site are not ordered against this one.
+    const int order = physics::slot_of(world, object).order;
     const auto before = reachable_dependencies(mission, task.id, true);
     for (const Task& earlier : mission.tasks) {
       if (!before[static_cast<std::size_t>(earlier.id)] || earlier.kind != TaskKind::push) continue;
       const auto& earlier_object = world.objects[static_cast<std::size_t>(earlier.object)];
-      const int earlier_order =
-          world.site.slots[static_cast<std::size_t>(earlier_object.slot)].order;
+      if (earlier_object.site != object.site) continue;
+      const int earlier_order = physics::slot_of(world, earlier_object).order;
       if (earlier_order > order) {
         table.fail("object", "pushes object " + std::to_string(task.object) + " into slot " +
                                  std::to_string(object.slot) + " (order " + std::to_string(order) +

@@ -67,11 +67,6 @@ constexpr double kAskewTime = kStallTime;
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
-// Whether `p` lies inside `r` grown by `grow` on every side.
-bool within(const Rect& r, Vec2 p, double grow = 0.0) {
-  return std::abs(p.x - r.center.x) < r.half_extent.x + grow &&
-         std::abs(p.y - r.center.y) < r.half_extent.y + grow;
-}
 double wrap(double a) {
   while (a > std::numbers::pi)
     a -= 2.0 * std::numbers::pi;
@@ -89,7 +84,14 @@ Vec2 block_position(const BehaviourContext& ctx, int block) {
   return from_b2(ctx.physics.blocks[block]->GetPosition());
 }
 const BlockKindSpec& block_spec(const BehaviourContext& ctx, int object) {
-  return ctx.model.block_kinds[static_cast<int>(ctx.model.objects[object].kind)];
+  return kind_of(ctx.model, ctx.model.objects[object]);
+}
+// Whether `p` lies in any site grown by `grow`.
+bool in_a_site(const BehaviourContext& ctx, Vec2 p, double grow = 0.0) {
+  return in_any_site(ctx.model, p, grow);
+}
+Vec2 slot_position(const BehaviourContext& ctx, const coord::Task& task) {
+  return slot_of(ctx.model, ctx.model.objects[task.object]).position;
 }
 
 // Where member `j` of a shoving column stands (0: the head, up against the body at `body`), the
@@ -160,17 +162,16 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
   // Objects the team has found, where they were found (a block not yet moved is still there),
   // except the one this robot is going to push and those already built into the site.
   const Vec2 target = target_block >= 0 ? block_position(ctx, target_block) : Vec2{-1e9, -1e9};
-  const Rect& site = ctx.model.site.area;
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
     const BlockKindSpec& spec = block_spec(ctx, known.object);
-    if (within(site, known.position) || dist(known.position, target) < kKnownMatch) continue;
+    if (in_a_site(ctx, known.position) || dist(known.position, target) < kKnownMatch) continue;
     map.block_rect(Rect{known.position, spec.half_extent}, margin);
   }
   // The target, and the blocks in the site (built or going in: driving into one would knock it
   // out of its slot).
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
     const int block = static_cast<int>(b);
-    if (block != target_block && !within(site, block_position(ctx, block))) continue;
+    if (block != target_block && !in_a_site(ctx, block_position(ctx, block))) continue;
     const b2AABB box = ctx.physics.blocks[b]->GetFixtureList()->GetAABB(0);
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
@@ -280,11 +281,12 @@ void reset_navigation(RobotRuntime& robot) {
 
 // ---- find -------------------------------------------------------------------------------------
 
-// Whether a block rests in `slot` (any block: those of a kind are interchangeable).
-bool slot_built(const BehaviourContext& ctx, int slot) {
-  const Vec2 at = ctx.model.site.slots[slot].position;
+// Whether a block rests in the slot of `object` (any block: those of a kind are interchangeable).
+bool slot_built(const BehaviourContext& ctx, const ObjectSpec& object) {
+  const Vec2 at = slot_of(ctx.model, object).position;
+  const double tolerance = site_of(ctx.model, object).tolerance;
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
-    if (dist(block_position(ctx, static_cast<int>(b)), at) < ctx.model.site.tolerance) return true;
+    if (dist(block_position(ctx, static_cast<int>(b)), at) < tolerance) return true;
   }
   return false;
 }
@@ -296,7 +298,7 @@ bool known_as_other(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2
                     coord::ObjectId sought) {
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
     if (known.object == sought || dist(known.position, p) >= kKnownMatch) continue;
-    if (!slot_built(ctx, ctx.model.objects[known.object].slot)) return true;
+    if (!slot_built(ctx, ctx.model.objects[known.object])) return true;
   }
   return false;
 }
@@ -307,16 +309,13 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
   remember_blocks(ctx, robot);
-  const BlockKind wanted = ctx.model.objects[task.object].kind;
-  const int channel = static_cast<int>(wanted);
+  const BlockKindSpec& spec = block_spec(ctx, task.object);
   for (const Sighting& s : robot.sightings) {
-    if (s.tag != BodyTag::block || s.blob.channel != channel) continue;
-    const BlockKindSpec& spec = ctx.model.block_kinds[channel];
+    if (s.tag != BodyTag::block || s.blob.channel != spec.channel) continue;
     const Vec2 estimate = estimate_position(*robot.body, *robot.kind, s.blob,
                                             std::min(spec.half_extent.x, spec.half_extent.y));
     // Blocks already in the site are built, not found; known ones belong to other finds.
-    const Rect& site = ctx.model.site.area;
-    if (within(site, estimate) || known_as_other(ctx, robot, estimate, task.object)) continue;
+    if (in_a_site(ctx, estimate) || known_as_other(ctx, robot, estimate, task.object)) continue;
     robot.estimate = estimate;
     // Soft dependencies hold for finds too: found, it reports `ready` and waits until its agent
     // knows them completed (has_estimate, and so the world's found flag, only then).
@@ -385,7 +384,6 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   // (the last run is straight in), so that one is shoved.
   std::vector<Rect> bodies;
   std::vector<Rect> unshovable;
-  const Rect& site = ctx.model.site.area;
   plan.planned_with_deps = ctx.soft_deps_filled(task.id);
   plan.crashed_at.clear();
   for (const RobotRuntime& robot : ctx.robots) {
@@ -395,18 +393,18 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
     const Rect body{q, {robot.kind->radius, robot.kind->radius}};
     if ((plan.route_around >> robot.id) & 1U) {
       unshovable.push_back(body);
-    } else if (within(site, q, kEntryRunUp)) {
+    } else if (in_a_site(ctx, q, kEntryRunUp)) {
       continue;
     }
     bodies.push_back(body);
   }
   const BlockKindSpec& spec = block_spec(ctx, plan.block);
   const auto route = [&](const std::vector<Rect>& around) {
-    return plan_block_route(
-        ctx.block_maps[static_cast<int>(object.kind)], ctx.model.site,
-        block_position(ctx, plan.block), ctx.model.site.slots[object.slot].position, others,
-        ctx.robot_maps[0], spec.half_extent, ctx.model.robot_kinds[0].radius, around,
-        task.required_robots, around.empty() ? std::vector<Rect>{} : unshovable);
+    return plan_block_route(ctx.block_maps[static_cast<std::size_t>(object.kind)],
+                            site_of(ctx.model, object), block_position(ctx, plan.block),
+                            slot_of(ctx.model, object), others, ctx.robot_maps[0], spec.half_extent,
+                            ctx.model.robot_kinds[0].radius, around, task.required_robots,
+                            around.empty() ? std::vector<Rect>{} : unshovable);
   };
   plan.route = route(bodies);
   plan.around_bodies = plan.route.valid;
@@ -448,7 +446,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     return;
   }
   const Vec2 believed = believed_object_position(ctx, robot, task.object);
-  const Vec2 slot = ctx.model.site.slots[object.slot].position;
+  const Vec2 slot = slot_of(ctx.model, object).position;
   const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
   plan = PushPlan{};
   double best = 1e18;
@@ -546,7 +544,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
   PushGeometry g;
   const b2Body& block = *ctx.physics.blocks[plan.block];
   g.block = from_b2(block.GetPosition());
-  const Vec2 slot = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
+  const Vec2 slot = slot_position(ctx, task);
   const bool deps_filled = ctx.soft_deps_filled(task.id);
   // Soft dependencies are physical: while an earlier slot is empty the way in is not free, so the
   // block waits where it is (parked near the mouth it would stand in the earlier blocks' way).
@@ -741,16 +739,17 @@ bool on_lanes(const RobotRuntime& robot, const PushGeometry& g, Vec2 q, double o
 
 // Whether a disc of `radius` at `q` overlaps where the block of `object` will rest in its slot.
 bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius) {
-  const Vec2 slot = ctx.model.site.slots[object.slot].position;
-  const Vec2 half = ctx.model.block_kinds[static_cast<int>(object.kind)].half_extent;
-  return std::abs(q.x - slot.x) < half.x + radius + 0.05 &&
-         std::abs(q.y - slot.y) < half.y + radius + 0.05;
+  const SlotSpec& slot = slot_of(ctx.model, object);
+  const Vec2 half = kind_of(ctx.model, object).half_extent;
+  Vec2 d{q.x - slot.position.x, q.y - slot.position.y};
+  if (slot.angle != 0.0) d = rotate(d, -slot.angle);  // in the frame of the block as placed
+  return std::abs(d.x) < half.x + radius + 0.05 && std::abs(d.y) < half.y + radius + 0.05;
 }
 
 // Whether a disc at `q` overlaps a slot no block rests in yet.
 bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
   for (const ObjectSpec& object : ctx.model.objects) {
-    if (!slot_built(ctx, object.slot) && in_slot_of(ctx, object, q, radius)) return true;
+    if (!slot_built(ctx, object) && in_slot_of(ctx, object, q, radius)) return true;
   }
   return false;
 }
@@ -763,11 +762,11 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
   for (const coord::Task& task : ctx.mission.tasks) {
     if (task.kind != coord::TaskKind::push) continue;
     const ObjectSpec& object = ctx.model.objects[task.object];
-    if (slot_built(ctx, object.slot)) continue;
-    const Vec2 slot = ctx.model.site.slots[object.slot].position;
-    const BlockKindSpec& spec = ctx.model.block_kinds[static_cast<int>(object.kind)];
+    if (slot_built(ctx, object)) continue;
+    const Vec2 slot = slot_of(ctx.model, object).position;
+    const BlockKindSpec& spec = kind_of(ctx.model, object);
     const Vec2 axis = ctx.entry_axes[static_cast<std::size_t>(task.object)];
-    const double run = entry_run(ctx.model.site, slot, axis);
+    const double run = entry_run(site_of(ctx.model, object), slot, axis);
     const double across_half =
         std::abs(axis.x) * spec.half_extent.y + std::abs(axis.y) * spec.half_extent.x;
     const double formation_half = (task.required_robots - 1) / 2.0 * (2.0 * pusher + 0.06) + pusher;
@@ -818,8 +817,7 @@ bool by_another_coalitions_block(const BehaviourContext& ctx, coord::TaskId task
 bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const PushPlan& plan,
                       int body, Vec2 q, double radius) {
   if (!(g.wait_for_deps || plan.shove_robot == body) || !plan.route.valid) return false;
-  const Rect& site = ctx.model.site.area;
-  if (within(site, q, radius)) return false;
+  if (in_a_site(ctx, q, radius)) return false;
   return route_passes_near(plan.route.points, block_spec(ctx, plan.block).half_extent, kShoveClear,
                            Rect{q, {radius, radius}});
 }
@@ -856,8 +854,8 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     if (on_lanes(robot, g, q, r)) return static_cast<int>(i);
     // In the site, a slot's straight run in is as good as the slot: once its neighbours are built
     // there may be no room left to shove a body off it either.
-    const bool in_slot_or_run_in = in_unbuilt_slot(ctx, q, r) || (within(ctx.model.site.area, q) &&
-                                                                  on_unbuilt_entry_lane(ctx, q, r));
+    const bool in_slot_or_run_in =
+        in_unbuilt_slot(ctx, q, r) || (in_a_site(ctx, q) && on_unbuilt_entry_lane(ctx, q, r));
     if (!in_slot_or_run_in &&
         (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), q, r) ||
          by_another_coalitions_block(ctx, task.id, q, r))) {
@@ -1044,7 +1042,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   // The column must find room between the blocks as they lie, built or not (in the site with its
   // full width: it has to get in there between them).
   const GridMap& map = ctx.robot_maps[robot.kind_index];
-  const bool in_site = within(ctx.model.site.area, q);
+  const bool in_site = in_a_site(ctx, q);
   const auto room = [&](Vec2 at, double radius) {
     return map.free_at(at) && clear_of_blocks(ctx, at, in_site ? radius : 0.9 * radius);
   };
@@ -1286,7 +1284,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   // on the far side), and not once pushing has stalled there.
   if (ctx.block_placed_for(task.id, plan.block) && robot.phase != PushPhase::done) {
     const Vec2 at = block_position(ctx, plan.block);
-    const Vec2 slot_at = ctx.model.site.slots[ctx.model.objects[task.object].slot].position;
+    const Vec2 slot_at = slot_position(ctx, task);
     const Vec2 off{slot_at.x - at.x, slot_at.y - at.y};
     const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
     // Further in (the lane points out of the site); a block that went too deep stays.
@@ -1297,8 +1295,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     for (const RobotRuntime& other : ctx.robots) {
       body_beside = body_beside || (!other.alive && dist(position(other), at) < kNudgeClear);
     }
-    if (dist(at, slot_at) < kWellPlaced * ctx.model.site.tolerance || robot.stalls > 0 ||
-        along <= across || body_beside) {
+    if (dist(at, slot_at) <
+            kWellPlaced * site_of(ctx.model, ctx.model.objects[task.object]).tolerance ||
+        robot.stalls > 0 || along <= across || body_beside) {
       robot.phase = PushPhase::done;
       robot.phase_until = ctx.time + 1.0;
     } else {
@@ -1540,8 +1539,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       if (touching) robot.in_contact = true;
       const double full = kPushSpeed * robot.kind->max_wheel_speed;
       // Ease off towards the slot so the block stops in it instead of sliding past.
-      const double to_slot =
-          dist(g.block, ctx.model.site.slots[ctx.model.objects[task.object].slot].position);
+      const double to_slot = dist(g.block, slot_position(ctx, task));
       if (to_slot < kArrived) {
         robot.phase = PushPhase::settle;
         robot.phase_until = ctx.time + kSettleTime;
@@ -1580,17 +1578,19 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
 // that finished its task does not stand in the way of a block being pushed.
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot) {
   // Out of the site first, to the side of it rather than into the mouth in front of it.
-  const Rect& site = ctx.model.site.area;
   const Vec2 p = position(robot);
-  if (within(site, p, kSiteKeepOut)) {
-    const double gx = site.half_extent.x + kSiteKeepOut + 0.5;
-    const double gy = site.half_extent.y + kSiteKeepOut + 0.5;
+  const auto site =
+      std::find_if(ctx.model.sites.begin(), ctx.model.sites.end(),
+                   [&](const SiteSpec& s) { return site_contains(s, p, kSiteKeepOut); });
+  if (site != ctx.model.sites.end()) {
+    const Rect& area = site->area;
+    const double gx = area.half_extent.x + kSiteKeepOut + 0.5;
+    const double gy = area.half_extent.y + kSiteKeepOut + 0.5;
     Vec2 exit = p;
     double best = 1e18;
-    for (const Vec2 corner : {Vec2{site.center.x + gx, site.center.y + gy},
-                              Vec2{site.center.x + gx, site.center.y - gy},
-                              Vec2{site.center.x - gx, site.center.y + gy},
-                              Vec2{site.center.x - gx, site.center.y - gy}}) {
+    for (Vec2 corner : {Vec2{gx, gy}, Vec2{gx, -gy}, Vec2{-gx, gy}, Vec2{-gx, -gy}}) {
+      if (site->angle != 0.0) corner = rotate(corner, site->angle);
+      corner = Vec2{area.center.x + corner.x, area.center.y + corner.y};
       if (!ctx.robot_maps[robot.kind_index].free_at(corner)) continue;
       if (dist(corner, p) < best) {
         best = dist(corner, p);

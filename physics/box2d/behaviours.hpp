@@ -206,7 +206,7 @@ struct BehaviourContext {
   std::function<bool(coord::TaskId)> soft_deps_filled;
   // The block rests in the slot of the task's object.
   std::function<bool(coord::TaskId, int block)> block_placed_for;
-  // A block rests in any slot of the site.
+  // A block rests in a slot (of any site) meant for its kind.
   std::function<bool(int block)> block_in_site;
 };
 

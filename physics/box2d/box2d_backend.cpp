@@ -73,9 +73,8 @@ class Box2dBackend final : public WorldBackend {
       block_maps_.push_back(block_map(model_, kind));
     // The map is fixed, so is every slot's entry direction.
     for (const ObjectSpec& object : model_.objects) {
-      entry_axes_.push_back(slot_entry_direction(block_maps_[static_cast<int>(object.kind)],
-                                                 model_.site,
-                                                 model_.site.slots[object.slot].position));
+      entry_axes_.push_back(slot_entry_direction(block_maps_[static_cast<std::size_t>(object.kind)],
+                                                 site_of(model_, object), slot_of(model_, object)));
     }
     for (const RobotPlacement& placement : model_.robots) {
       RobotRuntime robot;
@@ -89,14 +88,18 @@ class Box2dBackend final : public WorldBackend {
       robots_.push_back(robot);
     }
     for (std::size_t i = 0; i < model_.objects.size(); ++i) {
-      const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(model_.objects[i].kind)];
-      camera_targets_.push_back(
-          CameraTarget{physics_.blocks[i], BodyTag::block, static_cast<int>(i),
-                       static_cast<int>(model_.objects[i].kind), spec.half_extent, false});
+      const BlockKindSpec& spec = kind_of(model_, model_.objects[i]);
+      camera_targets_.push_back(CameraTarget{physics_.blocks[i], BodyTag::block,
+                                             static_cast<int>(i), spec.channel, spec.half_extent,
+                                             false});
     }
     for (const RobotRuntime& robot : robots_) {
-      camera_targets_.push_back(CameraTarget{
-          robot.body, BodyTag::robot, robot.id, 3, {robot.kind->radius, robot.kind->radius}, true});
+      camera_targets_.push_back(CameraTarget{robot.body,
+                                             BodyTag::robot,
+                                             robot.id,
+                                             kRobotBlobChannel,
+                                             {robot.kind->radius, robot.kind->radius},
+                                             true});
     }
     physics_.world->SetContactListener(&impulses_);
     dt_ = model_.params.physics_dt;
@@ -247,9 +250,7 @@ class Box2dBackend final : public WorldBackend {
     ctx.soft_deps_filled = [this](coord::TaskId task) { return soft_deps_filled(task); };
     ctx.block_placed_for = [this](coord::TaskId task, int block) {
       const ObjectSpec& object = model_.objects[mission_.tasks[task].object];
-      return resting_in_slot(*physics_.blocks[block], model_.site.slots[object.slot],
-                             model_.site.tolerance) &&
-             model_.objects[block].kind == object.kind;
+      return resting_in(block, object) && model_.objects[block].kind == object.kind;
     };
     ctx.block_in_site = [this](int block) { return in_any_slot(block) >= 0; };
     return ctx;
@@ -282,7 +283,7 @@ class Box2dBackend final : public WorldBackend {
     for (const coord::Task& task : mission_.tasks) {
       const int block = plans_[task.id].block;
       if (task.kind != coord::TaskKind::push || block < 0) continue;
-      const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(model_.objects[block].kind)];
+      const BlockKindSpec& spec = kind_of(model_, model_.objects[block]);
       PushProgress progress;
       progress.task = task.id;
       // An impulse that counts: a fiftieth of the robot's full drive (both wheels) over the step.
@@ -334,22 +335,26 @@ class Box2dBackend final : public WorldBackend {
 
   // The slot a block is built into: one meant for its kind (a block resting in another kind's
   // slot is in the way, not built).
+  // Block `block` rests in the slot of `object` (in that object's site).
+  bool resting_in(int block, const ObjectSpec& object) const {
+    return resting_in_slot(
+        *physics_.blocks[static_cast<std::size_t>(block)],
+        kind_of(model_, model_.objects[static_cast<std::size_t>(block)]).half_extent,
+        site_of(model_, object), slot_of(model_, object));
+  }
+
+  // The object whose slot the block is built into, -1 none.
   int in_any_slot(int block) const {
     for (const ObjectSpec& object : model_.objects) {
       if (object.kind != model_.objects[block].kind) continue;
-      const std::size_t s = static_cast<std::size_t>(object.slot);
-      if (resting_in_slot(*physics_.blocks[block], model_.site.slots[s], model_.site.tolerance)) {
-        return static_cast<int>(s);
-      }
+      if (resting_in(block, object)) return object.id;
     }
     return -1;
   }
 
   bool slot_filled(const ObjectSpec& object) const {
     for (std::size_t b = 0; b < physics_.blocks.size(); ++b) {
-      if (model_.objects[b].kind == object.kind &&
-          resting_in_slot(*physics_.blocks[b], model_.site.slots[object.slot],
-                          model_.site.tolerance)) {
+      if (model_.objects[b].kind == object.kind && resting_in(static_cast<int>(b), object)) {
         return true;
       }
     }
@@ -404,9 +409,9 @@ class Box2dBackend final : public WorldBackend {
         e.feasible = e.reach >= 0.0;
       } else {
         const Vec2 at = believed_object_position(ctx, robot, task.object);
-        const BlockKindSpec& spec = model_.block_kinds[static_cast<int>(object.kind)];
+        const BlockKindSpec& spec = kind_of(model_, object);
         e.reach = costs_.robot_path(robot.kind_index, p, at);
-        const double haul = costs_.block_path(static_cast<int>(object.kind), object.slot, at);
+        const double haul = costs_.block_path(object, at);
         // Work in m-equivalent: the friction work of the robot's share of the haul
         // (mu m g * haul / robots, in J) over the robot's full drive force (2 wheels, in N),
         // i.e. how far the robot could drive at full force on the same energy.
@@ -427,13 +432,15 @@ class Box2dBackend final : public WorldBackend {
     // Blocks the camera sees that match an object the agent knows: its updated position.
     for (const Sighting& s : robot.sightings) {
       if (s.tag != BodyTag::block) continue;
-      const BlockKindSpec& spec = model_.block_kinds[s.blob.channel];
+      const int kind = block_kind_of_channel(model_.block_kinds, s.blob.channel);
+      if (kind < 0) continue;
+      const BlockKindSpec& spec = model_.block_kinds[static_cast<std::size_t>(kind)];
       const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob,
                                         std::min(spec.half_extent.x, spec.half_extent.y));
       coord::ObjectId best = coord::kNone;
       double best_d = 1.2;
       for (const coord::ObjectSighting& known : robot.command.known_objects) {
-        if (static_cast<int>(model_.objects[known.object].kind) != s.blob.channel) continue;
+        if (model_.objects[known.object].kind != kind) continue;
         const double d = std::hypot(known.position.x - at.x, known.position.y - at.y);
         if (d < best_d) {
           best_d = d;
@@ -457,7 +464,7 @@ class Box2dBackend final : public WorldBackend {
   std::vector<RobotRuntime> robots_;
   std::vector<CameraTarget> camera_targets_;
   std::vector<bool> found_;        // per object: some robot's find located it
-  std::vector<int> placed_slot_;   // per block: slot it rests in, -1 none
+  std::vector<int> placed_slot_;   // per block: the object whose slot it rests in, -1 none
   std::vector<bool> found_block_;  // per block, for the renderer
   std::vector<bool> done_;
   std::vector<PushProgress> push_progress_;

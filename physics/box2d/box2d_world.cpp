@@ -108,7 +108,7 @@ std::vector<Vec2> draw_block_starts(const WorldModel& model, std::uint64_t seed)
   constexpr double kClearance = 0.3;  // m, free gap kept around a block so robots can get behind it
   constexpr int kAttempts = 500;
   for (const ObjectSpec& object : model.objects) {
-    const BlockKindSpec& kind = model.block_kinds[static_cast<int>(object.kind)];
+    const Vec2 h = turned_half_extent(kind_of(model, object).half_extent, object.angle);
     // The region holds the block's centre (the scene loader checks that the region grown by
     // the block's size is clear); a free gap around earlier blocks is preferred, not required.
     const Rect& region = object.region;
@@ -119,23 +119,22 @@ std::vector<Vec2> draw_block_starts(const WorldModel& model, std::uint64_t seed)
                                region.center.x + region.half_extent.x),
                    rng.uniform(region.center.y - region.half_extent.y,
                                region.center.y + region.half_extent.y)};
-      const Vec2 h = kind.half_extent;
       bool ok = p.x - h.x >= 0.0 && p.y - h.y >= 0.0 && p.x + h.x <= model.width &&
                 p.y + h.y <= model.height;
-      const Rect footprint{p, kind.half_extent};
+      const Rect footprint{p, h};
       for (std::size_t i = 0; ok && i < starts.size(); ++i) {
-        const Vec2 other = model.block_kinds[static_cast<int>(model.objects[i].kind)].half_extent;
-        ok = std::abs(p.x - starts[i].x) > kind.half_extent.x + other.x + clearance ||
-             std::abs(p.y - starts[i].y) > kind.half_extent.y + other.y + clearance;
+        const ObjectSpec& earlier = model.objects[i];
+        const Vec2 other = turned_half_extent(kind_of(model, earlier).half_extent, earlier.angle);
+        ok = std::abs(p.x - starts[i].x) > h.x + other.x + clearance ||
+             std::abs(p.y - starts[i].y) > h.y + other.y + clearance;
       }
       for (const RobotPlacement& robot : model.robots) {
         const double r = model.robot_kinds[robot.kind].radius;
         ok = ok && !overlaps_rect(Vec2{robot.start.x, robot.start.y}, r + clearance, footprint);
       }
       for (const Rect& obstacle : model.obstacles) {
-        ok = ok &&
-             (std::abs(p.x - obstacle.center.x) > kind.half_extent.x + obstacle.half_extent.x ||
-              std::abs(p.y - obstacle.center.y) > kind.half_extent.y + obstacle.half_extent.y);
+        ok = ok && (std::abs(p.x - obstacle.center.x) > h.x + obstacle.half_extent.x ||
+                    std::abs(p.y - obstacle.center.y) > h.y + obstacle.half_extent.y);
       }
       if (ok) {
         starts.push_back(p);
@@ -194,10 +193,11 @@ PhysicsWorld build_world(const WorldModel& model, const std::vector<Vec2>& block
   }
 
   for (std::size_t i = 0; i < model.objects.size(); ++i) {
-    const BlockKindSpec& kind = model.block_kinds[static_cast<int>(model.objects[i].kind)];
+    const BlockKindSpec& kind = kind_of(model, model.objects[i]);
     b2BodyDef def;
     def.type = b2_dynamicBody;
     def.position = to_b2(block_starts[i]);
+    def.angle = static_cast<float>(model.objects[i].angle);
     def.userData.pointer = encode(BodyTag::block, static_cast<int>(i));
     b2Body* body = world.CreateBody(&def);
     b2PolygonShape shape;

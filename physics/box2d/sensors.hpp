@@ -35,7 +35,7 @@ struct CameraTarget {
   const b2Body* body = nullptr;
   BodyTag tag = BodyTag::none;
   int index = -1;
-  int channel = 0;   // 0 white, 1 gray, 2 black, 3 robot
+  int channel = 0;   // a block kind's channel, or kRobotBlobChannel
   Vec2 half_extent;  // m, boxes; robots use radius in x and y
   bool circle = false;
 };

@@ -10,9 +10,10 @@ double dist(Vec2 a, Vec2 b) {
 }
 }  // namespace
 
-bool resting_in_slot(const b2Body& block, const SlotSpec& slot, double tolerance) {
+bool resting_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
+                     const SlotSpec& slot) {
   const b2Vec2 p = block.GetPosition();
-  return std::hypot(p.x - slot.position.x, p.y - slot.position.y) <= tolerance &&
+  return pose_in_slot(site, slot, half_extent, Pose2{p.x, p.y, block.GetAngle()}) &&
          block.GetLinearVelocity().Length() < kRestingSpeed;
 }
 
@@ -22,15 +23,32 @@ GridMap block_map(const WorldModel& model, const BlockKindSpec& kind) {
 }
 
 double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis) {
-  const double to_edge = axis.x != 0.0
-                             ? site.area.half_extent.x - axis.x * (slot.x - site.area.center.x)
-                             : site.area.half_extent.y - axis.y * (slot.y - site.area.center.y);
+  // Where the ray from the slot along `axis` leaves the area, in the site's frame.
+  Vec2 p{slot.x - site.area.center.x, slot.y - site.area.center.y};
+  Vec2 d = axis;
+  if (site.angle != 0.0) {
+    p = rotate(p, -site.angle);
+    d = rotate(d, -site.angle);
+  }
+  double to_edge = 1e18;
+  if (std::abs(d.x) > 1e-12) {
+    to_edge = std::min(to_edge, (std::copysign(site.area.half_extent.x, d.x) - p.x) / d.x);
+  }
+  if (std::abs(d.y) > 1e-12) {
+    to_edge = std::min(to_edge, (std::copysign(site.area.half_extent.y, d.y) - p.y) / d.y);
+  }
   return to_edge + kEntryRunUp;
 }
 
-Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot) {
+Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, const SlotSpec& spec) {
+  if (spec.entry.x != 0.0 || spec.entry.y != 0.0) return Vec2{-spec.entry.x, -spec.entry.y};
+  const Vec2 slot = spec.position;
   // The axis along which a block slides straight out of the site with the least travel.
-  const Vec2 axes[4] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
+  Vec2 axes[4] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
+  if (site.angle != 0.0) {
+    for (Vec2& axis : axes)
+      axis = rotate(axis, site.angle);
+  }
   Vec2 best_axis = axes[0];
   double best = 1e18;
   for (const Vec2 axis : axes) {
@@ -133,10 +151,11 @@ bool disc_clear_of(const std::vector<Rect>& bodies, Vec2 p, double radius) {
 }
 }  // namespace
 
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
-                            const std::vector<Rect>& others, const GridMap& pusher_map,
-                            Vec2 half_extent, double pusher_radius, const std::vector<Rect>& bodies,
-                            int pushers, const std::vector<Rect>& unshovable) {
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
+                            const SlotSpec& slot_spec, const std::vector<Rect>& others,
+                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
+                            const std::vector<Rect>& bodies, int pushers,
+                            const std::vector<Rect>& unshovable) {
   // A leg can only be pushed if a pusher fits behind the block where the leg starts.
   const auto pusher_fits = [&](Vec2 a, Vec2 b) {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
@@ -164,7 +183,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
            leg_clear_of_bodies(bodies, half_extent, kBodyClearance, a, b) && pusher_fits(a, b);
   };
   BlockRoute route;
-  const Vec2 axis = slot_entry_direction(map, site, slot);
+  const Vec2 slot = slot_spec.position;
+  const Vec2 axis = slot_entry_direction(map, site, slot_spec);
   const double out = entry_run(site, slot, axis);
   // Straight in along the entry lane: the pushers stay behind the block all the way.
   const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
@@ -324,15 +344,14 @@ double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
   return robot_maps_[kind].field_length(it->second, from);
 }
 
-double CostFields::block_path(int block_kind, int slot, Vec2 from) {
-  const long key = static_cast<long>(block_kind) * 10000L + slot;
+double CostFields::block_path(const ObjectSpec& object, Vec2 from) {
+  const long key = (static_cast<long>(object.kind) * 1000L + object.site) * 10000L + object.slot;
+  const GridMap& map = block_maps_[static_cast<std::size_t>(object.kind)];
   auto it = block_fields_.find(key);
   if (it == block_fields_.end()) {
-    it = block_fields_
-             .emplace(key, block_maps_[block_kind].distance_field(model_.site.slots[slot].position))
-             .first;
+    it = block_fields_.emplace(key, map.distance_field(slot_of(model_, object).position)).first;
   }
-  return block_maps_[block_kind].field_length(it->second, from);
+  return map.field_length(it->second, from);
 }
 
 std::vector<Vec2> sweep_waypoints(const Rect& area, double spacing, double margin, Vec2 start) {

@@ -13,9 +13,11 @@
 
 namespace cobuild::physics::box2d {
 
-// A block rests (below this speed) within the site's tolerance of a slot.
+// A block (of `half_extent`) rests (below this speed) in `slot` of `site`: within the site's
+// tolerances of the slot's position and orientation.
 inline constexpr double kRestingSpeed = 0.05;  // m/s
-bool resting_in_slot(const b2Body& block, const SlotSpec& slot, double tolerance);
+bool resting_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
+                     const SlotSpec& slot);
 
 // Free space a block of `kind` may be pushed through (walls and obstacles inflated by its size).
 GridMap block_map(const WorldModel& model, const BlockKindSpec& kind);
@@ -24,10 +26,11 @@ struct BlockRoute {
   std::vector<Vec2> points;  // from the block's start to the slot; the last is the slot
   bool valid = false;
 };
-// Blocks enter their slot straight along an axis of the site (the one with the shortest free
-// run out of it), starting this far outside the site.
+// Blocks enter their slot straight along the slot's entry direction, or when it has none along an
+// axis of the (turned) site, the one with the shortest free run out of it, starting this far
+// outside the site. Returns the unit direction out of the slot (against the entry).
 inline constexpr double kEntryRunUp = 2.5;  // m
-Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, Vec2 slot);
+Vec2 slot_entry_direction(const GridMap& map, const SiteSpec& site, const SlotSpec& slot);
 // How far the straight run in along the unit `axis` reaches out from `slot`: to the site's edge,
 // then kEntryRunUp beyond it.
 double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
@@ -48,9 +51,9 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 inline constexpr double kBlockClearance = 0.6;  // m between a routed block's sides and another's
 inline constexpr double kBodyClearance = 0.6;   // m between a routed block's sides and a body's
 inline constexpr double kRunInSlack = 0.3;      // m off its lane a block still goes straight in
-BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from, Vec2 slot,
-                            const std::vector<Rect>& others, const GridMap& pusher_map,
-                            Vec2 half_extent, double pusher_radius,
+BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
+                            const SlotSpec& slot, const std::vector<Rect>& others,
+                            const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
                             const std::vector<Rect>& bodies = {}, int pushers = 1,
                             const std::vector<Rect>& unshovable = {});
 
@@ -78,8 +81,8 @@ class CostFields {
   CostFields(const WorldModel& model, double resolution);
   // Path length on the robot map of `kind` from `from` to `to` (negative: unreachable).
   double robot_path(int kind, Vec2 from, Vec2 to);
-  // Path length a block of `block_kind` travels from `from` to slot `slot` (negative: none).
-  double block_path(int block_kind, int slot, Vec2 from);
+  // Path length the block of `object` travels from `from` to its slot (negative: none).
+  double block_path(const ObjectSpec& object, Vec2 from);
 
  private:
   static constexpr double kTargetCell = 0.5;  // m
@@ -89,7 +92,7 @@ class CostFields {
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
   std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
-  std::map<long, std::vector<float>> block_fields_;               // by kind * slots + slot
+  std::map<long, std::vector<float>> block_fields_;               // by kind, site and slot
 };
 
 // Lawnmower sweep of a rectangle with the given lane spacing (serpentine, starting at the corner

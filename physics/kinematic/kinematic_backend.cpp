@@ -89,8 +89,9 @@ struct Body {
 };
 
 struct Block {
-  Vec2 position;     // m
-  Vec2 half_extent;  // m
+  Vec2 position;       // m
+  double angle = 0.0;  // rad
+  Vec2 half_extent;    // m
   bool placed = false;
 };
 
@@ -106,7 +107,8 @@ class KinematicBackend final : public WorldBackend {
       block.position = {
           world_rng.uniform(r.center.x - r.half_extent.x, r.center.x + r.half_extent.x),
           world_rng.uniform(r.center.y - r.half_extent.y, r.center.y + r.half_extent.y)};
-      block.half_extent = world_.block_kinds[static_cast<int>(object.kind)].half_extent;
+      block.half_extent = kind_of(world_, object).half_extent;
+      block.angle = object.angle;
       blocks_.push_back(block);
     }
     for (const RobotPlacement& placement : world_.robots) {
@@ -239,9 +241,19 @@ class KinematicBackend final : public WorldBackend {
         throw std::invalid_argument("kinematic backend: objects[" + std::to_string(i) +
                                     "].id must be " + std::to_string(i));
       }
-      if (object.slot < 0 || object.slot >= static_cast<int>(world_.site.slots.size())) {
+      if (object.kind < 0 || object.kind >= static_cast<int>(world_.block_kinds.size())) {
+        throw std::invalid_argument("kinematic backend: object " + object.name +
+                                    " names an unknown block kind " + std::to_string(object.kind));
+      }
+      if (object.site < 0 || object.site >= static_cast<int>(world_.sites.size())) {
+        throw std::invalid_argument("kinematic backend: object " + object.name + " names site " +
+                                    std::to_string(object.site) +
+                                    ", which the world does not have");
+      }
+      if (object.slot < 0 ||
+          object.slot >= static_cast<int>(site_of(world_, object).slots.size())) {
         throw std::invalid_argument("kinematic backend: object " + object.name + " names slot " +
-                                    std::to_string(object.slot) + ", which the site does not have");
+                                    std::to_string(object.slot) + ", which its site does not have");
       }
     }
     for (const coord::Task& task : mission_.tasks) {
@@ -312,7 +324,7 @@ class KinematicBackend final : public WorldBackend {
     }
     const coord::ObjectSighting* known = known_object(body, task.object);
     if (known == nullptr) return out;
-    const Vec2 slot = slot_of(task.object);
+    const Vec2 slot = slot_position(task.object);
     out.feasible = true;
     out.reach = distance(here, known->position);
     out.work =
@@ -320,8 +332,8 @@ class KinematicBackend final : public WorldBackend {
     return out;
   }
 
-  Vec2 slot_of(ObjectId object) const {
-    return world_.site.slots[world_.objects[object].slot].position;
+  Vec2 slot_position(ObjectId object) const {
+    return physics::slot_of(world_, world_.objects[object]).position;
   }
 
   void start_task(Body& body, TaskId task) {
@@ -415,7 +427,7 @@ class KinematicBackend final : public WorldBackend {
   }
 
   Vec2 push_pose(const Body& body, ObjectId object, Vec2 block_position) const {
-    const Vec2 slot = slot_of(object);
+    const Vec2 slot = slot_position(object);
     double dx = slot.x - block_position.x;
     double dy = slot.y - block_position.y;
     const double norm = std::sqrt(dx * dx + dy * dy);
@@ -555,14 +567,17 @@ class KinematicBackend final : public WorldBackend {
         bodies_[id].state = BodyTaskState::pushing;
         willing += bodies_[id].soft_deps_completed ? 1 : 0;
       }
-      const Vec2 slot = slot_of(task.object);
+      const ObjectSpec& object = world_.objects[task.object];
+      const SiteSpec& site = site_of(world_, object);
+      const SlotSpec& slot_spec = physics::slot_of(world_, object);
+      const Vec2 slot = slot_spec.position;
       const double gap = distance(block.position, slot);
-      const double hold =
-          willing >= task.required_robots
-              ? 0.0
-              : world_.site.tolerance + std::max(block.half_extent.x, block.half_extent.y);
+      const double hold = willing >= task.required_robots
+                              ? 0.0
+                              : site.tolerance + std::max(block.half_extent.x, block.half_extent.y);
       const double travel = std::min(world_.params.push_speed * dt, std::max(0.0, gap - hold));
       if (travel > 0.0 && gap > 1e-12) {
+        turn_toward_slot(block, slot_spec, site.tolerance, gap, travel);
         const double dx = (slot.x - block.position.x) / gap * travel;
         const double dy = (slot.y - block.position.y) / gap * travel;
         block.position.x += dx;
@@ -574,7 +589,8 @@ class KinematicBackend final : public WorldBackend {
         }
         record_progress(task.id, pushers);
       }
-      if (hold == 0.0 && distance(block.position, slot) <= world_.site.tolerance) {
+      if (hold == 0.0 && pose_in_slot(site, slot_spec, block.half_extent,
+                                      {block.position.x, block.position.y, block.angle})) {
         block.placed = true;
         // Done for the bodies that see it placed; the others learn it by sensing it later.
         for (Body& body : bodies_) {
@@ -585,6 +601,16 @@ class KinematicBackend final : public WorldBackend {
         }
       }
     }
+  }
+
+  // The coalition turns its block as it pushes it, so that it has the slot's orientation (modulo
+  // its symmetry) by the time it is within the site's tolerance of the slot.
+  static void turn_toward_slot(Block& block, const SlotSpec& slot, double tolerance, double gap,
+                               double travel) {
+    const double error = slot_angle_error(block.half_extent, block.angle, slot.angle);
+    if (error == 0.0) return;
+    const double left = gap - tolerance;
+    block.angle += left <= travel ? error : error * travel / left;
   }
 
   void record_progress(TaskId task, const std::vector<RobotId>& pushers) {
@@ -623,7 +649,7 @@ class KinematicBackend final : public WorldBackend {
     for (std::size_t i = 0; i < blocks_.size(); ++i) {
       BlockSnapshot block;
       block.id = static_cast<ObjectId>(i);
-      block.pose = {blocks_[i].position.x, blocks_[i].position.y, 0.0};
+      block.pose = {blocks_[i].position.x, blocks_[i].position.y, blocks_[i].angle};
       block.placed = blocks_[i].placed;
       block.found = found[i];
       snap.blocks.push_back(block);

@@ -89,10 +89,25 @@ std::string fit_text(std::string text, const draw::Font& font, int width) {
 
 // ---- static layer -----------------------------------------------------------------------------
 
-cv::Point2d block_half_extent_px(const physics::WorldModel& world, physics::BlockKind kind,
-                                 double scale) {
-  const auto& spec = world.block_kinds[static_cast<int>(kind)];
-  return {spec.half_extent.x * scale, spec.half_extent.y * scale};
+// The half extent of the block meant for slot `slot` of site `site` (of the first kind when no
+// object is).
+coord::Vec2 slot_block_half_extent(const physics::WorldModel& world, int site, int slot) {
+  for (const auto& object : world.objects) {
+    if (object.site == site && object.slot == slot)
+      return physics::kind_of(world, object).half_extent;
+  }
+  return world.block_kinds.empty() ? physics::BlockKindSpec{}.half_extent
+                                   : world.block_kinds.front().half_extent;
+}
+
+// The corners of a box of `half` (m) at `centre` turned by `angle`, in pixels.
+void box_corners_px(const FrameLayout& layout, coord::Vec2 centre, coord::Vec2 half, double angle,
+                    cv::Point2d corners[4]) {
+  const double signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  for (int k = 0; k < 4; ++k) {
+    const coord::Vec2 d = physics::rotate({signs[k][0] * half.x, signs[k][1] * half.y}, angle);
+    corners[k] = layout.to_pixel(centre.x + d.x, centre.y + d.y);
+  }
 }
 
 void draw_rect_world(cv::Mat& image, const FrameLayout& layout, const physics::Rect& rect,
@@ -105,12 +120,7 @@ void draw_rect_world(cv::Mat& image, const FrameLayout& layout, const physics::R
                 draw::kShift);
 }
 
-void draw_dashed_box(cv::Mat& image, cv::Point2d centre, cv::Point2d half,
-                     const cv::Scalar& colour) {
-  const cv::Point2d corners[4] = {{centre.x - half.x, centre.y - half.y},
-                                  {centre.x + half.x, centre.y - half.y},
-                                  {centre.x + half.x, centre.y + half.y},
-                                  {centre.x - half.x, centre.y + half.y}};
+void draw_dashed_box(cv::Mat& image, const cv::Point2d corners[4], const cv::Scalar& colour) {
   for (int i = 0; i < 4; ++i) {
     draw::dashed_line(image, corners[i], corners[(i + 1) % 4], colour, 1, 4.0, 3.0);
   }
@@ -166,19 +176,30 @@ void draw_static_layer(cv::Mat& image, const physics::WorldModel& world,
   image.setTo(palette::kBackground);
   cv::rectangle(image, layout.arena, palette::kFloor, cv::FILLED);
 
-  // Construction site and its slots with their construction order.
-  draw_rect_world(image, layout, world.site.area, palette::kSite, cv::FILLED);
-  draw_rect_world(image, layout, world.site.area, palette::kSlot, 1);
+  // Construction sites and their slots (turned as the blocks will rest in them) with their
+  // construction order.
   const draw::Font slot_font = font(layout.size, 0.4);
-  for (std::size_t s = 0; s < world.site.slots.size(); ++s) {
-    const auto& slot = world.site.slots[s];
-    physics::BlockKind kind = physics::BlockKind::A;
-    for (const auto& object : world.objects) {
-      if (object.slot == static_cast<int>(s)) kind = object.kind;
+  for (std::size_t site_index = 0; site_index < world.sites.size(); ++site_index) {
+    const auto& site = world.sites[site_index];
+    if (site.angle == 0.0) {
+      draw_rect_world(image, layout, site.area, palette::kSite, cv::FILLED);
+      draw_rect_world(image, layout, site.area, palette::kSlot, 1);
+    } else {
+      cv::Point2d corners[4];
+      box_corners_px(layout, site.area.center, site.area.half_extent, site.angle, corners);
+      draw::polygon(image, corners, 4, palette::kSite);
+      draw::polyline(image, corners, 4, true, palette::kSlot, 1);
     }
-    const cv::Point2d centre = layout.to_pixel(slot.position);
-    draw_dashed_box(image, centre, block_half_extent_px(world, kind, layout.scale), palette::kSlot);
-    draw::centred_text(image, std::to_string(slot.order), centre, slot_font, palette::kSlot);
+    for (std::size_t s = 0; s < site.slots.size(); ++s) {
+      const auto& slot = site.slots[s];
+      const coord::Vec2 half =
+          slot_block_half_extent(world, static_cast<int>(site_index), static_cast<int>(s));
+      cv::Point2d corners[4];
+      box_corners_px(layout, slot.position, half, slot.angle, corners);
+      draw_dashed_box(image, corners, palette::kSlot);
+      draw::centred_text(image, std::to_string(slot.order), layout.to_pixel(slot.position),
+                         slot_font, palette::kSlot);
+    }
   }
 
   for (const auto& obstacle : world.obstacles) {
@@ -255,8 +276,6 @@ void draw_sonar(cv::Mat& image, const FrameInput& input, const FrameLayout& layo
 }
 
 void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
-  static const cv::Scalar channel_colours[4] = {palette::kBlockA, palette::kBlockB,
-                                                palette::kBlockC, palette::kDetectionRobot};
   constexpr int kArcPoints = 9;
   const double marker = std::max(2.5, 4.0 * ui_scale(layout.size));
   const auto blob_finder =
@@ -280,7 +299,8 @@ void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
       const cv::Point2d at =
           heading_point(centre, robot.pose.theta + blob.bearing, blob.range * layout.scale);
       draw::line(image, centre, at, palette::kCameraFov, 1);
-      draw::circle(image, at, marker, channel_colours[std::clamp(blob.channel, 0, 3)], cv::FILLED);
+      draw::circle(image, at, marker, palette::detection_colour(*input.world, blob.channel),
+                   cv::FILLED);
       draw::circle(image, at, marker, palette::kCameraFov, 1);
     }
   }
@@ -292,22 +312,15 @@ void draw_blocks(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
   for (const auto& block : input.snapshot.blocks) {
     if (block.id < 0 || static_cast<std::size_t>(block.id) >= world.objects.size()) continue;
     const auto& object = world.objects[static_cast<std::size_t>(block.id)];
-    const auto& half = world.block_kinds[static_cast<int>(object.kind)].half_extent;
-    const double c = std::cos(block.pose.theta);
-    const double s = std::sin(block.pose.theta);
+    const auto& kind = physics::kind_of(world, object);
     cv::Point2d corners[4];
-    const double signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (int k = 0; k < 4; ++k) {
-      const double lx = signs[k][0] * half.x;
-      const double ly = signs[k][1] * half.y;
-      corners[k] = layout.to_pixel(block.pose.x + c * lx - s * ly, block.pose.y + s * lx + c * ly);
-    }
-    draw::polygon(image, corners, 4, palette::block_colour(object.kind));
+    box_corners_px(layout, {block.pose.x, block.pose.y}, kind.half_extent, block.pose.theta,
+                   corners);
+    draw::polygon(image, corners, 4, palette::block_colour(kind));
     draw::polyline(image, corners, 4, true,
-                   block.placed ? palette::kPlaced : palette::block_outline(object.kind),
+                   block.placed ? palette::kPlaced : palette::block_outline(kind),
                    block.placed ? 3 : 1);
-    const cv::Scalar text_colour =
-        object.kind == physics::BlockKind::A ? palette::kDarkText : palette::kText;
+    const cv::Scalar text_colour = palette::block_text(kind);
     // A trailing '?' marks a block no robot has found yet.
     std::string name = object.name.empty() ? format("O%d", block.id) : object.name;
     if (!block.found) name += '?';
@@ -468,6 +481,13 @@ void check_input(const FrameInput& input, const DrawOptions& options) {
   if (input.robots.size() != input.snapshot.robots.size()) {
     throw std::invalid_argument(format("draw_frame: %zu robot views for %zu robots in the snapshot",
                                        input.robots.size(), input.snapshot.robots.size()));
+  }
+  const auto& world = *input.world;
+  for (const auto& object : world.objects) {
+    if (object.kind < 0 || static_cast<std::size_t>(object.kind) >= world.block_kinds.size()) {
+      throw std::invalid_argument(format("draw_frame: object %d has block kind %d of %zu",
+                                         object.id, object.kind, world.block_kinds.size()));
+    }
   }
 }
 

@@ -18,21 +18,30 @@ cv::Scalar role_colour(coord::Role role) {
   return kRobotIdle;
 }
 
-cv::Scalar block_colour(physics::BlockKind kind) {
-  switch (kind) {
-    case physics::BlockKind::A:
-      return kBlockA;
-    case physics::BlockKind::B:
-      return kBlockB;
-    case physics::BlockKind::C:
-      return kBlockC;
-  }
-  return kBlockB;
+cv::Scalar block_colour(const physics::BlockKindSpec& kind) {
+  return {static_cast<double>(kind.color.b), static_cast<double>(kind.color.g),
+          static_cast<double>(kind.color.r)};
 }
 
-cv::Scalar block_outline(physics::BlockKind kind) {
+namespace {
+double luminance(const physics::Rgb& c) {  // 0-255, Rec. 601 weights
+  return 0.299 * c.r + 0.587 * c.g + 0.114 * c.b;
+}
+}  // namespace
+
+cv::Scalar block_outline(const physics::BlockKindSpec& kind) {
   // White and gray need a dark edge on the floor, black a light one.
-  return kind == physics::BlockKind::C ? cv::Scalar{215, 215, 215} : cv::Scalar{35, 35, 35};
+  return luminance(kind.color) < 64.0 ? cv::Scalar{215, 215, 215} : cv::Scalar{35, 35, 35};
+}
+
+cv::Scalar block_text(const physics::BlockKindSpec& kind) {
+  return luminance(kind.color) > 160.0 ? kDarkText : kText;
+}
+
+cv::Scalar detection_colour(const physics::WorldModel& world, int channel) {
+  const int kind = physics::block_kind_of_channel(world.block_kinds, channel);
+  return kind < 0 ? kDetectionRobot
+                  : block_colour(world.block_kinds[static_cast<std::size_t>(kind)]);
 }
 
 cv::Scalar status_colour(coord::TaskStatus status) {

@@ -38,9 +38,9 @@ int first_step_block_moved(const WorldModel& world, double moved, int steps) {
 
 // Adds a `kind` block at `block`, its slot to the left (x = 2.5 m), and returns the x of the
 // waiting line behind its right face, where its pushers wait (m).
-double add_block_pushed_left(WorldModel& world, BlockKind kind, Vec2 block) {
+double add_block_pushed_left(WorldModel& world, int kind, Vec2 block) {
   add_block(world, kind, block, Vec2{2.5, block.y});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  const BlockKindSpec& spec = world.block_kinds[kind];
   return block.x + spec.half_extent.x + world.robot_kinds[0].radius + 0.3;
 }
 
@@ -52,7 +52,7 @@ TEST(Box2dApproach, PusherComingToItsLaneGoesAroundThePartnerWaitingOnTheNextLan
   // the block's far end: the push began in step 15, not 9.)
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
-  const double waiting_x = add_block_pushed_left(world, BlockKind::B, block);
+  const double waiting_x = add_block_pushed_left(world, kBlockB, block);
   add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // leader, rank 0
   add_robot(world, Pose2{block.x + 0.2, block.y + 1.4, 0.0});            // rank 1
   const int moved = first_step_block_moved(world, 0.3, 40);
@@ -69,7 +69,7 @@ TEST(Box2dApproach, MiddlePusherOfALongBlockGetsInBetweenPartnersWaitingAgainstA
   // step 23, not 12. In the construction scene it lost 55 s that way, in 0.4/2/15.)
   WorldModel world = open_world(13.0);
   const Vec2 block{11.15, 6.0};
-  const double waiting_x = add_block_pushed_left(world, BlockKind::C, block);
+  const double waiting_x = add_block_pushed_left(world, kBlockC, block);
   add_robot(world, Pose2{block.x, block.y - 1.6, 0.0});                  // rank 0, the middle
   add_robot(world, Pose2{waiting_x, block.y + 0.56, std::numbers::pi});  // rank 1
   add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 2
@@ -85,7 +85,7 @@ TEST(Box2dApproach, PartnersOnTheirWayToEachOthersLanesTradeThemInsteadOfJamming
   // 34, not 7. In the construction scene two B pushers did so for 70 s, in 0.1/1/97.)
   WorldModel world = open_world(11.45);
   const Vec2 block{10.0, 6.0};
-  const double waiting_x = add_block_pushed_left(world, BlockKind::B, block);
+  const double waiting_x = add_block_pushed_left(world, kBlockB, block);
   add_robot(world, Pose2{waiting_x, block.y - 0.28, std::numbers::pi});  // rank 0, on rank 1's lane
   add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});  // rank 1, on rank 0's
   const int moved = first_step_block_moved(world, 0.3, 60);
@@ -101,8 +101,8 @@ TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {
   WorldModel world = open_world();
   const Vec2 slot{2.5, 6.0};
   const Vec2 other{4.1, 6.0};
-  add_block(world, BlockKind::A, slot, slot);             // A0, built
-  add_block(world, BlockKind::A, other, Vec2{8.0, 6.0});  // A1, pushed away from the site
+  add_block(world, kBlockA, slot, slot);             // A0, built
+  add_block(world, kBlockA, other, Vec2{8.0, 6.0});  // A1, pushed away from the site
   add_robot(world, Pose2{1.3, 6.4, -1.0});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 6);

@@ -36,8 +36,8 @@ LonePush lone_push_past_crashed_robot(double dead_heading, int steps, bool hemme
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};
-  add_block(world, BlockKind::A, block, slot);
-  const double half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  add_block(world, kBlockA, block, slot);
+  const double half = world.block_kinds[kBlockA].half_extent.x;
   const double radius = world.robot_kinds[0].radius;
   const Pose2 dead{block.x + half + radius + 0.01, block.y, dead_heading};
   if (hemmed_in) {
@@ -61,7 +61,7 @@ LonePush lone_push_past_crashed_robot(double dead_heading, int steps, bool hemme
 TEST(Box2dCrash, CrashedRobotStopsDeadAndStaysWhereItDiedWhenNobodyTouchesIt) {
   WorldModel world = open_world();
   add_robot(world, Pose2{8.0, 6.0, 0.0});
-  add_block(world, BlockKind::A, Vec2{12.0, 9.0}, Vec2{2.5, 9.0});
+  add_block(world, kBlockA, Vec2{12.0, 9.0}, Vec2{2.5, 9.0});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 3);
   // Driving towards the block at speed, then the crash.
@@ -123,10 +123,10 @@ TEST(Box2dCrash, CrashedRobotIsNotShovedOffOneLaneOntoAnotherBlocksRunIn) {
   WorldModel world = open_world();
   const Vec2 block{4.6, 5.2};
   const Vec2 slot{2.5, 5.2};
-  add_block(world, BlockKind::B, block, slot);
+  add_block(world, kBlockB, block, slot);
   const Vec2 next_slot{2.5, 6.6};
-  add_block(world, BlockKind::B, Vec2{9.0, 6.6}, next_slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  add_block(world, kBlockB, Vec2{9.0, 6.6}, next_slot);
+  const BlockKindSpec& spec = world.block_kinds[kBlockB];
   const double radius = world.robot_kinds[0].radius;
   const Pose2 dead{block.x + spec.half_extent.x + radius + 0.02, block.y + 0.28, std::numbers::pi};
   add_robot(world, dead);
@@ -153,8 +153,8 @@ struct BodyBehindB {
 };
 BodyBehindB body_behind_b(double dead_heading) {
   BodyBehindB t;
-  add_block(t.world, BlockKind::B, t.block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = t.world.block_kinds[static_cast<int>(BlockKind::B)];
+  add_block(t.world, kBlockB, t.block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = t.world.block_kinds[kBlockB];
   const double radius = t.world.robot_kinds[0].radius;
   t.dead = Pose2{t.block.x + spec.half_extent.x + radius + 0.02, t.block.y + 0.28, dead_heading};
   add_robot(t.world, t.dead);
@@ -195,9 +195,9 @@ TEST(Box2dCrash, CrashedRobotIsNeverShovedIntoAnotherBlock) {
   // takes another way (here none: it goes around), and the A stays where it is.
   BodyBehindB t = body_behind_b(std::numbers::pi);
   const double radius = t.world.robot_kinds[0].radius;
-  const double a_half = t.world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.y;
+  const double a_half = t.world.block_kinds[kBlockA].half_extent.y;
   const Vec2 above{t.dead.x, t.dead.y + radius + a_half + 0.01};
-  add_block(t.world, BlockKind::A, above, Vec2{2.5, 7.2});
+  add_block(t.world, kBlockA, above, Vec2{2.5, 7.2});
   const WorldSnapshot end =
       testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40)->snapshot();
   EXPECT_LT(distance(above, end.blocks[1].pose), 0.05) << "the A was shoved";
@@ -211,7 +211,7 @@ TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock)
   // A 0.25 m, out of its slot.)
   BodyBehindB t = body_behind_b(1.05);
   const Vec2 built{9.2, 7.2};
-  add_block(t.world, BlockKind::A, built, built);
+  add_block(t.world, kBlockA, built, built);
   const auto backend = testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40);
   const WorldSnapshot end = backend->snapshot();
   EXPECT_LT(distance(built, end.blocks[1].pose), 0.05) << "the A was shoved";
@@ -235,9 +235,9 @@ struct WaitingC {
 WaitingC waiting_c(double width, Vec2 block, Pose2 dead, Vec2 earlier = {8.0, 10.5},
                    Vec2 earlier_slot = {2.5, 8.0}) {
   WaitingC t{open_world(width), block, {}, 0.0, {}};
-  add_block(t.world, BlockKind::C, block, Vec2{2.5, 6.0});
-  add_block(t.world, BlockKind::A, earlier, earlier_slot);
-  t.spec = t.world.block_kinds[static_cast<int>(BlockKind::C)];
+  add_block(t.world, kBlockC, block, Vec2{2.5, 6.0});
+  add_block(t.world, kBlockA, earlier, earlier_slot);
+  t.spec = t.world.block_kinds[kBlockC];
   t.radius = t.world.robot_kinds[0].radius;
   add_robot(t.world, dead);
   const double waiting_x = block.x + t.spec.half_extent.x + t.radius + 0.3;
@@ -313,7 +313,7 @@ TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalit
   const double behind = b_at.x + 0.4 + 0.25 + 0.02;  // m, x of the B's pushers
   WaitingC t = waiting_c(13.0, c_at, Pose2{behind, b_at.y - 0.28, std::numbers::pi},
                          Vec2{8.0, 10.5}, Vec2{2.5, 4.5});
-  add_block(t.world, BlockKind::B, b_at, b_slot);                      // its push is task 5
+  add_block(t.world, kBlockB, b_at, b_slot);                           // its push is task 5
   add_robot(t.world, Pose2{behind, b_at.y + 0.28, std::numbers::pi});  // the B's other pusher
   add_robot(t.world, Pose2{9.0, 9.0, std::numbers::pi});               // the B's new member
   t.commands[0] = push_command(5, 2, 1, 2, b_at);
@@ -371,12 +371,12 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
 // towards, `dead_dy` off the block's centre line. With `corridor`, two walls beside the body
 // leave a corridor 2.2 m wide (y 4.9-7.1): room for one robot beside the body, not for two in a
 // column. Returns the backend after `steps` steps.
-std::unique_ptr<WorldBackend> body_ahead_of_block(BlockKind kind, double dead_heading,
-                                                  double dead_dy, bool corridor, int steps) {
+std::unique_ptr<WorldBackend> body_ahead_of_block(int kind, double dead_heading, double dead_dy,
+                                                  bool corridor, int steps) {
   WorldModel world = open_world();
   const Vec2 block{9.0, 6.0};
   add_block(world, kind, block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  const BlockKindSpec& spec = world.block_kinds[kind];
   const double radius = world.robot_kinds[0].radius;
   if (corridor) {
     for (double side : {-1.0, 1.0})
@@ -396,7 +396,7 @@ TEST(Box2dCrash, OneRobotShovesACrashedRobotOffTheRouteWhereTheColumnHasNoRoomFo
   // there is room for; the other pusher waits at the block. The body comes off the B's route and
   // the B goes by. (With the whole coalition in the column there was room for no way, and the B
   // was pushed into the body until it stalled.)
-  const auto backend = body_ahead_of_block(BlockKind::B, std::numbers::pi / 2, 0.0, true, 60);
+  const auto backend = body_ahead_of_block(kBlockB, std::numbers::pi / 2, 0.0, true, 60);
   const WorldSnapshot end = backend->snapshot();
   EXPECT_GT(std::abs(end.robots[0].pose.y - 6.0), 0.4 + 0.25) << "the body is on the B's route";
   EXPECT_LT(end.blocks[0].pose.x, 9.0 - 3.0) << "the B did not get past the body";
@@ -408,7 +408,7 @@ TEST(Box2dCrash, CrashedRobotWhoseWheelsWouldRollItIntoTheBlockIsShovedTheOtherW
   // into the B it lies against, and one robot cannot make its tyres skid along the B's face: it
   // is shoved north, where it rolls away from the B. (Shoved south, it stayed pinned against the
   // B until the shove was given up.)
-  const auto backend = body_ahead_of_block(BlockKind::B, -0.65, -0.1, true, 60);
+  const auto backend = body_ahead_of_block(kBlockB, -0.65, -0.1, true, 60);
   const WorldSnapshot end = backend->snapshot();
   EXPECT_GT(end.robots[0].pose.y, 6.0 + 0.4 + 0.25) << "the body is not north of the B's route";
   EXPECT_LT(end.blocks[0].pose.x, 9.0 - 3.0) << "the B did not get past the body";
@@ -420,7 +420,7 @@ TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
   WorldModel world = open_world();
   const Vec2 block{11.0, 6.0};
   const Vec2 slot{2.5, 6.0};
-  add_block(world, BlockKind::A, block, slot);
+  add_block(world, kBlockA, block, slot);
   const Pose2 dead{7.5, 6.0, std::numbers::pi / 2};
   add_robot(world, dead);
   add_robot(world, Pose2{13.0, 6.0, std::numbers::pi});
@@ -448,8 +448,8 @@ TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThi
   WorldModel world = open_world();
   const Vec2 first{4.3, 6.0};
   const Vec2 second{10.0, 6.0};
-  add_block(world, BlockKind::A, first, Vec2{1.3, 6.0});
-  add_block(world, BlockKind::A, second, Vec2{2.6, 6.0});
+  add_block(world, kBlockA, first, Vec2{1.3, 6.0});
+  add_block(world, kBlockA, second, Vec2{2.6, 6.0});
   const Pose2 dead{7.5, 5.55, std::numbers::pi / 2};  // in the second A's swath (5.7-6.3 m)
   add_robot(world, dead);
   add_robot(world, Pose2{5.3, 6.0, std::numbers::pi});
@@ -507,8 +507,8 @@ TEST(Box2dCrash, CrashedRobotInASlotStillToBeBuiltIsShovedOutBeforeTheBlockComes
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};
-  add_block(world, BlockKind::B, block, slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  add_block(world, kBlockB, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[kBlockB];
   const double radius = world.robot_kinds[0].radius;
   add_robot(world, Pose2{slot.x, slot.y, std::numbers::pi});
   Pose2 body;
@@ -529,14 +529,14 @@ TEST(Box2dCrash, CrashedRobotOnASlotsRunInInsideTheSiteIsShovedOffBeforeTheBlock
   // neighbours built, there may be no room left to shove it off either), not when the block comes
   // and meets it.
   WorldModel world = open_world();
-  world.site.area = Rect{{2.0, 6.0}, {1.5, 2.0}};
+  world.sites[0].area = Rect{{2.0, 6.0}, {1.5, 2.0}};
   world.obstacles.push_back(Rect{{0.25, 6.0}, {0.25, 2.3}});  // the site's back and side walls
   for (double y : {3.85, 8.15})
     world.obstacles.push_back(Rect{{2.0, y}, {1.5, 0.15}});
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{1.2, 6.0};
-  add_block(world, BlockKind::B, block, slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::B)];
+  add_block(world, kBlockB, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[kBlockB];
   const double radius = world.robot_kinds[0].radius;
   const Pose2 dead{2.6, slot.y, std::numbers::pi / 2};
   add_robot(world, dead);
@@ -564,8 +564,8 @@ struct ShoveBesideAnA {
 std::unique_ptr<WorldBackend> start_shove_beside_an_a(const ShoveBesideAnA& layout,
                                                       std::vector<coord::Command>& commands) {
   WorldModel world = open_world();
-  add_block(world, BlockKind::B, layout.b_at, layout.b_slot);
-  add_block(world, BlockKind::A, layout.a_at, layout.a_slot);
+  add_block(world, kBlockB, layout.b_at, layout.b_slot);
+  add_block(world, kBlockA, layout.a_at, layout.a_slot);
   add_robot(world, Pose2{layout.b_slot.x, layout.b_slot.y, std::numbers::pi / 2});
   for (const Vec2 at : layout.b_pushers)
     add_robot(world, Pose2{at.x, at.y, std::numbers::pi});
@@ -609,12 +609,12 @@ TEST(Box2dCrash, ShovingColumnWaitsForAnIdleRobotInItsPlaceInsteadOfDrivingItInt
   WorldModel world = open_world();
   const Vec2 b_at{8.0, 6.6};
   const Vec2 b_slot{2.5, 6.6};
-  add_block(world, BlockKind::B, b_at, b_slot);
+  add_block(world, kBlockB, b_at, b_slot);
   const double radius = world.robot_kinds[0].radius;
-  const double a_half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  const double a_half = world.block_kinds[kBlockA].half_extent.x;
   const Vec2 place{b_slot.x, b_slot.y + 2.0 * radius + 0.02};  // the head's, above the body
   const Vec2 a_slot{place.x - radius - a_half - 0.03, place.y};
-  add_block(world, BlockKind::A, a_slot, a_slot);
+  add_block(world, kBlockA, a_slot, a_slot);
   add_robot(world, Pose2{b_slot.x, b_slot.y, std::numbers::pi / 2});
   add_robot(world, Pose2{3.5, place.y + 0.3, std::numbers::pi});
   add_robot(world, Pose2{3.5, place.y + 0.9, std::numbers::pi});

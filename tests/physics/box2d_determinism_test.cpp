@@ -60,8 +60,8 @@ std::uint64_t scripted_run(std::uint64_t seed, int* samples = nullptr) {
   add_robot(world, Pose2{12.0, 5.5, 3.14});
   add_robot(world, Pose2{12.0, 6.5, 3.14});
   add_robot(world, Pose2{6.0, 9.0, 0.0});
-  add_block(world, BlockKind::A, Vec2{12.0, 2.5}, Vec2{1.0, 5.0});
-  add_block(world, BlockKind::B, Vec2{9.0, 6.0}, Vec2{1.0, 7.0});
+  add_block(world, kBlockA, Vec2{12.0, 2.5}, Vec2{1.0, 5.0});
+  add_block(world, kBlockB, Vec2{9.0, 6.0}, Vec2{1.0, 7.0});
   world.objects[0].region.half_extent = Vec2{1.5, 1.0};
   world.objects[1].region.half_extent = Vec2{0.5, 0.5};
   const coord::Mission mission = testing::find_and_push_mission(world);

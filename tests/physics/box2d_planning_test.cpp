@@ -112,11 +112,11 @@ struct RouteCase {
   GridMap block_map{world, 0.1, 0.48};
   GridMap pusher_map{world, 0.1, 0.3};
 
-  RouteCase() { world.site.slots.push_back(SlotSpec{slot, 0}); }
+  RouteCase() { world.sites[0].slots.push_back(SlotSpec{slot, 0}); }
   BlockRoute plan(Vec2 from, const std::vector<Rect>& bodies, const std::vector<Rect>& unshovable,
                   int pushers) const {
-    return box2d::plan_block_route(block_map, world.site, from, slot, {}, pusher_map, half, pusher,
-                                   bodies, pushers, unshovable);
+    return box2d::plan_block_route(block_map, world.sites[0], from, world.sites[0].slots[0], {},
+                                   pusher_map, half, pusher, bodies, pushers, unshovable);
   }
 };
 
@@ -163,7 +163,7 @@ TEST(BlockRoute, GoesAroundAnUnshovableBodyWhereAPusherWouldStandAndRejoinsTheLa
   // starts kEntryRunUp out of the site) but with a metre of it at least.
   const Vec2 last = route.points[route.points.size() - 2];
   EXPECT_NEAR(last.y, c.slot.y, 1e-6);
-  const double site_edge = c.world.site.area.center.x + c.world.site.area.half_extent.x;
+  const double site_edge = c.world.sites[0].area.center.x + c.world.sites[0].area.half_extent.x;
   EXPECT_LT(last.x, site_edge + box2d::kEntryRunUp);
   EXPECT_GE(last.x, site_edge + 1.0 - 1e-6);
   EXPECT_LT(last.x, body.center.x - 0.5) << "rejoins the lane behind the body";
@@ -228,8 +228,8 @@ TEST(BlockRoute, BlockAFewMillimetresOffItsLaneGoesStraightInBesideABuiltNeighbo
   const RouteCase c;
   const Rect neighbour{{c.slot.x, c.slot.y - 1.4}, c.half};
   const auto plan = [&](Vec2 from) {
-    return box2d::plan_block_route(c.block_map, c.world.site, from, c.slot, {neighbour},
-                                   c.pusher_map, c.half, c.pusher, {}, 2, {});
+    return box2d::plan_block_route(c.block_map, c.world.sites[0], from, c.world.sites[0].slots[0],
+                                   {neighbour}, c.pusher_map, c.half, c.pusher, {}, 2, {});
   };
   const BlockRoute route = plan(Vec2{c.slot.x + 4.0, c.slot.y - 0.004});
   ASSERT_TRUE(route.valid);

@@ -45,12 +45,12 @@ class GapSink final : public SubstepSink {
 
 // `pushers` robots of a coalition of `required` stand behind a block of `kind` (slot 6 m to the
 // left) and push with the coalition synchronised for `steps` steps.
-PushOutcome push_block(BlockKind kind, int pushers, int steps) {
+PushOutcome push_block(int kind, int pushers, int steps) {
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};
   add_block(world, kind, block, slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(kind)];
+  const BlockKindSpec& spec = world.block_kinds[kind];
   const int required = spec.robots_needed;
   const double lane = 0.54;
   for (int rank = 0; rank < pushers; ++rank) {
@@ -88,18 +88,20 @@ PushOutcome push_block(BlockKind kind, int pushers, int steps) {
 }
 
 TEST(Box2dPush, BlockNeedingKRobotsMovesWithKRobotsForEveryKind) {
-  for (BlockKind kind : {BlockKind::A, BlockKind::B, BlockKind::C}) {
-    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+  for (int kind : {kBlockA, kBlockB, kBlockC}) {
+    const int k = open_world().block_kinds[kind].robots_needed;
     const PushOutcome outcome = push_block(kind, k, 12);
-    EXPECT_GT(outcome.closer_to_slot, 2.0) << "kind " << block_kind_name(kind) << " with " << k;
+    EXPECT_GT(outcome.closer_to_slot, 2.0)
+        << "kind " << open_world().block_kinds[kind].name << " with " << k;
   }
 }
 
 TEST(Box2dPush, BlockNeedingKRobotsStaysForKMinusOneRobotsAtFullForce) {
-  for (BlockKind kind : {BlockKind::A, BlockKind::B, BlockKind::C}) {
-    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+  for (int kind : {kBlockA, kBlockB, kBlockC}) {
+    const int k = open_world().block_kinds[kind].robots_needed;
     const PushOutcome outcome = push_block(kind, k - 1, 12);
-    EXPECT_LT(outcome.block_moved, 0.03) << "kind " << block_kind_name(kind) << " with " << k - 1;
+    EXPECT_LT(outcome.block_moved, 0.03)
+        << "kind " << open_world().block_kinds[kind].name << " with " << k - 1;
   }
 }
 
@@ -127,11 +129,11 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
   // One robot against a B (needs two) and two against a C (needs three): the wheels are at
   // their force bound, the block holds and the robots neither pass into it nor shove it, also
   // through the stall re-approaches.
-  for (BlockKind kind : {BlockKind::B, BlockKind::C}) {
-    const int k = open_world().block_kinds[static_cast<int>(kind)].robots_needed;
+  for (int kind : {kBlockB, kBlockC}) {
+    const int k = open_world().block_kinds[kind].robots_needed;
     const PushOutcome outcome = push_block(kind, k - 1, 15);
-    EXPECT_LT(outcome.block_moved, 0.01) << block_kind_name(kind);
-    EXPECT_GT(outcome.closest_gap, -0.02) << block_kind_name(kind);
+    EXPECT_LT(outcome.block_moved, 0.01) << open_world().block_kinds[kind].name;
+    EXPECT_GT(outcome.closest_gap, -0.02) << open_world().block_kinds[kind].name;
   }
 }
 
@@ -147,8 +149,8 @@ struct TwoPushersAtB {
 TwoPushersAtB two_pushers_at_b() {
   TwoPushersAtB t;
   t.world = open_world();
-  add_block(t.world, BlockKind::B, t.block, Vec2{2.5, 6.0});
-  const BlockKindSpec& spec = t.world.block_kinds[static_cast<int>(BlockKind::B)];
+  add_block(t.world, kBlockB, t.block, Vec2{2.5, 6.0});
+  const BlockKindSpec& spec = t.world.block_kinds[kBlockB];
   for (int rank = 0; rank < 2; ++rank) {
     const double offset = (rank - 0.5) * 0.54;
     add_robot(t.world,
@@ -197,7 +199,7 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
     backend->act(commands, nullptr);
   commands[1].push_enabled = false;
   const double radius = t.world.robot_kinds[0].radius;
-  const double half = t.world.block_kinds[static_cast<int>(BlockKind::B)].half_extent.x;
+  const double half = t.world.block_kinds[kBlockB].half_extent.x;
   for (int step = 0; step < 3; ++step) {
     backend->act(commands, nullptr);
     const WorldSnapshot s = backend->snapshot();
@@ -236,8 +238,8 @@ TEST(Box2dPush, CrashedRobotOnAPushLaneIsShovedOffAndTheLiveCoalitionPushesTheBl
   WorldModel world = open_world();
   const Vec2 block{10.0, 6.0};
   const Vec2 slot{2.5, 6.0};
-  add_block(world, BlockKind::C, block, slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  add_block(world, kBlockC, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[kBlockC];
   const double radius = world.robot_kinds[0].radius;
   const Vec2 dead_at{block.x + spec.half_extent.x + radius + 0.32, block.y};
   add_robot(world, Pose2{dead_at.x, dead_at.y, std::numbers::pi});
@@ -256,8 +258,8 @@ TEST(Box2dPush, ShovingColumnIsLedByTheRobotNearestItsHeadNotByRank) {
   WorldModel world = open_world(13.0);
   const Vec2 block{11.15, 6.0};
   const Vec2 slot{2.5, 6.0};
-  add_block(world, BlockKind::C, block, slot);
-  const BlockKindSpec& spec = world.block_kinds[static_cast<int>(BlockKind::C)];
+  add_block(world, kBlockC, block, slot);
+  const BlockKindSpec& spec = world.block_kinds[kBlockC];
   const double radius = world.robot_kinds[0].radius;
   const double waiting_x = block.x + spec.half_extent.x + radius + 0.32;
   add_robot(world, Pose2{waiting_x, block.y + 0.5, std::numbers::pi});   // crashed
@@ -287,7 +289,7 @@ NearSlotPush push_from_near_slot(Vec2 offset, int steps) {
   WorldModel world = testing::open_world();
   const Vec2 slot{2.5, 6.0};
   const Vec2 block{slot.x + offset.x, slot.y + offset.y};
-  testing::add_block(world, BlockKind::A, block, slot);
+  testing::add_block(world, kBlockA, block, slot);
   testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 4);
@@ -329,8 +331,8 @@ TEST(Box2dPush, PlacedBlockWithACrashedRobotBesideItIsNotNudged) {
   WorldModel world = open_world();
   const Vec2 slot{2.5, 6.0};
   const Vec2 block{slot.x + 0.2, slot.y};
-  add_block(world, BlockKind::A, block, slot);
-  const double half = world.block_kinds[static_cast<int>(BlockKind::A)].half_extent.x;
+  add_block(world, kBlockA, block, slot);
+  const double half = world.block_kinds[kBlockA].half_extent.x;
   const double radius = world.robot_kinds[0].radius;
   add_robot(world, Pose2{block.x + half + radius + 0.01, slot.y, std::numbers::pi});  // crashed
   add_robot(world, Pose2{4.8, slot.y, std::numbers::pi});
@@ -350,9 +352,9 @@ TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
   WorldModel world = testing::open_world();
   const Vec2 slot{2.5, 6.0};
   const Vec2 block{slot.x - 0.05, slot.y - 0.15};
-  testing::add_block(world, BlockKind::B, block, slot);
+  testing::add_block(world, kBlockB, block, slot);
   const Vec2 beside{2.5, 4.6};
-  testing::add_block(world, BlockKind::B, beside, beside);
+  testing::add_block(world, kBlockB, beside, beside);
   testing::add_robot(world, Pose2{4.0, 5.6, std::numbers::pi});
   testing::add_robot(world, Pose2{4.0, 6.2, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
@@ -376,8 +378,8 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
   // built another A. That old sighting must not hide the block from the find of A1.
   WorldModel world = testing::open_world();
   const Vec2 far_block{10.0, 6.0};
-  testing::add_block(world, BlockKind::A, Vec2{2.5, 5.0}, Vec2{2.5, 5.0});  // A0, built
-  testing::add_block(world, BlockKind::A, far_block, Vec2{2.5, 7.0});       // A1
+  testing::add_block(world, kBlockA, Vec2{2.5, 5.0}, Vec2{2.5, 5.0});  // A0, built
+  testing::add_block(world, kBlockA, far_block, Vec2{2.5, 7.0});       // A1
   testing::add_robot(world, Pose2{7.0, 6.0, 0.0});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 6);
@@ -403,9 +405,9 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
 // steps from 0.9 m to the right. Returns the world then.
 WorldSnapshot push_b_beside_another(Vec2 other, Vec2 other_slot) {
   WorldModel world = open_world();
-  add_block(world, BlockKind::B, other, other_slot);
+  add_block(world, kBlockB, other, other_slot);
   const Vec2 at{other.x + 0.4, other.y + 0.85};
-  add_block(world, BlockKind::B, at, Vec2{at.x - 0.4, at.y + 0.55});
+  add_block(world, kBlockB, at, Vec2{at.x - 0.4, at.y + 0.55});
   add_robot(world, Pose2{at.x + 0.9, at.y - 0.25, std::numbers::pi});
   add_robot(world, Pose2{at.x + 0.9, at.y + 0.25, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);

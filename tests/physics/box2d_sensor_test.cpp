@@ -29,8 +29,8 @@ double expected_wall_range(const RobotKind& kind, Pose2 pose, double bearing) {
 
 TEST(Box2dSonar, RangeToWallAtKnownDistanceWithinNoiseBound) {
   WorldModel world = open_world(10.0, 10.0);
-  world.site.area = Rect{{8.0, 8.0}, {1.0, 1.0}};  // away from the robot: it stays put
-  const Pose2 pose{2.0, 5.0, std::numbers::pi};    // facing the wall x = 0, 2 m away
+  world.sites[0].area = Rect{{8.0, 8.0}, {1.0, 1.0}};  // away from the robot: it stays put
+  const Pose2 pose{2.0, 5.0, std::numbers::pi};        // facing the wall x = 0, 2 m away
   add_robot(world, pose);
   const coord::Mission mission;
   auto backend = make_box2d_backend(world, mission, 11);
@@ -76,7 +76,7 @@ std::vector<BlobDetection> blobs_seen(const WorldModel& world) {
 TEST(Box2dBlobFinder, SeesBlockInsideFieldOfViewAndRange) {
   WorldModel world = open_world();
   add_robot(world, Pose2{5.0, 6.0, 0.0});
-  add_block(world, BlockKind::B, Vec2{8.0, 6.5}, Vec2{1.0, 6.0});
+  add_block(world, kBlockB, Vec2{8.0, 6.5}, Vec2{1.0, 6.0});
   const auto blobs = blobs_seen(world);
   ASSERT_EQ(blobs.size(), 1u);
   EXPECT_EQ(blobs[0].channel, 1);  // gray
@@ -91,7 +91,7 @@ TEST(Box2dBlobFinder, SeesBlockInsideFieldOfViewAndRange) {
 TEST(Box2dBlobFinder, DoesNotSeeBlockBehindOccluder) {
   WorldModel world = open_world();
   add_robot(world, Pose2{5.0, 6.0, 0.0});
-  add_block(world, BlockKind::A, Vec2{9.0, 6.0}, Vec2{1.0, 6.0});
+  add_block(world, kBlockA, Vec2{9.0, 6.0}, Vec2{1.0, 6.0});
   world.obstacles.push_back(Rect{{7.0, 6.0}, {0.2, 1.0}});  // a wall between them
   EXPECT_TRUE(blobs_seen(world).empty());
 }
@@ -99,9 +99,9 @@ TEST(Box2dBlobFinder, DoesNotSeeBlockBehindOccluder) {
 TEST(Box2dBlobFinder, DoesNotSeeBlockOutsideFieldOfViewOrRange) {
   WorldModel world = open_world();
   add_robot(world, Pose2{5.0, 6.0, 0.0});
-  add_block(world, BlockKind::A, Vec2{5.0, 9.0}, Vec2{1.0, 6.0});   // 90 degrees to the left
-  add_block(world, BlockKind::C, Vec2{3.0, 6.0}, Vec2{1.0, 4.0});   // behind
-  add_block(world, BlockKind::B, Vec2{12.5, 6.0}, Vec2{1.0, 8.0});  // 7 m ahead, range 6 m
+  add_block(world, kBlockA, Vec2{5.0, 9.0}, Vec2{1.0, 6.0});   // 90 degrees to the left
+  add_block(world, kBlockC, Vec2{3.0, 6.0}, Vec2{1.0, 4.0});   // behind
+  add_block(world, kBlockB, Vec2{12.5, 6.0}, Vec2{1.0, 8.0});  // 7 m ahead, range 6 m
   EXPECT_TRUE(blobs_seen(world).empty());
 }
 
@@ -109,10 +109,10 @@ TEST(Box2dBlobFinder, RobotsAreChannelThreeAndOccludeBlocks) {
   WorldModel world = open_world();
   add_robot(world, Pose2{5.0, 6.0, 0.0});
   add_robot(world, Pose2{6.5, 6.0, 0.0});  // right in front of the camera
-  add_block(world, BlockKind::A, Vec2{9.0, 6.0}, Vec2{1.0, 6.0});
+  add_block(world, kBlockA, Vec2{9.0, 6.0}, Vec2{1.0, 6.0});
   const auto blobs = blobs_seen(world);
   ASSERT_EQ(blobs.size(), 1u);
-  EXPECT_EQ(blobs[0].channel, 3);
+  EXPECT_EQ(blobs[0].channel, kRobotBlobChannel);
 }
 
 }  // namespace

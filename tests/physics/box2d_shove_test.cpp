@@ -132,7 +132,7 @@ TEST(Box2dShoveClock, BodyIsPinnedOnlyWhenPressedAgainstABlockAlongTheShove) {
   WorldModel world = testing::open_world();
   testing::add_robot(world, Pose2{6.0, 5.0 - 0.4 - 0.25, 0.0});
   testing::add_robot(world, Pose2{9.0, 3.0, 0.0});  // touches nothing
-  testing::add_block(world, BlockKind::B, Vec2{6.0, 5.0}, Vec2{1.0, 5.0});
+  testing::add_block(world, kBlockB, Vec2{6.0, 5.0}, Vec2{1.0, 5.0});
   PhysicsWorld physics = build_world(world, {Vec2{6.0, 5.0}});
   physics.world->Step(1.0f / 60.0f, 8, 3);
   const b2Body& against = *physics.robots[0].body;

@@ -12,6 +12,13 @@
 #include "cobuild/physics/backend.hpp"
 #include "cobuild/physics/world_model.hpp"
 
+namespace cobuild::physics {
+// The construction scene's kinds, as indices into WorldModel::block_kinds (paper_block_kinds()).
+inline constexpr int kBlockA = 0;
+inline constexpr int kBlockB = 1;
+inline constexpr int kBlockC = 2;
+}  // namespace cobuild::physics
+
 namespace cobuild::physics::testing {
 
 inline RobotKind pioneer() {
@@ -31,12 +38,23 @@ inline WorldModel open_world(double width = 16.0, double height = 12.0) {
   world.width = width;
   world.height = height;
   world.robot_kinds.push_back(pioneer());
-  world.block_kinds[0] = BlockKindSpec{{0.3, 0.3}, 5.0, 0.5, 1};
-  world.block_kinds[1] = BlockKindSpec{{0.4, 0.4}, 15.0, 0.5, 2};
-  world.block_kinds[2] = BlockKindSpec{{0.4, 0.8}, 25.0, 0.5, 3};
+  world.block_kinds = physics::paper_block_kinds();
+  world.block_kinds[0].half_extent = {0.3, 0.3};
+  world.block_kinds[0].mass = 5.0;
+  world.block_kinds[0].friction = 0.5;
+  world.block_kinds[0].robots_needed = 1;
+  world.block_kinds[1].half_extent = {0.4, 0.4};
+  world.block_kinds[1].mass = 15.0;
+  world.block_kinds[1].friction = 0.5;
+  world.block_kinds[1].robots_needed = 2;
+  world.block_kinds[2].half_extent = {0.4, 0.8};
+  world.block_kinds[2].mass = 25.0;
+  world.block_kinds[2].friction = 0.5;
+  world.block_kinds[2].robots_needed = 3;
   // The site holds the tests' slots on the left; idle robots keep out of it (x < 4 m).
-  world.site.area = Rect{{2.0, height / 2}, {1.0, 2.0}};
-  world.site.tolerance = 0.25;
+  world.sites.resize(1);
+  world.sites[0].area = Rect{{2.0, height / 2}, {1.0, 2.0}};
+  world.sites[0].tolerance = 0.25;
   return world;
 }
 
@@ -53,14 +71,14 @@ inline void add_robot(WorldModel& world, Pose2 start) {
 }
 
 // A block pinned at `at` (region of zero size) with its own slot at `slot`.
-inline void add_block(WorldModel& world, BlockKind kind, Vec2 at, Vec2 slot) {
+inline void add_block(WorldModel& world, int kind, Vec2 at, Vec2 slot) {
   ObjectSpec object;
   object.id = static_cast<ObjectId>(world.objects.size());
-  object.name = std::string(block_kind_name(kind)) + std::to_string(object.id);
+  object.name = world.block_kinds[static_cast<std::size_t>(kind)].name + std::to_string(object.id);
   object.kind = kind;
   object.region = Rect{at, {0.0, 0.0}};
-  object.slot = static_cast<int>(world.site.slots.size());
-  world.site.slots.push_back(SlotSpec{slot, object.slot});
+  object.slot = static_cast<int>(world.sites[0].slots.size());
+  world.sites[0].slots.push_back(SlotSpec{slot, object.slot});
   world.objects.push_back(object);
 }
 
@@ -78,7 +96,7 @@ inline coord::Mission find_and_push_mission(const WorldModel& world) {
     push.kind = coord::TaskKind::push;
     push.object = object.id;
     push.hard_deps = {find.id};
-    push.required_robots = world.block_kinds[static_cast<int>(object.kind)].robots_needed;
+    push.required_robots = world.block_kinds[object.kind].robots_needed;
     mission.tasks.push_back(push);
   }
   return mission;

@@ -26,6 +26,8 @@ struct Fixture {
 
   Fixture() {
     world.robot_kinds.push_back({});
+    world.block_kinds = paper_block_kinds();
+    world.sites.resize(1);
     for (int i = 0; i < 3; ++i) {
       RobotPlacement robot;
       robot.id = i;
@@ -38,11 +40,11 @@ struct Fixture {
       ObjectSpec object;
       object.id = i;
       object.name.assign(1, static_cast<char>('A' + i));
-      object.kind = i == 0 ? BlockKind::A : BlockKind::B;
+      object.kind = i;  // paper_block_kinds(): A, then B
       object.region = {{5.0 + 5.0 * i, 10.0}, {2.0, 2.0}};
       object.slot = i;
       world.objects.push_back(object);
-      world.site.slots.push_back({{17.0, 12.0 - 4.0 * i}, i});
+      world.sites[0].slots.push_back({{17.0, 12.0 - 4.0 * i}, i});
     }
     auto add = [&](const char* name, coord::TaskKind kind, int object, std::vector<int> soft,
                    int robots) {
@@ -215,7 +217,7 @@ TEST(KinematicBackend, PushToAWrongBlockPositionSearchesLocallyAndFindsTheBlock)
     EXPECT_NE(world->sense(0, used + 1).task_state, BodyTaskState::stuck) << "step " << used;
   }
   EXPECT_TRUE(world->tasks_done()[1]);
-  EXPECT_LE(dist(block_position(*world, 0), {17.0, 12.0}), f.world.site.tolerance);
+  EXPECT_LE(dist(block_position(*world, 0), {17.0, 12.0}), f.world.sites[0].tolerance);
 }
 
 TEST(KinematicBackend, LocalBlockSearchIsBoundedThenStuckUntilANewBelief) {
@@ -269,7 +271,7 @@ TEST(KinematicBackend, SingleRobotPushPlacesTheBlockInItsSlot) {
   const int used = push_until_done(*world, commands, 1, 400);
   ASSERT_TRUE(world->tasks_done()[1]);
   EXPECT_GT(used, 10);
-  EXPECT_LE(dist(block_position(*world, 0), {17.0, 12.0}), f.world.site.tolerance);
+  EXPECT_LE(dist(block_position(*world, 0), {17.0, 12.0}), f.world.sites[0].tolerance);
   EXPECT_TRUE(world->snapshot().blocks[0].placed);
   EXPECT_EQ(world->sense(0, used).task_state, BodyTaskState::done);
 }
@@ -315,7 +317,7 @@ TEST(KinematicBackend, SoftDependencyHoldsTheBlockShortUntilItsPushersKnowItComp
   EXPECT_FALSE(world->tasks_done()[2]);
   const Vec2 held = block_position(*world, 1);
   const double gap = dist(held, {17.0, 8.0});
-  EXPECT_GT(gap, f.world.site.tolerance);
+  EXPECT_GT(gap, f.world.sites[0].tolerance);
   EXPECT_LT(gap, 1.0);
   // Robots 0 and 1 leave B, robot 0 pushes A (the soft dependency) into its slot.
   const Vec2 a = block_position(*world, 0);

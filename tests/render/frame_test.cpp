@@ -5,6 +5,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -148,6 +150,51 @@ TEST_F(FrameTest, BlocksShowTheirKindColourAndPlacedState) {
   EXPECT_EQ(count_colour(frame, pixel(layout, 5.0 - half, 5.0), 2, palette::kPlaced), 0);
 }
 
+TEST_F(FrameTest, ACustomBlockKindIsDrawnInItsColour) {
+  Fixture f;
+  physics::BlockKindSpec plank;
+  plank.name = "plank";
+  plank.half_extent = {0.2, 0.6};
+  plank.color = {200, 40, 90};  // RGB
+  plank.channel = 3;
+  f.world.block_kinds.push_back(plank);
+  f.world.objects[1].kind = 3;
+  FrameInput input = render_test::busy_frame(f.world, f.mission);
+  input.snapshot.blocks[1].pose = {3.5, 5.0, std::numbers::pi / 2};  // lying along x
+  DrawOptions options;
+  options.sonar = options.camera = options.messages = options.coalitions = false;
+  const cv::Mat frame = draw_frame(input, options);
+  const FrameLayout layout = frame_layout(f.world, options.size);
+  const cv::Scalar colour{90, 40, 200};  // BGR
+  // Turned a quarter: 1.2 m along x, 0.4 m along y; the label sits at the centre.
+  EXPECT_GT(count_colour(frame, pixel(layout, 3.5 + 0.45, 5.0 + 0.1), 1, colour), 0);
+  EXPECT_GT(count_colour(frame, pixel(layout, 3.5 - 0.45, 5.0 - 0.1), 1, colour), 0);
+  EXPECT_EQ(count_colour(frame, pixel(layout, 3.5 + 0.1, 5.0 + 0.45), 1, colour), 0);
+  // Its camera detections are marked in its colour too.
+  EXPECT_EQ(palette::detection_colour(f.world, 3), colour);
+  EXPECT_EQ(palette::detection_colour(f.world, physics::kRobotBlobChannel),
+            palette::kDetectionRobot);
+}
+
+TEST_F(FrameTest, TurnedAndSecondSitesAreDrawn) {
+  Fixture f;
+  f.world.sites[0].angle = std::numbers::pi / 2;  // 5 m along x, 3 m along y
+  physics::SiteSpec second;
+  second.area = {{2.0, 2.5}, {0.8, 0.8}};
+  f.world.sites.push_back(second);
+  FrameInput input = render_test::busy_frame(f.world, f.mission);
+  input.snapshot.blocks.clear();
+  input.snapshot.robots.clear();
+  input.robots.clear();
+  DrawOptions options;
+  options.sonar = options.camera = options.messages = options.coalitions = false;
+  const cv::Mat frame = draw_frame(input, options);
+  const FrameLayout layout = frame_layout(f.world, options.size);
+  EXPECT_EQ(frame.at<cv::Vec3b>(pixel(layout, 7.8, 4.0)), bgr(palette::kSite)) << "turned";
+  EXPECT_EQ(frame.at<cv::Vec3b>(pixel(layout, 10.0, 6.2)), bgr(palette::kFloor)) << "turned";
+  EXPECT_EQ(frame.at<cv::Vec3b>(pixel(layout, 2.3, 2.2)), bgr(palette::kSite)) << "second";
+}
+
 TEST_F(FrameTest, SiteSlotsAndObstaclesAreDrawn) {
   Fixture f;
   FrameInput input = render_test::busy_frame(f.world, f.mission);
@@ -160,7 +207,7 @@ TEST_F(FrameTest, SiteSlotsAndObstaclesAreDrawn) {
   EXPECT_EQ(frame.at<cv::Vec3b>(pixel(layout, 10.0, 6.0)), bgr(palette::kSite));
   EXPECT_EQ(frame.at<cv::Vec3b>(pixel(layout, 0.5, 7.5)), bgr(palette::kFloor));
   // Each slot carries its order number in the slot colour.
-  for (const auto& slot : f.world.site.slots) {
+  for (const auto& slot : f.world.sites[0].slots) {
     EXPECT_GT(count_leaning(frame, pixel(layout, slot.position.x, slot.position.y), 6,
                             palette::kSlot, palette::kSite),
               3);

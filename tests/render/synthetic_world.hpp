@@ -41,16 +41,18 @@ inline physics::WorldModel small_world(int robots = 3, int blocks = 3) {
     placement.start = {1.0 + 1.0 * (i % 10), 1.0 + 1.2 * (i / 10), 0.0};
     world.robots.push_back(placement);
   }
-  world.site.area = {{10.0, 4.0}, {1.5, 2.5}};
+  world.block_kinds = physics::paper_block_kinds();
+  world.sites.resize(1);
+  world.sites[0].area = {{10.0, 4.0}, {1.5, 2.5}};
   for (int b = 0; b < blocks; ++b) {
     physics::ObjectSpec object;
     object.id = b;
-    object.kind = static_cast<physics::BlockKind>(b % physics::kBlockKindCount);
+    object.kind = b % 3;  // paper_block_kinds(): A, B, C
     object.name = std::string(1, static_cast<char>('A' + b % 3)) + std::to_string(b / 3 + 1);
     object.region = {{3.0 + 0.9 * b, 6.0}, {0.5, 0.5}};
     object.slot = b;
     world.objects.push_back(object);
-    world.site.slots.push_back({{9.2 + 0.8 * (b % 3), 2.0 + 0.8 * (b / 3)}, b + 1});
+    world.sites[0].slots.push_back({{9.2 + 0.8 * (b % 3), 2.0 + 0.8 * (b / 3)}, b + 1});
   }
   return world;
 }
@@ -123,7 +125,7 @@ inline render::FrameInput busy_frame(const physics::WorldModel& world,
       robot.sonar.push_back(reading);
     }
     physics::BlobDetection blob;
-    blob.channel = i % 4;
+    blob.channel = i % 4 == 3 ? physics::kRobotBlobChannel : i % 4;
     blob.range = 2.0;
     blob.bearing = 0.2;
     robot.blobs.push_back(blob);

@@ -43,7 +43,7 @@ inline coord::Mission paper_mission() {
 }
 
 inline Scene paper_scene() {
-  using physics::BlockKind;
+  constexpr int kBlockA = 0, kBlockB = 1, kBlockC = 2;  // physics::paper_block_kinds()
   Scene scene;
   scene.path = "paper_scene (built in code)";
   scene.name = "paper-test";
@@ -62,18 +62,28 @@ inline Scene paper_scene() {
     world.robots.push_back(robot);
     scene.team.push_back({i, robot_caps[i]});
   }
-  world.block_kinds[0] = {{0.3, 0.3}, 10.0, 0.5, 1};
-  world.block_kinds[1] = {{0.4, 0.4}, 40.0, 0.5, 2};
-  world.block_kinds[2] = {{0.5, 0.5}, 90.0, 0.5, 3};
+  world.block_kinds = physics::paper_block_kinds();
+  world.block_kinds[0].half_extent = {0.3, 0.3};
+  world.block_kinds[0].mass = 10.0;
+  world.block_kinds[0].friction = 0.5;
+  world.block_kinds[0].robots_needed = 1;
+  world.block_kinds[1].half_extent = {0.4, 0.4};
+  world.block_kinds[1].mass = 40.0;
+  world.block_kinds[1].friction = 0.5;
+  world.block_kinds[1].robots_needed = 2;
+  world.block_kinds[2].half_extent = {0.5, 0.5};
+  world.block_kinds[2].mass = 90.0;
+  world.block_kinds[2].friction = 0.5;
+  world.block_kinds[2].robots_needed = 3;
   const struct {
     const char* name;
-    BlockKind kind;
+    int kind;
     double x, y;
-  } objects[5] = {{"A", BlockKind::A, 5.0, 9.0},
-                  {"B1", BlockKind::B, 5.5, 7.0},
-                  {"B2", BlockKind::B, 5.5, 5.0},
-                  {"B3", BlockKind::B, 5.0, 3.0},
-                  {"C", BlockKind::C, 7.0, 6.0}};
+  } objects[5] = {{"A", kBlockA, 5.0, 9.0},
+                  {"B1", kBlockB, 5.5, 7.0},
+                  {"B2", kBlockB, 5.5, 5.0},
+                  {"B3", kBlockB, 5.0, 3.0},
+                  {"C", kBlockC, 7.0, 6.0}};
   for (int i = 0; i < 5; ++i) {
     physics::ObjectSpec object;
     object.id = i;
@@ -85,8 +95,9 @@ inline Scene paper_scene() {
   }
   world.width = 12.0;
   world.height = 12.0;
-  world.site.area = {{1.5, 6.0}, {1.2, 2.5}};
-  world.site.slots = {
+  world.sites.resize(1);
+  world.sites[0].area = {{1.5, 6.0}, {1.2, 2.5}};
+  world.sites[0].slots = {
       {{0.8, 6.0}, 0}, {{1.6, 4.8}, 1}, {{1.6, 6.0}, 2}, {{1.6, 7.2}, 3}, {{2.4, 6.0}, 4}};
   world.params.robot_speed = 1.0;  // m/s
   world.params.push_speed = 0.5;   // m/s

@@ -122,9 +122,8 @@ TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
     start_column = std::max(start_column, robot.start.x);
   ASSERT_EQ(world.objects.size(), 5u);
   const std::vector<std::string> names = {"A", "B1", "B2", "B3", "C"};
-  const std::vector<physics::BlockKind> kinds = {physics::BlockKind::A, physics::BlockKind::B,
-                                                 physics::BlockKind::B, physics::BlockKind::B,
-                                                 physics::BlockKind::C};
+  // [block_kind.A], .B, .C in file order: indices 0, 1, 2.
+  const std::vector<int> kinds = {0, 1, 1, 1, 2};
   for (std::size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(world.objects[i].id, static_cast<int>(i));
     EXPECT_EQ(world.objects[i].name, names[i]);
@@ -134,7 +133,7 @@ TEST(SceneConstruction, WorldLayoutMatchesTheSiteOrder) {
   }
   // Slots deepen from the mouth: A behind the B row, the B row behind C.
   const auto slot_x = [&](int object) {
-    return world.site.slots[static_cast<std::size_t>(world.objects[object].slot)].position.x;
+    return world.sites[0].slots[static_cast<std::size_t>(world.objects[object].slot)].position.x;
   };
   EXPECT_LT(slot_x(0), slot_x(1));
   EXPECT_EQ(slot_x(1), slot_x(2));
@@ -179,8 +178,11 @@ TEST(SceneSmall, LoadsWithStructDefaultsForOmittedFields) {
   EXPECT_EQ(kind.sonar.transducers, default_kind.sonar.transducers);
   EXPECT_EQ(kind.sonar.max_range, default_kind.sonar.max_range);
   EXPECT_EQ(kind.camera.field_of_view, default_kind.camera.field_of_view);
-  const physics::BlockKindSpec default_block;
-  EXPECT_EQ(scene.world.block_kinds[0].mass, default_block.mass);
+  // The one kind declared (B) is kind 0, on blob channel 0, in the paper's gray.
+  ASSERT_EQ(scene.world.block_kinds.size(), 1u);
+  EXPECT_EQ(scene.world.block_kinds[0].name, "B");
+  EXPECT_EQ(scene.world.block_kinds[0].channel, 0);
+  EXPECT_EQ(scene.world.block_kinds[0].color, (physics::Rgb{128, 128, 128}));
   EXPECT_EQ(scene.world.params.step_duration, physics::WorldParams{}.step_duration);
   EXPECT_EQ(scene.radio.loss, RadioParams{}.loss);
   EXPECT_EQ(scene.faults.fail_step, FaultParams{}.fail_step);

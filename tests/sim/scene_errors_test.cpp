@@ -244,7 +244,8 @@ TEST(SceneErrors, UnknownRobotKind) {
 TEST(SceneErrors, UnknownObjectKind) {
   const std::string text = replaced(kValidScene, "kind = \"B\"", "kind = \"D\"");
   expect_scene_error(text, line_containing(text, "kind = \"D\""), "object[0].kind",
-                     {"unknown object kind 'D'", "\"A\", \"B\" or \"C\""});
+                     {"unknown block kind 'D'; the scene's [block_kind.NAME] tables declare 'B' "
+                      "(A, B and C may be used undeclared)"});
 }
 
 TEST(SceneErrors, UnknownObjectIdOfATask) {

@@ -20,7 +20,7 @@ struct SonarReading {
 };
 
 struct BlobDetection {
-  int channel = 0;       // 0 white, 1 gray, 2 black, 3 robot
+  int channel = 0;       // a block kind's blob channel (BlockKindSpec), or kRobotBlobChannel
   int left = 0;          // px
   int right = 0;         // px
   int center = 0;        // px

@@ -25,6 +25,7 @@ inline const cv::Scalar kRobotMember{170, 170, 0};      // teal
 inline const cv::Scalar kRobotCrashedFill{30, 30, 30};  // near black body ...
 inline const cv::Scalar kCrash{0, 0, 255};              // ... under a pure red X
 
+// The paper's block kinds' default colours (a kind's colour is scene data: BlockKindSpec::color).
 inline const cv::Scalar kBlockA{255, 255, 255};  // white
 inline const cv::Scalar kBlockB{128, 128, 128};  // gray
 inline const cv::Scalar kBlockC{0, 0, 0};        // black
@@ -50,9 +51,15 @@ inline const cv::Scalar kTimelineRow{232, 232, 232};
 inline const cv::Scalar kTimelineDead{70, 70, 70};  // a crashed robot's row from its crash on
 
 cv::Scalar role_colour(coord::Role role);
-cv::Scalar block_colour(physics::BlockKind kind);
-// A readable outline for a block of this colour on the floor.
-cv::Scalar block_outline(physics::BlockKind kind);
+// A block kind's colour (its scene colour, as BGR).
+cv::Scalar block_colour(const physics::BlockKindSpec& kind);
+// A readable outline for a block of this colour on the floor: dark on light colours, light on
+// dark ones.
+cv::Scalar block_outline(const physics::BlockKindSpec& kind);
+// Text that reads on a block of this colour.
+cv::Scalar block_text(const physics::BlockKindSpec& kind);
+// The marker colour of a camera detection on `channel`: its block kind's colour, or the robots'.
+cv::Scalar detection_colour(const physics::WorldModel& world, int channel);
 cv::Scalar status_colour(coord::TaskStatus status);
 // Distinct colours for task spans, cycling after a dozen.
 cv::Scalar task_colour(coord::TaskId task);
