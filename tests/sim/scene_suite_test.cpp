@@ -31,7 +31,7 @@ int construction_levels(const Scene& scene) {
   for (const coord::Task& task : scene.mission.tasks) {
     if (task.kind != coord::TaskKind::push) continue;
     const physics::ObjectSpec& object = scene.world.objects[task.object];
-    orders.insert(scene.world.site.slots[object.slot].order);
+    orders.insert(physics::slot_of(scene.world, object).order);
   }
   return static_cast<int>(orders.size());
 }
@@ -48,13 +48,16 @@ bool has_push(const Scene& scene) {
                      [](const coord::Task& t) { return t.kind == coord::TaskKind::push; });
 }
 
-// An obstacle that does not touch the site's area: a wall or pillar in the robots' way.
+// An obstacle that touches no site's area: a wall or pillar in the robots' way.
 bool has_interior_obstacle(const Scene& scene) {
-  const physics::Rect& area = scene.world.site.area;
+  const auto away_from = [](const physics::Rect& r, const physics::Rect& area) {
+    return std::abs(r.center.x - area.center.x) > r.half_extent.x + area.half_extent.x + 0.5 ||
+           std::abs(r.center.y - area.center.y) > r.half_extent.y + area.half_extent.y + 0.5;
+  };
   return std::any_of(
       scene.world.obstacles.begin(), scene.world.obstacles.end(), [&](const physics::Rect& r) {
-        return std::abs(r.center.x - area.center.x) > r.half_extent.x + area.half_extent.x + 0.5 ||
-               std::abs(r.center.y - area.center.y) > r.half_extent.y + area.half_extent.y + 0.5;
+        return std::all_of(scene.world.sites.begin(), scene.world.sites.end(),
+                           [&](const physics::SiteSpec& site) { return away_from(r, site.area); });
       });
 }
 
