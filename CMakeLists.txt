@@ -15,11 +15,15 @@ option(COBUILD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COBUILD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 
+include(GNUInstallDirs)
 include(cmake/CobuildTargets.cmake)
+# The static libraries are linked into the recorder module (a shared object) too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Where the recorder module is installed (make_recorder() looks there too).
+set(cobuild_recorder_install_dir ${CMAKE_INSTALL_LIBDIR}/cobuild)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(box2d 2.4 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(tomlplusplus 3 REQUIRED)
 
 add_subdirectory(coord)

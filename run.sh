@@ -12,7 +12,7 @@ cd "$here"
 # Debian 12 packages; nothing else is fetched.
 packages=(
   g++ cmake ninja-build pkg-config
-  libeigen3-dev libbox2d-dev libopencv-dev libtomlplusplus-dev
+  libeigen3-dev libbox2d-dev libopencv-dev libtomlplusplus-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib

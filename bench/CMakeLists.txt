@@ -7,3 +7,9 @@ foreach(source ${bench_sources})
   target_compile_definitions(${name} PRIVATE COBUILD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cobuild_aux_settings(${name})
 endforeach()
+# render_bench draws and encodes in-process and decodes with OpenCV's reader.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+target_link_libraries(render_bench PRIVATE cobuild::render opencv_videoio)
+# startup_bench spawns the cobuild binary (it links nothing of cobuild's itself).
+target_compile_definitions(startup_bench PRIVATE COBUILD_BIN_DEFAULT="$<TARGET_FILE:cobuild>")
+add_dependencies(startup_bench cobuild)

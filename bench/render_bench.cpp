@@ -1,5 +1,6 @@
 // Cost of one video frame of the construction scene: drawing, and drawing plus encoding (H.264
-// by libx264 through FFmpeg's libraries; MPEG-4 Part 2 through OpenCV's FFmpeg backend).
+// by libx264 and MPEG-4 Part 2 by FFmpeg's mpeg4 encoder, both through FFmpeg's libraries; PNG
+// by libpng).
 // Target (issue 4): draw + encode one 1280x720 frame <= 5 ms.
 //   build-render/bench/render_bench --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only --benchmark_out=bench/results/render_bench.json
@@ -131,7 +132,7 @@ void draw_and_encode(benchmark::State& state, const std::vector<std::string>& co
   state.counters["psnr_luma_db"] = quality.luma_db;
   std::string label = codec == "avc1" ? "avc1 (H.264, libx264 " + settings.preset + " crf " +
                                             std::to_string(settings.crf) + ")"
-                                      : codec + " (MPEG-4 Part 2, OpenCV)";
+                                      : codec + " (MPEG-4 Part 2, FFmpeg mpeg4 q3)";
   label += settings.background ? ", background encoder" : ", same thread";
   state.SetLabel(label);
   fs::remove(path);

@@ -6,6 +6,9 @@ function(cobuild_target_settings target)
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
     -Wimplicit-fallthrough -Wformat=2 -ffp-contract=off)
+  # The libraries are position-independent (the recorder module links them): let GCC inline and
+  # clone as it would in an executable instead of assuming every function may be interposed.
+  target_compile_options(${target} PRIVATE -fno-semantic-interposition)
   if(COBUILD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -1,7 +1,7 @@
 // The recording observer (render helper's file): turns each step's StepView and the sub-step
 // snapshots of act() into render's plain-data FrameInput, draws frames at fixed simulated times,
 // and writes the video, the PNG dump and the timeline. It only reads the run.
-#include "cobuild/sim/recording.hpp"
+#include "cobuild/sim/render_recorder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -76,14 +76,19 @@ std::string resolved_timeline_path(const RecordOptions& options) {
   return "";
 }
 
-void check_parent_exists(const std::string& what, const std::string& path) {
+// Outputs go where they are asked: missing folders above them are created (as --frames does).
+void create_parent_dir(const std::string& what, const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw std::runtime_error("recording: " + what + " " + path + ": directory " + parent.string() +
-                             " does not exist");
+  if (parent.empty()) return;
+  std::error_code error;
+  std::filesystem::create_directories(parent, error);
+  if (error || !std::filesystem::is_directory(parent)) {
+    throw std::runtime_error("recording: " + what + " " + path + ": cannot create directory " +
+                             parent.string() + (error ? " (" + error.message() + ")" : ""));
   }
 }
 
+// Checks every option, then creates the folders the outputs go in.
 void check_options(const RecordOptions& options) {
   auto fail = [](const std::string& what) { throw std::runtime_error("recording: " + what); };
   if (options.width < kMinWidth || options.width > kMaxSide || options.width % 2 != 0) {
@@ -103,11 +108,11 @@ void check_options(const RecordOptions& options) {
     fail("playback speed " + std::to_string(options.playback_speed) +
          ": expected simulated seconds per video second > 0 (or 0 for the default)");
   }
-  if (!options.codec.empty() && options.codec.size() != 4) {
-    fail("codec '" + options.codec + "': expected a four-character code such as avc1 or mp4v");
+  if (!options.codec.empty() && options.codec != "avc1" && options.codec != "mp4v") {
+    fail("codec '" + options.codec + "': expected avc1 (H.264) or mp4v (MPEG-4 part 2)");
   }
-  if (!options.video_path.empty()) check_parent_exists("video", options.video_path);
-  if (!options.timeline_path.empty()) check_parent_exists("timeline", options.timeline_path);
+  if (!options.video_path.empty()) create_parent_dir("video", options.video_path);
+  if (!options.timeline_path.empty()) create_parent_dir("timeline", options.timeline_path);
 }
 
 class Recorder final : public RunObserver, public physics::SubstepSink {
@@ -300,13 +305,10 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
 
     messages_.clear();
     for (const Reception& reception : view.receptions) {
-      if (reception.message < 0 ||
-          static_cast<std::size_t>(reception.message) >= view.delivered_messages.size()) {
-        continue;
-      }
-      const coord::Message& message =
-          view.delivered_messages[static_cast<std::size_t>(reception.message)];
-      messages_.push_back({message.sender, reception.receiver, message.type, reception.delivered});
+      const coord::Message* message = carried_message(view, reception);
+      if (message == nullptr) continue;
+      messages_.push_back(
+          {message->sender, reception.receiver, message->type, reception.delivered});
     }
 
     hud_.step = view.step;
@@ -362,12 +364,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
 
 }  // namespace
 
-bool recording_requested(const RecordOptions& options) {
-  return !options.video_path.empty() || !options.frames_dir.empty() ||
-         !options.timeline_path.empty();
-}
-
-std::unique_ptr<RunObserver> make_recorder(const RecordOptions& options) {
+std::unique_ptr<RunObserver> make_render_recorder(const RecordOptions& options) {
   check_options(options);
   return std::make_unique<Recorder>(options);
 }

@@ -22,4 +22,10 @@ cobuild_module_tests(physics cobuild::physics)
 target_include_directories(test_physics PRIVATE ${PROJECT_SOURCE_DIR}/physics)
 target_link_libraries(test_physics PRIVATE box2d::box2d)
 cobuild_module_tests(sim cobuild::sim)
-cobuild_module_tests(render cobuild::sim cobuild::render)
+# The render tests decode what cobuild wrote with OpenCV's own readers.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+cobuild_module_tests(render cobuild::sim cobuild::render opencv_imgcodecs opencv_videoio)
+# Recording goes through the recorder module, which the tests load from the build tree.
+add_dependencies(test_render cobuild_recorder)
+add_dependencies(test_sim cobuild_recorder)
+

@@ -26,12 +26,15 @@ class FrameSink {
 // The open_* functions throw std::runtime_error saying why they cannot open (without the path:
 // VideoFile names the file and the codecs it tried).
 
-// H.264 by libx264 through libavcodec, muxed into an MP4 by libavformat.
-std::unique_ptr<FrameSink> open_h264_mp4(const std::string& path, cv::Size size, double fps,
-                                         const VideoSettings& settings);
-// OpenCV's cv::VideoWriter with its FFmpeg backend and the given fourcc.
-std::unique_ptr<FrameSink> open_opencv_video(const std::string& path, cv::Size size, double fps,
-                                             const std::string& fourcc);
+enum class Mp4Codec { h264, mpeg4 };
+
+// H.264 by libx264 (VideoSettings' preset, tune, crf) or MPEG-4 part 2 by FFmpeg's mpeg4 encoder
+// (a fixed quantizer) through libavcodec, muxed into an MP4 by libavformat.
+std::unique_ptr<FrameSink> open_libav_mp4(const std::string& path, cv::Size size, double fps,
+                                          Mp4Codec codec, const VideoSettings& settings);
+// Writes `image` (8-bit BGR or gray) as a PNG file through libpng. Throws std::runtime_error
+// saying why (without the path).
+void write_png_file(const std::string& path, const cv::Mat& image);
 // Runs `sink` on a worker thread behind a bounded queue of copied frames. A failure of the worker
 // is thrown by the next write() or by finish().
 std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames);

@@ -12,9 +12,6 @@
 #include <utility>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "frame_sink.hpp"
 
 namespace cobuild::render {
@@ -24,42 +21,6 @@ namespace {
 std::string size_text(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
-
-// cv::VideoWriter with OpenCV's FFmpeg backend.
-class OpenCvVideo final : public detail::FrameSink {
- public:
-  OpenCvVideo(std::string path, cv::Size size, double fps, const std::string& fourcc)
-      : path_(std::move(path)) {
-    const int code = cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]);
-    bool opened = false;
-    try {
-      opened = writer_.open(path_, cv::CAP_FFMPEG, code, fps, size, true) && writer_.isOpened();
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(std::string("OpenCV's FFmpeg backend fails: ") + e.what());
-    }
-    if (!opened) throw std::runtime_error("OpenCV's FFmpeg backend does not open it");
-  }
-
-  void write(const cv::Mat& frame) override {
-    try {
-      writer_.write(frame);
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error("video " + path_ + ": OpenCV's writer fails: " + e.what());
-    }
-  }
-
-  void finish() override {
-    try {
-      writer_.release();
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error("video " + path_ + ": OpenCV's writer fails: " + e.what());
-    }
-  }
-
- private:
-  std::string path_;
-  cv::VideoWriter writer_;
-};
 
 // The caller copies each frame into a recycled buffer and queues it; one worker thread hands the
 // frames to the inner sink in order. The queue is bounded, so a slow encoder slows the caller
@@ -153,11 +114,6 @@ class BackgroundSink final : public detail::FrameSink {
 
 namespace detail {
 
-std::unique_ptr<FrameSink> open_opencv_video(const std::string& path, cv::Size size, double fps,
-                                             const std::string& fourcc) {
-  return std::make_unique<OpenCvVideo>(path, size, fps, fourcc);
-}
-
 std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames) {
   return std::make_unique<BackgroundSink>(std::move(sink), queue_frames);
 }
@@ -191,10 +147,15 @@ VideoFile::VideoFile(std::string path, cv::Size size, double fps,
       throw std::runtime_error("video " + path_ + ": codec '" + codec +
                                "' is not a four-character code");
     }
+    if (codec != "avc1" && codec != "mp4v") {
+      throw std::runtime_error("video " + path_ + ": codec '" + codec +
+                               "' is not one cobuild writes (avc1 or mp4v)");
+    }
     std::unique_ptr<detail::FrameSink> sink;
     try {
-      sink = codec == "avc1" ? detail::open_h264_mp4(path_, size_, fps, settings)
-                             : detail::open_opencv_video(path_, size_, fps, codec);
+      sink = detail::open_libav_mp4(
+          path_, size_, fps, codec == "avc1" ? detail::Mp4Codec::h264 : detail::Mp4Codec::mpeg4,
+          settings);
     } catch (const std::runtime_error& error) {
       tried += (tried.empty() ? "" : "; ") + codec + ": " + error.what();
       continue;
@@ -266,15 +227,11 @@ void prepare_frames_dir(const std::string& dir) {
 }
 
 void write_png(const std::string& path, const cv::Mat& image) {
-  // Fixed compression settings: the same image always gives the same bytes.
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 3};
-  bool written = false;
   try {
-    written = cv::imwrite(path, image, params);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("png " + path + ": " + e.what());
+    detail::write_png_file(path, image);
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error("png " + path + ": " + error.what());
   }
-  if (!written) throw std::runtime_error("png " + path + ": cannot write the file");
 }
 
 }  // namespace cobuild::render

@@ -206,6 +206,20 @@ TEST_F(RecorderTest, ForcedMpeg4CodecWritesTheSameFrameCount) {
   EXPECT_EQ(frames, kSteps * 2 + 1);
 }
 
+TEST_F(RecorderTest, MissingOutputFoldersAreCreated) {
+  const ScratchDir dir("recorder_folders");
+  RecordOptions options;
+  options.video_path = (dir / "v" / "deeper" / "run.mp4").string();
+  options.timeline_path = (dir / "t" / "timeline.png").string();
+  options.frames_dir = (dir / "f" / "frames").string();
+  options.width = 320;
+  options.height = 200;
+  drive(options, false);
+  EXPECT_GT(fs::file_size(options.video_path), 0u);
+  EXPECT_FALSE(cv::imread(options.timeline_path).empty());
+  EXPECT_FALSE(cv::imread(render::frame_png_path(options.frames_dir, 0)).empty());
+}
+
 TEST_F(RecorderTest, FramesComeFromSubstepSamplesOrInterpolateBetweenSteps) {
   const Scene scene = recorder_scene();
   const render::FrameLayout layout = render::frame_layout(scene.world, cv::Size(640, 360));
@@ -315,10 +329,12 @@ TEST_F(RecorderTest, BadOptionsFailWithAClearMessage) {
   options.codec = "h264x";
   EXPECT_THROW(make_recorder(options), std::runtime_error);
   options.codec.clear();
-  options.video_path = "/nonexistent_cobuild_dir/run.mp4";
+  // A folder that cannot be made: a file stands where it would go.
+  std::ofstream(dir / "file").put('x');
+  options.video_path = (dir / "file" / "run.mp4").string();
   try {
     make_recorder(options);
-    FAIL() << "accepted a video in a missing directory";
+    FAIL() << "accepted a video below a file";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(options.video_path), std::string::npos)
         << error.what();

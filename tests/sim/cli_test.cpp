@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -166,8 +167,13 @@ TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
 
 TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
   const std::string scene = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
-  for (const std::string flags :
-       {"--video /tmp/cobuild-cli-codec.mp4 --codec zz", "--video /nonexistent/dir/run.mp4"}) {
+  // No video folder can be made where a file stands.
+  const std::string file = ::testing::TempDir() + "cobuild_cli_not_a_dir";
+  std::FILE* blocker = std::fopen(file.c_str(), "w");
+  ASSERT_NE(blocker, nullptr);
+  std::fclose(blocker);
+  for (const std::string& flags : std::vector<std::string>{
+           "--video /tmp/cobuild-cli-codec.mp4 --codec zz", "--video " + file + "/dir/run.mp4"}) {
     const Result r = cobuild("run " + scene + " --max-steps 2 " + flags);
     EXPECT_EQ(r.code, 1) << flags << "\n" << r.output;
     EXPECT_EQ(lines(r.output), 1) << flags << "\n" << r.output;

@@ -1,6 +1,6 @@
 #pragma once
-// Writing frames out: an MP4 video (H.264 through FFmpeg's libraries, MPEG-4 part 2 through
-// OpenCV's FFmpeg backend as the fallback) and numbered PNG dumps.
+// Writing frames out: an MP4 video (H.264 or, as the fallback, MPEG-4 part 2, both through
+// FFmpeg's libraries) and numbered PNG dumps (libpng).
 #include <exception>
 #include <memory>
 #include <string>
@@ -33,8 +33,8 @@ struct VideoSettings {
 };
 
 // H.264 ('avc1', libx264 through libavcodec into an MP4 by libavformat) where libx264 opens,
-// MPEG-4 part 2 ('mp4v', OpenCV's FFmpeg backend) otherwise: the first of `codecs` (fourcc
-// strings; any fourcc other than avc1 goes to OpenCV's writer) that opens. Every frame must be
+// MPEG-4 part 2 ('mp4v', FFmpeg's mpeg4 encoder at a fixed quantizer) otherwise: the first of
+// `codecs` (fourcc strings, each avc1 or mp4v) that opens. Every frame must be
 // exactly `size` and 8-bit BGR. Throws std::runtime_error naming the file when it cannot open, a
 // frame does not fit, or encoding or writing fails; a failure on the background thread is
 // thrown by the next write() or by close(), and every later call throws it again.

@@ -1,5 +1,7 @@
 #pragma once
-// Video, PNG frames and the timeline image of a run, as a RunObserver (implemented over render).
+// Video, PNG frames and the timeline image of a run, as a RunObserver (implemented over render
+// in the recorder module, cobuild_recorder.so, which make_recorder loads on first use: programs
+// that do not record never load OpenCV or FFmpeg).
 #include <memory>
 #include <string>
 
@@ -19,14 +21,22 @@ struct RecordOptions {
   bool draw_camera = true;
   bool draw_messages = true;
   bool draw_coalitions = true;
-  // Empty: H.264 'avc1' where it opens, else 'mp4v'. A fourcc ("mp4v") forces that codec only;
-  // mp4v encodes several times faster than OpenCV's H.264 (which runs x264's medium preset).
+  // Empty: H.264 'avc1' where it opens, else 'mp4v' (MPEG-4 part 2). "avc1" or "mp4v" forces
+  // that codec only.
   std::string codec;
 };
 
 bool recording_requested(const RecordOptions& options);
 
-// Throws std::runtime_error with a clear message when an output cannot be opened.
+// Throws std::runtime_error with a clear message when an output cannot be opened, or when the
+// recorder module cannot be found or loaded (it names every place it looked). The module is
+// looked for at $COBUILD_RECORDER_MODULE when set (only there), else next to the running
+// program, in the installed layout beside it (../lib/cobuild), the configured install
+// directory and the build tree.
 std::unique_ptr<RunObserver> make_recorder(const RecordOptions& options);
+
+// What the program and the recorder module must agree on to pass these types between them: the
+// module refuses to load when its stamp differs (a module from another build).
+std::string recorder_abi_stamp();
 
 }  // namespace cobuild::sim

@@ -76,6 +76,15 @@ struct StepView {
   const RunMetrics* metrics = nullptr;                 // running totals
 };
 
+// The message `reception` carried (from view.delivered_messages); nullptr for a bad index.
+inline const coord::Message* carried_message(const StepView& view, const Reception& reception) {
+  if (reception.message < 0 ||
+      static_cast<std::size_t>(reception.message) >= view.delivered_messages.size()) {
+    return nullptr;
+  }
+  return &view.delivered_messages[static_cast<std::size_t>(reception.message)];
+}
+
 class RunObserver {
  public:
   virtual ~RunObserver() = default;

@@ -1,5 +1,6 @@
-// H.264 in MP4 through FFmpeg's libraries: BGR -> yuv420p by libswscale, libx264 through
-// libavcodec's send_frame/receive_packet API, libavformat's MP4 muxer.
+// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by libswscale, the
+// encoder (libx264 or FFmpeg's mpeg4) through libavcodec's send_frame/receive_packet API,
+// libavformat's MP4 muxer.
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -14,6 +15,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavformat/avio.h>
+#include <libavutil/avutil.h>
 #include <libavutil/dict.h>
 #include <libavutil/error.h>
 #include <libavutil/frame.h>
@@ -85,13 +87,22 @@ void quiet_libav_log() {
   });
 }
 
-class H264Mp4 final : public FrameSink {
+// MPEG-4 part 2 at a fixed quantizer (2 best .. 31 worst): crisp lines and text, the same bytes
+// for the same frames.
+constexpr int kMpeg4Quantizer = 3;
+
+class LibavMp4 final : public FrameSink {
  public:
-  H264Mp4(std::string path, cv::Size size, double fps, const VideoSettings& settings)
-      : path_(std::move(path)), size_(size) {
+  LibavMp4(std::string path, cv::Size size, double fps, Mp4Codec codec,
+           const VideoSettings& settings)
+      : path_(std::move(path)),
+        size_(size),
+        encoder_name_(codec == Mp4Codec::h264 ? "libx264" : "mpeg4") {
     quiet_libav_log();
-    const AVCodec* encoder = avcodec_find_encoder_by_name("libx264");
-    if (encoder == nullptr) throw std::runtime_error("libavcodec has no libx264 encoder");
+    const AVCodec* encoder = avcodec_find_encoder_by_name(encoder_name_.c_str());
+    if (encoder == nullptr) {
+      throw std::runtime_error("libavcodec has no " + encoder_name_ + " encoder");
+    }
 
     AVFormatContext* format = nullptr;
     open_check(avformat_alloc_output_context2(&format, nullptr, "mp4", path_.c_str()),
@@ -101,7 +112,7 @@ class H264Mp4 final : public FrameSink {
     if (stream_ == nullptr) throw std::runtime_error("cannot add a video stream to the MP4");
 
     codec_.reset(avcodec_alloc_context3(encoder));
-    if (!codec_) throw std::runtime_error("cannot allocate the libx264 encoder");
+    if (!codec_) throw std::runtime_error("cannot allocate the " + encoder_name_ + " encoder");
     const AVRational frame_rate = av_d2q(fps, 1 << 20);
     if (frame_rate.num <= 0 || frame_rate.den <= 0) {
       throw std::runtime_error("frame rate " + std::to_string(fps) + " has no time base");
@@ -121,16 +132,24 @@ class H264Mp4 final : public FrameSink {
       codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     }
     Options codec_options;
-    codec_options.set("preset", settings.preset);
-    if (!settings.tune.empty()) codec_options.set("tune", settings.tune);
-    codec_options.set("crf", std::to_string(settings.crf));
+    std::string opened_with;
+    if (codec == Mp4Codec::h264) {
+      codec_options.set("preset", settings.preset);
+      if (!settings.tune.empty()) codec_options.set("tune", settings.tune);
+      codec_options.set("crf", std::to_string(settings.crf));
+      opened_with = " with preset '" + settings.preset + "'" +
+                    (settings.tune.empty() ? "" : " tune '" + settings.tune + "'") + " crf " +
+                    std::to_string(settings.crf);
+    } else {
+      codec_->flags |= AV_CODEC_FLAG_QSCALE;
+      codec_->global_quality = kMpeg4Quantizer * FF_QP2LAMBDA;
+      opened_with = " at quantizer " + std::to_string(kMpeg4Quantizer);
+    }
     open_check(avcodec_open2(codec_.get(), encoder, codec_options.get()),
-               "libx264 does not open with preset '" + settings.preset + "'" +
-                   (settings.tune.empty() ? "" : " tune '" + settings.tune + "'") + " crf " +
-                   std::to_string(settings.crf) + " at " + std::to_string(size_.width) + "x" +
-                   std::to_string(size_.height));
+               encoder_name_ + " does not open" + opened_with + " at " +
+                   std::to_string(size_.width) + "x" + std::to_string(size_.height));
     if (const std::string left = codec_options.leftover(); !left.empty()) {
-      throw std::runtime_error("libx264 does not take the option " + left);
+      throw std::runtime_error(encoder_name_ + " does not take the option " + left);
     }
     open_check(avcodec_parameters_from_context(stream_->codecpar, codec_.get()),
                "cannot copy the encoder's parameters to the stream");
@@ -170,12 +189,14 @@ class H264Mp4 final : public FrameSink {
       fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
     }
     frame_->pts = next_pts_++;
-    check(avcodec_send_frame(codec_.get(), frame_.get()), "libx264 does not take the frame");
+    frame_->quality = codec_->global_quality;  // the fixed quantizer, where one is set
+    check(avcodec_send_frame(codec_.get(), frame_.get()),
+          encoder_name_ + " does not take the frame");
     drain();
   }
 
   void finish() override {
-    check(avcodec_send_frame(codec_.get(), nullptr), "libx264 does not flush");
+    check(avcodec_send_frame(codec_.get(), nullptr), encoder_name_ + " does not flush");
     drain();
     check(av_write_trailer(format_.get()), "cannot complete the MP4");
     avio_flush(format_->pb);
@@ -199,7 +220,7 @@ class H264Mp4 final : public FrameSink {
     for (;;) {
       const int received = avcodec_receive_packet(codec_.get(), packet_.get());
       if (received == AVERROR(EAGAIN) || received == AVERROR_EOF) return;
-      check(received, "libx264 fails to encode");
+      check(received, encoder_name_ + " fails to encode");
       av_packet_rescale_ts(packet_.get(), codec_->time_base, stream_->time_base);
       packet_->stream_index = stream_->index;
       // Takes the packet's data and leaves the packet blank.
@@ -209,6 +230,7 @@ class H264Mp4 final : public FrameSink {
 
   std::string path_;
   cv::Size size_;
+  std::string encoder_name_;
   std::unique_ptr<AVFormatContext, FormatDeleter> format_;
   std::unique_ptr<AVCodecContext, CodecDeleter> codec_;
   std::unique_ptr<AVFrame, FrameDeleter> frame_;
@@ -220,9 +242,9 @@ class H264Mp4 final : public FrameSink {
 
 }  // namespace
 
-std::unique_ptr<FrameSink> open_h264_mp4(const std::string& path, cv::Size size, double fps,
-                                         const VideoSettings& settings) {
-  return std::make_unique<H264Mp4>(path, size, fps, settings);
+std::unique_ptr<FrameSink> open_libav_mp4(const std::string& path, cv::Size size, double fps,
+                                          Mp4Codec codec, const VideoSettings& settings) {
+  return std::make_unique<LibavMp4>(path, size, fps, codec, settings);
 }
 
 }  // namespace cobuild::render::detail
