@@ -30,6 +30,7 @@ add_subdirectory(coord)
 add_subdirectory(physics)
 add_subdirectory(render)
 add_subdirectory(src)
+include(cmake/CobuildInstall.cmake)
 
 if(COBUILD_BUILD_TESTS)
   enable_testing()

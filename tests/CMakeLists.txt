@@ -29,3 +29,13 @@ cobuild_module_tests(render cobuild::sim cobuild::render opencv_imgcodecs opencv
 add_dependencies(test_render cobuild_recorder)
 add_dependencies(test_sim cobuild_recorder)
 
+# The installed package and coord's add_subdirectory, used from a project outside cobuild.
+foreach(mode installed subdirectory)
+  add_test(NAME package_consumer_${mode}
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DCOBUILD_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DCOBUILD_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -DWERROR=${COBUILD_WERROR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer.cmake)
+endforeach()

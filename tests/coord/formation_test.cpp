@@ -4,7 +4,7 @@
 // a member's re-grip request reaches the leader's body only through its execution message.
 #include <gtest/gtest.h>
 
-#include "coord/harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

@@ -3,7 +3,7 @@
 
 #include "cobuild/coord/cost.hpp"
 #include "cobuild/coord/mission.hpp"
-#include "harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

@@ -3,7 +3,7 @@
 // (III.D, Fig. 4) and role exclusivity (III.B).
 #include <gtest/gtest.h>
 
-#include "harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <tuple>
 
-#include "coord/harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

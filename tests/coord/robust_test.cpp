@@ -3,7 +3,7 @@
 // understaffed coalitions, re-offers, second-hand beliefs and object estimates.
 #include <gtest/gtest.h>
 
-#include "harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

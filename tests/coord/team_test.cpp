@@ -1,7 +1,7 @@
 // End to end without physics: several agents on an in-memory radio over the toy body model.
 #include <gtest/gtest.h>
 
-#include "harness.hpp"
+#include "cobuild/coord/testing/harness.hpp"
 
 namespace cobuild::coord {
 namespace {

@@ -1,5 +1,6 @@
 #pragma once
-// Test harness for driving coordination agents without physics:
+// Test support for driving coordination agents without physics (installed with coord; header
+// only, STL and coord, no test framework):
 //  - builders for tasks, robots, messages and body reports;
 //  - Driver: one agent stepped by hand, message by message;
 //  - ToyWorld: a trivial one-dimensional body model (robots move along a line to their task's
@@ -9,7 +10,11 @@
 //    receiver, broadcasts to every other live robot) over a ToyWorld.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <initializer_list>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "cobuild/coord/agent.hpp"
