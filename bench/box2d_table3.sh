@@ -30,10 +30,10 @@ for cpu in $(seq 0 $(($(nproc) - 1))); do
 done
 
 "$BUILD/src/cobuild" sweep "$SCENE" --backend box2d --loss 0 --failures 0 --runs 100 \
-  --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/loss0_failures0"
+  --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/loss0_failures0" --force
 start=$(date +%s)
 "$BUILD/src/cobuild" sweep "$SCENE" --backend box2d --loss 0:1:0.1 --failures 0,1,2 \
-  --runs "$RUNS" --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/table3"
+  --runs "$RUNS" --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$OUT/table3" --force
 echo "box2d Table 3 sweep: $(( $(date +%s) - start )) s wall with --jobs $JOBS" \
   > "$OUT/table3/sweep_time.txt"
 

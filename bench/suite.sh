@@ -36,7 +36,7 @@ for scene in "${SCENE_LIST[@]}"; do
     rm -rf "$dir"
     start=$(date +%s)
     "$COBUILD" sweep "$scene" --backend "$backend" --loss "$LOSS" --failures "$FAILURES" \
-      --runs "$RUNS" --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$dir.partial" > /dev/null
+      --runs "$RUNS" --seed-base "$SEED_BASE" --jobs "$JOBS" --out "$dir.partial" --resume > /dev/null
     mv "$dir.partial" "$dir"
     echo "suite: $name on $backend: $(( $(date +%s) - start )) s" >&2
   done

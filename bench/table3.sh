@@ -21,7 +21,7 @@ cmake --build "$BUILD" -j2 --target cobuild sweep_bench
 for variant in robust paper; do
   "$BUILD/src/cobuild" sweep "$SCENE" --backend kinematic --variant "$variant" \
     --loss 0:1:0.1 --failures 0,1,2 --runs "$RUNS" --seed-base "$SEED_BASE" --jobs "$JOBS" \
-    --out "$OUT/$variant"
+    --out "$OUT/$variant" --force
 done
 
 COMMAND="bench/table3.sh (cobuild sweep $SCENE --backend kinematic --variant robust|paper --loss 0:1:0.1 --failures 0,1,2 --runs $RUNS --seed-base $SEED_BASE --jobs $JOBS)"

@@ -30,6 +30,9 @@ target_include_directories(cobuild_sim
 target_link_libraries(cobuild_sim PUBLIC cobuild::coord cobuild::physics cobuild::version
                                   PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
 cobuild_target_settings(cobuild_sim)
+# `cobuild report` finds bench/plot_sweep.py in the source tree when it is not installed.
+set_source_files_properties(cli_merge.cpp PROPERTIES
+  COMPILE_DEFINITIONS "COBUILD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 # The recorder (video, PNG frames, timeline), linked in: cobuild::recording, for programs that
 # record in-process (make_render_recorder).

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "cobuild/sim/version.hpp"
+#include "json.hpp"
 
 namespace cobuild::sim {
 namespace cli {
@@ -94,6 +95,12 @@ bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common)
     common.max_steps = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxSteps));
   } else if (flag == "--variant") {
     common.variant = parse_variant(args.value(flag));
+  } else if (flag == "--set") {
+    try {
+      common.overrides.push_back(parse_scene_override(flag, args.repeated_value(flag)));
+    } catch (const SceneOverrideError& e) {
+      throw UsageError(e.what());
+    }
   } else {
     return parse_record_flag(flag, args, common.record);
   }
@@ -120,32 +127,8 @@ void apply_common(const CommonFlags& common, RunConfig& config) {
 }
 
 std::string json_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
+  const std::string quoted = json::quoted(text);
+  return quoted.substr(1, quoted.size() - 2);
 }
 
 std::string fixed(double value, int digits) {
@@ -154,8 +137,12 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-Scene load_scene_or_throw(const std::string& path) {
-  return load_scene(path);
+Scene load_scene_or_throw(const std::string& path, std::span<const SceneOverride> overrides) {
+  try {
+    return load_scene_with(path, overrides);
+  } catch (const SceneOverrideError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 }  // namespace cli
@@ -168,7 +155,10 @@ const char* const kMainHelp =
     "cobuild: multi-robot construction simulator (the paper's coordination framework).\n"
     "\n"
     "usage: cobuild run SCENE [options]     one run, readable summary or --json\n"
-    "       cobuild sweep SCENE [options]   loss x failures x seeds, runs.csv and table3.md\n"
+    "       cobuild sweep SCENE [options]   a grid of runs (backends, variants, any scene field,\n"
+    "                                       loss, failures, seeds): runs.csv, table3.md, manifest\n"
+    "       cobuild merge DIR... --out DIR  join the folders of a sweep's shards (--shard K/N)\n"
+    "       cobuild report DIR              rebuild table3.md and the plots from DIR/runs.csv\n"
     "       cobuild COMMAND --help          the options of a command\n"
     "       cobuild --version               the version (git describe at build time)\n"
     "\n"
@@ -283,10 +273,15 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
   try {
     if (command == "run") return run_command(rest, out, err);
     if (command == "sweep") return sweep_command(rest, out, err);
-    err << "cobuild: error: unknown command '" << command << "' (expected run or sweep; see "
+    if (command == "merge" || command == "report") return merge_or_report(command, rest, out, err);
+    err << "cobuild: error: unknown command '" << command
+        << "' (expected run, sweep, merge or report; see "
         << "cobuild --help)\n";
     return kExitUsage;
   } catch (const UsageError& e) {
+    err << "cobuild " << command << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const SceneOverrideError& e) {
     err << "cobuild " << command << ": error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const SceneError& e) {

@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <optional>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -15,6 +16,7 @@
 #include "cobuild/sim/recording.hpp"
 #include "cobuild/sim/run.hpp"
 #include "cobuild/sim/scene.hpp"
+#include "cobuild/sim/scene_overrides.hpp"
 
 namespace cobuild::sim::cli {
 
@@ -68,6 +70,11 @@ class Args {
     if (!given_.insert(flag).second) throw UsageError(flag + ": expected once, given twice");
     return next();
   }
+  // A flag that may be given again and again (--set, --grid).
+  std::string repeated_value(const std::string& flag) {
+    if (done()) throw UsageError(flag + ": expected a value after it");
+    return next();
+  }
 
  private:
   std::string command_;
@@ -92,6 +99,7 @@ struct CommonFlags {
   std::optional<int> fail_step;
   std::optional<int> max_steps;
   std::optional<coord::ProtocolVariant> variant;
+  std::vector<SceneOverride> overrides;  // --set, in order
   RecordOptions record;
 };
 
@@ -105,7 +113,8 @@ void apply_common(const CommonFlags& common, RunConfig& config);
 std::string json_escape(const std::string& text);
 std::string fixed(double value, int digits);
 
-Scene load_scene_or_throw(const std::string& path);
+// The scene with the --set overrides; a problem they bring is a UsageError naming the flag.
+Scene load_scene_or_throw(const std::string& path, std::span<const SceneOverride> overrides);
 
 struct SceneArg {
   std::optional<std::string> path;
@@ -120,5 +129,8 @@ struct SceneArg {
 
 int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+// `merge` or `report`.
+int merge_or_report(const std::string& command, const std::vector<std::string>& argv,
+                    std::ostream& out, std::ostream& err);
 
 }  // namespace cobuild::sim::cli

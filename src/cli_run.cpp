@@ -21,6 +21,14 @@ const char* const kRunHelp =
     "  --seed N                   master seed (default 1)\n"
     "  --max-steps N              stop after N steps\n"
     "  --variant paper|robust     protocol variant (default: the scene's)\n"
+    "  --set KEY=VALUE            override a scene field by its TOML path (repeatable), validated\n"
+    "                             as in the file: agent.auction_timeout=8, radio.loss=0.3,\n"
+    "                             block_kind.B.mass=20, robot.3.start=[1.0,2.0,0.0] (in an array "
+    "of\n"
+    "                             tables a number picks the element with that id, else that\n"
+    "                             position; a word the element of that name); VALUE is TOML, a "
+    "bare\n"
+    "                             word a string\n"
     "  --trace FILE               write the event trace (messages, roles, beliefs) to FILE\n"
     "  --json                     print one JSON object instead of the summary\n"
     "  --check-invariants         check the safety invariants every step and liveness at the\n"
@@ -158,7 +166,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     }
   }
   if (!scene_arg.path) throw UsageError("missing SCENE (usage: cobuild run SCENE [options])");
-  const Scene scene = load_scene_or_throw(*scene_arg.path);
+  const Scene scene = load_scene_or_throw(*scene_arg.path, common.overrides);
   RunConfig config = default_config(scene);
   apply_common(common, config);
   if (common.loss) config.loss = *common.loss;

@@ -1,14 +1,9 @@
-// `cobuild sweep`: the grid of runs, runs.csv, table3.md and violations.csv.
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <memory>
+// `cobuild sweep`: its flags, into a SweepSetup and the options of the run (cli_sweep_run.cpp).
+#include "cli_sweep.hpp"
 
-#include "cli_common.hpp"
+#include <set>
+
 #include "cobuild/sim/cli.hpp"
-#include "cobuild/sim/sweep.hpp"
 
 namespace cobuild::sim::cli {
 namespace {
@@ -16,34 +11,102 @@ namespace {
 const char* const kSweepHelp =
     "usage: cobuild sweep SCENE --out DIR [options]\n"
     "\n"
-    "Runs every (loss, failures, seed) of the grid and writes DIR/runs.csv (one row per run),\n"
-    "DIR/table3.md (the paper's Table 3 and the Figs. 8-10 data) and DIR/violations.csv (one row\n"
-    "per invariant violation: backend, variant, loss, failures, seed, step, robots, invariant,\n"
-    "detail). Output does not depend on --jobs. The safety invariants are checked every step of\n"
-    "every run (two_leaders, two_coalitions, member_follows_crashed_leader, false_completion,\n"
-    "execution_role, capability, hard_dependency, soft_dependency, completed_twice,\n"
-    "push_without_sync) and liveness at the end of runs without loss and crash; the summary\n"
-    "prints their count per invariant and the first few.\n"
+    "Runs every backend x variant x grid point x loss x failures x seed of the plan (that order,\n"
+    "seeds innermost) and writes into DIR: runs.csv (one row per run, appended and flushed as\n"
+    "each run finishes, whatever --jobs; at the end sorted into plan order), violations.csv (one\n"
+    "row per invariant violation), table3.md (the paper's Table 3 and the Figs. 8-10 data, one\n"
+    "table per backend, variant and grid point), manifest.json (the command line, version,\n"
+    "host, start and end times, the scene's path and hash, every --set and --grid, the whole\n"
+    "plan) and scene.toml (a copy of the scene). Output does not depend on --jobs, --shard or\n"
+    "interruptions: a sweep killed at any moment (Ctrl-C, SIGTERM, SIGKILL) keeps every finished\n"
+    "run, and --resume runs only the missing ones, ending with the same runs.csv byte for byte.\n"
+    "A non-empty DIR is refused unless --resume or --force. The safety invariants are checked\n"
+    "every step of every run (two_leaders, two_coalitions, member_follows_crashed_leader,\n"
+    "false_completion, execution_role, capability, hard_dependency, soft_dependency,\n"
+    "completed_twice, push_without_sync) and liveness at the end of runs without loss and crash;\n"
+    "the summary prints their count per invariant and the first few.\n"
+    "runs.csv columns: scene, scene_hash, backend, variant, one per --grid key, loss, failures,\n"
+    "fail_step, max_steps, seed, completed, steps, active_time, messages, receptions, delivered,\n"
+    "lost, distance, feasible, failed_leader, crashed (ids joined by ';'), violations,\n"
+    "trace_hash. violations.csv: backend, variant, the --grid keys, loss, failures, seed, step,\n"
+    "robots (';'-joined), invariant, detail.\n"
     "  --loss SPEC                loss rates: START:STOP:STEP (inclusive), A,B,C or A (default 0)\n"
     "  --failures LIST            failure counts: A,B,C, FIRST:LAST or A (default 0)\n"
     "  --runs N                   seeds per cell (default 100)\n"
     "  --seed-base N              first seed (default 1); seeds are N..N+runs-1 in every cell\n"
     "  --jobs N                   worker threads (default 1)\n"
-    "  --out DIR                  output directory (created)\n"
-    "  --backend kinematic|box2d  world backend (default kinematic)\n"
-    "  --variant paper|robust     protocol variant (default: the scene's)\n"
-    "  --fail-step S --max-steps N   as for `cobuild run`\n"
+    "  --out DIR                  output directory (created; must be empty or absent)\n"
+    "  --resume                   finish the sweep in DIR: run only the runs not in its runs.csv\n"
+    "                             (the same flags and scene, else refused; an empty DIR starts)\n"
+    "  --force                    replace the cobuild outputs in DIR (plots included)\n"
+    "  --shard K/N                run only the plan's runs i with i mod N = K-1 (K in 1..N); join\n"
+    "                             the N folders with `cobuild merge`\n"
+    "  --backend LIST             world backends: kinematic, box2d or kinematic,box2d\n"
+    "  --variant LIST             protocol variants: paper, robust or paper,robust (default: the\n"
+    "                             scene's)\n"
+    "  --set KEY=VALUE            override a scene field by its TOML path (repeatable; as for\n"
+    "                             `cobuild run`, see its --help)\n"
+    "  --grid KEY=V1,V2,...       sweep a scene field over values (repeatable: every combination;\n"
+    "                             commas inside [..], {..} or \"..\" do not split); runs.csv gets "
+    "a\n"
+    "                             column KEY. The loss and failure counts are --loss and "
+    "--failures\n"
+    "  --fail-step S --max-steps N   as for `cobuild run` (default: the scene's)\n"
+    "  --quiet                    no progress on stderr (default: a live line on a terminal, else\n"
+    "                             a line every 5 s: runs done, runs/s, time left, runs failed)\n"
     "  --no-invariants            skip the invariant checks (they are on in sweeps)\n"
     "  --strict                   exit 3 if any invariant is violated (after writing DIR)\n"
     "  --videos DIR               render chosen runs to DIR (with --videos-of)\n"
     "  --videos-of failed|all|none   which runs to render (default none; failed: not completed)\n"
-    "  --width PX --height PX --fps F --speed S   video options as for `cobuild run`\n";
+    "  --width PX --height PX --fps F --speed S   video options as for `cobuild run`\n"
+    "exit codes: as cobuild --help; 130 or 143 when interrupted by SIGINT or SIGTERM (the runs\n"
+    "finished are in DIR: --resume finishes the sweep).\n";
 
-std::string video_name(const SweepRun& run) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "loss%.2f_fail%d_seed%llu", run.loss, run.failures,
-                static_cast<unsigned long long>(run.seed));
-  return buffer;
+std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
+  std::vector<std::string> parts;
+  std::string part;
+  int depth = 0;
+  bool quoted = false;
+  for (char c : text) {
+    if (c == '"') quoted = !quoted;
+    if (!quoted && (c == '[' || c == '{')) ++depth;
+    if (!quoted && (c == ']' || c == '}')) --depth;
+    if (c == ',' && depth == 0 && !quoted) {
+      parts.push_back(part);
+      part.clear();
+    } else {
+      part += c;
+    }
+  }
+  parts.push_back(part);
+  for (const std::string& p : parts) {
+    if (p.empty()) throw UsageError(flag + " " + text + ": expected values joined by ','");
+  }
+  return parts;
+}
+
+GridAxis parse_grid(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == text.size()) {
+    throw UsageError("--grid " + text + ": expected KEY=V1,V2,... (agent.auction_timeout=2,6,12)");
+  }
+  GridAxis axis{text.substr(0, equals), split_list("--grid", text.substr(equals + 1))};
+  (void)parse_scene_override("--grid", axis.key + "=" + axis.values.front());  // the key's form
+  std::set<std::string> seen;
+  for (const std::string& value : axis.values) {
+    if (!seen.insert(value).second) {
+      throw UsageError("--grid " + text + ": the value " + value + " is given twice");
+    }
+  }
+  return axis;
+}
+
+// The sweep's own axes are flags: a scene value for them would be silently replaced.
+void check_swept_key(const std::string& origin, const std::string& key) {
+  if (key == "radio.loss" || key == "faults.failures") {
+    throw UsageError(origin + ": sweeps take the loss rates and failure counts from --loss and " +
+                     "--failures (the scene's " + key + " is not used)");
+  }
 }
 
 }  // namespace
@@ -52,12 +115,12 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   Args args("sweep", argv);
   SceneArg scene_arg;
   CommonFlags common;
-  SweepConfig sweep;
-  std::string out_dir;
-  std::string videos_dir;
-  std::string videos_of = "none";
+  SweepOptions options;
+  SweepSetup& setup = options.setup;
+  SweepConfig& sweep = setup.config;
+  std::optional<std::vector<BackendKind>> backends;
+  std::optional<std::vector<std::optional<coord::ProtocolVariant>>> variants;
   bool invariants = true;
-  bool strict = false;
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
@@ -84,18 +147,49 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     } else if (flag == "--jobs") {
       sweep.jobs = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxJobs));
     } else if (flag == "--out") {
-      out_dir = args.value(flag);
+      options.out_dir = args.value(flag);
+    } else if (flag == "--resume") {
+      options.resume = true;
+    } else if (flag == "--force") {
+      options.force = true;
+    } else if (flag == "--quiet") {
+      options.quiet = true;
+    } else if (flag == "--shard") {
+      const std::string text = args.value(flag);
+      const std::size_t slash = text.find('/');
+      const auto k = parse_number<int>(text.substr(0, slash));
+      const auto n =
+          slash == std::string::npos ? std::nullopt : parse_number<int>(text.substr(slash + 1));
+      if (!k || !n || *n < 1 || *n > kMaxRuns || *k < 1 || *k > *n) {
+        throw UsageError("--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+      }
+      setup.shard_index = *k;
+      setup.shard_count = *n;
+    } else if (flag == "--backend") {
+      const std::string text = args.value(flag);
+      backends.emplace();
+      for (const std::string& name : split_list(flag, text))
+        backends->push_back(parse_backend(name));
+    } else if (flag == "--variant") {
+      const std::string text = args.value(flag);
+      variants.emplace();
+      for (const std::string& name : split_list(flag, text))
+        variants->emplace_back(parse_variant(name));
+    } else if (flag == "--grid") {
+      sweep.grid.push_back(parse_grid(args.repeated_value(flag)));
     } else if (flag == "--videos") {
-      videos_dir = args.value(flag);
+      options.videos_dir = args.value(flag);
     } else if (flag == "--videos-of") {
-      videos_of = args.value(flag);
-      if (videos_of != "failed" && videos_of != "all" && videos_of != "none") {
-        throw UsageError("--videos-of: expected failed, all or none, got '" + videos_of + "'");
+      options.videos_of = args.value(flag);
+      if (options.videos_of != "failed" && options.videos_of != "all" &&
+          options.videos_of != "none") {
+        throw UsageError("--videos-of: expected failed, all or none, got '" + options.videos_of +
+                         "'");
       }
     } else if (flag == "--no-invariants") {
       invariants = false;
     } else if (flag == "--strict") {
-      strict = true;
+      options.strict = true;
     } else if (parse_common_flag(flag, args, common)) {
     } else if (flag.rfind("-", 0) == 0) {
       throw UsageError("unknown flag '" + flag + "' (see cobuild sweep --help)");
@@ -104,117 +198,42 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     }
   }
   if (!scene_arg.path) throw UsageError("missing SCENE (usage: cobuild sweep SCENE --out DIR)");
-  if (out_dir.empty()) throw UsageError("--out: expected an output directory (it is required)");
-  if (videos_of != "none" && videos_dir.empty()) {
-    throw UsageError("--videos: expected a directory when --videos-of is " + videos_of);
+  if (options.out_dir.empty()) {
+    throw UsageError("--out: expected an output directory (it is required)");
   }
-  if (!videos_dir.empty() && videos_of == "none") videos_of = "failed";
-  if (strict && !invariants) {
+  if (options.videos_of != "none" && options.videos_dir.empty()) {
+    throw UsageError("--videos: expected a directory when --videos-of is " + options.videos_of);
+  }
+  if (!options.videos_dir.empty() && options.videos_of == "none") options.videos_of = "failed";
+  if (options.strict && !invariants) {
     throw UsageError(
         "--strict: expected the invariant checks on (it cannot go with --no-invariants)");
   }
-  const Scene scene = load_scene_or_throw(*scene_arg.path);
-  sweep.base = default_config(scene);
-  apply_common(common, sweep.base);
+  if (options.resume && options.force) {
+    throw UsageError("--force: expected either --resume or --force, not both");
+  }
+  std::set<std::string> keys;
+  for (const SceneOverride& o : common.overrides) {
+    check_swept_key(o.origin, o.key);
+    keys.insert(o.key);
+  }
+  for (const GridAxis& axis : sweep.grid) {
+    check_swept_key("--grid " + axis.key, axis.key);
+    if (!keys.insert(axis.key).second) {
+      throw UsageError("--grid " + axis.key + ": the key is given twice (by --grid or --set)");
+    }
+  }
+  setup.scene_path = *scene_arg.path;
+  setup.sets = common.overrides;
+  setup.fail_step = common.fail_step;
+  setup.max_steps = common.max_steps;
   sweep.base.check_invariants = invariants;
-  for (int failures : sweep.failures)
-    check_failures(scene, sweep.base, failures);
-
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) {
-    err << "cobuild sweep: error: --out: cannot create '" << out_dir << "': " << ec.message()
-        << '\n';
-    return kExitFailure;
-  }
-  const auto started = std::chrono::steady_clock::now();
-  const std::vector<SweepRun> runs = run_sweep(scene, sweep);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
-  const std::string csv_path = (std::filesystem::path(out_dir) / "runs.csv").string();
-  const std::string table_path = (std::filesystem::path(out_dir) / "table3.md").string();
-  const std::string violations_path = (std::filesystem::path(out_dir) / "violations.csv").string();
-  {
-    std::ofstream csv(csv_path);
-    write_runs_csv(csv, scene, sweep, runs);
-    std::ofstream table(table_path);
-    write_table3(table, scene, sweep, runs);
-    std::ofstream violations_csv(violations_path);
-    write_violations_csv(violations_csv, scene, sweep, runs);
-    if (!csv || !table || !violations_csv) {
-      err << "cobuild sweep: error: --out: cannot write into '" << out_dir << "'\n";
-      return kExitFailure;
-    }
-  }
-
-  long completed = 0, violations = 0;
-  for (const SweepRun& run : runs) {
-    completed += run.metrics.completed ? 1 : 0;
-    violations += static_cast<long>(run.metrics.violations.size());
-  }
-  constexpr long kShownViolations = 5;
-  out << "cobuild sweep " << scene.path << ": " << runs.size() << " runs (" << sweep.losses.size()
-      << " loss rates x " << sweep.failures.size() << " failure counts x " << sweep.runs
-      << " seeds), " << backend_name(sweep.base.backend) << ", protocol "
-      << variant_label(scene, sweep.base) << ", " << sweep.jobs << " job(s), " << fixed(seconds, 2)
-      << " s\n";
-  out << "  completed " << completed << " of " << runs.size() << "; invariant violations "
-      << violation_summary(runs) << (invariants ? "" : " (not checked)") << '\n';
-  long shown = 0;
-  for (const SweepRun& run : runs) {
-    for (const InvariantViolation& v : run.metrics.violations) {
-      if (shown == kShownViolations) break;
-      ++shown;
-      out << "    loss " << run.loss << ", " << run.failures << " failure(s), seed " << run.seed
-          << ", step " << v.step << " robots [";
-      for (std::size_t r = 0; r < v.robots.size(); ++r)
-        out << (r ? " " : "") << v.robots[r];
-      out << "] " << v.invariant << ": " << v.what << '\n';
-    }
-    if (shown >= kShownViolations) break;
-  }
-  if (violations > kShownViolations) {
-    out << "    ... " << violations - kShownViolations << " more in " << violations_path << '\n';
-  }
-  for (std::size_t f = 0; f < sweep.failures.size(); ++f) {
-    out << "  " << sweep.failures[f] << " failure(s), completed per loss rate:";
-    for (std::size_t l = 0; l < sweep.losses.size(); ++l) {
-      int cell = 0;
-      const std::size_t first = (l * sweep.failures.size() + f) * sweep.runs;
-      for (int r = 0; r < sweep.runs; ++r)
-        cell += runs[first + r].metrics.completed ? 1 : 0;
-      out << ' ' << cell;
-    }
-    out << '\n';
-  }
-  out << "  wrote " << csv_path << ", " << table_path << " and " << violations_path << '\n';
-
-  if (videos_of != "none") {
-    std::filesystem::create_directories(videos_dir, ec);
-    if (ec) {
-      err << "cobuild sweep: error: --videos: cannot create '" << videos_dir
-          << "': " << ec.message() << '\n';
-      return kExitFailure;
-    }
-    int rendered = 0;
-    for (const SweepRun& run : runs) {
-      if (videos_of == "failed" && run.metrics.completed) continue;
-      RecordOptions options = common.record;
-      options.video_path =
-          (std::filesystem::path(videos_dir) / (video_name(run) + ".mp4")).string();
-      try {
-        std::unique_ptr<RunObserver> recorder = make_recorder(options);
-        run_mission(scene, run_config(sweep, run), recorder.get());
-      } catch (const std::exception& e) {
-        err << "cobuild sweep: error: recording " << options.video_path << ": " << e.what() << '\n';
-        return kExitFailure;
-      }
-      ++rendered;
-    }
-    out << "  rendered " << rendered << " video(s) into " << videos_dir << '\n';
-  }
-  return strict && violations > 0 ? kExitViolations : kExitOk;
+  sweep.backends = backends.value_or(std::vector<BackendKind>{BackendKind::kinematic});
+  sweep.variants = variants.value_or(std::vector<std::optional<coord::ProtocolVariant>>{{}});
+  options.record = common.record;
+  options.command_line = {"cobuild", "sweep"};
+  options.command_line.insert(options.command_line.end(), argv.begin(), argv.end());
+  return run_sweep_command(options, out, err);
 }
 
 }  // namespace cobuild::sim::cli

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "scene_internal.hpp"
+#include "scene_overrides.hpp"
 #include "scene_toml.hpp"
 
 namespace cobuild::sim {
@@ -326,6 +327,11 @@ void read_run_setup(const Table& top, Scene& scene) {
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
+  return parse_scene(text, path_for_errors, {});
+}
+
+Scene parse_scene(const std::string& text, const std::string& path_for_errors,
+                  std::span<const SceneOverride> overrides) {
   toml::table root;
   try {
     root = toml::parse(text, path_for_errors);
@@ -333,6 +339,7 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
     throw SceneError(path_for_errors, static_cast<int>(error.source().begin.line), "toml",
                      "malformed TOML: " + std::string(error.description()));
   }
+  scene_detail::apply_overrides(root, overrides);
   const Source source(path_for_errors);
   const Table top(source, root, "",
                   {"name", "capabilities", "arena", "obstacle", "robot_kind", "robot", "block_kind",
@@ -358,6 +365,10 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
 }
 
 Scene load_scene(const std::string& path) {
+  return load_scene(path, {});
+}
+
+Scene load_scene(const std::string& path, std::span<const SceneOverride> overrides) {
   std::error_code status_error;
   if (std::filesystem::is_directory(path, status_error)) {
     throw SceneError(path, 0, "", "is a directory, expected a scene file (.toml)");
@@ -376,7 +387,7 @@ Scene load_scene(const std::string& path) {
                      "the scene file is " + std::to_string(text.size()) +
                          " bytes; cobuild's limit is " + std::to_string(kMaxFileBytes) + " bytes");
   }
-  return parse_scene(text, path);
+  return parse_scene(text, path, overrides);
 }
 
 }  // namespace cobuild::sim

@@ -246,7 +246,7 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   EXPECT_EQ(cobuild("run " + scene).code, 0);  // not checked without a flag
 
   const std::string dir = ::testing::TempDir() + "cobuild_cli_strict_sweep";
-  r = cobuild("sweep " + scene + " --runs 2 --out " + dir);
+  r = cobuild("sweep " + scene + " --runs 2 --force --out " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("invariant violations 2 (liveness 2)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("seed 1, step 3 robots [] liveness"), std::string::npos) << r.output;
@@ -258,7 +258,7 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   ASSERT_NE(std::fgets(line, sizeof line, csv), nullptr);
   EXPECT_EQ(std::string(line).rfind("kinematic,robust,0,0,1,3,,liveness,\"no loss", 0), 0u) << line;
   std::fclose(csv);
-  EXPECT_EQ(cobuild("sweep " + scene + " --runs 2 --strict --out " + dir).code, 3);
+  EXPECT_EQ(cobuild("sweep " + scene + " --runs 2 --strict --force --out " + dir).code, 3);
   expect_usage_error("sweep " + scene + " --runs 2 --strict --no-invariants --out " + dir,
                      "--strict");
   std::remove(scene.c_str());

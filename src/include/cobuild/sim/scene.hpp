@@ -1,5 +1,6 @@
 #pragma once
 // A scene file (TOML) loaded and validated: the world, the mission, the team and the run setup.
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,5 +53,11 @@ class SceneError : public std::runtime_error {
 // Throws SceneError on the first problem found.
 Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& text, const std::string& path_for_errors);
+// The same with command-line overrides applied to the parsed TOML before it is read (see
+// cobuild/sim/scene_overrides.hpp; load_scene_with blames the override an error comes from).
+struct SceneOverride;
+Scene load_scene(const std::string& path, std::span<const SceneOverride> overrides);
+Scene parse_scene(const std::string& text, const std::string& path_for_errors,
+                  std::span<const SceneOverride> overrides);
 
 }  // namespace cobuild::sim
