@@ -344,6 +344,7 @@ void read_objects(const Table& top, WorldModel& world) {
     owner = object.id;
     world.objects.push_back(std::move(object));
   }
+  reject_unreachable_slots(world, tables);
 }
 
 }  // namespace cobuild::sim::scene_detail

@@ -55,6 +55,14 @@ void read_block_kinds(const Table& top, physics::WorldModel& world);
 void read_sites(const Table& top, physics::WorldModel& world);
 void read_objects(const Table& top, physics::WorldModel& world);
 
+// Every object's block can rest in its slot within tolerance and be pushed there on the known map
+// (tables: the [[object]] tables by id); every push's robots fit behind a face of its block
+// (tables: the [[task]] tables by id).
+void reject_unreachable_slots(const physics::WorldModel& world, const std::vector<Table>& tables);
+void reject_crowded_pushes(const coord::Mission& mission, const physics::WorldModel& world,
+                           std::span<const coord::RobotSpec> team,
+                           const std::vector<Table>& tables);
+
 // An array of tables `[[key]]` whose elements carry dense ids 0..n-1 in any order, with at most
 // `limit` elements. Returns the element tables indexed by id; each table's path is its position
 // in the file ("robot[2]"). An absent array gives an empty vector.

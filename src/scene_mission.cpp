@@ -267,6 +267,7 @@ coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
   reject_dependency_cycles(mission, tables);
   reject_infeasible_tasks(mission, team, tables);
   reject_inconsistent_objects(mission, world, tables);
+  reject_crowded_pushes(mission, world, team, tables);
   // coord's own mission check; the checks above already cover it with file lines, so an issue
   // here means coord knows a rule the loader does not.
   const auto issues = coord::validate_mission(mission, team);

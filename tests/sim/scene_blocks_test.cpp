@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "cobuild/physics/slot_reach.hpp"
 #include "scene_test_util.hpp"
 
 namespace cobuild::sim {
@@ -152,9 +153,9 @@ TEST(SceneBlocks, TurnedSiteHoldsItsSlotsInItsOwnFrame) {
   // The area 1.2 x 1.6 m turned a quarter turn spans x in [0.1, 1.7], y in [2.4, 3.6].
   const std::string turned = replaced(kValidScene, "half_extent = [0.6, 0.8] }",
                                       "half_extent = [0.6, 0.8], angle = 1.5707963267948966 }");
-  const Scene scene = parse_scene(replaced(turned, "[0.8, 3.0]", "[1.5, 3.0]"), "good.toml");
+  const Scene scene = parse_scene(replaced(turned, "[0.8, 3.0]", "[1.2, 3.0]"), "good.toml");
   EXPECT_DOUBLE_EQ(scene.world.sites.at(0).angle, std::numbers::pi / 2);
-  EXPECT_TRUE(physics::site_contains(scene.world.sites[0], {1.5, 3.0}));
+  EXPECT_TRUE(physics::site_contains(scene.world.sites[0], {1.6, 3.0}));
   EXPECT_FALSE(physics::site_contains(scene.world.sites[0], {0.9, 3.7}));
   // Inside the area as drawn unturned, outside it turned.
   const std::string text = replaced(turned, "[0.8, 3.0]", "[0.9, 3.7]");
@@ -236,6 +237,83 @@ TEST(SceneBlocks, SlotsOfASecondSiteLiveInItsArea) {
   expect_exact_error(text, "bad.toml:" + std::to_string(line_containing(text, "[0.8, 3.0]", 1)) +
                                ": site[1].slot[0].position: slot [0.8, 3] must lie inside the "
                                "site area (x in [3.9, 5.1], y in [4.4, 5.6])");
+}
+
+std::string slot_error(const std::string& text, const std::string& message) {
+  return "bad.toml:" + std::to_string(line_containing(text, "slot = 0")) +
+         ": object[0].slot: " + message;
+}
+
+TEST(SceneReach, ASlotWhoseBlockOverlapsAWallIsRejected) {
+  const std::string text = replaced(kValidScene, "position = [0.8, 3.0]", "position = [0.5, 3.0]");
+  expect_exact_error(text, slot_error(text,
+                                      "object 0's block (kind 'B', 0.6 m x 0.6 m) at slot 0 "
+                                      "of site 0 ([0.5, 3]) overlaps obstacle[0] (x in [0, "
+                                      "0.3], y in [2, 4]): it can never rest in its slot "
+                                      "within tolerance"));
+}
+
+TEST(SceneReach, ASlotWhoseBlockSticksOutOfTheSiteIsRejected) {
+  const std::string text = replaced(kValidScene, "position = [0.8, 3.0]", "position = [1.4, 3.0]");
+  expect_exact_error(text, slot_error(text,
+                                      "object 0's block (kind 'B', 0.6 m x 0.6 m) at slot 0 "
+                                      "of site 0 ([1.4, 3]) sticks out of its site's area: "
+                                      "it can never rest in its slot within tolerance"));
+}
+
+TEST(SceneReach, ASlotWhoseBlockSticksOutOfTheArenaIsRejected) {
+  std::string text = replaced(kValidScene, "center = [0.9, 3.0], half_extent = [0.6, 0.8]",
+                              "center = [7.4, 3.0], half_extent = [0.6, 0.8]");
+  text = replaced(text, "position = [0.8, 3.0]", "position = [7.9, 3.0]");
+  expect_exact_error(text, slot_error(text,
+                                      "object 0's block (kind 'B', 0.6 m x 0.6 m) at slot 0 "
+                                      "of site 0 ([7.9, 3]) sticks out of the arena [0, 8] "
+                                      "x [0, 6]: it can never rest in its slot within "
+                                      "tolerance"));
+}
+
+// The site's alcove closed by a front wall with a door of `door` m in front of the slot.
+std::string alcove_with_door(double door) {
+  const double lo = 3.0 - door / 2;
+  const double hi = 3.0 + door / 2;
+  const auto wall = [](double y0, double y1) {
+    return "[[obstacle]]\ncenter = [1.65, " + std::to_string((y0 + y1) / 2) +
+           "]\nhalf_extent = [0.15, " + std::to_string((y1 - y0) / 2) + "]\n\n";
+  };
+  return replaced(kValidScene, "[site]\n",
+                  "[[obstacle]]\ncenter = [0.9, 2.05]\nhalf_extent = [0.6, 0.15]\n\n"
+                  "[[obstacle]]\ncenter = [0.9, 3.95]\nhalf_extent = [0.6, 0.15]\n\n" +
+                      wall(1.9, lo) + wall(hi, 4.1) + "[site]\n");
+}
+
+TEST(SceneReach, ASlotBehindADoorNarrowerThanItsBlockIsRejected) {
+  EXPECT_NO_THROW(parse_scene(alcove_with_door(0.8), "good.toml"));
+  const std::string text = alcove_with_door(0.4);
+  expect_exact_error(text, slot_error(text,
+                                      "object 0's block (kind 'B', 0.6 m x 0.6 m) cannot be "
+                                      "pushed from its region (centre [6, 3]) to slot 0 of "
+                                      "site 0 ([0.8, 3]): the walls leave no way wide "
+                                      "enough for it on the known map"));
+}
+
+TEST(SceneReach, APushWhoseRobotsDoNotFitBehindAnyFaceIsRejected) {
+  // Two robots of radius 0.25 m need (2 - 1) x 0.5 m of face: 0.5 m fits, 0.4 m does not.
+  EXPECT_NO_THROW(parse_scene(
+      replaced(kValidScene, "mass = 15.0\n", "mass = 15.0\nhalf_extent = [0.25, 0.25]\n"),
+      "good.toml"));
+  const std::string text =
+      replaced(kValidScene, "mass = 15.0\n", "mass = 15.0\nhalf_extent = [0.2, 0.2]\n");
+  expect_exact_error(text, "bad.toml:" + std::to_string(line_containing(text, "robots = 2")) +
+                               ": task[1].robots: 2 robots of radius 0.25 m side by side, 2 "
+                               "radius apart with their centres on one face, need a face of at "
+                               "least 0.5 m; object 0's block (kind 'B', 0.4 m x 0.4 m) has no "
+                               "face that long");
+}
+
+TEST(SceneReach, ALongFaceHoldsMoreRobotsThanAShortOne) {
+  EXPECT_TRUE(physics::pushers_fit_a_face({0.4, 0.8}, 3, 0.25));   // the construction C
+  EXPECT_FALSE(physics::pushers_fit_a_face({0.4, 0.4}, 3, 0.25));  // a B needing 3
+  EXPECT_TRUE(physics::pushers_fit_a_face({0.1, 0.1}, 1, 0.25));   // one robot always fits
 }
 
 }  // namespace
