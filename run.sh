@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib
+  slurmctld slurmd slurm-client munge
 )
 
 setup() {

@@ -4,6 +4,9 @@
 usage: table3_compare.py --sweep LABEL=runs.csv [--sweep LABEL=runs.csv ...] --out FILE.md
                          [--title TEXT] [--command TEXT]
 Each sweep is a `cobuild sweep` runs.csv; LABEL names its columns (e.g. "kinematic robust").
+Any grid: the rows are the paper's loss rates and the sweeps' own, the sections the paper's
+failure counts and the sweeps' own; a cell neither has is "-". A runs.csv holding several
+groups (backend, variant, --grid values) gives a column per group, "LABEL group".
 """
 import argparse
 import collections
@@ -20,12 +23,27 @@ PAPER = {
 }
 
 
+def loss_key(text):
+    """A loss rate in %, as the table shows it: 30, 12.5."""
+    percent = round(float(text) * 100, 6)
+    return int(percent) if percent == int(percent) else percent
+
+
 def cells(path):
-    """(loss %, failures) -> counts of runs, completed, crashed leader, feasible, violations."""
-    out = collections.OrderedDict()
+    """group -> (loss %, failures) -> counts of runs, completed, crashed leader, feasible,
+    violations; a group is the backend, variant and --grid values of the rows (one group for
+    a plain sweep)."""
+    groups = collections.OrderedDict()
     with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            key = (round(float(row["loss"]) * 100), int(row["failures"]))
+        reader = csv.DictReader(f)
+        header = reader.fieldnames or []
+        swept = header[header.index("variant") + 1:header.index("loss")] \
+            if "variant" in header and "loss" in header else []
+        for row in reader:
+            group = (row.get("backend", ""), row.get("variant", "")) + tuple(
+                f"{c}={row[c]}" for c in swept)
+            out = groups.setdefault(group, collections.OrderedDict())
+            key = (loss_key(row["loss"]), int(row["failures"]))
             c = out.setdefault(key, collections.Counter())
             c["runs"] += 1
             c["completed"] += int(row["completed"])
@@ -33,7 +51,7 @@ def cells(path):
             c["feasible"] += int(row["feasible"])
             c["feasible_completed"] += int(row["completed"]) * int(row["feasible"])
             c["violations"] += int(row["violations"])
-    return out
+    return groups
 
 
 def value(sweep, loss, failures, field):
@@ -53,7 +71,9 @@ def main():
         label, sep, path = spec.partition("=")
         if not sep or not label or not path:
             parser.error(f"--sweep {spec!r}: expected LABEL=runs.csv")
-        sweeps.append((label, cells(path)))
+        groups = cells(path)
+        for group, counts in groups.items():
+            sweeps.append((label if len(groups) == 1 else f"{label} {' '.join(group)}", counts))
     runs_per_cell = max(c["runs"] for _, s in sweeps for c in s.values())
     labels = [label for label, _ in sweeps]
 
@@ -66,8 +86,17 @@ def main():
         "coalition leader at its crash. feasible: runs whose surviving team could still do the "
         "mission (ours only; our fault picker draws from the seed alone, so a seed crashes the "
         "same robots at every loss rate and the count is the same down a column).", ""]
-    for failures in (0, 1, 2):
-        title = {0: "No failure", 1: "1 robot failure", 2: "2 robot failures"}[failures]
+    losses = sorted(set(PAPER_LOSS) | {loss for _, s in sweeps for loss, _ in s})
+    failure_counts = sorted(set(PAPER) | {f for _, s in sweeps for _, f in s})
+
+    def paper(failures, loss, field):
+        if failures not in PAPER or loss not in PAPER_LOSS or field not in PAPER[failures]:
+            return "-"
+        return PAPER[failures][field][PAPER_LOSS.index(loss)]
+
+    for failures in failure_counts:
+        title = "No failure" if failures == 0 else (
+            "1 robot failure" if failures == 1 else f"{failures} robot failures")
         header = "| loss (%) | paper |" + "".join(f" {l} |" for l in labels)
         rule = "|---|---|" + "---|" * len(labels)
         if failures:
@@ -75,11 +104,11 @@ def main():
             header += "".join(f" feasible {l} |" for l in labels)
             rule += "---|" * (1 + 2 * len(labels))
         lines += [f"## {title}", "", header, rule]
-        for i, loss in enumerate(PAPER_LOSS):
-            row = f"| {loss} | {PAPER[failures]['runs'][i]} |"
+        for loss in losses:
+            row = f"| {loss} | {paper(failures, loss, 'runs')} |"
             row += "".join(f" {value(s, loss, failures, 'completed')} |" for _, s in sweeps)
             if failures:
-                row += f" {PAPER[failures]['cl'][i]} |"
+                row += f" {paper(failures, loss, 'cl')} |"
                 row += "".join(f" {value(s, loss, failures, 'cl')} |" for _, s in sweeps)
                 row += "".join(f" {value(s, loss, failures, 'feasible')} |" for _, s in sweeps)
             lines.append(row)
@@ -87,7 +116,7 @@ def main():
     lines += ["## 2 robot failures: completed among the feasible runs", "",
               "| loss (%) |" + "".join(f" {l} |" for l in labels),
               "|---|" + "---|" * len(labels)]
-    for loss in PAPER_LOSS:
+    for loss in losses:
         row = f"| {loss} |"
         for _, s in sweeps:
             c = s.get((loss, 2))

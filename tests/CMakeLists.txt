@@ -39,3 +39,11 @@ foreach(mode installed subdirectory)
                    -DWERROR=${COBUILD_WERROR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer.cmake)
 endforeach()
+
+# The Slurm round trip: a private single-node Slurm (Debian's slurmctld, slurmd, munge; installed
+# when missing) runs a small sweep as a job array through bench/slurm_sweep.sh, and the merged
+# shards must equal the same sweep run locally. Exit 77 (skipped): not root and Slurm missing.
+add_test(NAME slurm_roundtrip
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_roundtrip.sh $<TARGET_FILE:cobuild>)
+set_tests_properties(slurm_roundtrip PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                                                RESOURCE_LOCK slurm)

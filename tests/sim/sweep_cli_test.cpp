@@ -195,6 +195,25 @@ TEST_F(SweepCli, MergeRefusesMismatchedDuplicateAndMissingShards) {
   EXPECT_EQ(r.code, 2);  // not into a non-empty folder
 }
 
+TEST_F(SweepCli, ReportRebuildsTheTableAndDrawsThePlotsForAGrid) {
+  ASSERT_EQ(cobuild("sweep " + kScene +
+                    " --grid agent.busy_cost=1,50 --loss 0,0.5 --runs 2 --quiet --out " + at("r"))
+                .code,
+            0);
+  const std::string table = read(at("r/table3.md"));
+  fs::remove(at("r/table3.md"));
+  const Result r = cobuild("report " + at("r"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(read(at("r/table3.md")), table);
+  for (const char* name : {"completion", "fig8_steps", "fig9_active_time", "fig10_messages"}) {
+    for (const char* extension : {".png", ".svg"}) {
+      const fs::path plot = fs::path(at("r/plots")) / (std::string(name) + extension);
+      EXPECT_TRUE(fs::exists(plot) && fs::file_size(plot) > 1000) << plot;
+    }
+  }
+  EXPECT_EQ(cobuild("report " + at("nothing")).code, 1);
+}
+
 TEST_F(SweepCli, GridAndListsAddColumnsAndTheManifestRecordsThePlan) {
   const Result r = cobuild("sweep " + kScene +
                            " --grid agent.auction_timeout=2,12 --variant paper,robust --set "
