@@ -1,9 +1,15 @@
-// `cobuild run`: one run, a readable summary or one JSON object.
+// `cobuild run`: one run, a readable summary or one JSON object, naming every file it wrote.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "cli_common.hpp"
+#include "cobuild/sim/step_log.hpp"
 #include "cobuild/sim/sweep.hpp"
 #include "cobuild/sim/trace.hpp"
 
@@ -30,6 +36,9 @@ const char* const kRunHelp =
     "bare\n"
     "                             word a string\n"
     "  --trace FILE               write the event trace (messages, roles, beliefs) to FILE\n"
+    "  --log FILE                 write the per-step record to FILE: CSV, one row per robot per\n"
+    "                             step (pose, role, task beliefs, messages sent and lost;\n"
+    "                             columns in docs/step_log.md)\n"
     "  --json                     print one JSON object instead of the summary\n"
     "  --check-invariants         check the safety invariants every step and liveness at the\n"
     "                             end; violations are listed in the summary (and --json)\n"
@@ -41,11 +50,39 @@ const char* const kRunHelp =
     "  --width PX --height PX     frame size (default 1280x720)\n"
     "  --fps F                    frames per simulated second (default 2)\n"
     "  --speed S                  simulated seconds per video second (default: video <= 60 s)\n"
-    "  --codec FOURCC             force one codec, e.g. mp4v (default: avc1, else mp4v)\n"
-    "  --no-sonar --no-camera --no-messages --no-coalitions   leave layers out\n";
+    "  --codec avc1|mp4v          force one codec (default: avc1, H.264, else mp4v)\n"
+    "  --no-sonar --no-camera --no-messages --no-coalitions   leave layers out\n"
+    "Missing folders above every output are created; the summary names each file written.\n";
 
-void print_json(std::ostream& out, const Scene& scene, const RunConfig& config,
-                const RunMetrics& m) {
+// What a run wrote, in the order the summary lists them: {what, path}.
+using Files = std::vector<std::pair<std::string, std::string>>;
+
+Files files_written(const RecordOptions& record, const std::string& trace_path,
+                    const std::string& log_path) {
+  Files files;
+  if (!record.video_path.empty()) files.emplace_back("video", record.video_path);
+  if (!record.frames_dir.empty()) files.emplace_back("frames", record.frames_dir);
+  if (const std::string timeline = timeline_path_of(record); !timeline.empty()) {
+    files.emplace_back("timeline", timeline);
+  }
+  if (!trace_path.empty()) files.emplace_back("trace", trace_path);
+  if (!log_path.empty()) files.emplace_back("log", log_path);
+  return files;
+}
+
+// Creates the folders above `path`; returns why it cannot, or empty.
+std::string make_parent_dirs(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) return "";
+  std::error_code error;
+  std::filesystem::create_directories(parent, error);
+  if (!error && std::filesystem::is_directory(parent)) return "";
+  return "cannot create directory '" + parent.string() + "'" +
+         (error ? " (" + error.message() + ")" : "");
+}
+
+void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, const RunMetrics& m,
+                const Files& files) {
   out << "{\"scene\":\"" << json_escape(scene.path) << "\",\"backend\":\""
       << backend_name(config.backend) << "\",\"variant\":\"" << variant_label(scene, config)
       << "\",\"step_duration_s\":" << scene.world.params.step_duration
@@ -75,11 +112,15 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config,
     out << "],\"invariant\":\"" << json_escape(v.invariant) << "\",\"what\":\""
         << json_escape(v.what) << "\"}";
   }
-  out << "],\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
+  out << "],\"files\":{";
+  for (std::size_t i = 0; i < files.size(); ++i)
+    out << (i ? "," : "") << '"' << files[i].first << "\":\"" << json_escape(files[i].second)
+        << '"';
+  out << "},\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
 }
 
 void print_summary(std::ostream& out, const Scene& scene, const RunConfig& config,
-                   const RunMetrics& m) {
+                   const RunMetrics& m, const Files& files) {
   const double step_s = scene.world.params.step_duration;
   out << "cobuild run " << scene.path << '\n';
   out << "  backend      " << backend_name(config.backend) << " (one step = " << fixed(step_s, 3)
@@ -120,6 +161,10 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
     }
   }
   out << "  trace hash   " << hex64(m.trace_hash) << '\n';
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    out << (i == 0 ? "  written      " : "               ") << files[i].first
+        << std::string(9 - files[i].first.size(), ' ') << files[i].second << '\n';
+  }
 }
 
 }  // namespace
@@ -130,6 +175,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   CommonFlags common;
   std::optional<std::uint64_t> seed;
   std::string trace_path;
+  std::string log_path;
   bool json = false;
   bool check = false;
   bool strict = false;
@@ -146,6 +192,8 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       seed = parse_seed(flag, args.value(flag));
     } else if (flag == "--trace") {
       trace_path = args.value(flag);
+    } else if (flag == "--log") {
+      log_path = args.value(flag);
     } else if (flag == "--json") {
       json = true;
     } else if (flag == "--check-invariants") {
@@ -187,9 +235,20 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       return kExitFailure;
     }
   }
+  // A file that cannot be opened fails here, before the run, naming the flag and the file.
+  const std::unique_ptr<RunObserver> log = log_path.empty() ? nullptr : make_step_log(log_path);
+  if (!trace_path.empty()) {
+    if (const std::string why = make_parent_dirs(trace_path); !why.empty()) {
+      err << "cobuild run: error: --trace: " << why << '\n';
+      return kExitFailure;
+    }
+  }
+  ObserverFanOut observers;
+  observers.add(recorder.get());
+  observers.add(log.get());
   std::vector<std::string> trace;
-  const RunMetrics metrics =
-      run_mission(scene, config, recorder.get(), trace_path.empty() ? nullptr : &trace);
+  const RunMetrics metrics = run_mission(scene, config, observers.empty() ? nullptr : &observers,
+                                         trace_path.empty() ? nullptr : &trace);
   recorder.reset();  // finishes the video before the summary says it is there
   if (!trace_path.empty()) {
     std::ofstream file(trace_path);
@@ -200,10 +259,11 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       return kExitFailure;
     }
   }
+  const Files files = files_written(common.record, trace_path, log_path);
   if (json) {
-    print_json(out, scene, config, metrics);
+    print_json(out, scene, config, metrics, files);
   } else {
-    print_summary(out, scene, config, metrics);
+    print_summary(out, scene, config, metrics, files);
   }
   return strict && !metrics.violations.empty() ? kExitViolations : kExitOk;
 }

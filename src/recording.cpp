@@ -62,20 +62,6 @@ physics::WorldSnapshot interpolate(const physics::WorldSnapshot& a, const physic
   return out;
 }
 
-// Beside the video as NAME.timeline.png; without a video, in the frames directory.
-std::string resolved_timeline_path(const RecordOptions& options) {
-  if (!options.timeline_path.empty()) return options.timeline_path;
-  if (!options.video_path.empty()) {
-    std::filesystem::path path(options.video_path);
-    path.replace_extension(".timeline.png");
-    return path.string();
-  }
-  if (!options.frames_dir.empty()) {
-    return (std::filesystem::path(options.frames_dir) / "timeline.png").string();
-  }
-  return "";
-}
-
 // Outputs go where they are asked: missing folders above them are created (as --frames does).
 void create_parent_dir(const std::string& what, const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -122,7 +108,7 @@ class Recorder final : public RunObserver, public physics::SubstepSink {
         renderer_(render::DrawOptions{cv::Size(options_.width, options_.height),
                                       options_.draw_sonar, options_.draw_camera,
                                       options_.draw_messages, options_.draw_coalitions}),
-        timeline_path_(resolved_timeline_path(options_)) {
+        timeline_path_(timeline_path_of(options_)) {
     if (!options_.frames_dir.empty()) render::prepare_frames_dir(options_.frames_dir);
   }
 

@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -262,6 +264,54 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   expect_usage_error("sweep " + scene + " --runs 2 --strict --no-invariants --out " + dir,
                      "--strict");
   std::remove(scene.c_str());
+}
+
+// Every output lands where it is asked, missing folders created, and the summary (and --json)
+// names each file written.
+TEST_F(Cli, RunCreatesOutputFoldersAndNamesEveryFileWritten) {
+  const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
+  const std::filesystem::path dir = ::testing::TempDir() + "cobuild_cli_outputs";
+  std::filesystem::remove_all(dir);
+  const std::string video = (dir / "v" / "run.mp4").string();
+  const std::string frames = (dir / "f" / "frames").string();
+  const std::string trace = (dir / "t" / "run.trace").string();
+  const std::string log = (dir / "l" / "run.csv").string();
+  const std::string timeline = (dir / "v" / "run.timeline.png").string();
+  const std::string outputs = " --max-steps 6 --width 320 --height 200 --video " + video +
+                              " --frames " + frames + " --trace " + trace + " --log " + log;
+  const Result r = cobuild("run " + scene + outputs);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const std::string& path : {video, frames, trace, log, timeline}) {
+    EXPECT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_NE(r.output.find(path), std::string::npos) << path << " not in\n" << r.output;
+  }
+  EXPECT_NE(r.output.find("  written      video    " + video), std::string::npos) << r.output;
+  std::ifstream csv(log);
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("step,time_s,robot,alive,x_m,y_m,theta_rad,role,", 0), 0u) << header;
+
+  const Result json = cobuild("run " + scene + " --json --max-steps 6 --log " + log);
+  ASSERT_EQ(json.code, 0) << json.output;
+  EXPECT_NE(json.output.find("\"files\":{\"log\":\"" + log + "\"}"), std::string::npos)
+      << json.output;
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(Cli, ALogOrTraceThatCannotBeWrittenIsOneErrorLine) {
+  const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
+  const std::string file = ::testing::TempDir() + "cobuild_cli_log_blocker";
+  std::FILE* blocker = std::fopen(file.c_str(), "w");
+  ASSERT_NE(blocker, nullptr);
+  std::fclose(blocker);
+  for (const std::string flag : {"--log", "--trace"}) {
+    const std::string path = file + "/sub/out.txt";
+    const Result r = cobuild("run " + scene + " --max-steps 2 " + flag + " " + path);
+    EXPECT_EQ(r.code, 1) << flag << "\n" << r.output;
+    EXPECT_EQ(lines(r.output), 1) << flag << "\n" << r.output;
+    EXPECT_NE(r.output.find(flag), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // Video, PNG frames and the timeline image of a run, as a RunObserver (implemented over render
 // in the recorder module, cobuild_recorder.so, which make_recorder loads on first use: programs
 // that do not record never load OpenCV or FFmpeg).
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,21 @@ struct RecordOptions {
 };
 
 bool recording_requested(const RecordOptions& options);
+
+// Where the timeline goes: timeline_path when given, else beside the video as NAME.timeline.png,
+// else DIR/timeline.png in the frames directory; empty when nothing is recorded.
+inline std::string timeline_path_of(const RecordOptions& options) {
+  if (!options.timeline_path.empty()) return options.timeline_path;
+  if (!options.video_path.empty()) {
+    std::filesystem::path path(options.video_path);
+    path.replace_extension(".timeline.png");
+    return path.string();
+  }
+  if (!options.frames_dir.empty()) {
+    return (std::filesystem::path(options.frames_dir) / "timeline.png").string();
+  }
+  return "";
+}
 
 // Throws std::runtime_error with a clear message when an output cannot be opened, or when the
 // recorder module cannot be found or loaded (it names every place it looked). The module is
