@@ -2,7 +2,8 @@
 #   MODE=installed     `cmake --install` of this build into a scratch prefix; the consumer
 #                      finds it with find_package(cobuild COMPONENTS coord) while Box2D,
 #                      OpenCV, toml++ and libpng are hidden from it (coord needs only Eigen);
-#                      the same source is then compiled with the flags of cobuild-coord.pc.
+#                      the same source is then compiled with the flags of cobuild-coord.pc,
+#                      and tests/package/all_components configured (every component found).
 #   MODE=subdirectory  the consumer add_subdirectory()s this source tree's coord/.
 # Inputs: MODE, COBUILD_SOURCE_DIR, COBUILD_BINARY_DIR, WORK_DIR, CXX, GENERATOR, WERROR,
 # LIBDIR (CMAKE_INSTALL_LIBDIR of the build).
@@ -54,5 +55,10 @@ if(MODE STREQUAL "installed")
   run("compiling with pkg-config's flags" ${CXX} -std=c++20 -Wall -Wextra ${werror}
       ${consumer}/two_agent_auction.cpp ${flags} -o ${WORK_DIR}/pc_auction)
   run("the pkg-config build" ${WORK_DIR}/pc_auction)
+  # Every other component finds its own dependencies (configured only: building it is slow).
+  run("configuring all components" ${CMAKE_COMMAND}
+      -S ${COBUILD_SOURCE_DIR}/tests/package/all_components -B ${WORK_DIR}/all -G ${GENERATOR}
+      -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
 endif()
 file(REMOVE_RECURSE ${WORK_DIR})
