@@ -410,7 +410,6 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   plan.around_bodies = plan.route.valid;
   if (!plan.route.valid && !bodies.empty()) plan.route = route({});
   plan.segment = 0;
-  plan.face = -1;
 }
 
 // A robot crashed since the route was planned, or a body was moved onto the route (shoved there
@@ -539,7 +538,7 @@ bool slot_kept_for_a_shove(const BehaviourContext& ctx, const coord::Task& task)
   return false;
 }
 
-PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robot,
+PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
                            const coord::Task& task, PushPlan& plan) {
   PushGeometry g;
   const b2Body& block = *ctx.physics.blocks[plan.block];
@@ -610,11 +609,19 @@ PushGeometry push_geometry(const BehaviourContext& ctx, const RobotRuntime& robo
     }
     if (fitting >= 0) face = fitting;
   }
-  // The coalition keeps its face until another is clearly better (no flipping on diagonals).
-  if (plan.face >= 0 && against(plan.face) > against(face) - kFaceHysteresis &&
-      (pushers_fit(plan.face) || !pushers_fit(face)))
-    face = plan.face;
-  plan.face = face;
+  // The leader keeps its face until another is clearly better (no flipping on diagonals); a
+  // member pushes on the face of its leader's formation, once it has heard one.
+  if (robot.face >= 0 && against(robot.face) > against(face) - kFaceHysteresis &&
+      (pushers_fit(robot.face) || !pushers_fit(face)))
+    face = robot.face;
+  const bool follows = robot.command.role == coord::ExecutionRole::member &&
+                       robot.formation.revision != 0 && robot.formation.face >= 0;
+  if (follows) face = robot.formation.face;
+  robot.face = face;
+  if (robot.command.role == coord::ExecutionRole::leader && robot.formation.face != face) {
+    robot.formation.face = face;
+    ++robot.formation.revision;
+  }
   const Vec2 out = outward_normals[face];
   g.direction = Vec2{-out.x, -out.y};
   const Vec2 normal{-g.direction.y, g.direction.x};  // left of the push direction
@@ -1262,6 +1269,18 @@ DriveCommand back_off(const RobotRuntime& robot) {
 
 // Into the push phase (from the waiting pose or paused at the block): the progress and askew
 // clocks count pushing time only.
+// Off its lane, on a corner or pressing askew: this robot re-grips at once, and the coalition
+// follows by radio (a leader raises its formation's re-grip count, a member asks its leader).
+void call_regrip(RobotRuntime& robot, double time) {
+  robot.regrip_at = time;
+  if (robot.command.role == coord::ExecutionRole::leader) {
+    ++robot.formation.regrip;
+    ++robot.formation.revision;
+  } else {
+    robot.regrip_wanted = true;
+  }
+}
+
 void begin_pushing(RobotRuntime& robot, double time, Vec2 block) {
   robot.phase = PushPhase::push;
   robot.facing_at = time;
@@ -1459,7 +1478,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       // its partners are at the block (as from the waiting pose), without first backing off to
       // the waiting pose and closing the gap again.
       set_state(BodyTaskState::ready);
-      if (off_lane || behind > -0.05 || plan.regrip_at >= robot.push_started) {
+      if (off_lane || behind > -0.05 || robot.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
@@ -1496,8 +1515,8 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       // askew: the coalition re-grips together. A partner stepping back is plain to see, so the
       // others stop and re-take their poses too.
       if (off_lane || behind > -0.05 || ctx.time - robot.facing_at > kAskewTime)
-        plan.regrip_at = ctx.time;
-      if (plan.regrip_at >= robot.push_started) {
+        call_regrip(robot, ctx.time);
+      if (robot.regrip_at >= robot.push_started) {
         robot.phase = PushPhase::back_off;
         robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
@@ -1535,7 +1554,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       const Vec2 aim{g.contact.x + g.direction.x * lead, g.contact.y + g.direction.y * lead};
       // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
       const double gap = sweep_to_block(*pushed, p, g.direction, robot.kind->radius);
-      if (gap >= kNoTouch) plan.regrip_at = ctx.time;  // it would slide past the block
+      if (gap >= kNoTouch) call_regrip(robot, ctx.time);  // it would slide past the block
       if (touching) robot.in_contact = true;
       const double full = kPushSpeed * robot.kind->max_wheel_speed;
       // Ease off towards the slot so the block stops in it instead of sliding past.
@@ -1633,8 +1652,28 @@ Vec2 believed_object_position(const BehaviourContext& ctx, const RobotRuntime& r
   return ctx.model.objects[object].region.center;
 }
 
+void absorb_formation(RobotRuntime& robot, double time) {
+  const coord::Command& c = robot.command;
+  if (c.role == coord::ExecutionRole::leader) {
+    // Handed the coalition: go on from the formation it followed.
+    if (c.formation.revision > robot.formation.revision) robot.formation = c.formation;
+    if (c.regrip_requested) call_regrip(robot, time);
+  } else if (c.role == coord::ExecutionRole::member && c.formation.revision != 0) {
+    // Joined: the re-grips before it came are not its own.
+    if (robot.formation.revision == 0) robot.regrip_seen = c.formation.regrip;
+    if (c.formation.regrip > robot.regrip_seen) robot.regrip_at = time;
+    robot.regrip_seen = std::max(robot.regrip_seen, c.formation.regrip);
+    robot.formation = c.formation;
+  }
+}
+
 void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.task = robot.command.task;
+  robot.formation = coord::Formation{};
+  robot.face = -1;
+  robot.regrip_at = -1.0;
+  robot.regrip_seen = 0;
+  robot.regrip_wanted = false;
   robot.task_start = ctx.time;
   robot.state = robot.task == coord::kNone ? BodyTaskState::idle : BodyTaskState::travelling;
   robot.has_estimate = false;

@@ -109,8 +109,6 @@ struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
   int segment = 0;                   // leg of the route the block is on
-  int face = -1;                     // block face pushed (body frame: +x, -x, +y, -y), -1 none yet
-  double regrip_at = -1.0;           // s, last time a pusher left its lane: everyone re-grips
   int shove_robot = -1;              // crashed robot the coalition shoves off its lanes, -1 none
   std::vector<RobotId> shove_order;  // the shoving column, head first
   std::size_t shove_column = 0;      // how many of them it takes: the others go on at the block
@@ -167,6 +165,13 @@ struct RobotRuntime {
   double pushing_since = 0.0;  // s, this push phase began (from the waiting pose or paused)
   double ready_since = 0.0;    // s, synchronised at the push pose since
   bool shoving = false;        // in the column shoving a crashed robot off the lanes
+  // The coalition's formation as this robot acts on it: as leader its own decision (reported to
+  // its agent, which carries it in its syncs), as member the last one its agent heard.
+  coord::Formation formation;
+  int face = -1;            // face it last pushed on (body frame: +x, -x, +y, -y), -1 none yet
+  double regrip_at = -1.0;  // s, when it last decided or was told to re-grip
+  std::uint32_t regrip_seen = 0;  // member: the formation's re-grip count it has acted on
+  bool regrip_wanted = false;     // member: left its lane since its last report
 
   Navigation nav;
   DriveState drive;
@@ -212,6 +217,11 @@ struct BehaviourContext {
 
 // Sets up a robot for a newly commanded task (or none).
 void start_task(BehaviourContext& ctx, RobotRuntime& robot);
+
+// Takes in the formation of the robot's new command: a member follows its leader's, re-gripping
+// when the leader's re-grip count rises; a leader re-grips when a member asked, and raises the
+// count so the others do too.
+void absorb_formation(RobotRuntime& robot, double time);
 
 // One physics step of the robot's current task: the drive command to apply.
 DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot);

@@ -124,6 +124,9 @@ class Box2dBackend final : public WorldBackend {
     report.object_estimate = robot.estimate;
     report.estimates = estimates(robot);
     report.sightings = sightings(robot);
+    if (robot.command.role == coord::ExecutionRole::leader) report.formation = robot.formation;
+    report.regrip_wanted = robot.regrip_wanted;
+    robot.regrip_wanted = false;
     return report;
   }
 
@@ -135,6 +138,7 @@ class Box2dBackend final : public WorldBackend {
       const bool new_task = command.task != robot.task;
       robot.command = command;
       if (new_task) start_task(ctx, robot);
+      absorb_formation(robot, time_);
     }
     std::vector<Vec2> blocks_before;
     std::vector<double> speeds_before;  // m/s
