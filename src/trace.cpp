@@ -36,6 +36,7 @@ void TraceHasher::add_message(const coord::Message& m) {
     add(m.formation.regrip);
   }
   if (m.regrip) add(1u);
+  if (m.in_place || m.pressing) add((m.in_place ? 2u : 0u) + (m.pressing ? 4u : 0u));
 }
 
 void TraceHasher::add_command(const coord::Command& c) {

@@ -135,6 +135,9 @@ class Agent {
   void learn_formation(const Message& m);
   void note_regrip_request(const Message& m);
   void command_formation(Command& c);
+  void attach_body_status(Message& m) const;
+  void note_body_status(const Message& m);
+  void command_partner_status(Command& c) const;
   // selection.cpp
   void select_action();
   bool switch_from_current_task(double best_cost);

@@ -224,6 +224,7 @@ void Agent::leader_duties() {
     heartbeat.cost = st_.current_cost;
     attach_object(heartbeat, id);
     attach_completed_deps(heartbeat, id);
+    attach_body_status(heartbeat);
     send(std::move(heartbeat));
     st_.synchronised = true;
     return;
@@ -244,6 +245,7 @@ void Agent::leader_duties() {
   attach_object(news, id);
   attach_completed_deps(news, id);
   attach_formation(news);
+  attach_body_status(news);
   news.members.reserve(st_.members.size() + 1);
   news.members.push_back(self());
   for (const CoalitionMember& c : st_.members)
@@ -378,6 +380,7 @@ void Agent::member_duties() {
   attach_object(update, id);
   attach_completed_deps(update, id);
   update.regrip = in_.body.task == id && in_.body.regrip_wanted;
+  attach_body_status(update);
   send(std::move(update));
   // Push only while synchronised: the last sync is at most sync_hold steps old, so a member
   // stops soon after its leader stopped synchronising (cancelled, crashed or out of touch).
@@ -448,6 +451,7 @@ void Agent::on_coalition_message(const Message& m) {
     case MessageType::execution:
     case MessageType::sync:
     case MessageType::max_cost: {
+      note_body_status(m);
       on_execution_news(m);
       if (st_.role == Role::auctioneer && st_.auction.offering && st_.auction.task == id &&
           (sender == st_.auction.offered_leader || m.leader == st_.auction.offered_leader)) {

@@ -1,7 +1,10 @@
-// The formation a coalition's bodies agree on (body.hpp's Formation). Coordination only carries
-// it: the leader's body sets it, the leader's synchronisation and max-cost heartbeats (and a
-// handover) carry it, a member's body gets the last one its agent heard. A member's body asks
-// for a re-grip in its execution message; the leader's body gets the request in its command.
+// What a coalition's bodies share by radio; coordination only carries it.
+// - The formation (body.hpp's Formation): the leader's body sets it, the leader's
+//   synchronisation and max-cost heartbeats (and a handover) carry it, a member's body gets the
+//   last one its agent heard. A member's body asks for a re-grip in its execution message; the
+//   leader's body gets the request in its command.
+// - Each body's status (in place, pressing) rides on its execution / sync / max-cost messages,
+//   and every robot of the coalition counts its partners from the latest it heard.
 #include "agent_internal.hpp"
 
 namespace cobuild::coord::detail {
@@ -46,6 +49,35 @@ void Agent::command_formation(Command& c) {
   c.formation = st_.formation;
   if (st_.role == Role::leader) c.regrip_requested = st_.regrip_requested;
   st_.regrip_requested = false;
+}
+
+void Agent::attach_body_status(Message& m) const {
+  if (in_.body.task != m.task) return;
+  m.in_place = in_.body.in_place;
+  m.pressing = in_.body.pressing;
+}
+
+void Agent::note_body_status(const Message& m) {
+  if (!valid_robot(m.sender)) return;
+  RobotBelief& r = robot(m.sender);
+  r.status_task = m.task;
+  r.status_step = step_;
+  r.in_place = m.in_place;
+  r.pressing = m.pressing;
+}
+
+// News older than the sync hold is as good as none: a partner that fell silent is not counted.
+void Agent::command_partner_status(Command& c) const {
+  c.partners_in_place = 0;
+  c.partners_pressing = 0;
+  if (c.task == kNone) return;
+  for (RobotId r : st_.coalition) {
+    if (r == self() || !valid_robot(r)) continue;
+    const RobotBelief& b = st_.robots[static_cast<std::size_t>(r)];
+    if (b.status_task != c.task || step_ - b.status_step >= to_.sync_hold) continue;
+    c.partners_in_place += b.in_place ? 1 : 0;
+    c.partners_pressing += b.pressing ? 1 : 0;
+  }
 }
 
 }  // namespace cobuild::coord::detail

@@ -174,6 +174,7 @@ void Agent::build_command() {
       c.soft_deps_completed = c.soft_deps_completed && completed(dep);
   }
   command_formation(c);
+  command_partner_status(c);
   c.coalition_rank = 0;
   if (st_.role == Role::member) {
     int rank = 1;

@@ -372,7 +372,9 @@ DriveCommand step_find(BehaviourContext& ctx, RobotRuntime& robot, const coord::
 // ---- push -------------------------------------------------------------------------------------
 
 // The block's route from where it is now, around the other blocks the robots can see.
-void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan) {
+// `deps_known`: the planning robot's agent knows the task's soft dependencies completed.
+void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan,
+                  bool deps_known) {
   const ObjectSpec& object = ctx.model.objects[task.object];
   std::vector<Rect> others;
   for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
@@ -384,7 +386,7 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   // (the last run is straight in), so that one is shoved.
   std::vector<Rect> bodies;
   std::vector<Rect> unshovable;
-  plan.planned_with_deps = ctx.soft_deps_filled(task.id);
+  plan.planned_with_deps = deps_known;
   plan.crashed_at.clear();
   for (const RobotRuntime& robot : ctx.robots) {
     if (robot.alive) continue;
@@ -469,7 +471,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     }
   }
   if (plan.block < 0) return;
-  replan_route(ctx, task, plan);
+  replan_route(ctx, task, plan, robot.command.soft_deps_completed);
 }
 
 constexpr double kNoTouch = 1e9;
@@ -544,9 +546,9 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
   const b2Body& block = *ctx.physics.blocks[plan.block];
   g.block = from_b2(block.GetPosition());
   const Vec2 slot = slot_position(ctx, task);
-  const bool deps_filled = ctx.soft_deps_filled(task.id);
-  // Soft dependencies are physical: while an earlier slot is empty the way in is not free, so the
-  // block waits where it is (parked near the mouth it would stand in the earlier blocks' way).
+  // The block waits where it is until the robot's agent knows (by message) the soft dependencies
+  // completed: parked near the mouth it would stand in the earlier blocks' way.
+  const bool deps_filled = robot.command.soft_deps_completed;
   g.wait_for_deps = !deps_filled || slot_kept_for_a_shove(ctx, task);
   Vec2 carrot = segment_carrot(plan.route.points, plan.segment, g.block, kCarrot);
   if (dist(g.block, slot) < 1.0) carrot = slot;
@@ -943,6 +945,11 @@ bool rides_the_corner(double along, double lane_along, double half_width, bool a
          std::abs(along) > half_width + kCornerSlip;
 }
 
+bool in_place(PushPhase phase) {
+  return phase == PushPhase::ready || phase == PushPhase::push || phase == PushPhase::paused ||
+         phase == PushPhase::hold;
+}
+
 bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time) {
   return phase == PushPhase::push && (in_contact || time - pushing_since > kStallTime);
 }
@@ -1139,7 +1146,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
       } else if (!routed_around && whole) {
         // The whole coalition is too weak for either: the block goes around it.
         plan.route_around |= std::uint64_t{1} << dead.id;
-        replan_route(ctx, task, plan);
+        replan_route(ctx, task, plan, robot.command.soft_deps_completed);
       } else if (routed_around && !plan.around_bodies && whole && behind_the_block()) {
         // No way around it either: push through it as well as the coalition can (the stall
         // check tells when it cannot).
@@ -1229,29 +1236,20 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
 
 // Every robot the coalition needs is at the block, waiting or pushing: the robots stand side by
 // side, so each sees its partners there (modelled from their bodies' states).
-bool coalition_in_place(const BehaviourContext& ctx, const RobotRuntime& robot,
-                        const coord::Task& task) {
-  int in_place = 0;
-  for (const RobotRuntime& other : ctx.robots) {
-    if (!other.alive || other.task != task.id) continue;
-    if (other.phase == PushPhase::ready || other.phase == PushPhase::push ||
-        other.phase == PushPhase::paused || other.phase == PushPhase::hold) {
-      ++in_place;
-    }
-  }
-  return in_place >= std::max(task.required_robots, robot.command.coalition_size);
+// The whole coalition stands in place at the block: this robot by its own phase, its partners
+// by what their last messages said.
+bool coalition_in_place(const RobotRuntime& robot, const coord::Task& task) {
+  const int here = (in_place(robot.phase) ? 1 : 0) + robot.command.partners_in_place;
+  return here >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
-// Every robot the coalition needs presses on the block (presses_for_stall_clock).
+// Every robot the coalition needs presses on the block (presses_for_stall_clock): this one by
+// its own state, its partners by their messages.
 bool coalition_pressing(const BehaviourContext& ctx, const RobotRuntime& robot,
                         const coord::Task& task) {
-  int pressing = 0;
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.alive && other.task == task.id &&
-        presses_for_stall_clock(other.phase, other.in_contact, other.pushing_since, ctx.time)) {
-      ++pressing;
-    }
-  }
+  const bool self =
+      presses_for_stall_clock(robot.phase, robot.in_contact, robot.pushing_since, ctx.time);
+  const int pressing = (self ? 1 : 0) + robot.command.partners_pressing;
   return pressing >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
@@ -1347,7 +1345,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   // Waiting at the block (its waiting pose, or paused against it) until the partners are there
   // too, or long enough to push alone.
   const auto partners_in_place = [&] {
-    return coalition_in_place(ctx, robot, task) || ctx.time - robot.ready_since > kPartnerWait;
+    return coalition_in_place(robot, task) || ctx.time - robot.ready_since > kPartnerWait;
   };
   // Blocks moving near the slot: the route may have drifted; replan when far from it. A robot
   // that crashed, or a body moved, since the route was planned may lie on it. And a block that
@@ -1355,7 +1353,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   // blocks that stood in its way then are in their slots.
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
       crashed_robots_changed(ctx, plan) || (!plan.planned_with_deps && !g.wait_for_deps)) {
-    replan_route(ctx, task, plan);
+    replan_route(ctx, task, plan, robot.command.soft_deps_completed);
   }
 
   // A crashed robot on the lanes first, before anyone takes a pose or pushes.
@@ -1540,7 +1538,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         if (dist(g.block, robot.progress_block) < way) {
           // Stuck only when the whole coalition was there and still could not move it; a
           // missing partner is the coordination's business, not a physical dead end.
-          if (coalition_in_place(ctx, robot, task)) ++robot.stalls;
+          if (coalition_in_place(robot, task)) ++robot.stalls;
           robot.phase = PushPhase::back_off;
           robot.phase_until = ctx.time + 0.8;
           return DriveCommand{};

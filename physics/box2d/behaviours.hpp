@@ -207,13 +207,15 @@ struct BehaviourContext {
   std::vector<CameraTarget>& camera_targets;
   double time = 0.0;  // s
   double dt = 0.0;    // s
-  // Slots physically filled for every soft dependency of `task` (seen from the site's mouth).
-  std::function<bool(coord::TaskId)> soft_deps_filled;
   // The block rests in the slot of the task's object.
   std::function<bool(coord::TaskId, int block)> block_placed_for;
   // A block rests in a slot (of any site) meant for its kind.
   std::function<bool(int block)> block_in_site;
 };
+
+// A pusher in `phase` stands in place at its block: at its waiting pose, pushing, paused against
+// the block or holding it (what its partners wait for before they push).
+bool in_place(PushPhase phase);
 
 // Sets up a robot for a newly commanded task (or none).
 void start_task(BehaviourContext& ctx, RobotRuntime& robot);

@@ -126,6 +126,11 @@ class Box2dBackend final : public WorldBackend {
     report.sightings = sightings(robot);
     if (robot.command.role == coord::ExecutionRole::leader) report.formation = robot.formation;
     report.regrip_wanted = robot.regrip_wanted;
+    const bool pushes =
+        robot.task != coord::kNone && mission_.tasks[robot.task].kind == coord::TaskKind::push;
+    report.in_place = pushes && in_place(robot.phase);
+    report.pressing = pushes && presses_for_stall_clock(robot.phase, robot.in_contact,
+                                                        robot.pushing_since, time_);
     robot.regrip_wanted = false;
     return report;
   }
@@ -248,10 +253,9 @@ class Box2dBackend final : public WorldBackend {
 
  private:
   BehaviourContext context() {
-    BehaviourContext ctx{model_, mission_, physics_,        robot_maps_, block_maps_, entry_axes_,
-                         plans_, robots_,  camera_targets_, time_,       dt_,         {},
-                         {},     {}};
-    ctx.soft_deps_filled = [this](coord::TaskId task) { return soft_deps_filled(task); };
+    BehaviourContext ctx{model_,      mission_, physics_, robot_maps_,     block_maps_,
+                         entry_axes_, plans_,   robots_,  camera_targets_, time_,
+                         dt_,         {},       {}};
     ctx.block_placed_for = [this](coord::TaskId task, int block) {
       const ObjectSpec& object = model_.objects[mission_.tasks[task].object];
       return resting_in(block, object) && model_.objects[block].kind == object.kind;
@@ -363,17 +367,6 @@ class Box2dBackend final : public WorldBackend {
       }
     }
     return false;
-  }
-
-  bool soft_deps_filled(coord::TaskId task) const {
-    for (coord::TaskId dep : mission_.tasks[task].soft_deps) {
-      const coord::Task& t = mission_.tasks[dep];
-      if (t.kind == coord::TaskKind::push ? !slot_filled(model_.objects[t.object])
-                                          : !found_[t.object]) {
-        return false;
-      }
-    }
-    return true;
   }
 
   void update_truth() {

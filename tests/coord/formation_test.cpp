@@ -1,7 +1,8 @@
-// The formation a coalition's bodies agree on travels by radio, driven message by message: the
+// What a coalition's bodies share travels by radio, driven message by message. The formation: the
 // leader's body sets it, its synchronisation carries it, a member's body gets only what its agent
 // heard (kept through lost syncs, never rolled back by a late one), a handover passes it on, and
-// a member's re-grip request reaches the leader's body only through its execution message.
+// a member's re-grip request reaches the leader's body only through its execution message. Each
+// body's status (in place, pressing): counted from the partners' latest messages, while fresh.
 #include <gtest/gtest.h>
 
 #include "cobuild/coord/testing/harness.hpp"
@@ -128,6 +129,39 @@ TEST(Formation, IsForgottenWhenTheRoleEnds) {
   EXPECT_EQ(out.command.task, kNone);
   EXPECT_EQ(out.command.formation.revision, 0u);
   EXPECT_EQ(d.state().formation.revision, 0u);
+}
+
+TEST(PartnerStatus, ExecutionMessageSaysWhetherTheBodyIsInPlaceAndPressing) {
+  Driver d = member();
+  BodyReport body = pushing_body();
+  body.in_place = true;
+  body.pressing = true;
+  d.set_body(body);
+  const auto updates = of_type(d.step({sync_from(0, {})}).outbox, MessageType::execution);
+  ASSERT_EQ(updates.size(), 1u);
+  EXPECT_TRUE(updates[0].in_place);
+  EXPECT_TRUE(updates[0].pressing);
+}
+
+TEST(PartnerStatus, PartnersAreCountedFromTheirLatestMessagesWhileFresh) {
+  // Robot 1 in robot 0's coalition of three (0, 1, 2) on a three-robot push.
+  Driver d(1, single_task(TaskKind::push, 3), uniform_team(5), fixed_robust());
+  d.step({offer(4, 0, {0, 1, 2})});
+  ASSERT_EQ(d.state().role, Role::member);
+  Message sync = sync_from(0, {}, {0, 1, 2});
+  sync.in_place = true;
+  Message partner = member_update(2, 0);
+  partner.in_place = true;
+  partner.pressing = true;
+  const Command both = d.step({sync, partner}).command;
+  EXPECT_EQ(both.partners_in_place, 2);
+  EXPECT_EQ(both.partners_pressing, 1);
+  partner.in_place = false;
+  partner.pressing = false;
+  EXPECT_EQ(d.step({partner}).command.partners_in_place, 1);  // the leader's news still fresh
+  // Silence: news older than the sync hold (2 steps) no longer counts.
+  d.step();
+  EXPECT_EQ(d.step().command.partners_in_place, 0);
 }
 
 }  // namespace

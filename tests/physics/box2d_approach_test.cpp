@@ -30,6 +30,7 @@ int first_step_block_moved(const WorldModel& world, double moved, int steps) {
     commands.push_back(push_command(1, pushers, rank, 0, start));
   }
   for (int step = 1; step <= steps; ++step) {
+    testing::relay(*backend, mission, commands);
     backend->act(commands, nullptr);
     if (distance(start, backend->snapshot().blocks[0].pose) >= moved) return step;
   }

@@ -2,6 +2,7 @@
 // obstacle"): it stops where it dies, its unpowered wheels roll along its heading against the
 // gearboxes' back-drive force and its tyres grip sideways, and the pushers deal with its body.
 #include <gtest/gtest.h>
+#include <cstdio>
 
 #include <cmath>
 #include <functional>
@@ -252,10 +253,14 @@ WaitingC waiting_c(double width, Vec2 block, Pose2 dead, Vec2 earlier = {8.0, 10
 
 // The backend for `t`'s world, the C's push waiting for the A's slot, robot 0 crashed (unless
 // `crash_now` is false: the test crashes it later).
-std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t, bool crash_now = true) {
+coord::Mission waiting_c_mission(const WaitingC& t) {
   coord::Mission mission = testing::find_and_push_mission(t.world);
   mission.tasks[1].soft_deps = {3};  // the C's push waits for the A's slot
-  auto backend = make_box2d_backend(t.world, mission, 8);
+  return mission;
+}
+
+std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t, bool crash_now = true) {
+  auto backend = make_box2d_backend(t.world, waiting_c_mission(t), 8);
   if (crash_now) backend->crash(0);
   return backend;
 }
@@ -272,8 +277,12 @@ std::unique_ptr<WorldBackend> waiting_c_backend(const WaitingC& t, bool crash_no
 // `t` run for `steps` steps with its commands: the world then.
 WorldSnapshot waiting_c_after(const WaitingC& t, int steps) {
   auto backend = waiting_c_backend(t);
-  for (int step = 0; step < steps; ++step)
-    backend->act(t.commands, nullptr);
+  const coord::Mission mission = waiting_c_mission(t);
+  std::vector<coord::Command> commands = t.commands;
+  for (int step = 0; step < steps; ++step) {
+    testing::relay(*backend, mission, commands);
+    backend->act(commands, nullptr);
+  }
   return backend->snapshot();
 }
 
@@ -320,17 +329,23 @@ TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalit
   t.commands.push_back(push_command(5, 2, 0, 2, b_at));
   t.commands.push_back(coord::Command{});
   auto backend = waiting_c_backend(t, false);
-  for (int step = 0; step < 8; ++step)
+  const coord::Mission mission = waiting_c_mission(t);
+  for (int step = 0; step < 8; ++step) {
+    testing::relay(*backend, mission, t.commands);
     backend->act(t.commands, nullptr);
+  }
   backend->crash(0);
   t.commands[0] = coord::Command{};
   t.commands[5] = push_command(5, 2, 1, 2, b_at);
   double closest = 1e9;  // m between the C's pushers and the B's centre
   for (int step = 0; step < 60; ++step) {
+    testing::relay(*backend, mission, t.commands);
     backend->act(t.commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
     for (int r = 1; r <= 3; ++r)
       closest = std::min(closest, distance(now.robots[r].pose, now.blocks[2].pose));
+    std::fprintf(stderr, "step %d B (%.2f %.2f) body (%.2f %.2f) r1 (%.2f %.2f %d) r2 (%.2f %.2f %d) r3 (%.2f %.2f %d) r4 (%.2f %.2f %d) r5 (%.2f %.2f %d)\n", step, now.blocks[2].pose.x, now.blocks[2].pose.y, now.robots[0].pose.x, now.robots[0].pose.y,
+      now.robots[1].pose.x, now.robots[1].pose.y, (int)now.robots[1].task_state, now.robots[2].pose.x, now.robots[2].pose.y, (int)now.robots[2].task_state, now.robots[3].pose.x, now.robots[3].pose.y, (int)now.robots[3].task_state, now.robots[4].pose.x, now.robots[4].pose.y, (int)now.robots[4].task_state, now.robots[5].pose.x, now.robots[5].pose.y, (int)now.robots[5].task_state);
   }
   const WorldSnapshot end = backend->snapshot();
   EXPECT_GT(closest, 1.5) << "the C's coalition came to the B";
@@ -349,9 +364,11 @@ TEST(Box2dCrash, ShoveBegunWhileTheBlockWaitedGoesOnOnceTheBlockMaySetOff) {
   add_robot(t.world, Pose2{earlier.x + 1.0, earlier.y, std::numbers::pi});  // the A's pusher
   t.commands.push_back(push_command(3, 1, 0, 1, earlier));
   auto backend = waiting_c_backend(t);
+  const coord::Mission mission = waiting_c_mission(t);
   int earlier_built = -1;
   double closest = 1e9;  // m between the C's centre and the body
   for (int step = 1; step <= 40; ++step) {
+    testing::relay(*backend, mission, t.commands);
     backend->act(t.commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
     if (earlier_built < 0 && backend->tasks_done()[3]) earlier_built = step;
@@ -458,12 +475,13 @@ TEST(Box2dCrash, BlockThatWaitedForAnEarlierSlotIsRoutedAroundACrashedRobotAsThi
   mission.tasks[3].soft_deps = {1};
   auto backend = make_box2d_backend(world, mission, 5);
   backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, first),
-                                                push_command(3, 1, 0, 1, second)};
+  std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, first),
+                                          push_command(3, 1, 0, 1, second)};
   double closest = 1e9;  // m between the second A's centre and the body
   bool first_built = false;
   Pose2 body_then;  // where the body lay when the first A came to rest in its slot
   for (int step = 0; step < 150; ++step) {
+    testing::relay(*backend, mission, commands);
     backend->act(commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
     if (!first_built && backend->tasks_done()[1]) {

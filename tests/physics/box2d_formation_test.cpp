@@ -1,9 +1,11 @@
-// A coalition's formation on the box2d backend goes by radio (coord's Formation): the leader's
-// body decides the face and reports it, a member pushes on the face its leader's formation names,
-// and a member re-grips when the formation's re-grip count rises, not before.
+// What a coalition's bodies share goes by radio on the box2d backend (coord's Formation and the
+// partners' status): the leader's body decides the face and reports it, a member pushes on the
+// face its leader's formation names, a member re-grips when the formation's re-grip count rises,
+// not before, and a pusher does not start before it has heard its partners are in place.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <numbers>
 
@@ -46,8 +48,10 @@ Pair pair(double start_gap, bool synchronised) {
 }
 
 void act(Pair& p, int steps) {
-  for (int i = 0; i < steps; ++i)
+  for (int i = 0; i < steps; ++i) {
+    testing::relay(*p.backend, p.mission, p.commands);
     p.backend->act(p.commands, nullptr);
+  }
 }
 
 TEST(Box2dFormation, LeaderDecidesTheFaceAndReportsItMembersReportNone) {
@@ -89,16 +93,34 @@ class BackingSink final : public SubstepSink {
 TEST(Box2dFormation, MemberReGripsWhenItsLeadersReGripCountRisesAndNotBefore) {
   const auto backs_away = [](bool regrip_told) {
     Pair p = pair(0.05, true);
-    p.commands[1].formation = coord::Formation{1, kPlusX, {}, 0};
     act(p, 4);
     EXPECT_EQ(p.backend->sense(1, 4).task_state, coord::BodyTaskState::pushing);
-    if (regrip_told) p.commands[1].formation = coord::Formation{2, kPlusX, {}, 1};
+    testing::relay(*p.backend, p.mission, p.commands);
+    if (regrip_told) {  // the leader's next sync raises the re-grip count
+      ++p.commands[1].formation.regrip;
+      ++p.commands[1].formation.revision;
+    }
     BackingSink sink(p.backend->snapshot().robots[1].pose.x);
     p.backend->act(p.commands, &sink);
     return sink.backed;
   };
   EXPECT_LT(backs_away(false), 0.01);
   EXPECT_GT(backs_away(true), 0.025);  // it backs off its lane to re-grip
+}
+
+TEST(Box2dPartners, PusherWaitsUntilItHearsItsPartnerIsInPlace) {
+  const auto block_moved = [](bool heard) {
+    Pair p = pair(0.05, true);
+    for (int step = 0; step < 5; ++step) {
+      for (coord::Command& c : p.commands)
+        c.partners_in_place = heard ? 1 : 0;
+      p.backend->act(p.commands, nullptr);
+    }
+    const Pose2 b = p.backend->snapshot().blocks[0].pose;
+    return std::hypot(b.x - kBlock.x, b.y - kBlock.y);
+  };
+  EXPECT_LT(block_moved(false), 0.02);  // both in place, neither has heard of the other
+  EXPECT_GT(block_moved(true), 0.3);
 }
 
 }  // namespace

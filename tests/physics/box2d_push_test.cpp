@@ -68,6 +68,7 @@ PushOutcome push_block(int kind, int pushers, int steps) {
   std::vector<Pose2> after_contact;
   GapSink sink(spec.half_extent.x, world.robot_kinds[0].radius);
   for (int step = 0; step < steps; ++step) {
+    testing::relay(*backend, mission, commands);
     backend->act(commands, &sink);
     if (step == 2) {
       for (const RobotSnapshot& r : backend->snapshot().robots)
@@ -142,8 +143,13 @@ TEST(Box2dPush, RobotPushingTooHeavyBlockDoesNotMoveIt) {
 struct TwoPushersAtB {
   WorldModel world;
   Vec2 block{10.0, 6.0};
+  coord::Mission mission;
   std::unique_ptr<WorldBackend> backend;
   std::vector<coord::Command> commands;
+  void act() {
+    testing::relay(*backend, mission, commands);
+    backend->act(commands, nullptr);
+  }
 };
 
 TwoPushersAtB two_pushers_at_b() {
@@ -156,7 +162,8 @@ TwoPushersAtB two_pushers_at_b() {
     add_robot(t.world,
               Pose2{t.block.x + spec.half_extent.x + 0.55, t.block.y - offset, std::numbers::pi});
   }
-  t.backend = make_box2d_backend(t.world, testing::find_and_push_mission(t.world), 13);
+  t.mission = testing::find_and_push_mission(t.world);
+  t.backend = make_box2d_backend(t.world, t.mission, 13);
   t.commands = {push_command(1, 2, 0, 0, t.block), push_command(1, 2, 1, 0, t.block)};
   return t;
 }
@@ -169,8 +176,10 @@ TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress
   auto& backend = t.backend;
   std::vector<coord::Command>& commands = t.commands;
   int progress_by_both = 0;
-  for (int step = 0; step < 6; ++step) {
-    backend->act(commands, nullptr);
+  // One step more than the pushers take to line up: each hears the other is in place a step
+  // later, by radio.
+  for (int step = 0; step < 7; ++step) {
+    t.act();
     for (const PushProgress& p : backend->last_push_progress()) {
       EXPECT_EQ(p.task, 1);
       if (p.pushers == std::vector<RobotId>{0, 1}) ++progress_by_both;
@@ -180,12 +189,12 @@ TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress
   commands[1].push_enabled = false;
   const Pose2 at_stop = backend->snapshot().blocks[0].pose;
   for (int step = 0; step < 6; ++step) {
-    backend->act(commands, nullptr);
+    t.act();
     EXPECT_TRUE(backend->last_push_progress().empty()) << "step " << step << " after the stop";
   }
   const Pose2 rest = backend->snapshot().blocks[0].pose;
   EXPECT_GT(distance(at_stop, rest), 0.05) << "it did not coast at all";
-  backend->act(commands, nullptr);
+  t.act();
   EXPECT_LT(distance(rest, backend->snapshot().blocks[0].pose), 0.01) << "one robot moved a B";
 }
 
@@ -196,12 +205,12 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
   auto& backend = t.backend;
   std::vector<coord::Command>& commands = t.commands;
   for (int step = 0; step < 5; ++step)
-    backend->act(commands, nullptr);
+    t.act();
   commands[1].push_enabled = false;
   const double radius = t.world.robot_kinds[0].radius;
   const double half = t.world.block_kinds[kBlockB].half_extent.x;
   for (int step = 0; step < 3; ++step) {
-    backend->act(commands, nullptr);
+    t.act();
     const WorldSnapshot s = backend->snapshot();
     const double gap = s.robots[1].pose.x - s.blocks[0].pose.x - half - radius;
     // Stopped at once, it lets the block coast on a little (about 0.1 m); it does not back off to
@@ -215,7 +224,7 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
   }
   commands[1].push_enabled = true;
   const Pose2 resumed = backend->snapshot().blocks[0].pose;
-  backend->act(commands, nullptr);
+  t.act();
   EXPECT_GT(distance(resumed, backend->snapshot().blocks[0].pose), 0.2)
       << "the push did not go on in the first step the sync was back";
 }

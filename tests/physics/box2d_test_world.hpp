@@ -130,6 +130,41 @@ inline std::unique_ptr<WorldBackend> push_past_crashed_robot(const WorldModel& w
   return backend;
 }
 
+// What agents on a lossless radio would tell each body, from the bodies' own reports and one
+// step late as by radio: which soft dependencies completed, the leader's formation (the rank-0
+// robot of a task leads), re-grip requests to the leader, and how many partners stand in place
+// or press on the block. Call before each act of a test that drives commands by hand.
+inline void relay(WorldBackend& backend, const coord::Mission& mission,
+                  std::vector<coord::Command>& commands, int step = 0) {
+  std::vector<coord::BodyReport> reports;
+  for (std::size_t i = 0; i < commands.size(); ++i)
+    reports.push_back(backend.sense(static_cast<RobotId>(i), step));
+  const std::vector<bool> done = backend.tasks_done();
+  std::vector<bool> alive;
+  for (const RobotSnapshot& r : backend.snapshot().robots)
+    alive.push_back(r.alive);
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    coord::Command& c = commands[i];
+    if (c.task == coord::kNone) continue;
+    c.soft_deps_completed = true;
+    for (coord::TaskId dep : mission.tasks[c.task].soft_deps)
+      c.soft_deps_completed = c.soft_deps_completed && done[dep];
+    c.partners_in_place = 0;
+    c.partners_pressing = 0;
+    c.regrip_requested = false;
+    for (std::size_t j = 0; j < commands.size(); ++j) {
+      if (j == i || commands[j].task != c.task || !alive[j]) continue;
+      c.partners_in_place += reports[j].in_place ? 1 : 0;
+      c.partners_pressing += reports[j].pressing ? 1 : 0;
+      const bool from_leader = commands[j].role == coord::ExecutionRole::leader;
+      if (from_leader && reports[j].formation.revision > c.formation.revision)
+        c.formation = reports[j].formation;
+      if (c.role == coord::ExecutionRole::leader && reports[j].regrip_wanted)
+        c.regrip_requested = true;
+    }
+  }
+}
+
 inline double distance(Vec2 a, Pose2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }

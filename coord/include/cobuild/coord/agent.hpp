@@ -188,6 +188,11 @@ struct RobotBelief {
   // Added by coord.
   int last_seq = -1;          // last broadcast sequence number heard from it
   int released_step = -1000;  // as leader: step this robot released it from its coalition
+  // Its body on status_task, by its last execution / sync / max-cost message (see BodyReport).
+  TaskId status_task = kNone;
+  int status_step = -1000;
+  bool in_place = false;
+  bool pressing = false;
 };
 
 struct AgentModel {

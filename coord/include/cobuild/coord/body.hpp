@@ -60,6 +60,10 @@ struct BodyReport {
   // and whether it wants the coalition to re-grip (a pusher left its lane).
   Formation formation;
   bool regrip_wanted = false;
+  // Push: the body stands at its push pose or pushes (it counts as in place for its partners),
+  // and it presses on its block (for its partners' stall clocks). Its agent tells the coalition.
+  bool in_place = false;
+  bool pressing = false;
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };
@@ -82,6 +86,10 @@ struct Command {
   // body) asked for a re-grip since the last command.
   Formation formation;
   bool regrip_requested = false;
+  // Push: how many other robots of the coalition stand in place / press on the block, by their
+  // latest execution or sync messages (none older than the sync hold).
+  int partners_in_place = 0;
+  int partners_pressing = 0;
 };
 
 }  // namespace cobuild::coord
