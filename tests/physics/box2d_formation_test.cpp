@@ -34,7 +34,7 @@ struct Pair {
 Pair pair(double start_gap, bool synchronised) {
   Pair p;
   p.world = open_world();
-  add_block(p.world, BlockKind::B, kBlock, {2.5, 6.0});
+  add_block(p.world, kBlockB, kBlock, {2.5, 6.0});
   for (const double y : {6.27, 5.73}) {
     add_robot(p.world, Pose2{kBlock.x + 0.4 + 0.25 + start_gap, y, std::numbers::pi});
   }
