@@ -2,7 +2,6 @@
 // obstacle"): it stops where it dies, its unpowered wheels roll along its heading against the
 // gearboxes' back-drive force and its tyres grip sideways, and the pushers deal with its body.
 #include <gtest/gtest.h>
-#include <cstdio>
 
 #include <cmath>
 #include <functional>
@@ -344,8 +343,6 @@ TEST(Box2dCrash, WaitingCoalitionLeavesABodyByAnotherCoalitionsBlockToThatCoalit
     const WorldSnapshot now = backend->snapshot();
     for (int r = 1; r <= 3; ++r)
       closest = std::min(closest, distance(now.robots[r].pose, now.blocks[2].pose));
-    std::fprintf(stderr, "step %d B (%.2f %.2f) body (%.2f %.2f) r1 (%.2f %.2f %d) r2 (%.2f %.2f %d) r3 (%.2f %.2f %d) r4 (%.2f %.2f %d) r5 (%.2f %.2f %d)\n", step, now.blocks[2].pose.x, now.blocks[2].pose.y, now.robots[0].pose.x, now.robots[0].pose.y,
-      now.robots[1].pose.x, now.robots[1].pose.y, (int)now.robots[1].task_state, now.robots[2].pose.x, now.robots[2].pose.y, (int)now.robots[2].task_state, now.robots[3].pose.x, now.robots[3].pose.y, (int)now.robots[3].task_state, now.robots[4].pose.x, now.robots[4].pose.y, (int)now.robots[4].task_state, now.robots[5].pose.x, now.robots[5].pose.y, (int)now.robots[5].task_state);
   }
   const WorldSnapshot end = backend->snapshot();
   EXPECT_GT(closest, 1.5) << "the C's coalition came to the B";
