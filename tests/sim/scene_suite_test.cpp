@@ -63,7 +63,7 @@ bool has_interior_obstacle(const Scene& scene) {
 
 TEST(SceneSuite, EveryMissionCompletesOnTheKinematicBackendWithoutLossOrCrash) {
   const std::vector<std::string> paths = suite_scenes();
-  ASSERT_GE(paths.size(), 8u);
+  ASSERT_GE(paths.size(), 10u);
   for (const std::string& path : paths) {
     const Scene scene = load_scene(path);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -81,6 +81,7 @@ TEST(SceneSuite, EveryMissionCompletesOnTheKinematicBackendWithoutLossOrCrash) {
 
 TEST(SceneSuite, CoversTheKindsOfSceneItPromises) {
   int walls = 0, four_robot_blocks = 0, four_levels = 0, large_teams = 0, explore_only = 0;
+  int several_sites = 0, turned_sites = 0;
   for (const std::string& path : suite_scenes()) {
     const Scene scene = load_scene(path);
     walls += has_interior_obstacle(scene);
@@ -88,12 +89,17 @@ TEST(SceneSuite, CoversTheKindsOfSceneItPromises) {
     four_levels += construction_levels(scene) >= 4;
     large_teams += scene.team.size() >= 40;
     explore_only += !has_push(scene);
+    several_sites += scene.world.sites.size() >= 2;
+    turned_sites += std::any_of(scene.world.sites.begin(), scene.world.sites.end(),
+                                [](const physics::SiteSpec& site) { return site.angle != 0.0; });
   }
   EXPECT_GE(walls, 2);  // interior walls with doors, pillars
   EXPECT_GE(four_robot_blocks, 1);
   EXPECT_GE(four_levels, 1);
   EXPECT_GE(large_teams, 1);
   EXPECT_GE(explore_only, 1);
+  EXPECT_GE(several_sites, 1);
+  EXPECT_GE(turned_sites, 1);
 }
 
 }  // namespace
