@@ -1,4 +1,7 @@
 // `cobuild run`: one run, a readable summary or one JSON object, naming every file it wrote.
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +12,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "cobuild/sim/run_progress.hpp"
 #include "cobuild/sim/step_log.hpp"
 #include "cobuild/sim/sweep.hpp"
 #include "cobuild/sim/trace.hpp"
@@ -40,6 +44,8 @@ const char* const kRunHelp =
     "                             step (pose, role, task beliefs, messages sent and lost;\n"
     "                             columns in docs/step_log.md)\n"
     "  --json                     print one JSON object instead of the summary\n"
+    "  --quiet                    no progress on stderr (shown only for runs longer than 2 s:\n"
+    "                             a live line on a terminal, else a line every 5 s)\n"
     "  --check-invariants         check the safety invariants every step and liveness at the\n"
     "                             end; violations are listed in the summary (and --json)\n"
     "  --strict                   as --check-invariants, and exit 3 if any is violated\n"
@@ -177,6 +183,7 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   std::string trace_path;
   std::string log_path;
   bool json = false;
+  bool quiet = false;
   bool check = false;
   bool strict = false;
   while (!args.done()) {
@@ -196,6 +203,8 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       log_path = args.value(flag);
     } else if (flag == "--json") {
       json = true;
+    } else if (flag == "--quiet") {
+      quiet = true;
     } else if (flag == "--check-invariants") {
       check = true;
     } else if (flag == "--strict") {
@@ -243,9 +252,16 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
       return kExitFailure;
     }
   }
+  const auto clock_start = std::chrono::steady_clock::now();
+  ProgressOptions progress_options;
+  progress_options.live = isatty(STDERR_FILENO) == 1;
+  RunProgress progress(err, progress_options, [clock_start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  });
   ObserverFanOut observers;
   observers.add(recorder.get());
   observers.add(log.get());
+  if (!quiet) observers.add(&progress);
   std::vector<std::string> trace;
   const RunMetrics metrics = run_mission(scene, config, observers.empty() ? nullptr : &observers,
                                          trace_path.empty() ? nullptr : &trace);
