@@ -95,6 +95,19 @@ bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common)
     common.max_steps = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxSteps));
   } else if (flag == "--variant") {
     common.variant = parse_variant(args.value(flag));
+  } else if (flag == "--radio-model") {
+    // Shorthand for --set radio.model=NAME, checked here so the flag is named in the error.
+    const std::string name = args.value(flag);
+    bool known = false;
+    for (const RadioModel model :
+         {RadioModel::independent, RadioModel::gilbert_elliott, RadioModel::distance}) {
+      known = known || name == radio_model_name(model);
+    }
+    if (!known) {
+      throw UsageError(flag + ": expected independent, gilbert_elliott or distance, got '" + name +
+                       "'");
+    }
+    common.overrides.push_back({flag + " " + name, "radio.model", name});
   } else if (flag == "--set") {
     try {
       common.overrides.push_back(parse_scene_override(flag, args.repeated_value(flag)));

@@ -25,7 +25,10 @@ const char* const kRunHelp =
     "\n"
     "One run of SCENE (a TOML scene file). Defaults come from the scene.\n"
     "  --backend kinematic|box2d  world backend (default kinematic)\n"
-    "  --loss P                   probability each receiver loses each message, in [0, 1]\n"
+    "  --loss P                   mean probability each receiver loses each message, in [0, 1],\n"
+    "                             under any radio model\n"
+    "  --radio-model M            independent|gilbert_elliott|distance (--set radio.model=M; its\n"
+    "                             parameters and delay, duplication, reordering: docs/radio.md)\n"
     "  --failures K               robots crashed, picked at random from the seed\n"
     "  --fail-step S              step the crashes happen at (steps count from 1)\n"
     "  --seed N                   master seed (default 1)\n"
@@ -98,7 +101,11 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, 
       << ",\"completed\":" << (m.completed ? "true" : "false") << ",\"steps\":" << m.steps
       << ",\"active_time\":" << m.active_time << ",\"messages\":" << m.messages
       << ",\"receptions\":" << m.receptions << ",\"delivered\":" << m.delivered
-      << ",\"lost\":" << m.lost << ",\"distance_m\":" << fixed(m.distance, 3) << ",\"crashed\":[";
+      << ",\"lost\":" << m.lost << ",\"radio\":{\"model\":\""
+      << radio_model_name(config.radio.model) << "\",\"delayed\":" << m.delayed
+      << ",\"duplicated\":" << m.duplicated << ",\"reordered\":" << m.reordered
+      << ",\"expired\":" << m.expired << "}"
+      << ",\"distance_m\":" << fixed(m.distance, 3) << ",\"crashed\":[";
   for (std::size_t i = 0; i < m.crashed.size(); ++i)
     out << (i ? "," : "") << m.crashed[i];
   out << "],\"failed_leader\":" << (m.failed_leader ? "true" : "false")
@@ -125,6 +132,22 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, 
   out << "},\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
 }
 
+// The radio model and impairments in words; empty for today's plain independent loss.
+std::string radio_text(const RadioParams& radio) {
+  std::string text;
+  if (radio.model == RadioModel::gilbert_elliott) {
+    text = "gilbert_elliott, mean burst " + fixed(radio.burst_length, 1) + " steps per " +
+           std::string(burst_scope_name(radio.burst_scope));
+  } else if (radio.model == RadioModel::distance) {
+    text = "distance, range " + fixed(radio.range, 1) + " m";
+  }
+  auto add = [&text](const std::string& part) { text += (text.empty() ? "" : ", ") + part; };
+  if (radio.max_delay > 1) add("delay 1.." + std::to_string(radio.max_delay) + " steps");
+  if (radio.duplicate > 0.0) add("duplicate " + fixed(radio.duplicate, 3));
+  if (radio.reorder > 0.0) add("reorder " + fixed(radio.reorder, 3));
+  return text;
+}
+
 void print_summary(std::ostream& out, const Scene& scene, const RunConfig& config,
                    const RunMetrics& m, const Files& files) {
   const double step_s = scene.world.params.step_duration;
@@ -134,6 +157,9 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
   out << "  setup        loss " << config.loss << ", " << config.failures << " failure(s) at step "
       << config.fail_step << ", seed " << config.seed << ", at most " << config.max_steps
       << " steps\n";
+  if (const std::string radio = radio_text(config.radio); !radio.empty()) {
+    out << "  radio        " << radio << '\n';
+  }
   if (m.completed) {
     out << "  result       completed in " << m.steps << " steps (" << fixed(m.steps * step_s, 1)
         << " s simulated)\n";
@@ -143,7 +169,12 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
   }
   out << "  active time  " << m.active_time << " robot-steps\n";
   out << "  messages     " << m.messages << " sent, " << m.receptions
-      << " receptions: " << m.delivered << " delivered, " << m.lost << " lost\n";
+      << " receptions: " << m.delivered << " delivered, " << m.lost << " lost";
+  if (m.delayed + m.duplicated + m.reordered + m.expired > 0) {
+    out << " (" << m.delayed << " delayed, " << m.duplicated << " duplicated, " << m.reordered
+        << " reordered, " << m.expired << " expired)";
+  }
+  out << '\n';
   out << "  distance     " << fixed(m.distance, 1) << " m\n";
   out << "  crashed      ";
   if (m.crashed.empty()) out << "none";

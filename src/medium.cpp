@@ -1,20 +1,94 @@
 #include "cobuild/sim/medium.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <utility>
 
 namespace cobuild::sim {
 
-Medium::Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed)
+MediumImpairments impairments_of(const RadioParams& radio) {
+  return {radio.max_delay, radio.duplicate, radio.reorder};
+}
+
+Medium::Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed,
+               MediumImpairments impairments)
     : loss_(std::move(loss)),
-      rng_(coord::derive_seed(seed, coord::Stream::medium)),
+      impairments_(impairments),
+      rng_(medium_seed(seed, MediumStream::loss)),
+      delay_rng_(medium_seed(seed, MediumStream::delay)),
+      duplicate_rng_(medium_seed(seed, MediumStream::duplicate)),
+      reorder_rng_(medium_seed(seed, MediumStream::reorder)),
       inboxes_(static_cast<std::size_t>(robots)) {}
 
 void Medium::send(int step, std::span<const coord::Message> messages) {
-  for (const coord::Message& message : messages) {
-    pending_.push_back({step + std::max(1, loss_->delivery_delay(message, rng_)), message});
-  }
+  for (const coord::Message& message : messages)
+    pending_.push_back({step + 1, message});
   totals_.sent += static_cast<long>(messages.size());
+}
+
+void Medium::decide(int step, const coord::Message& message, int index, coord::RobotId receiver) {
+  const bool lost = loss_->lose(message, receiver, step, rng_);
+  ++last_.receptions;
+  if (lost) {
+    ++last_.lost;
+    receptions_.push_back({index, receiver, false});
+    return;
+  }
+  // Extra steps beyond the first, uniform in 0..max_delay-1; none drawn without delay.
+  const auto spread = static_cast<std::uint64_t>(std::max(1, impairments_.max_delay));
+  const int extra = spread > 1 ? static_cast<int>(delay_rng_.below(spread)) : 0;
+  if (extra == 0) {
+    receptions_.push_back({index, receiver, true});
+    ++last_.delivered;
+    inboxes_[receiver].push_back(message);
+  } else {
+    ++last_.delayed;
+    held_.push_back({step + extra, receiver, message});
+  }
+  if (impairments_.duplicate > 0.0 && duplicate_rng_.chance(impairments_.duplicate)) {
+    // The copy comes at least one step after the original.
+    const int later = 1 + (spread > 1 ? static_cast<int>(duplicate_rng_.below(spread)) : 0);
+    ++last_.duplicated;
+    held_.push_back({step + extra + later, receiver, message});
+  }
+}
+
+void Medium::deliver_held(int step, std::span<const bool> alive) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    Held& copy = held_[i];
+    if (copy.deliver_step > step) {
+      held_[kept++] = std::move(copy);
+      continue;
+    }
+    if (!alive[copy.receiver]) {
+      ++last_.expired;
+      continue;
+    }
+    receptions_.push_back({static_cast<int>(due_.size()), copy.receiver, true});
+    ++last_.delivered;
+    inboxes_[copy.receiver].push_back(copy.message);
+    due_.push_back(std::move(copy.message));
+  }
+  held_.resize(kept);
+}
+
+void Medium::shuffle_inboxes() {
+  std::vector<std::size_t> order;
+  for (auto& inbox : inboxes_) {
+    if (inbox.size() < 2 || !reorder_rng_.chance(impairments_.reorder)) continue;
+    order.resize(inbox.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    for (std::size_t i = order.size() - 1; i > 0; --i)
+      std::swap(order[i], order[reorder_rng_.below(i + 1)]);
+    std::vector<coord::Message> shuffled;
+    shuffled.reserve(inbox.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      shuffled.push_back(inbox[order[i]]);
+      if (order[i] != i) ++last_.reordered;
+    }
+    inbox = std::move(shuffled);
+  }
 }
 
 void Medium::deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses) {
@@ -35,26 +109,25 @@ void Medium::deliver(int step, std::span<const bool> alive, std::span<const coor
   }
   pending_.resize(kept);
   const int robots = static_cast<int>(inboxes_.size());
-  for (std::size_t index = 0; index < due_.size(); ++index) {
+  const std::size_t on_time = due_.size();
+  for (std::size_t index = 0; index < on_time; ++index) {
     const coord::Message& message = due_[index];
     const bool unicast = message.receiver != coord::kBroadcast;
     for (coord::RobotId receiver = 0; receiver < robots; ++receiver) {
       if (receiver == message.sender || !alive[receiver]) continue;
       if (unicast && receiver != message.receiver) continue;
-      const bool lost = loss_->lose(message, receiver, step, rng_);
-      receptions_.push_back({static_cast<int>(index), receiver, !lost});
-      ++last_.receptions;
-      if (lost) {
-        ++last_.lost;
-      } else {
-        ++last_.delivered;
-        inboxes_[receiver].push_back(message);
-      }
+      decide(step, message, static_cast<int>(index), receiver);
     }
   }
+  deliver_held(step, alive);
+  if (impairments_.reorder > 0.0) shuffle_inboxes();
   totals_.receptions += last_.receptions;
   totals_.delivered += last_.delivered;
   totals_.lost += last_.lost;
+  totals_.delayed += last_.delayed;
+  totals_.duplicated += last_.duplicated;
+  totals_.reordered += last_.reordered;
+  totals_.expired += last_.expired;
 }
 
 }  // namespace cobuild::sim

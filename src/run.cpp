@@ -30,6 +30,7 @@ constexpr bool kDebugBuild = true;  // invariants are always checked in debug bu
 RunConfig default_config(const Scene& scene) {
   RunConfig config;
   config.loss = scene.radio.loss;
+  config.radio = scene.radio;
   config.failures = scene.faults.failures;
   config.fail_step = scene.faults.fail_step;
   config.max_steps = scene.limits.max_steps;
@@ -140,7 +141,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     agents.push_back(coord::make_agent_state(models.back()));
   }
 
-  Medium medium(robots, std::make_unique<IndependentLoss>(config.loss), config.seed);
+  Medium medium(robots, make_loss_model(config.radio, config.loss, robots, config.seed),
+                config.seed, impairments_of(config.radio));
   const std::vector<coord::RobotId> doomed = pick_crashes(config.seed, robots, config.failures);
   InvariantChecker checker(scene.mission, scene.team, params);
   const bool check = config.check_invariants || kDebugBuild;
@@ -282,6 +284,10 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     metrics.receptions = medium.totals().receptions;
     metrics.delivered = medium.totals().delivered;
     metrics.lost = medium.totals().lost;
+    metrics.delayed = medium.totals().delayed;
+    metrics.duplicated = medium.totals().duplicated;
+    metrics.reordered = medium.totals().reordered;
+    metrics.expired = medium.totals().expired;
     const double counted = world->distance_travelled();
     metrics.distance = counted >= 0.0 ? counted : snapshot_distance;
     metrics.completed = all_done();

@@ -303,9 +303,7 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
 }
 
 void read_run_setup(const Table& top, Scene& scene) {
-  if (const auto radio = top.table("radio", {"loss"})) {
-    scene.radio.loss = radio->number("loss", scene.radio.loss, Bounds::closed(0.0, 1.0));
-  }
+  read_radio(top, scene.radio);
   if (const auto faults = top.table("faults", {"failures", "fail_step"})) {
     const int robots = static_cast<int>(scene.team.size());
     scene.faults.failures =

@@ -10,6 +10,7 @@
 #include "cobuild/coord/agent.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/physics/world_model.hpp"
+#include "cobuild/sim/radio.hpp"
 #include "scene_toml.hpp"
 
 namespace cobuild::sim::scene_detail {
@@ -90,6 +91,9 @@ std::string element_field(const Table& table, std::string_view key, std::size_t 
 coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
                             std::span<const coord::RobotSpec> team,
                             const CapabilityNames& capabilities);
+
+// The [radio] table: the loss model and the medium's impairments.
+void read_radio(const Table& top, RadioParams& params);
 
 // The [agent] table: coord::AgentParams, its robust options in [agent.robust].
 void read_agent(const Table& top, coord::AgentParams& params);

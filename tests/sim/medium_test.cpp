@@ -92,14 +92,13 @@ TEST(Medium, LossesAreTheSameForTheSameSeed) {
   EXPECT_EQ(a.lost, b.lost);
 }
 
-// Other loss models plug in: here one that delays every message by two steps and loses
-// everything sent to robots more than 5 m away.
-class DelayedRangeLoss final : public LossModel {
+// Other loss models plug in: here one that loses everything sent to robots more than 5 m away
+// (delay, duplication and reordering are the medium's own: radio_test.cpp).
+class RangeLoss final : public LossModel {
  public:
   void begin_step(int, std::span<const coord::Pose2> poses) override {
     poses_.assign(poses.begin(), poses.end());
   }
-  int delivery_delay(const coord::Message&, coord::Rng&) override { return 2; }
   bool lose(const coord::Message& message, coord::RobotId receiver, int, coord::Rng&) override {
     const coord::Pose2& a = poses_[message.sender];
     const coord::Pose2& b = poses_[receiver];
@@ -110,14 +109,12 @@ class DelayedRangeLoss final : public LossModel {
   std::vector<coord::Pose2> poses_;
 };
 
-TEST(Medium, LossModelsForRangeAndDelayPlugIn) {
-  Medium medium(4, std::make_unique<DelayedRangeLoss>(), 1);
+TEST(Medium, LossModelsPlugIn) {
+  Medium medium(4, std::make_unique<RangeLoss>(), 1);
   const coord::Pose2 poses[4] = {{0, 0, 0}, {3, 0, 0}, {10, 0, 0}, {0, 4, 0}};
   const coord::Message sent[] = {message(0)};
   medium.send(1, sent);
   medium.deliver(2, kAllAlive, poses);
-  EXPECT_TRUE(medium.receptions().empty());
-  medium.deliver(3, kAllAlive, poses);
   EXPECT_EQ(medium.last_step().delivered, 2);  // robots 1 and 3
   EXPECT_EQ(medium.last_step().lost, 1);       // robot 2, 10 m away
   EXPECT_TRUE(medium.inbox(2).empty());

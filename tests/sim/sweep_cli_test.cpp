@@ -16,27 +16,16 @@
 #include <string>
 #include <vector>
 
+#include "sim/cobuild_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = cobuild::test::ProcessResult;
 
 Result cobuild(const std::string& args) {
-  Result result;
-  const std::string command = std::string(std::getenv("COBUILD_BIN")) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0)
-    result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return cobuild::test::run_cobuild(args);
 }
 
 std::string read(const fs::path& path) {

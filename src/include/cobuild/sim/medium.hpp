@@ -1,8 +1,8 @@
 #pragma once
 // The radio medium: what robots send in one step reaches the live robots in a later one. Every
-// reception (one message to one live receiver) is decided by a loss model; the default loses each
-// independently with a fixed probability, others (bursts, range, delay) plug in as LossModel or
-// by giving a message a later delivery step.
+// reception (one message to one live receiver) is decided by a loss model (radio.hpp); one that
+// is not lost may be held back (delay), copied (duplication) or shuffled in its receiver's inbox
+// (reordering), each from its own random stream of the run's seed (docs/radio.md).
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -10,70 +10,76 @@
 
 #include "cobuild/coord/message.hpp"
 #include "cobuild/coord/random.hpp"
+#include "cobuild/sim/radio.hpp"
 #include "cobuild/sim/run.hpp"
 
 namespace cobuild::sim {
 
-class LossModel {
- public:
-  virtual ~LossModel() = default;
-  // Called once per delivery phase with every robot's pose (id order; empty when unknown), so
-  // range- or obstacle-based models can decide per receiver.
-  virtual void begin_step(int /*step*/, std::span<const coord::Pose2> /*poses*/) {}
-  // Steps after sending at which `message` is delivered (>= 1): delay models override it.
-  virtual int delivery_delay(const coord::Message& /*message*/, coord::Rng& /*rng*/) { return 1; }
-  // Whether `receiver` loses `message` in `step`; `rng` is the medium's own stream.
-  virtual bool lose(const coord::Message& message, coord::RobotId receiver, int step,
-                    coord::Rng& rng) = 0;
+// What the medium does to messages that are not lost (RadioParams' last three fields).
+struct MediumImpairments {
+  int max_delay = 1;       // steps: each reception arrives 1..max_delay steps after sending
+  double duplicate = 0.0;  // probability a reception is delivered a second time, later
+  double reorder = 0.0;    // probability a receiver's inbox of one step is shuffled
 };
-
-// Each receiver loses each message independently with probability `loss`.
-class IndependentLoss final : public LossModel {
- public:
-  explicit IndependentLoss(double loss) : loss_(loss) {}
-  bool lose(const coord::Message&, coord::RobotId, int, coord::Rng& rng) override {
-    return rng.chance(loss_);
-  }
-
- private:
-  double loss_;
-};
+MediumImpairments impairments_of(const RadioParams& radio);
 
 struct MediumCounters {
   long sent = 0;
-  long receptions = 0;  // delivery attempts to live receivers
-  long delivered = 0;
-  long lost = 0;
+  long receptions = 0;  // loss decisions: one message to one live receiver, in its due step
+  long delivered = 0;   // copies put in inboxes (on time, late and duplicate)
+  long lost = 0;        // loss decisions that lost the message
+  long delayed = 0;     // receptions not lost and held back one step or more
+  long duplicated = 0;  // extra copies made
+  long reordered = 0;   // copies delivered at another position of their inbox than sent
+  long expired = 0;     // held copies whose receiver had crashed when they came due
 };
 
 class Medium {
  public:
-  // `seed` is the run's master seed; the medium draws from Stream::medium.
-  Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed);
+  // `seed` is the run's master seed; the medium draws from Stream::medium's streams.
+  Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed,
+         MediumImpairments impairments = {});
 
-  // Messages sent in `step` by live robots (sender must be set); delivered in step + 1 (or the
-  // loss model's delay).
+  // Messages sent in `step` by live robots (sender must be set); due in step + 1.
   void send(int step, std::span<const coord::Message> messages);
 
-  // Step 2: delivers everything due in `step` to the robots alive now. A broadcast goes to every
-  // live robot but its sender, a unicast to its live receiver only.
+  // Step 2: decides everything due in `step` for the robots alive now (a broadcast for every
+  // live robot but its sender, a unicast for its live receiver only) and delivers what is not
+  // lost and not held back, then the held copies that come due now.
   void deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses = {});
 
-  // Results of the last deliver(): the messages, one reception per attempt, inbox per robot.
+  // Results of the last deliver(): the messages, one reception per loss decision or late copy,
+  // inbox per robot.
   std::span<const coord::Message> delivered_messages() const { return due_; }
   std::span<const Reception> receptions() const { return receptions_; }
   std::span<const coord::Message> inbox(coord::RobotId robot) const { return inboxes_[robot]; }
   const MediumCounters& totals() const { return totals_; }
   const MediumCounters& last_step() const { return last_; }
+  // Copies held for a later step.
+  std::size_t held() const { return held_.size(); }
 
  private:
   struct Pending {
     int deliver_step = 0;
     coord::Message message;
   };
+  struct Held {
+    int deliver_step = 0;
+    coord::RobotId receiver = coord::kNone;
+    coord::Message message;
+  };
+  void decide(int step, const coord::Message& message, int index, coord::RobotId receiver);
+  void deliver_held(int step, std::span<const bool> alive);
+  void shuffle_inboxes();
+
   std::unique_ptr<LossModel> loss_;
-  coord::Rng rng_;
+  MediumImpairments impairments_;
+  coord::Rng rng_;  // loss decisions (MediumStream::loss)
+  coord::Rng delay_rng_;
+  coord::Rng duplicate_rng_;
+  coord::Rng reorder_rng_;
   std::vector<Pending> pending_;
+  std::vector<Held> held_;  // in the order they were held
   std::vector<coord::Message> due_;
   std::vector<Reception> receptions_;
   std::vector<std::vector<coord::Message>> inboxes_;

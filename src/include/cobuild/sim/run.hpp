@@ -17,7 +17,8 @@ std::string_view backend_name(BackendKind kind);
 
 struct RunConfig {
   BackendKind backend = BackendKind::kinematic;
-  double loss = 0.0;
+  double loss = 0.0;  // the mean loss rate, whatever radio.model (radio.loss is not used)
+  RadioParams radio;  // the loss model and impairments (docs/radio.md)
   int failures = 0;
   int fail_step = 25;
   std::uint64_t seed = 1;
@@ -53,7 +54,11 @@ struct RunMetrics {
   long receptions = 0;   // delivery attempts to live receivers
   long delivered = 0;
   long lost = 0;
-  double distance = 0.0;                 // m, travelled by all robots
+  long delayed = 0;       // receptions held back one step or more (radio.max_delay)
+  long duplicated = 0;    // extra copies the medium made (radio.duplicate)
+  long reordered = 0;     // copies delivered out of their send order in an inbox (radio.reorder)
+  long expired = 0;       // held copies whose receiver had crashed when they came due
+  double distance = 0.0;  // m, travelled by all robots
   std::vector<int> task_completed_step;  // per task, -1 when never completed
   std::vector<coord::RobotId> crashed;   // id order
   bool failed_leader = false;            // a crashed robot was a coalition leader at its crash

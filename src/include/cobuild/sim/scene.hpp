@@ -8,12 +8,9 @@
 #include "cobuild/coord/agent.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/physics/world_model.hpp"
+#include "cobuild/sim/radio.hpp"
 
 namespace cobuild::sim {
-
-struct RadioParams {
-  double loss = 0.0;  // probability each receiver loses each message
-};
 
 struct FaultParams {
   int failures = 0;    // robots crashed, picked at random from the seed
