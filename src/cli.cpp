@@ -130,6 +130,22 @@ void check_failures(const Scene& scene, const RunConfig& config, int failures) {
                      std::to_string(config.max_steps) + " steps when robots are to fail, got " +
                      std::to_string(config.fail_step));
   }
+  FaultParams plan = config.faults;
+  plan.failures = failures;
+  plan.fail_step = config.fail_step;
+  const int team = static_cast<int>(scene.team.size());
+  if (const int total = scheduled_crashes(plan); total > team) {
+    throw UsageError("--failures: the fault schedule crashes " + std::to_string(total) +
+                     " robots (" + std::to_string(failures) + " per wave x " +
+                     std::to_string(plan.waves) + " waves + " +
+                     std::to_string(plan.crashes.size()) + " given in [faults] crash); expected " +
+                     "at most the team's " + std::to_string(team));
+  }
+  if (const int last = last_crash_step(plan); last > config.max_steps) {
+    throw UsageError("the fault schedule crashes robots up to step " + std::to_string(last) +
+                     " ([faults] fail_step, waves, wave_interval, spread, crash), beyond the " +
+                     "run's " + std::to_string(config.max_steps) + " steps (--max-steps)");
+  }
 }
 
 void apply_common(const CommonFlags& common, RunConfig& config) {

@@ -105,6 +105,11 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, 
       << radio_model_name(config.radio.model) << "\",\"delayed\":" << m.delayed
       << ",\"duplicated\":" << m.duplicated << ",\"reordered\":" << m.reordered
       << ",\"expired\":" << m.expired << "}"
+      << ",\"faults\":{\"target\":\"" << fault_target_name(config.faults.target)
+      << "\",\"waves\":" << config.faults.waves
+      << ",\"wave_interval\":" << config.faults.wave_interval
+      << ",\"spread\":" << config.faults.spread << ",\"given\":" << config.faults.crashes.size()
+      << ",\"aimed\":" << m.aimed_crashes << "}"
       << ",\"distance_m\":" << fixed(m.distance, 3) << ",\"crashed\":[";
   for (std::size_t i = 0; i < m.crashed.size(); ++i)
     out << (i ? "," : "") << m.crashed[i];
@@ -132,6 +137,22 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, 
   out << "},\"trace_hash\":\"" << hex64(m.trace_hash) << "\"}\n";
 }
 
+// The fault schedule beyond "K random robots at one step", in words; empty for that.
+std::string faults_text(const FaultParams& faults) {
+  std::string text;
+  auto add = [&text](const std::string& part) { text += (text.empty() ? "" : ", ") + part; };
+  if (faults.target != FaultTarget::random) {
+    add("aimed at " + std::string(fault_target_name(faults.target)));
+  }
+  if (faults.waves > 1) {
+    add(std::to_string(faults.waves) + " waves " + std::to_string(faults.wave_interval) +
+        " steps apart");
+  }
+  if (faults.spread > 0) add("each crash 0.." + std::to_string(faults.spread) + " steps late");
+  if (!faults.crashes.empty()) add(std::to_string(faults.crashes.size()) + " given crash(es)");
+  return text;
+}
+
 // The radio model and impairments in words; empty for today's plain independent loss.
 std::string radio_text(const RadioParams& radio) {
   std::string text;
@@ -157,6 +178,10 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
   out << "  setup        loss " << config.loss << ", " << config.failures << " failure(s) at step "
       << config.fail_step << ", seed " << config.seed << ", at most " << config.max_steps
       << " steps\n";
+  if (const std::string faults = faults_text(config.faults); !faults.empty()) {
+    out << "  faults       " << faults << " (" << m.aimed_crashes
+        << " crash(es) hit their target)\n";
+  }
   if (const std::string radio = radio_text(config.radio); !radio.empty()) {
     out << "  radio        " << radio << '\n';
   }

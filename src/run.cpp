@@ -33,6 +33,7 @@ RunConfig default_config(const Scene& scene) {
   config.radio = scene.radio;
   config.failures = scene.faults.failures;
   config.fail_step = scene.faults.fail_step;
+  config.faults = scene.faults;
   config.max_steps = scene.limits.max_steps;
   config.check_invariants = true;  // sweeps and tests; `cobuild run` asks for it
   return config;
@@ -61,6 +62,14 @@ class Flags {
   std::size_t size_;
 };
 
+// The run's fault schedule: the scene's, with the run's failure count and first step.
+FaultParams fault_plan(const RunConfig& config) {
+  FaultParams plan = config.faults;
+  plan.failures = config.failures;
+  plan.fail_step = config.fail_step;
+  return plan;
+}
+
 void validate_config(const Scene& scene, const RunConfig& config) {
   const int robots = static_cast<int>(scene.team.size());
   if (!(config.loss >= 0.0 && config.loss <= 1.0)) {
@@ -70,6 +79,10 @@ void validate_config(const Scene& scene, const RunConfig& config) {
   if (config.failures < 0 || config.failures > robots) {
     throw std::invalid_argument("failures must be in [0, " + std::to_string(robots) +
                                 "] (the team's size), got " + std::to_string(config.failures));
+  }
+  if (const int total = scheduled_crashes(fault_plan(config)); total > robots) {
+    throw std::invalid_argument("the fault schedule crashes " + std::to_string(total) +
+                                " robots; expected at most the team's " + std::to_string(robots));
   }
   if (config.fail_step < 1) {
     throw std::invalid_argument("fail step must be >= 1 (steps count from 1), got " +
@@ -143,7 +156,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
 
   Medium medium(robots, make_loss_model(config.radio, config.loss, robots, config.seed),
                 config.seed, impairments_of(config.radio));
-  const std::vector<coord::RobotId> doomed = pick_crashes(config.seed, robots, config.failures);
+  FaultInjector faults(fault_plan(config), robots, config.seed);
   InvariantChecker checker(scene.mission, scene.team, params);
   const bool check = config.check_invariants || kDebugBuild;
   TraceHasher hasher;
@@ -183,7 +196,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
 
   for (int step = 1; step <= config.max_steps && !all_done(); ++step) {
     // 1. Faults.
-    if (step == config.fail_step && !doomed.empty()) {
+    const std::vector<coord::RobotId> doomed = faults.crashes_at(step, agents, alive.view());
+    if (!doomed.empty()) {
       for (coord::RobotId robot : doomed) {
         if (agents[robot].role == coord::Role::leader) metrics.failed_leader = true;
         if (trace) {
@@ -199,6 +213,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
         if (alive[spec.id]) survivors.push_back(spec);
       }
       metrics.feasible = coord::mission_feasible(scene.mission, survivors, world->tasks_done());
+      metrics.aimed_crashes = faults.aimed();
     }
 
     // 2. Medium.

@@ -304,17 +304,7 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
 
 void read_run_setup(const Table& top, Scene& scene) {
   read_radio(top, scene.radio);
-  if (const auto faults = top.table("faults", {"failures", "fail_step"})) {
-    const int robots = static_cast<int>(scene.team.size());
-    scene.faults.failures =
-        faults->integer("failures", scene.faults.failures, Bounds::non_negative());
-    if (scene.faults.failures > robots) {
-      faults->fail("failures", "expected at most the team's " + std::to_string(robots) +
-                                   " robots, got " + std::to_string(scene.faults.failures));
-    }
-    scene.faults.fail_step =
-        faults->integer("fail_step", scene.faults.fail_step, Bounds::closed(0, kMaxSteps));
-  }
+  read_faults(top, static_cast<int>(scene.team.size()), scene.faults);
   if (const auto run = top.table("run", {"max_steps"})) {
     // cobuild's limit: at most 100000 steps per run.
     scene.limits.max_steps =

@@ -10,6 +10,7 @@
 #include "cobuild/coord/agent.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/physics/world_model.hpp"
+#include "cobuild/sim/faults.hpp"
 #include "cobuild/sim/radio.hpp"
 #include "scene_toml.hpp"
 
@@ -94,6 +95,9 @@ coord::Mission read_mission(const Table& top, const physics::WorldModel& world,
 
 // The [radio] table: the loss model and the medium's impairments.
 void read_radio(const Table& top, RadioParams& params);
+
+// The [faults] table: the crash schedule of a team of `robots`.
+void read_faults(const Table& top, int robots, FaultParams& params);
 
 // The [agent] table: coord::AgentParams, its robust options in [agent.robust].
 void read_agent(const Table& top, coord::AgentParams& params);

@@ -48,21 +48,18 @@ TEST(RadioScene, DefaultsAreTodaysIndependentLoss) {
 }
 
 TEST(RadioScene, BadValuesNameTheFieldAndWhatWasExpected) {
-  const std::pair<std::string, std::string> bad[] = {
-      {"model = \"bursty\"", "expected \"independent\", \"gilbert_elliott\" or \"distance\""},
-      {"model = 3", "expected a string"},
-      {"burst_length = 0.5", "expected a number in [1, 100000]"},
-      {"burst_scope = \"pair\"", "expected \"link\" or \"receiver\""},
-      {"range = 0.0", "expected a number in (0, 1000000]"},
-      {"max_delay = 0", "expected an integer in 1..1000"},
-      {"duplicate = 1.5", "expected a number in [0, 1]"},
-      {"reorder = -0.1", "expected a number in [0, 1]"},
-  };
-  for (const auto& [line, expected] : bad) {
-    const std::string text = with_radio(line);
-    const std::string key = line.substr(0, line.find(' '));
-    expect_scene_error(text, line_containing(text, line), "radio." + key, {expected});
-  }
+  scene_test::expect_bad_lines(
+      with_radio, "radio",
+      {
+          {"model = \"bursty\"", "expected \"independent\", \"gilbert_elliott\" or \"distance\""},
+          {"model = 3", "expected a string"},
+          {"burst_length = 0.5", "expected a number in [1, 100000]"},
+          {"burst_scope = \"pair\"", "expected \"link\" or \"receiver\""},
+          {"range = 0.0", "expected a number in (0, 1000000]"},
+          {"max_delay = 0", "expected an integer in 1..1000"},
+          {"duplicate = 1.5", "expected a number in [0, 1]"},
+          {"reorder = -0.1", "expected a number in [0, 1]"},
+      });
   const std::string typo = with_radio("burst = 5");
   expect_scene_error(typo, line_containing(typo, "burst = 5"), "radio.burst", {"unknown"});
 }

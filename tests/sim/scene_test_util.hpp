@@ -133,4 +133,16 @@ inline void expect_scene_error(const std::string& text, int line, const std::str
   }
 }
 
+// For each {"KEY = VALUE", fragment}: the scene `with(line)` gives (the line added to `table`)
+// fails at that line, naming `table.KEY`, with the fragment in its message.
+template <typename With>
+void expect_bad_lines(With with, const std::string& table,
+                      std::initializer_list<std::pair<std::string, std::string>> cases) {
+  for (const auto& [line, fragment] : cases) {
+    const std::string text = with(line);
+    expect_scene_error(text, line_containing(text, line),
+                       table + "." + line.substr(0, line.find(' ')), {fragment});
+  }
+}
+
 }  // namespace cobuild::sim::scene_test

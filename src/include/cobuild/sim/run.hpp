@@ -17,10 +17,11 @@ std::string_view backend_name(BackendKind kind);
 
 struct RunConfig {
   BackendKind backend = BackendKind::kinematic;
-  double loss = 0.0;  // the mean loss rate, whatever radio.model (radio.loss is not used)
-  RadioParams radio;  // the loss model and impairments (docs/radio.md)
-  int failures = 0;
-  int fail_step = 25;
+  double loss = 0.0;   // the mean loss rate, whatever radio.model (radio.loss is not used)
+  RadioParams radio;   // the loss model and impairments (docs/radio.md)
+  int failures = 0;    // robots crashed per wave (faults.failures is not used)
+  int fail_step = 25;  // step of the first wave (faults.fail_step is not used)
+  FaultParams faults;  // target, waves, spread, given crashes (docs/faults.md)
   std::uint64_t seed = 1;
   int max_steps = 200;
   bool check_invariants = true;                   // sweeps, tests; `cobuild run` on request
@@ -62,6 +63,7 @@ struct RunMetrics {
   std::vector<int> task_completed_step;  // per task, -1 when never completed
   std::vector<coord::RobotId> crashed;   // id order
   bool failed_leader = false;            // a crashed robot was a coalition leader at its crash
+  int aimed_crashes = 0;                 // crashes that hit their target kind (faults.target)
   bool feasible = true;                  // the surviving team could still do the remaining mission
   std::uint64_t trace_hash = 0;
   std::vector<InvariantViolation> violations;

@@ -8,14 +8,10 @@
 #include "cobuild/coord/agent.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/physics/world_model.hpp"
+#include "cobuild/sim/faults.hpp"
 #include "cobuild/sim/radio.hpp"
 
 namespace cobuild::sim {
-
-struct FaultParams {
-  int failures = 0;    // robots crashed, picked at random from the seed
-  int fail_step = 25;  // step the crashes happen at (the paper's 25)
-};
 
 struct RunLimits {
   int max_steps = 200;  // the paper's runs end at 200 steps
