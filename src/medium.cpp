@@ -58,7 +58,9 @@ void Medium::deliver_held(int step, std::span<const bool> alive) {
   for (std::size_t i = 0; i < held_.size(); ++i) {
     Held& copy = held_[i];
     if (copy.deliver_step > step) {
-      held_[kept++] = std::move(copy);
+      // Never a self-move: it would empty the message's vectors (members, deps).
+      if (kept != i) held_[kept] = std::move(copy);
+      ++kept;
       continue;
     }
     if (!alive[copy.receiver]) {
@@ -104,7 +106,8 @@ void Medium::deliver(int step, std::span<const bool> alive, std::span<const coor
     if (pending_[i].deliver_step <= step) {
       due_.push_back(std::move(pending_[i].message));
     } else {
-      pending_[kept++] = std::move(pending_[i]);
+      if (kept != i) pending_[kept] = std::move(pending_[i]);
+      ++kept;
     }
   }
   pending_.resize(kept);

@@ -267,6 +267,28 @@ TEST(MediumDuplication, HeldCopiesForACrashedReceiverExpire) {
   EXPECT_EQ(medium.held(), 0u);
 }
 
+// Found by cobuild torture: compacting the held copies moved a copy onto itself, which emptied
+// its members list, so a duplicated sync told a member it had been released.
+TEST(MediumDuplication, HeldCopiesKeepTheirContents) {
+  MediumImpairments impairments;
+  impairments.duplicate = 1.0;
+  impairments.max_delay = 3;
+  Medium medium(2, std::make_unique<IndependentLoss>(0.0), 6, impairments);
+  long checked = 0;
+  for (int step = 1; step <= 300; ++step) {
+    medium.deliver(step, kAllAlive);
+    for (const coord::Message& m : medium.inbox(1)) {
+      EXPECT_EQ(m.members, (std::vector<coord::RobotId>{0, 1})) << "step " << step;
+      ++checked;
+    }
+    coord::Message m = message(0, 1, step);
+    m.members = {0, 1};
+    const coord::Message sent[] = {m};
+    medium.send(step, sent);
+  }
+  EXPECT_GT(checked, 500);
+}
+
 TEST(MediumReorder, ShuffledInboxesHoldTheSameMessagesAndAreCounted) {
   MediumImpairments impairments;
   impairments.reorder = 1.0;
