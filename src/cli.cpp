@@ -188,6 +188,7 @@ const char* const kMainHelp =
     "                                       loss, failures, seeds): runs.csv, table3.md, manifest\n"
     "       cobuild merge DIR... --out DIR  join the folders of a sweep's shards (--shard K/N)\n"
     "       cobuild report DIR              rebuild table3.md and the plots from DIR/runs.csv\n"
+    "       cobuild torture [options]       random missions, radio and faults, safety checked\n"
     "       cobuild COMMAND --help          the options of a command\n"
     "       cobuild --version               the version (git describe at build time)\n"
     "\n"
@@ -302,9 +303,10 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
   try {
     if (command == "run") return run_command(rest, out, err);
     if (command == "sweep") return sweep_command(rest, out, err);
+    if (command == "torture") return torture_command(rest, out, err);
     if (command == "merge" || command == "report") return merge_or_report(command, rest, out, err);
     err << "cobuild: error: unknown command '" << command
-        << "' (expected run, sweep, merge or report; see "
+        << "' (expected run, sweep, torture, merge or report; see "
         << "cobuild --help)\n";
     return kExitUsage;
   } catch (const UsageError& e) {

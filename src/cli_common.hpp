@@ -129,6 +129,7 @@ struct SceneArg {
 
 int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int torture_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 // `merge` or `report`.
 int merge_or_report(const std::string& command, const std::vector<std::string>& argv,
                     std::ostream& out, std::ostream& err);

@@ -178,7 +178,10 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
   out << "  setup        loss " << config.loss << ", " << config.failures << " failure(s) at step "
       << config.fail_step << ", seed " << config.seed << ", at most " << config.max_steps
       << " steps\n";
-  if (const std::string faults = faults_text(config.faults); !faults.empty()) {
+  FaultParams plan = config.faults;
+  plan.failures = config.failures;
+  if (const std::string faults = faults_text(config.faults);
+      !faults.empty() && scheduled_crashes(plan) > 0) {
     out << "  faults       " << faults << " (" << m.aimed_crashes
         << " crash(es) hit their target)\n";
   }

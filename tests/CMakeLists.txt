@@ -47,3 +47,16 @@ add_test(NAME slurm_roundtrip
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_roundtrip.sh $<TARGET_FILE:cobuild>)
 set_tests_properties(slurm_roundtrip PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
                                                 RESOURCE_LOCK slurm)
+
+# Randomized torture (docs/torture.md): a few thousand kinematic missions under random radio and
+# fault models, zero safety violations (exit 3 otherwise); a few small box2d worlds, whose
+# violations are reported and do not fail the test (issue 18). Fewer under the sanitizers.
+if(COBUILD_SANITIZE)
+  set(cobuild_torture_missions 400)
+else()
+  set(cobuild_torture_missions 3000)
+endif()
+add_test(NAME torture_kinematic
+         COMMAND cobuild torture --missions ${cobuild_torture_missions} --seed 20 --jobs 2
+                 --box2d-every 300 --shrink 2 --out ${CMAKE_CURRENT_BINARY_DIR}/torture_failures)
+set_tests_properties(torture_kinematic PROPERTIES TIMEOUT 300 PROCESSORS 2)

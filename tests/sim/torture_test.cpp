@@ -1,0 +1,119 @@
+// cobuild torture's pieces: generated missions are real scenes, determined by (seed, index),
+// cover the models; runs check safety and liveness; the shrinker keeps a failure failing.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "cobuild/sim/scene.hpp"
+#include "cobuild/sim/torture.hpp"
+
+namespace cobuild::sim {
+namespace {
+
+TEST(Torture, GeneratedMissionsAreScenesTheLoaderAccepts) {
+  const TortureRanges ranges;
+  std::set<int> models, targets;
+  int soft = 0, multi_robot = 0, found_only = 0;
+  for (int i = 0; i < 400; ++i) {
+    const TortureMission m = generate_mission(3, i, ranges);
+    const std::string text = mission_scene_text(m, "t");
+    Scene scene;
+    ASSERT_NO_THROW(scene = parse_scene(text, "t.toml")) << "mission " << i << "\n" << text;
+    ASSERT_EQ(scene.team.size(), m.robots.size());
+    ASSERT_EQ(scene.mission.tasks.size(), m.tasks.size());
+    EXPECT_EQ(scene.radio.model, m.radio.model);
+    EXPECT_EQ(scene.radio.max_delay, m.radio.max_delay);
+    EXPECT_EQ(scene.faults.waves, m.faults.waves);
+    EXPECT_EQ(scene.faults.crashes.size(), m.faults.crashes.size());
+    EXPECT_EQ(scene.limits.max_steps, m.max_steps);
+    models.insert(static_cast<int>(m.radio.model));
+    targets.insert(static_cast<int>(m.faults.target));
+    for (const TortureTask& t : m.tasks) {
+      soft += t.soft.empty() ? 0 : 1;
+      multi_robot += t.robots > 1 ? 1 : 0;
+    }
+    for (const TortureObject& o : m.objects)
+      found_only += o.pushed ? 0 : 1;
+  }
+  EXPECT_EQ(models.size(), 3u);
+  EXPECT_EQ(targets.size(), 3u);
+  EXPECT_GT(soft, 50);
+  EXPECT_GT(multi_robot, 50);
+  EXPECT_GT(found_only, 20);
+}
+
+TEST(Torture, AMissionIsDeterminedBySeedAndIndex) {
+  const TortureRanges ranges;
+  EXPECT_EQ(mission_scene_text(generate_mission(5, 17, ranges), "x"),
+            mission_scene_text(generate_mission(5, 17, ranges), "x"));
+  EXPECT_NE(mission_scene_text(generate_mission(5, 17, ranges), "x"),
+            mission_scene_text(generate_mission(5, 18, ranges), "x"));
+  EXPECT_NE(mission_scene_text(generate_mission(5, 17, ranges), "x"),
+            mission_scene_text(generate_mission(6, 17, ranges), "x"));
+  const TortureOutcome a =
+      run_torture_mission(generate_mission(5, 17, ranges), BackendKind::kinematic, ranges);
+  const TortureOutcome b =
+      run_torture_mission(generate_mission(5, 17, ranges), BackendKind::kinematic, ranges);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.completed, b.completed);
+}
+
+TEST(Torture, AnEasyMissionCompletesWithLivenessChecked) {
+  TortureRanges ranges;
+  TortureMission m = generate_mission(1, 0, ranges);
+  m.radio = RadioParams{};
+  m.faults = FaultParams{};
+  // One object found and pushed by one robot.
+  m.objects.resize(1);
+  m.objects[0].kind = 0;
+  m.objects[0].pushed = true;
+  m.tasks.clear();
+  TortureTask find;
+  TortureTask push;
+  push.push = true;
+  push.hard = {0};
+  m.tasks = {find, push};
+  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.loaded) << o.load_error;
+  EXPECT_TRUE(o.completed);
+  EXPECT_TRUE(o.liveness_checked);
+  EXPECT_FALSE(o.liveness_failed);
+  EXPECT_TRUE(o.safety.empty());
+}
+
+TEST(Torture, ABrokenSceneIsReportedNotRun) {
+  TortureMission m = generate_mission(1, 0, TortureRanges{});
+  m.tasks[0].object = 99;
+  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, TortureRanges{});
+  EXPECT_FALSE(o.loaded);
+  EXPECT_NE(o.load_error.find("object"), std::string::npos) << o.load_error;
+}
+
+TEST(Torture, ShrinkingKeepsTheFailureAndMakesTheMissionSmaller) {
+  // A liveness failure torture found (seed 1, mission 5: the only finder also needed by the push
+  // its find softly depends on); the shrinker must keep it failing while cutting it down.
+  const TortureRanges ranges;
+  const TortureMission m = generate_mission(1, 5, ranges);
+  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.liveness_failed) << "the mission completes now: pick another failing one";
+  int tries = 0;
+  const TortureMission small = shrink_mission(m, BackendKind::kinematic, ranges, o, tries);
+  EXPECT_GT(tries, 0);
+  EXPECT_LT(small.tasks.size() + small.robots.size() + small.objects.size(),
+            m.tasks.size() + m.robots.size() + m.objects.size());
+  EXPECT_TRUE(run_torture_mission(small, BackendKind::kinematic, ranges).liveness_failed);
+}
+
+TEST(Torture, AFailureThatDoesNotReproduceIsNotShrunk) {
+  const TortureRanges ranges;
+  const TortureMission m = generate_mission(1, 2, ranges);
+  TortureOutcome fake;
+  fake.safety.push_back({3, {0}, "no_such_invariant", "made up"});
+  int tries = 0;
+  const TortureMission same = shrink_mission(m, BackendKind::kinematic, ranges, fake, tries);
+  EXPECT_GT(tries, 0);
+  EXPECT_EQ(mission_scene_text(same, "x"), mission_scene_text(m, "x"));
+}
+
+}  // namespace
+}  // namespace cobuild::sim
