@@ -36,7 +36,9 @@ void TraceHasher::add_message(const coord::Message& m) {
     add(m.formation.regrip);
   }
   if (m.regrip) add(1u);
-  if (m.in_place || m.pressing) add((m.in_place ? 2u : 0u) + (m.pressing ? 4u : 0u));
+  // Of the body's status, what coordination counts (the rest, and the pose, it only carries).
+  if (m.body.in_place || m.body.pressing)
+    add((m.body.in_place ? 2u : 0u) + (m.body.pressing ? 4u : 0u));
 }
 
 void TraceHasher::add_command(const coord::Command& c) {

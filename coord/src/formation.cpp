@@ -5,6 +5,8 @@
 //   leader's body gets the request in its command.
 // - Each body's status (in place, pressing) rides on its execution / sync / max-cost messages,
 //   and every robot of the coalition counts its partners from the latest it heard.
+#include <algorithm>
+
 #include "agent_internal.hpp"
 
 namespace cobuild::coord::detail {
@@ -53,8 +55,8 @@ void Agent::command_formation(Command& c) {
 
 void Agent::attach_body_status(Message& m) const {
   if (in_.body.task != m.task) return;
-  m.in_place = in_.body.in_place;
-  m.pressing = in_.body.pressing;
+  m.pose = in_.body.pose;
+  m.body = in_.body.status;
 }
 
 void Agent::note_body_status(const Message& m) {
@@ -62,12 +64,25 @@ void Agent::note_body_status(const Message& m) {
   RobotBelief& r = robot(m.sender);
   r.status_task = m.task;
   r.status_step = step_;
-  r.in_place = m.in_place;
-  r.pressing = m.pressing;
+  r.pose = m.pose;
+  r.status = m.body;
+}
+
+// 0 for the leader, 1.. for the members in coalition (id) order.
+int Agent::coalition_rank_of(RobotId r) const {
+  const RobotId leader = st_.role == Role::leader ? self() : st_.leader;
+  if (r == leader) return 0;
+  int rank = 1;
+  for (RobotId m : st_.coalition) {
+    if (m == r) break;
+    if (m != leader) ++rank;
+  }
+  return rank;
 }
 
 // News older than the sync hold is as good as none: a partner that fell silent is not counted.
 void Agent::command_partner_status(Command& c) const {
+  c.partners.clear();
   c.partners_in_place = 0;
   c.partners_pressing = 0;
   if (c.task == kNone) return;
@@ -75,9 +90,13 @@ void Agent::command_partner_status(Command& c) const {
     if (r == self() || !valid_robot(r)) continue;
     const RobotBelief& b = st_.robots[static_cast<std::size_t>(r)];
     if (b.status_task != c.task || step_ - b.status_step >= to_.sync_hold) continue;
-    c.partners_in_place += b.in_place ? 1 : 0;
-    c.partners_pressing += b.pressing ? 1 : 0;
+    const int rank = coalition_rank_of(r);
+    c.partners.push_back(PartnerNews{r, rank, b.pose, b.status, step_ - b.status_step});
+    c.partners_in_place += b.status.in_place ? 1 : 0;
+    c.partners_pressing += b.status.pressing ? 1 : 0;
   }
+  std::sort(c.partners.begin(), c.partners.end(),
+            [](const PartnerNews& a, const PartnerNews& b) { return a.robot < b.robot; });
 }
 
 }  // namespace cobuild::coord::detail

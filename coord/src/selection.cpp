@@ -175,15 +175,7 @@ void Agent::build_command() {
   }
   command_formation(c);
   command_partner_status(c);
-  c.coalition_rank = 0;
-  if (st_.role == Role::member) {
-    int rank = 1;
-    for (RobotId r : st_.coalition) {
-      if (r == self()) break;
-      if (r != st_.leader) ++rank;
-    }
-    c.coalition_rank = rank;
-  }
+  c.coalition_rank = st_.role == Role::member ? coalition_rank_of(self()) : 0;
   for (std::size_t i = 0; i < st_.objects.size(); ++i) {
     if (!st_.objects[i].known) continue;
     c.known_objects.push_back({static_cast<ObjectId>(i), st_.objects[i].position});

@@ -945,6 +945,17 @@ bool rides_the_corner(double along, double lane_along, double half_width, bool a
          std::abs(along) > half_width + kCornerSlip;
 }
 
+coord::BodyStatus body_status(const RobotRuntime& robot, bool pushes, double time) {
+  coord::BodyStatus status;
+  if (!pushes) return status;
+  status.phase = static_cast<std::uint8_t>(robot.phase);
+  status.in_place = in_place(robot.phase);
+  status.pressing =
+      presses_for_stall_clock(robot.phase, robot.in_contact, robot.pushing_since, time);
+  status.shoving = robot.shoving;
+  return status;
+}
+
 bool in_place(PushPhase phase) {
   return phase == PushPhase::ready || phase == PushPhase::push || phase == PushPhase::paused ||
          phase == PushPhase::hold;

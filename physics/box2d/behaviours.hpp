@@ -213,6 +213,10 @@ struct BehaviourContext {
   std::function<bool(int block)> block_in_site;
 };
 
+// What the robot's agent tells its coalition of its body (with its pose): its push phase, in
+// place, pressing, shoving.
+coord::BodyStatus body_status(const RobotRuntime& robot, bool pushes, double time);
+
 // A pusher in `phase` stands in place at its block: at its waiting pose, pushing, paused against
 // the block or holding it (what its partners wait for before they push).
 bool in_place(PushPhase phase);

@@ -128,9 +128,7 @@ class Box2dBackend final : public WorldBackend {
     report.regrip_wanted = robot.regrip_wanted;
     const bool pushes =
         robot.task != coord::kNone && mission_.tasks[robot.task].kind == coord::TaskKind::push;
-    report.in_place = pushes && in_place(robot.phase);
-    report.pressing = pushes && presses_for_stall_clock(robot.phase, robot.in_contact,
-                                                        robot.pushing_since, time_);
+    report.status = body_status(robot, pushes, time_);
     robot.regrip_wanted = false;
     return report;
   }

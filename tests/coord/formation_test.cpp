@@ -134,13 +134,16 @@ TEST(Formation, IsForgottenWhenTheRoleEnds) {
 TEST(PartnerStatus, ExecutionMessageSaysWhetherTheBodyIsInPlaceAndPressing) {
   Driver d = member();
   BodyReport body = pushing_body();
-  body.in_place = true;
-  body.pressing = true;
+  body.status.in_place = true;
+  body.status.pressing = true;
+  body.status.phase = 3;
+  body.pose = Pose2{2.0, 3.0, 0.5};
   d.set_body(body);
   const auto updates = of_type(d.step({sync_from(0, {})}).outbox, MessageType::execution);
   ASSERT_EQ(updates.size(), 1u);
-  EXPECT_TRUE(updates[0].in_place);
-  EXPECT_TRUE(updates[0].pressing);
+  EXPECT_EQ(updates[0].body, body.status);
+  EXPECT_DOUBLE_EQ(updates[0].pose.x, 2.0);
+  EXPECT_DOUBLE_EQ(updates[0].pose.y, 3.0);
 }
 
 TEST(PartnerStatus, PartnersAreCountedFromTheirLatestMessagesWhileFresh) {
@@ -149,19 +152,47 @@ TEST(PartnerStatus, PartnersAreCountedFromTheirLatestMessagesWhileFresh) {
   d.step({offer(4, 0, {0, 1, 2})});
   ASSERT_EQ(d.state().role, Role::member);
   Message sync = sync_from(0, {}, {0, 1, 2});
-  sync.in_place = true;
+  sync.body.in_place = true;
   Message partner = member_update(2, 0);
-  partner.in_place = true;
-  partner.pressing = true;
+  partner.body.in_place = true;
+  partner.body.pressing = true;
   const Command both = d.step({sync, partner}).command;
   EXPECT_EQ(both.partners_in_place, 2);
   EXPECT_EQ(both.partners_pressing, 1);
-  partner.in_place = false;
-  partner.pressing = false;
+  partner.body.in_place = false;
+  partner.body.pressing = false;
   EXPECT_EQ(d.step({partner}).command.partners_in_place, 1);  // the leader's news still fresh
   // Silence: news older than the sync hold (2 steps) no longer counts.
   d.step();
   EXPECT_EQ(d.step().command.partners_in_place, 0);
+}
+
+TEST(PartnerStatus, CommandListsEachPartnersPoseRankAndAgeFromItsLatestMessage) {
+  Driver d(1, single_task(TaskKind::push, 3), uniform_team(5), fixed_robust());
+  d.step({offer(4, 0, {0, 1, 2})});
+  ASSERT_EQ(d.state().role, Role::member);
+  Message sync = sync_from(0, {}, {0, 1, 2});
+  sync.pose = Pose2{1.0, 2.0, 0.0};
+  Message partner = member_update(2, 0);
+  partner.pose = Pose2{4.0, 5.0, 1.0};
+  partner.body.shoving = true;
+  partner.body.phase = 7;
+  const Command heard = d.step({sync, partner}).command;
+  ASSERT_EQ(heard.partners.size(), 2u);
+  EXPECT_EQ(heard.partners[0].robot, 0);
+  EXPECT_EQ(heard.partners[0].rank, 0);
+  EXPECT_DOUBLE_EQ(heard.partners[0].pose.y, 2.0);
+  EXPECT_EQ(heard.partners[1].robot, 2);
+  EXPECT_EQ(heard.partners[1].rank, 2);  // robot 1 is rank 1
+  EXPECT_DOUBLE_EQ(heard.partners[1].pose.x, 4.0);
+  EXPECT_TRUE(heard.partners[1].status.shoving);
+  EXPECT_EQ(heard.partners[1].status.phase, 7);
+  EXPECT_EQ(heard.partners[1].age, 0);
+  // Moves it has not told are not known: the next command still has the pose last heard.
+  const Command later = d.step({sync_from(0, {}, {0, 1, 2})}).command;
+  ASSERT_EQ(later.partners.size(), 2u);
+  EXPECT_DOUBLE_EQ(later.partners[1].pose.x, 4.0);
+  EXPECT_EQ(later.partners[1].age, 1);
 }
 
 }  // namespace

@@ -504,9 +504,10 @@ double block_to_slot_when_cleared(WorldModel world, Vec2 block, Vec2 slot,
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 17);
   backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
-                                                push_command(1, 2, 1, 0, block)};
+  std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, block),
+                                          push_command(1, 2, 1, 0, block)};
   for (int step = 0; step < 150; ++step) {
+    testing::relay(*backend, mission, commands);
     backend->act(commands, nullptr);
     const WorldSnapshot now = backend->snapshot();
     body = now.robots[0].pose;

@@ -114,26 +114,10 @@ inline coord::Command push_command(coord::TaskId task, int size, int rank, coord
   return command;
 }
 
-// Robot 0 of `world` crashed at its start; robots 1..`pushers` a synchronised coalition (rank =
-// id - 1) on push task 1 (object 0, believed at `believed`), acting for `steps` steps.
-inline std::unique_ptr<WorldBackend> push_past_crashed_robot(const WorldModel& world, int pushers,
-                                                             Vec2 believed, std::uint64_t seed,
-                                                             int steps) {
-  const coord::Mission mission = find_and_push_mission(world);
-  auto backend = make_box2d_backend(world, mission, seed);
-  backend->crash(0);
-  std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < pushers; ++rank)
-    commands.push_back(push_command(1, pushers, rank, 0, believed));
-  for (int step = 0; step < steps; ++step)
-    backend->act(commands, nullptr);
-  return backend;
-}
-
 // What agents on a lossless radio would tell each body, from the bodies' own reports and one
 // step late as by radio: which soft dependencies completed, the leader's formation (the rank-0
-// robot of a task leads), re-grip requests to the leader, and how many partners stand in place
-// or press on the block. Call before each act of a test that drives commands by hand.
+// robot of a task leads), re-grip requests to the leader, and each partner's pose and status.
+// Call before each act of a test that drives commands by hand.
 inline void relay(WorldBackend& backend, const coord::Mission& mission,
                   std::vector<coord::Command>& commands, int step = 0) {
   std::vector<coord::BodyReport> reports;
@@ -149,13 +133,17 @@ inline void relay(WorldBackend& backend, const coord::Mission& mission,
     c.soft_deps_completed = true;
     for (coord::TaskId dep : mission.tasks[c.task].soft_deps)
       c.soft_deps_completed = c.soft_deps_completed && done[dep];
+    c.partners.clear();
     c.partners_in_place = 0;
     c.partners_pressing = 0;
     c.regrip_requested = false;
     for (std::size_t j = 0; j < commands.size(); ++j) {
       if (j == i || commands[j].task != c.task || !alive[j]) continue;
-      c.partners_in_place += reports[j].in_place ? 1 : 0;
-      c.partners_pressing += reports[j].pressing ? 1 : 0;
+      const coord::BodyStatus& status = reports[j].status;
+      c.partners.push_back(coord::PartnerNews{static_cast<RobotId>(j), commands[j].coalition_rank,
+                                              reports[j].pose, status, 0});
+      c.partners_in_place += status.in_place ? 1 : 0;
+      c.partners_pressing += status.pressing ? 1 : 0;
       const bool from_leader = commands[j].role == coord::ExecutionRole::leader;
       if (from_leader && reports[j].formation.revision > c.formation.revision)
         c.formation = reports[j].formation;
@@ -163,6 +151,24 @@ inline void relay(WorldBackend& backend, const coord::Mission& mission,
         c.regrip_requested = true;
     }
   }
+}
+
+// Robot 0 of `world` crashed at its start; robots 1..`pushers` a synchronised coalition (rank =
+// id - 1) on push task 1 (object 0, believed at `believed`), acting for `steps` steps.
+inline std::unique_ptr<WorldBackend> push_past_crashed_robot(const WorldModel& world, int pushers,
+                                                             Vec2 believed, std::uint64_t seed,
+                                                             int steps) {
+  const coord::Mission mission = find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, seed);
+  backend->crash(0);
+  std::vector<coord::Command> commands(1);
+  for (int rank = 0; rank < pushers; ++rank)
+    commands.push_back(push_command(1, pushers, rank, 0, believed));
+  for (int step = 0; step < steps; ++step) {
+    relay(*backend, mission, commands);
+    backend->act(commands, nullptr);
+  }
+  return backend;
 }
 
 inline double distance(Vec2 a, Pose2 b) {

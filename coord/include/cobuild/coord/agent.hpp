@@ -191,8 +191,8 @@ struct RobotBelief {
   // Its body on status_task, by its last execution / sync / max-cost message (see BodyReport).
   TaskId status_task = kNone;
   int status_step = -1000;
-  bool in_place = false;
-  bool pressing = false;
+  Pose2 pose;  // m, rad, as it sent it
+  BodyStatus status;
 };
 
 struct AgentModel {

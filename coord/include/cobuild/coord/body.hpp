@@ -44,6 +44,25 @@ struct Formation {
   friend bool operator==(const Formation&, const Formation&) = default;
 };
 
+// What a pusher's partners need to know of its body, carried by its execution, sync and max-cost
+// messages. Coordination counts `in_place` and `pressing`; the rest it carries unread.
+struct BodyStatus {
+  std::uint8_t phase = 0;  // the body's own phase code (backend-defined)
+  bool in_place = false;   // stands at its push pose or pushes (counts as in place for partners)
+  bool pressing = false;   // presses on its block (for its partners' stall clocks)
+  bool shoving = false;    // drives, in its coalition's column, into a crashed robot
+  friend bool operator==(const BodyStatus&, const BodyStatus&) = default;
+};
+
+// The latest a robot heard of one partner's body (its coalition's execution / sync messages).
+struct PartnerNews {
+  RobotId robot = kNone;
+  int rank = 0;  // the partner's coalition rank (0 leader, 1.. members in id order)
+  Pose2 pose;    // m, rad: where the partner's body believed it was when it sent the news
+  BodyStatus status;
+  int age = 0;  // steps since the news arrived
+};
+
 struct BodyReport {
   int step = 0;
   Pose2 pose;
@@ -60,10 +79,8 @@ struct BodyReport {
   // and whether it wants the coalition to re-grip (a pusher left its lane).
   Formation formation;
   bool regrip_wanted = false;
-  // Push: the body stands at its push pose or pushes (it counts as in place for its partners),
-  // and it presses on its block (for its partners' stall clocks). Its agent tells the coalition.
-  bool in_place = false;
-  bool pressing = false;
+  // Push: the body's status, which its agent tells the coalition (with the pose above).
+  BodyStatus status;
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };
@@ -86,8 +103,10 @@ struct Command {
   // body) asked for a re-grip since the last command.
   Formation formation;
   bool regrip_requested = false;
-  // Push: how many other robots of the coalition stand in place / press on the block, by their
-  // latest execution or sync messages (none older than the sync hold).
+  // Push: the other robots of the coalition as their latest execution or sync messages told
+  // (none older than the sync hold: a partner that fell silent is not among them), in id order,
+  // and how many of them stand in place / press on the block.
+  std::vector<PartnerNews> partners;
   int partners_in_place = 0;
   int partners_pressing = 0;
 };

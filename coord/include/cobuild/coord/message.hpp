@@ -69,10 +69,10 @@ struct Message {
   // member's body asks its leader for a re-grip.
   Formation formation;
   bool regrip = false;
-  // Added by coord: execution, sync, max_cost: the sender's body stands in place at / presses
-  // on the task's block (see BodyReport).
-  bool in_place = false;
-  bool pressing = false;
+  // Added by coord: execution, sync, max_cost: the sender's body's pose and status on the task
+  // (see BodyStatus).
+  Pose2 pose;
+  BodyStatus body;
 };
 
 }  // namespace cobuild::coord
