@@ -2,7 +2,9 @@
 // expected, and exit code 2; a bad scene gets the loader's one line and exit code 1.
 #include "cobuild/sim/cli.hpp"
 
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -61,17 +63,69 @@ coord::ProtocolVariant parse_variant(const std::string& text) {
   throw UsageError("--variant: expected paper or robust, got '" + text + "'");
 }
 
+namespace {
+
+// A frame side: even (the video codecs need it) and within the recorder's limits.
+int parse_frame_side(const std::string& flag, const std::string& text, int min) {
+  const auto value = parse_number<int>(text);
+  if (!value || *value < min || *value > kRecordMaxSide || *value % 2 != 0) {
+    throw UsageError(flag + ": expected an even number of pixels in [" + std::to_string(min) +
+                     ", " + std::to_string(kRecordMaxSide) + "], got '" + text + "'");
+  }
+  return *value;
+}
+
+bool ends_with_ignoring_case(const std::string& text, std::string_view suffix) {
+  if (text.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i) {
+    const char c = text[text.size() - suffix.size() + i];
+    if (std::tolower(static_cast<unsigned char>(c)) != suffix[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string parse_output_file(const std::string& flag, const std::string& text,
+                              std::string_view extension, std::string_view what) {
+  if (text.empty()) throw UsageError(flag + ": expected a file name, got ''");
+  const std::string name = std::filesystem::path(text).filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    throw UsageError(flag + ": expected a file name, got the folder '" + text + "'");
+  }
+  if (!extension.empty() && (!ends_with_ignoring_case(name, extension) || name == extension)) {
+    throw UsageError(flag + ": expected a file name ending in " + std::string(extension) + " (" +
+                     std::string(what) + "), got '" + text + "'");
+  }
+  return text;
+}
+
+std::string parse_output_folder(const std::string& flag, const std::string& text) {
+  if (text.empty()) throw UsageError(flag + ": expected a folder name, got ''");
+  return text;
+}
+
 bool parse_record_flag(const std::string& flag, Args& args, RecordOptions& record) {
   if (flag == "--width") {
-    record.width = static_cast<int>(parse_integer(flag, args.value(flag), 16, kMaxPixels));
+    record.width = parse_frame_side(flag, args.value(flag), kRecordMinWidth);
   } else if (flag == "--height") {
-    record.height = static_cast<int>(parse_integer(flag, args.value(flag), 16, kMaxPixels));
+    record.height = parse_frame_side(flag, args.value(flag), kRecordMinHeight);
   } else if (flag == "--fps") {
-    record.frames_per_sim_second = parse_positive(flag, args.value(flag), false);
+    const std::string text = args.value(flag);
+    const auto value = parse_number<double>(text);
+    if (!value || *value <= 0.0 || *value > kRecordMaxFramesPerSimSecond) {
+      throw UsageError(flag + ": expected frames per simulated second in (0, " +
+                       fixed(kRecordMaxFramesPerSimSecond, 0) + "], got '" + text + "'");
+    }
+    record.frames_per_sim_second = *value;
   } else if (flag == "--speed") {
     record.playback_speed = parse_positive(flag, args.value(flag), true);
   } else if (flag == "--codec") {
     record.codec = args.value(flag);
+    if (record.codec != "avc1" && record.codec != "mp4v") {
+      throw UsageError(flag + ": expected avc1 (H.264) or mp4v (MPEG-4 part 2), got '" +
+                       record.codec + "'");
+    }
   } else if (flag == "--no-sonar") {
     record.draw_sonar = false;
   } else if (flag == "--no-camera") {
@@ -120,15 +174,47 @@ bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common)
   return true;
 }
 
-void check_failures(const Scene& scene, const RunConfig& config, int failures) {
+namespace {
+
+// The crash step `config.fail_step` lies beyond the run: blame what was given last (a flag over
+// the scene, the crash step over the run's length), naming the scene's line when it is the scene.
+[[noreturn]] void reject_crash_step(const Scene& scene, const RunConfig& config, int failures,
+                                    const SetupFlags& given) {
+  const std::string steps = std::to_string(config.max_steps);
+  const std::string step = std::to_string(config.fail_step);
+  if (given.fail_step) {
+    throw UsageError("--fail-step: expected a step within the run's " + steps +
+                     " steps when robots are to fail, got " + step);
+  }
+  const std::string crash_step =
+      "the crash step " + step + " (faults.fail_step" +
+      (scene.lines.fail_step > 0 ? ", " + scene.path + ":" + std::to_string(scene.lines.fail_step)
+                                 : std::string(", its default")) +
+      ")";
+  if (given.max_steps) {
+    throw UsageError("--max-steps: expected at least " + crash_step +
+                     " when robots are to fail, got " + steps);
+  }
+  if (scene.lines.fail_step > 0) {
+    throw SceneError(scene.path, scene.lines.fail_step, "faults.fail_step",
+                     "expected a step within the run's " + steps + " steps (run.max_steps) when " +
+                         std::to_string(failures) + " robot(s) are to fail, got " + step);
+  }
+  throw SceneError(scene.path, scene.lines.max_steps, "run.max_steps",
+                   "expected at least " + crash_step + " when " + std::to_string(failures) +
+                       " robot(s) are to fail, got " + steps);
+}
+
+}  // namespace
+
+void check_failures(const Scene& scene, const RunConfig& config, int failures,
+                    const SetupFlags& given) {
   if (failures > static_cast<int>(scene.team.size())) {
     throw UsageError("--failures: expected at most " + std::to_string(scene.team.size()) +
                      " (the team's size), got " + std::to_string(failures));
   }
   if (failures > 0 && config.fail_step > config.max_steps) {
-    throw UsageError("--fail-step: expected a step within the run's " +
-                     std::to_string(config.max_steps) + " steps when robots are to fail, got " +
-                     std::to_string(config.fail_step));
+    reject_crash_step(scene, config, failures, given);
   }
   FaultParams plan = config.faults;
   plan.failures = failures;

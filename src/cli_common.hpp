@@ -26,8 +26,7 @@ constexpr int kExitUsage = 2;
 constexpr int kExitViolations = 3;
 constexpr int kMaxRuns = 1'000'000;
 constexpr int kMaxJobs = 256;
-constexpr int kMaxSteps = 10'000'000;
-constexpr int kMaxPixels = 8192;
+constexpr int kMaxSteps = 100'000;  // as a scene's run.max_steps
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -103,11 +102,22 @@ struct CommonFlags {
   RecordOptions record;
 };
 
+// An output file's name from `flag`: not empty, not a folder's, ending in `extension` (any case)
+// when one is given; `what` says why in the error ("an MP4 video"). A folder's: not empty.
+std::string parse_output_file(const std::string& flag, const std::string& text,
+                              std::string_view extension, std::string_view what);
+std::string parse_output_folder(const std::string& flag, const std::string& text);
 bool parse_record_flag(const std::string& flag, Args& args, RecordOptions& record);
 bool parse_common_flag(const std::string& flag, Args& args, CommonFlags& common);
 // Failure counts beyond the team, or a crash scheduled after the run's last step, would silently
 // give a run with fewer failures than asked for.
-void check_failures(const Scene& scene, const RunConfig& config, int failures);
+// Which of the run-setup values came from flags (the error blames the flag, else the scene's line).
+struct SetupFlags {
+  bool fail_step = false;
+  bool max_steps = false;
+};
+void check_failures(const Scene& scene, const RunConfig& config, int failures,
+                    const SetupFlags& given);
 void apply_common(const CommonFlags& common, RunConfig& config);
 
 std::string json_escape(const std::string& text);

@@ -16,6 +16,8 @@
 #include "cobuild/sim/step_log.hpp"
 #include "cobuild/sim/sweep.hpp"
 #include "cobuild/sim/trace.hpp"
+#include "stop_signals.hpp"
+#include "sweep_store.hpp"
 
 namespace cobuild::sim::cli {
 namespace {
@@ -98,7 +100,8 @@ void print_json(std::ostream& out, const Scene& scene, const RunConfig& config, 
       << ",\"loss\":" << config.loss << ",\"failures\":" << config.failures
       << ",\"fail_step\":" << config.fail_step << ",\"seed\":" << config.seed
       << ",\"max_steps\":" << config.max_steps
-      << ",\"completed\":" << (m.completed ? "true" : "false") << ",\"steps\":" << m.steps
+      << ",\"completed\":" << (m.completed ? "true" : "false")
+      << ",\"interrupted\":" << (m.interrupted ? "true" : "false") << ",\"steps\":" << m.steps
       << ",\"active_time\":" << m.active_time << ",\"messages\":" << m.messages
       << ",\"receptions\":" << m.receptions << ",\"delivered\":" << m.delivered
       << ",\"lost\":" << m.lost << ",\"radio\":{\"model\":\""
@@ -188,7 +191,10 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
   if (const std::string radio = radio_text(config.radio); !radio.empty()) {
     out << "  radio        " << radio << '\n';
   }
-  if (m.completed) {
+  if (m.interrupted) {
+    out << "  result       INTERRUPTED after " << m.steps << " steps ("
+        << fixed(m.steps * step_s, 1) << " s simulated)\n";
+  } else if (m.completed) {
     out << "  result       completed in " << m.steps << " steps (" << fixed(m.steps * step_s, 1)
         << " s simulated)\n";
   } else {
@@ -257,9 +263,9 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     } else if (flag == "--seed") {
       seed = parse_seed(flag, args.value(flag));
     } else if (flag == "--trace") {
-      trace_path = args.value(flag);
+      trace_path = parse_output_file(flag, args.value(flag), "", "trace file");
     } else if (flag == "--log") {
-      log_path = args.value(flag);
+      log_path = parse_output_file(flag, args.value(flag), "", "log file");
     } else if (flag == "--json") {
       json = true;
     } else if (flag == "--quiet") {
@@ -269,11 +275,12 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     } else if (flag == "--strict") {
       strict = true;
     } else if (flag == "--video") {
-      common.record.video_path = args.value(flag);
+      common.record.video_path = parse_output_file(flag, args.value(flag), ".mp4", "an MP4 video");
     } else if (flag == "--frames") {
-      common.record.frames_dir = args.value(flag);
+      common.record.frames_dir = parse_output_folder(flag, args.value(flag));
     } else if (flag == "--timeline") {
-      common.record.timeline_path = args.value(flag);
+      common.record.timeline_path =
+          parse_output_file(flag, args.value(flag), ".png", "a PNG image");
     } else if (parse_common_flag(flag, args, common)) {
     } else if (flag.rfind("-", 0) == 0) {
       throw UsageError("unknown flag '" + flag + "' (see cobuild run --help)");
@@ -289,7 +296,8 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   if (common.failures) config.failures = *common.failures;
   if (seed) config.seed = *seed;
   config.check_invariants = check || strict;
-  check_failures(scene, config, config.failures);
+  check_failures(scene, config, config.failures,
+                 {common.fail_step.has_value(), common.max_steps.has_value()});
 
   std::unique_ptr<RunObserver> recorder;
   const bool wants_recording = !common.record.video_path.empty() ||
@@ -322,15 +330,19 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
   observers.add(log.get());
   if (!quiet) observers.add(&progress);
   std::vector<std::string> trace;
+  const StopSignals signals;
+  config.stop = signals.flag();
   const RunMetrics metrics = run_mission(scene, config, observers.empty() ? nullptr : &observers,
                                          trace_path.empty() ? nullptr : &trace);
   recorder.reset();  // finishes the video before the summary says it is there
   if (!trace_path.empty()) {
-    std::ofstream file(trace_path);
+    std::string text;
     for (const std::string& line : trace)
-      file << line << '\n';
-    if (!file) {
-      err << "cobuild run: error: --trace: cannot write '" << trace_path << "'\n";
+      text += line + '\n';
+    try {
+      write_file_atomically(trace_path, text);  // never half a trace under its name
+    } catch (const std::exception& e) {
+      err << "cobuild run: error: --trace: " << e.what() << '\n';
       return kExitFailure;
     }
   }
@@ -339,6 +351,11 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     print_json(out, scene, config, metrics, files);
   } else {
     print_summary(out, scene, config, metrics, files);
+  }
+  if (metrics.interrupted) {
+    err << "cobuild run: interrupted by " << signals.signal_name() << " after step "
+        << metrics.steps << "; the files above are complete up to it\n";
+    return signals.exit_code();
   }
   return strict && !metrics.violations.empty() ? kExitViolations : kExitOk;
 }

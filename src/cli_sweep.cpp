@@ -151,7 +151,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     } else if (flag == "--jobs") {
       sweep.jobs = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxJobs));
     } else if (flag == "--out") {
-      options.out_dir = args.value(flag);
+      options.out_dir = parse_output_folder(flag, args.value(flag));
     } else if (flag == "--resume") {
       options.resume = true;
     } else if (flag == "--force") {
@@ -182,7 +182,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
     } else if (flag == "--grid") {
       sweep.grid.push_back(parse_grid(args.repeated_value(flag)));
     } else if (flag == "--videos") {
-      options.videos_dir = args.value(flag);
+      options.videos_dir = parse_output_folder(flag, args.value(flag));
     } else if (flag == "--videos-of") {
       options.videos_of = args.value(flag);
       if (options.videos_of != "failed" && options.videos_of != "all" &&
@@ -212,6 +212,15 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   if (options.strict && !invariants) {
     throw UsageError(
         "--strict: expected the invariant checks on (it cannot go with --no-invariants)");
+  }
+  // Seeds are seed_base..seed_base+runs-1: none may wrap past 2^64-1 to 0.
+  if (sweep.seed_base >
+      std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(sweep.runs - 1)) {
+    throw UsageError("--seed-base: expected at most " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max() -
+                                    static_cast<std::uint64_t>(sweep.runs - 1)) +
+                     " so that the " + std::to_string(sweep.runs) +
+                     " seeds of --runs fit in 64 bits, got " + std::to_string(sweep.seed_base));
   }
   if (options.resume && options.force) {
     throw UsageError("--force: expected either --resume or --force, not both");

@@ -14,6 +14,7 @@
 #include "cli_sweep.hpp"
 #include "cobuild/sim/progress.hpp"
 #include "cobuild/sim/version.hpp"
+#include "stop_signals.hpp"
 #include "sweep_store.hpp"
 #include "text_join.hpp"
 
@@ -21,40 +22,6 @@ namespace cobuild::sim::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void on_stop_signal(int signal) {
-  g_signal = signal;
-  g_stop = true;
-}
-
-// SIGINT and SIGTERM stop the sweep after the runs in progress (a second one kills at once:
-// SA_RESETHAND); the previous handlers come back when this goes.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop = false;
-    g_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 std::string video_name(const SweepRun& run) {
   char buffer[96];
@@ -164,9 +131,10 @@ int render_videos(const SweepOptions& options, std::span<const SweepRun> plan,
 int run_sweep_command(SweepOptions& options, std::ostream& out, std::ostream& err) {
   SweepSetup& setup = options.setup;
   load_setup_scenes(setup);
-  for (const RunConfig& base : setup.config.point_base) {
+  for (std::size_t point = 0; point < setup.config.point_base.size(); ++point) {
     for (int failures : setup.config.failures)
-      check_failures(setup.scenes.front(), base, failures);
+      check_failures(setup.scenes[point], setup.config.point_base[point], failures,
+                     {setup.fail_step.has_value(), setup.max_steps.has_value()});
   }
   std::vector<SweepRun> plan = plan_sweep(setup.config);
   std::string started;
@@ -200,9 +168,9 @@ int run_sweep_command(SweepOptions& options, std::ostream& out, std::ostream& er
   progress_options.live = isatty(STDERR_FILENO) == 1;
   Progress progress(err, in_shard, in_shard - static_cast<long>(todo.size()), progress_options,
                     seconds);
+  const StopSignals signals;
   {
     SweepAppender appender(dir, context, results);
-    const StopSignals signals;
     run_planned(
         setup.scenes, setup.config, plan, todo,
         [&](const SweepRun& run) {
@@ -214,15 +182,14 @@ int run_sweep_command(SweepOptions& options, std::ostream& out, std::ostream& er
           results.runs[slot] = std::move(record);
           results.violations[slot] = std::move(violations);
         },
-        &g_stop);
+        signals.flag());
   }
   if (!options.quiet) progress.finish();
-  if (g_stop) {
-    const int signal = g_signal;
-    err << "cobuild sweep: interrupted by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << ": "
-        << results.present() << " of " << in_shard << " runs are in " << dir
+  if (signals.stopped()) {
+    err << "cobuild sweep: interrupted by " << signals.signal_name() << ": " << results.present()
+        << " of " << in_shard << " runs are in " << dir
         << "/runs.csv; the same command with --resume runs the rest\n";
-    return 128 + signal;
+    return signals.exit_code();
   }
   manifest.finished = utc_now();
   write_sweep_outputs(dir, context, plan, results, manifest_text(setup, manifest), "");

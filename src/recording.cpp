@@ -22,18 +22,16 @@ namespace {
 
 constexpr double kMaxVideoSeconds = 60.0;  // s, a whole mission at the default speed fits in this
 constexpr double kTimeEpsilon = 1e-9;      // s, frame times that land on a sample take it
-constexpr int kMinWidth = 320;             // px
-constexpr int kMinHeight = 200;            // px
-constexpr int kMaxSide = 7680;             // px
-constexpr double kMaxFramesPerSimSecond = 240.0;
+constexpr int kMinWidth = kRecordMinWidth;
+constexpr int kMinHeight = kRecordMinHeight;
+constexpr int kMaxSide = kRecordMaxSide;
+constexpr double kMaxFramesPerSimSecond = kRecordMaxFramesPerSimSecond;
 
+// Into [-pi, pi] in O(1), whatever the size of `a`.
 double wrap_angle(double a) {
   constexpr double kPi = 3.14159265358979323846;
-  while (a > kPi)
-    a -= 2.0 * kPi;
-  while (a < -kPi)
-    a += 2.0 * kPi;
-  return a;
+  if (a >= -kPi && a <= kPi) return a;
+  return std::remainder(a, 2.0 * kPi);
 }
 
 coord::Pose2 lerp_pose(const coord::Pose2& a, const coord::Pose2& b, double t) {

@@ -338,10 +338,14 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       view.metrics = &metrics;
       observer->on_step(view);
     }
+    if (config.stop != nullptr && config.stop->load()) {
+      metrics.interrupted = true;
+      break;
+    }
   }
   metrics.completed = all_done();
   metrics.trace_hash = hasher.value();
-  if (check) {
+  if (check && !metrics.interrupted) {
     // Bounded liveness: no loss, no crash, the whole budget: a feasible mission completes.
     LivenessFacts end;
     end.completed = metrics.completed;

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "scene_internal.hpp"
 #include "scene_overrides.hpp"
@@ -153,13 +152,13 @@ void read_sonar(const Table& kind, physics::SonarSpec& sonar) {
   sonar.cone = table->number("cone", sonar.cone, Bounds::open_closed(0.0, std::numbers::pi));
   sonar.rays_per_cone =
       table->integer("rays_per_cone", sonar.rays_per_cone, Bounds::closed(1, kMaxRaysPerCone));
-  sonar.min_range = table->number("min_range", sonar.min_range, Bounds::non_negative());
-  sonar.max_range = table->number("max_range", sonar.max_range, Bounds::positive());
+  sonar.min_range = table->number("min_range", sonar.min_range, distance_bounds());
+  sonar.max_range = table->number("max_range", sonar.max_range, size_bounds());
   if (sonar.max_range <= sonar.min_range) {
     table->fail("max_range", "expected max_range > min_range (" + format_number(sonar.min_range) +
                                  "), got " + format_number(sonar.max_range));
   }
-  sonar.noise_stddev = table->number("noise_stddev", sonar.noise_stddev, Bounds::non_negative());
+  sonar.noise_stddev = table->number("noise_stddev", sonar.noise_stddev, distance_bounds());
   sonar.dropout = table->number("dropout", sonar.dropout, Bounds::closed(0.0, 1.0));
 }
 
@@ -170,11 +169,11 @@ void read_camera(const Table& kind, physics::BlobFinderSpec& camera) {
   // A pinhole camera's field of view is below pi.
   camera.field_of_view =
       table->number("field_of_view", camera.field_of_view, Bounds::open(0.0, std::numbers::pi));
-  camera.max_range = table->number("max_range", camera.max_range, Bounds::positive());
+  camera.max_range = table->number("max_range", camera.max_range, size_bounds());
   camera.image_width =
       table->integer("image_width", camera.image_width, Bounds::closed(1, kMaxImageWidth));
-  camera.noise_px = table->number("noise_px", camera.noise_px, Bounds::non_negative());
-  camera.range_noise = table->number("range_noise", camera.range_noise, Bounds::non_negative());
+  camera.noise_px = table->number("noise_px", camera.noise_px, Bounds::closed(0.0, kMaxImageWidth));
+  camera.range_noise = table->number("range_noise", camera.range_noise, distance_bounds());
 }
 
 void read_robot_kinds(const Table& top, WorldModel& world) {
@@ -198,21 +197,19 @@ void read_robot_kinds(const Table& top, WorldModel& world) {
         table.fail("name", "duplicate robot kind name '" + kind.name + "'");
       }
     }
-    kind.radius = table.number("radius", kind.radius, Bounds::positive());
-    kind.mass = table.number("mass", kind.mass, Bounds::positive());
-    kind.wheel_base = table.number("wheel_base", kind.wheel_base, Bounds::positive());
+    kind.radius = table.number("radius", kind.radius, size_bounds());
+    kind.mass = table.number("mass", kind.mass, mass_bounds());
+    kind.wheel_base = table.number("wheel_base", kind.wheel_base, size_bounds());
     if (kind.wheel_base > 2 * kind.radius) {
       table.fail("wheel_base", "expected a wheel base within the body's diameter (<= " +
                                    format_number(2 * kind.radius) + "), got " +
                                    format_number(kind.wheel_base));
     }
-    kind.max_wheel_speed =
-        table.number("max_wheel_speed", kind.max_wheel_speed, Bounds::positive());
-    kind.max_wheel_force =
-        table.number("max_wheel_force", kind.max_wheel_force, Bounds::positive());
-    kind.lateral_grip = table.number("lateral_grip", kind.lateral_grip, Bounds::positive());
+    kind.max_wheel_speed = table.number("max_wheel_speed", kind.max_wheel_speed, speed_bounds());
+    kind.max_wheel_force = table.number("max_wheel_force", kind.max_wheel_force, force_bounds());
+    kind.lateral_grip = table.number("lateral_grip", kind.lateral_grip, force_bounds());
     kind.backdrive_force =
-        table.number("backdrive_force", kind.backdrive_force, Bounds::non_negative());
+        table.number("backdrive_force", kind.backdrive_force, Bounds::closed(0.0, kMaxForce));
     read_sonar(table, kind.sonar);
     read_camera(table, kind.camera);
     world.robot_kinds.push_back(std::move(kind));
@@ -245,7 +242,7 @@ void read_robots(const Table& top, WorldModel& world, std::vector<coord::RobotSp
     const auto start =
         read_numbers(table.source(), table.required("start", "an array [x, y, theta]"),
                      table.field("start"), 3, "[x, y, theta]", Bounds::any());
-    robot.start = {start[0], start[1], start[2]};
+    robot.start = {start[0], start[1], wrapped_angle(start[2])};
     const Vec2 position{robot.start.x, robot.start.y};
     const double radius = kind->radius;
     const Rect inner{{world.width / 2, world.height / 2},
@@ -281,8 +278,10 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
   const auto table = top.table("world", {"step_duration", "physics_dt", "robot_speed", "push_speed",
                                          "sensor_range", "block_search_time"});
   if (!table) return;
-  params.step_duration = table->number("step_duration", params.step_duration, Bounds::positive());
-  params.physics_dt = table->number("physics_dt", params.physics_dt, Bounds::positive());
+  params.step_duration = table->number("step_duration", params.step_duration,
+                                       Bounds::closed(kMinDuration, kMaxStepDuration));
+  params.physics_dt =
+      table->number("physics_dt", params.physics_dt, Bounds::closed(kMinDuration, kMaxPhysicsDt));
   const double substeps = std::round(params.step_duration / params.physics_dt);
   if (substeps < 1 ||
       std::abs(substeps * params.physics_dt - params.step_duration) > kStepMultipleTolerance) {
@@ -295,20 +294,26 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
                                   " physics sub-steps per step (cobuild's limit), got " +
                                   format_number(substeps));
   }
-  params.robot_speed = table->number("robot_speed", params.robot_speed, Bounds::positive());
-  params.push_speed = table->number("push_speed", params.push_speed, Bounds::positive());
-  params.sensor_range = table->number("sensor_range", params.sensor_range, Bounds::positive());
-  params.block_search_time =
-      table->number("block_search_time", params.block_search_time, Bounds::non_negative());
+  params.robot_speed = table->number("robot_speed", params.robot_speed, speed_bounds());
+  params.push_speed = table->number("push_speed", params.push_speed, speed_bounds());
+  params.sensor_range = table->number("sensor_range", params.sensor_range,
+                                      Bounds::open_closed(0.0, 2 * kMaxArenaSide));
+  params.block_search_time = table->number("block_search_time", params.block_search_time,
+                                           Bounds::closed(0.0, kMaxSearchTime));
 }
 
 void read_run_setup(const Table& top, Scene& scene) {
   read_radio(top, scene.radio);
   read_faults(top, static_cast<int>(scene.team.size()), scene.faults);
+  if (const toml::table* faults = top.raw()["faults"].as_table()) {
+    if (const toml::node* node = faults->get("failures")) scene.lines.failures = line_of(*node);
+    if (const toml::node* node = faults->get("fail_step")) scene.lines.fail_step = line_of(*node);
+  }
   if (const auto run = top.table("run", {"max_steps"})) {
     // cobuild's limit: at most 100000 steps per run.
     scene.limits.max_steps =
         run->integer("max_steps", scene.limits.max_steps, Bounds::closed(1, kMaxSteps));
+    if (run->has("max_steps")) scene.lines.max_steps = run->line_of("max_steps");
   }
 }
 
@@ -320,6 +325,9 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors) {
 
 Scene parse_scene(const std::string& text, const std::string& path_for_errors,
                   std::span<const SceneOverride> overrides) {
+  if (const auto problem = scene_detail::find_unsafe_toml(text)) {
+    throw SceneError(path_for_errors, problem->line, "toml", problem->message);
+  }
   toml::table root;
   try {
     root = toml::parse(text, path_for_errors);
@@ -366,14 +374,15 @@ Scene load_scene(const std::string& path, std::span<const SceneOverride> overrid
     throw SceneError(path, 0, "",
                      std::string("cannot open the scene file: ") + std::strerror(errno));
   }
-  std::ostringstream contents;
-  contents << file.rdbuf();
-  std::string text = std::move(contents).str();
+  // Read at most one byte past the limit, so /dev/zero or a huge file stops there.
+  std::string text(kMaxFileBytes + 1, '\0');
+  file.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (file.bad()) throw SceneError(path, 0, "", "cannot read the scene file");
+  text.resize(static_cast<std::size_t>(file.gcount()));
   if (text.size() > kMaxFileBytes) {
     throw SceneError(path, 0, "",
-                     "the scene file is " + std::to_string(text.size()) +
-                         " bytes; cobuild's limit is " + std::to_string(kMaxFileBytes) + " bytes");
+                     "the scene file is larger than " + std::to_string(kMaxFileBytes) +
+                         " bytes, cobuild's limit");
   }
   return parse_scene(text, path, overrides);
 }

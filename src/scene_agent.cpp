@@ -26,6 +26,7 @@ using coord::RobustOptions;
 const Bounds kSteps = Bounds::closed(1, kMaxSteps);
 const Bounds kStepsOrNone = Bounds::closed(0, kMaxSteps);
 const Bounds kProbability = Bounds::open(0.0, 1.0);
+const Bounds kCost = Bounds::closed(0.0, kMaxCost);
 
 const AgentField kAgentFields[] = {
     {"auction_duration", &AgentParams::auction_duration, kSteps},
@@ -36,14 +37,14 @@ const AgentField kAgentFields[] = {
     {"leader_query_after", &AgentParams::leader_query_after, kSteps},
     {"understaffed_timeout", &AgentParams::understaffed_timeout, kSteps},
     {"recently_executing", &AgentParams::recently_executing, kStepsOrNone},
-    {"exchange_cost", &AgentParams::exchange_cost, Bounds::non_negative()},
+    {"exchange_cost", &AgentParams::exchange_cost, kCost},
     {"member_timeout", &AgentParams::member_timeout, kSteps},
     {"offer_validity", &AgentParams::offer_validity, kSteps},
     {"query_period", &AgentParams::query_period, kSteps},
-    {"reach_weight", &AgentParams::reach_weight, Bounds::non_negative()},
-    {"work_weight", &AgentParams::work_weight, Bounds::non_negative()},
-    {"busy_cost", &AgentParams::busy_cost, Bounds::non_negative()},
-    {"soft_wait_cost", &AgentParams::soft_wait_cost, Bounds::non_negative()},
+    {"reach_weight", &AgentParams::reach_weight, kCost},
+    {"work_weight", &AgentParams::work_weight, kCost},
+    {"busy_cost", &AgentParams::busy_cost, kCost},
+    {"soft_wait_cost", &AgentParams::soft_wait_cost, kCost},
     {"auction_retry_jitter", &AgentParams::auction_retry_jitter, kStepsOrNone},
     {"sync_hold", &AgentParams::sync_hold, kSteps},
 };

@@ -108,9 +108,9 @@ void read_block_kinds(const Table& top, WorldModel& world) {
     const int index = static_cast<int>(world.block_kinds.size());
     BlockKindSpec spec;
     spec.name = name;
-    spec.half_extent = table.vec2("half_extent", spec.half_extent, Bounds::positive());
-    spec.mass = table.number("mass", spec.mass, Bounds::positive());
-    spec.friction = table.number("friction", spec.friction, Bounds::non_negative());
+    spec.half_extent = table.vec2("half_extent", spec.half_extent, size_bounds());
+    spec.mass = table.number("mass", spec.mass, mass_bounds());
+    spec.friction = table.number("friction", spec.friction, Bounds::closed(0.0, kMaxFriction));
     spec.robots_needed =
         table.integer("robots_needed", spec.robots_needed, Bounds::closed(1, kMaxRobots));
     spec.color = read_color(table, "color", physics::default_block_color(name, index));
@@ -186,9 +186,10 @@ void read_slots(const Table& top, const Table& table, SiteSpec& site) {
                                       " must lie inside the site area (" + site_text(site) + ")");
     }
     slot.order = slot_table.integer("order", slot.order, Bounds::non_negative());
-    slot.angle = slot_table.number("angle", slot.angle);
+    slot.angle = wrapped_angle(slot_table.number("angle", slot.angle));
     if (slot_table.has("entry")) {
-      const Vec2 entry = slot_table.required_vec2("entry");
+      const Vec2 entry =
+          slot_table.required_vec2("entry", Bounds::closed(-kMaxArenaSide, kMaxArenaSide));
       const double length = std::hypot(entry.x, entry.y);
       if (length < 1e-9) {
         slot_table.fail("entry",
@@ -204,11 +205,12 @@ SiteSpec read_site(const Table& top, const Table& table, const WorldModel& world
   SiteSpec site;
   const Table area = table.required_table("area", {"center", "half_extent", "angle"});
   site.area = read_rect(area);
-  site.angle = area.number("angle", site.angle);
+  site.angle = wrapped_angle(area.number("angle", site.angle));
   if (!site_inside_arena(site, world)) {
     area.fail("center", "site area " + site_text(site) + " must lie inside " + arena_text(world));
   }
-  site.tolerance = table.number("tolerance", site.tolerance, Bounds::positive());
+  site.tolerance =
+      table.number("tolerance", site.tolerance, Bounds::open_closed(0.0, kMaxArenaSide));
   site.angle_tolerance = table.number("angle_tolerance", site.angle_tolerance,
                                       Bounds::closed(0.0, std::numbers::pi / 2.0));
   read_slots(top, table, site);
@@ -331,8 +333,8 @@ void read_objects(const Table& top, WorldModel& world) {
     const Table region = table.required_table("region", {"center", "half_extent"});
     object.region.center = region.required_vec2("center");
     // A zero half extent pins the start position.
-    object.region.half_extent = region.required_vec2("half_extent", Bounds::non_negative());
-    object.angle = table.number("angle", object.angle);
+    object.region.half_extent = region.required_vec2("half_extent", distance_bounds());
+    object.angle = wrapped_angle(table.number("angle", object.angle));
     check_start_region(world, object, region);
     read_site_and_slot(table, world, object);
     int& owner =

@@ -49,7 +49,8 @@ void read_faults(const Table& top, int robots, FaultParams& params) {
     faults->fail("failures", "expected at most the team's " + std::to_string(robots) +
                                  " robots, got " + std::to_string(params.failures));
   }
-  params.fail_step = faults->integer("fail_step", params.fail_step, Bounds::closed(0, kMaxSteps));
+  // Steps count from 1: a crash at step 0 would never happen (the run refused it, unlocated).
+  params.fail_step = faults->integer("fail_step", params.fail_step, Bounds::closed(1, kMaxSteps));
   params.target = read_target(*faults, params.target);
   params.waves = faults->integer("waves", params.waves, Bounds::closed(1, robots));
   params.wave_interval =

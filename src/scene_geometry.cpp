@@ -1,6 +1,7 @@
 // Geometry and wording shared by the scene loader's readers (rectangles, discs, the arena).
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "scene_internal.hpp"
 
@@ -68,7 +69,7 @@ std::string rect_text(const Rect& rect) {
 Rect read_rect(const Table& table) {
   Rect rect;
   rect.center = table.required_vec2("center");
-  rect.half_extent = table.required_vec2("half_extent", Bounds::positive());
+  rect.half_extent = table.required_vec2("half_extent", size_bounds());
   return rect;
 }
 
@@ -78,6 +79,11 @@ void fail_too_many(const Table& top, const toml::array& array, const std::string
                     field + "[" + std::to_string(limit) + "]",
                     "too many " + std::string(noun_plural) + ": " + std::to_string(array.size()) +
                         ", cobuild's limit is " + std::to_string(limit));
+}
+
+double wrapped_angle(double angle) {
+  return std::abs(angle) <= kMaxAngleAsWritten ? angle
+                                               : std::remainder(angle, 2.0 * std::numbers::pi);
 }
 
 bool valid_scene_name(std::string_view name) {

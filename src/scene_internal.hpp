@@ -36,6 +36,45 @@ inline constexpr std::size_t kMaxFileBytes = 4u << 20;
 inline constexpr int kMaxSites = 64;
 inline constexpr double kGeometryTolerance = 1e-9;  // m
 
+// Float-safe ranges of the physical fields: Box2D computes in 32-bit floats (a mass of 1e39 is
+// infinite there, a radius of 1e-20 gives a zero inertia, a ray of zero length or a step of 1e38 s
+// fails its assertions), so every physical value stays within a few orders of magnitude of a
+// real robot's and far inside a float's range.
+inline constexpr double kMinSize = 1e-3;            // m: radii, wheel bases, half extents, ranges
+inline constexpr double kMinMass = 1e-3;            // kg
+inline constexpr double kMaxMass = 1e6;             // kg
+inline constexpr double kMaxForce = 1e7;            // N
+inline constexpr double kMaxSpeed = 100.0;          // m/s
+inline constexpr double kMinDuration = 1e-4;        // s: step_duration, physics_dt
+inline constexpr double kMaxStepDuration = 3600.0;  // s
+inline constexpr double kMaxPhysicsDt = 1.0;        // s
+inline constexpr double kMaxFriction = 100.0;       // friction coefficient
+inline constexpr double kMaxSearchTime = 1e6;       // s
+inline constexpr double kMaxCost = 1e9;             // the agents' bid costs and weights
+
+inline Bounds size_bounds() {
+  return Bounds::closed(kMinSize, kMaxArenaSide);
+}
+inline Bounds distance_bounds() {
+  return Bounds::closed(0.0, kMaxArenaSide);
+}
+inline Bounds mass_bounds() {
+  return Bounds::closed(kMinMass, kMaxMass);
+}
+inline Bounds force_bounds() {
+  return Bounds::open_closed(0.0, kMaxForce);
+}
+inline Bounds speed_bounds() {
+  return Bounds::open_closed(0.0, kMaxSpeed);
+}
+
+// An angle (rad) of any finite size: kept as written up to kMaxAngleAsWritten, beyond it taken
+// into [-pi, pi] at once (a heading of 1e9 rad is the same heading as its remainder, and in
+// Box2D's floats it would have lost all precision: 64 rad between neighbours; the behaviours'
+// angle arithmetic would spin through it 2 pi at a time).
+inline constexpr double kMaxAngleAsWritten = 1000.0;  // rad
+double wrapped_angle(double angle);
+
 // Geometry of the arena's rectangles (axis-aligned) and discs, and their wording in errors.
 std::string format_vec(coord::Vec2 v);
 bool rect_inside(const physics::Rect& inner, const physics::Rect& outer);

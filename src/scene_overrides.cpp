@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "scene_overrides.hpp"
+#include "scene_toml.hpp"
 #include "text_join.hpp"
 
 namespace cobuild::sim {
@@ -48,6 +49,9 @@ bool bare_word(const std::string& value) {
 }
 
 toml::table parse_value(const SceneOverride& o) {
+  if (const auto problem = scene_detail::find_unsafe_toml("value = " + o.value)) {
+    throw SceneOverrideError(o.origin + ": " + problem->message);
+  }
   try {
     toml::table parsed = toml::parse("value = " + o.value, o.origin);
     if (parsed.get("value") != nullptr && parsed.size() == 1) return parsed;

@@ -44,6 +44,17 @@ int line_of(const toml::key& key);
 // "a string", "an integer", "a floating-point number", ...
 std::string type_phrase(const toml::node& node);
 
+// Before toml++ sees a scene's text (toml++ 3.3.0 recurses once per nesting level, so 30,000
+// dotted parts overflow the stack, and it has undefined behaviour on some non-ASCII characters
+// outside strings): valid UTF-8, ASCII outside strings and comments, at most kMaxTomlNesting
+// levels of tables, dotted keys, arrays and inline tables. The first problem and its line.
+inline constexpr int kMaxTomlNesting = 32;
+struct TextProblem {
+  int line = 0;
+  std::string message;
+};
+std::optional<TextProblem> find_unsafe_toml(std::string_view text);
+
 // The file every error names.
 class Source {
  public:

@@ -123,7 +123,9 @@ class StepLog final : public RunObserver {
       }
       rows += '\n';
     }
+    // Whole steps only: a run killed mid-way leaves the rows of the steps it finished.
     file_ << rows;
+    file_.flush();
   }
 
   void on_end(const RunMetrics&) override {

@@ -7,12 +7,10 @@
 namespace cobuild::physics::box2d {
 namespace {
 
+// Into [-pi, pi] in O(1), whatever the size of `a`.
 double wrap_angle(double a) {
-  while (a > std::numbers::pi)
-    a -= 2.0 * std::numbers::pi;
-  while (a < -std::numbers::pi)
-    a += 2.0 * std::numbers::pi;
-  return a;
+  if (a >= -std::numbers::pi && a <= std::numbers::pi) return a;
+  return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
 constexpr double kDeg = std::numbers::pi / 180.0;

@@ -10,34 +10,15 @@
 #include <gtest/gtest.h>
 
 #include "render/scratch_dir.hpp"
+#include "support/command.hpp"
 
 namespace cobuild {
 namespace {
 
 using test::ScratchDir;
-
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result shell(const std::string& command) {
-  Result result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0)
-    result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string binary() {
-  const char* bin = std::getenv("COBUILD_BIN");
-  return bin != nullptr ? bin : "";
-}
+using Result = test::CommandResult;
+using test::shell;
+const auto binary = test::cobuild_binary;
 
 const std::string kScene = COBUILD_SOURCE_DIR "/scenes/small.toml";
 

@@ -2,6 +2,8 @@
 // values give one error line naming the flag with exit code 2.
 #include <gtest/gtest.h>
 
+#include "support/command.hpp"
+
 #include <sys/wait.h>
 
 #include <cctype>
@@ -14,38 +16,14 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result cobuild(const std::string& args) {
-  const char* bin = std::getenv("COBUILD_BIN");
-  Result result;
-  if (bin == nullptr) return result;
-  const std::string command = std::string(bin) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0)
-    result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-int lines(const std::string& text) {
-  int count = 0;
-  for (char c : text)
-    count += c == '\n' ? 1 : 0;
-  return count;
-}
+using Result = cobuild::test::CommandResult;
+using cobuild::test::count_lines;
+using cobuild::test::run_cobuild;
 
 void expect_usage_error(const std::string& args, const std::string& names) {
-  const Result r = cobuild(args);
+  const Result r = run_cobuild(args);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
-  EXPECT_EQ(lines(r.output), 1) << args << "\n" << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << args << "\n" << r.output;
   EXPECT_NE(r.output.find(names), std::string::npos) << args << "\n" << r.output;
 }
 
@@ -60,7 +38,7 @@ TEST_F(Cli, HelpOnEveryCommand) {
   const char* const commands[] = {"--help", "run --help", "sweep --help"};
   const char* const mentions[] = {"cobuild sweep SCENE", "--check-invariants", "--videos-of"};
   for (int i = 0; i < 3; ++i) {
-    const Result r = cobuild(commands[i]);
+    const Result r = run_cobuild(commands[i]);
     EXPECT_EQ(r.code, 0) << commands[i];
     EXPECT_NE(r.output.find("usage: cobuild"), std::string::npos) << commands[i];
     EXPECT_NE(r.output.find(mentions[i]), std::string::npos) << commands[i];
@@ -68,9 +46,9 @@ TEST_F(Cli, HelpOnEveryCommand) {
 }
 
 TEST_F(Cli, VersionIsOneLineWithTheProjectVersion) {
-  const Result r = cobuild("--version");
+  const Result r = run_cobuild("--version");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << r.output;
   // "cobuild 0.1.0", "cobuild 0.1.0+gc3c8773-dirty" or a tag's describe: no std::regex (GCC 12's
   // -Wmaybe-uninitialized under ASan).
   const std::string prefix = "cobuild ";
@@ -84,21 +62,21 @@ TEST_F(Cli, VersionIsOneLineWithTheProjectVersion) {
     dots += version[i] == '.' ? 1 : 0;
   EXPECT_EQ(dots, 2) << version;
   EXPECT_EQ(version.find_first_of(" \t"), std::string::npos) << version;
-  EXPECT_NE(cobuild("--help").output.find("--version"), std::string::npos);
+  EXPECT_NE(run_cobuild("--help").output.find("--version"), std::string::npos);
 }
 
 TEST_F(Cli, HelpDocumentsTheInvariantChecksAndStrict) {
-  const Result run = cobuild("run --help");
+  const Result run = run_cobuild("run --help");
   EXPECT_NE(run.output.find("--strict"), std::string::npos) << run.output;
-  const Result sweep = cobuild("sweep --help");
+  const Result sweep = run_cobuild("sweep --help");
   EXPECT_NE(sweep.output.find("--strict"), std::string::npos) << sweep.output;
   EXPECT_NE(sweep.output.find("violations.csv"), std::string::npos) << sweep.output;
   EXPECT_NE(sweep.output.find("two_leaders"), std::string::npos) << sweep.output;
-  EXPECT_NE(cobuild("--help").output.find("3 --strict"), std::string::npos);
+  EXPECT_NE(run_cobuild("--help").output.find("3 --strict"), std::string::npos);
 }
 
 TEST_F(Cli, NoCommandOrAnUnknownOneIsAUsageError) {
-  EXPECT_EQ(cobuild("").code, 2);
+  EXPECT_EQ(run_cobuild("").code, 2);
   expect_usage_error("frobnicate", "unknown command 'frobnicate'");
 }
 
@@ -154,16 +132,19 @@ TEST_F(Cli, AFlagGivenTwiceIsRejectedNotSilentlyOverridden) {
 TEST_F(Cli, ACrashAfterTheLastStepIsRejected) {
   expect_usage_error("run " + kScene + " --failures 1 --fail-step 500",
                      "--fail-step: expected a step within the run's 200 steps");
-  expect_usage_error("run " + kScene + " --failures 1 --max-steps 10", "--fail-step");
+  // The flag given is blamed, with the scene's crash step and where it is set.
+  expect_usage_error(
+      "run " + kScene + " --failures 1 --max-steps 10",
+      "--max-steps: expected at least the crash step 25 (faults.fail_step, " + kScene + ":");
   expect_usage_error("sweep " + kScene + " --out d --failures 0,1 --fail-step 300", "--fail-step");
   // Without failures the fail step is irrelevant and a short run is fine.
-  EXPECT_EQ(cobuild("run " + kScene + " --failures 0 --max-steps 10 --json").code, 0);
+  EXPECT_EQ(run_cobuild("run " + kScene + " --failures 0 --max-steps 10 --json").code, 0);
 }
 
 TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
-  const Result r = cobuild("run /nonexistent/scene.toml");
+  const Result r = run_cobuild("run /nonexistent/scene.toml");
   EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/scene.toml"), std::string::npos) << r.output;
 }
 
@@ -174,11 +155,13 @@ TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
   std::FILE* blocker = std::fopen(file.c_str(), "w");
   ASSERT_NE(blocker, nullptr);
   std::fclose(blocker);
-  for (const std::string& flags : std::vector<std::string>{
-           "--video /tmp/cobuild-cli-codec.mp4 --codec zz", "--video " + file + "/dir/run.mp4"}) {
-    const Result r = cobuild("run " + scene + " --max-steps 2 " + flags);
-    EXPECT_EQ(r.code, 1) << flags << "\n" << r.output;
-    EXPECT_EQ(lines(r.output), 1) << flags << "\n" << r.output;
+  // A bad codec is a bad flag value (2), a folder that cannot be made a bad output (1).
+  for (const auto& [flags, code] : std::vector<std::pair<std::string, int>>{
+           {"--video /tmp/cobuild-cli-codec.mp4 --codec zz", 2},
+           {"--video " + file + "/dir/run.mp4", 1}}) {
+    const Result r = run_cobuild("run " + scene + " --max-steps 2 " + flags);
+    EXPECT_EQ(r.code, code) << flags << "\n" << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << flags << "\n" << r.output;
     EXPECT_EQ(r.output.find("recording: recording:"), std::string::npos) << r.output;
   }
 }
@@ -186,10 +169,10 @@ TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
 TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
   const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
   const std::string trace = ::testing::TempDir() + "cobuild_cli_trace.txt";
-  const Result r =
-      cobuild("run " + scene + " --json --loss 0.2 --seed 3 --check-invariants --trace " + trace);
+  const Result r = run_cobuild("run " + scene +
+                               " --json --loss 0.2 --seed 3 --check-invariants --trace " + trace);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << r.output;
   EXPECT_EQ(r.output.front(), '{');
   for (const char* key :
        {"\"completed\":", "\"steps\":", "\"active_time\":", "\"messages\":", "\"feasible\":",
@@ -206,7 +189,7 @@ TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
   EXPECT_GT(count, 0);
   std::remove(trace.c_str());
   // Same run, same hash: the readable summary names it too.
-  const Result again = cobuild("run " + scene + " --loss 0.2 --seed 3");
+  const Result again = run_cobuild("run " + scene + " --loss 0.2 --seed 3");
   const std::size_t at = r.output.find("\"trace_hash\":\"") + 14;
   EXPECT_NE(again.output.find("trace hash   " + r.output.substr(at, 16)), std::string::npos)
       << again.output;
@@ -239,16 +222,16 @@ std::string short_budget_scene() {
 TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   const std::string scene = short_budget_scene();
   ASSERT_FALSE(scene.empty());
-  Result r = cobuild("run " + scene + " --json --check-invariants");
+  Result r = run_cobuild("run " + scene + " --json --check-invariants");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("\"invariant\":\"liveness\""), std::string::npos) << r.output;
-  r = cobuild("run " + scene + " --strict");
+  r = run_cobuild("run " + scene + " --strict");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("liveness: no loss, no crash"), std::string::npos) << r.output;
-  EXPECT_EQ(cobuild("run " + scene).code, 0);  // not checked without a flag
+  EXPECT_EQ(run_cobuild("run " + scene).code, 0);  // not checked without a flag
 
   const std::string dir = ::testing::TempDir() + "cobuild_cli_strict_sweep";
-  r = cobuild("sweep " + scene + " --runs 2 --force --out " + dir);
+  r = run_cobuild("sweep " + scene + " --runs 2 --force --out " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("invariant violations 2 (liveness 2)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("seed 1, step 3 robots [] liveness"), std::string::npos) << r.output;
@@ -260,7 +243,7 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   ASSERT_NE(std::fgets(line, sizeof line, csv), nullptr);
   EXPECT_EQ(std::string(line).rfind("kinematic,robust,0,0,1,3,,liveness,\"no loss", 0), 0u) << line;
   std::fclose(csv);
-  EXPECT_EQ(cobuild("sweep " + scene + " --runs 2 --strict --force --out " + dir).code, 3);
+  EXPECT_EQ(run_cobuild("sweep " + scene + " --runs 2 --strict --force --out " + dir).code, 3);
   expect_usage_error("sweep " + scene + " --runs 2 --strict --no-invariants --out " + dir,
                      "--strict");
   std::remove(scene.c_str());
@@ -279,7 +262,7 @@ TEST_F(Cli, RunCreatesOutputFoldersAndNamesEveryFileWritten) {
   const std::string timeline = (dir / "v" / "run.timeline.png").string();
   const std::string outputs = " --max-steps 6 --width 320 --height 200 --video " + video +
                               " --frames " + frames + " --trace " + trace + " --log " + log;
-  const Result r = cobuild("run " + scene + outputs);
+  const Result r = run_cobuild("run " + scene + outputs);
   ASSERT_EQ(r.code, 0) << r.output;
   for (const std::string& path : {video, frames, trace, log, timeline}) {
     EXPECT_TRUE(std::filesystem::exists(path)) << path;
@@ -291,7 +274,7 @@ TEST_F(Cli, RunCreatesOutputFoldersAndNamesEveryFileWritten) {
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("step,time_s,robot,alive,x_m,y_m,theta_rad,role,", 0), 0u) << header;
 
-  const Result json = cobuild("run " + scene + " --json --max-steps 6 --log " + log);
+  const Result json = run_cobuild("run " + scene + " --json --max-steps 6 --log " + log);
   ASSERT_EQ(json.code, 0) << json.output;
   EXPECT_NE(json.output.find("\"files\":{\"log\":\"" + log + "\"}"), std::string::npos)
       << json.output;
@@ -306,9 +289,9 @@ TEST_F(Cli, ALogOrTraceThatCannotBeWrittenIsOneErrorLine) {
   std::fclose(blocker);
   for (const std::string flag : {"--log", "--trace"}) {
     const std::string path = file + "/sub/out.txt";
-    const Result r = cobuild("run " + scene + " --max-steps 2 " + flag + " " + path);
+    const Result r = run_cobuild("run " + scene + " --max-steps 2 " + flag + " " + path);
     EXPECT_EQ(r.code, 1) << flag << "\n" << r.output;
-    EXPECT_EQ(lines(r.output), 1) << flag << "\n" << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << flag << "\n" << r.output;
     EXPECT_NE(r.output.find(flag), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
   }

@@ -8,7 +8,7 @@
 #include "cobuild/sim/faults.hpp"
 #include "cobuild/sim/run.hpp"
 #include "scene_test_util.hpp"
-#include "sim/cobuild_process.hpp"
+#include "support/command.hpp"
 
 namespace cobuild::sim {
 namespace {
@@ -272,18 +272,18 @@ TEST(FaultRun, WavesAndGivenCrashesReachTheRun) {
 }
 
 TEST(FaultCli, ASchedulePastTheRunOrTheTeamIsAUsageError) {
-  if (!test::have_cobuild_bin()) GTEST_SKIP() << "COBUILD_BIN not set";
+  if (test::cobuild_binary().empty()) GTEST_SKIP() << "COBUILD_BIN not set";
   const std::string small = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
-  const test::ProcessResult late = test::run_cobuild(
+  const test::CommandResult late = test::run_cobuild(
       "run " + small + " --failures 1 --set faults.waves=2 --set faults.wave_interval=90");
   EXPECT_EQ(late.code, 2) << late.output;
   EXPECT_NE(late.output.find("crashes robots up to step 115"), std::string::npos) << late.output;
-  const test::ProcessResult many =
+  const test::CommandResult many =
       test::run_cobuild("run " + small + " --failures 2 --set faults.waves=2");
   EXPECT_EQ(many.code, 2) << many.output;
   EXPECT_NE(many.output.find("--failures: the fault schedule crashes 4 robots"), std::string::npos)
       << many.output;
-  const test::ProcessResult aimed = test::run_cobuild(
+  const test::CommandResult aimed = test::run_cobuild(
       "run " + small +
       " --failures 1 --set faults.target=leaders --set faults.fail_step=30 --json");
   EXPECT_EQ(aimed.code, 0) << aimed.output;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "cobuild/coord/testing/harness.hpp"
 #include "cobuild/sim/invariants.hpp"
 #include "paper_scene.hpp"
 
@@ -104,11 +105,8 @@ struct History {
   }
   // `receiver` got `sender`'s sync for `task` (leader = sender) in this step's medium phase.
   void hears_leader(RobotId receiver, RobotId sender, TaskId task) {
-    coord::Message m;
-    m.type = coord::MessageType::sync;
-    m.sender = sender;
+    coord::Message m = coord::testing::msg(coord::MessageType::sync, sender, task);
     m.leader = sender;
-    m.task = task;
     messages.push_back(m);
     receptions.push_back({static_cast<int>(messages.size()) - 1, receiver, true});
   }

@@ -7,7 +7,7 @@
 
 #include "cobuild/sim/run.hpp"
 #include "scene_test_util.hpp"
-#include "sim/cobuild_process.hpp"
+#include "support/command.hpp"
 
 namespace cobuild::sim {
 namespace {
@@ -114,24 +114,24 @@ using test::run_cobuild;
 const std::string kSmall = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
 
 TEST(RadioCli, RadioModelFlagSelectsTheModel) {
-  if (!test::have_cobuild_bin()) GTEST_SKIP() << "COBUILD_BIN not set";
-  const test::ProcessResult flag =
+  if (test::cobuild_binary().empty()) GTEST_SKIP() << "COBUILD_BIN not set";
+  const test::CommandResult flag =
       run_cobuild("run " + kSmall + " --radio-model gilbert_elliott --loss 0.3 --json");
   EXPECT_EQ(flag.code, 0) << flag.output;
   EXPECT_NE(flag.output.find("\"radio\":{\"model\":\"gilbert_elliott\""), std::string::npos)
       << flag.output;
-  const test::ProcessResult set =
+  const test::CommandResult set =
       run_cobuild("run " + kSmall + " --set radio.model=gilbert_elliott --loss 0.3 --json");
   EXPECT_EQ(set.output, flag.output);
-  const test::ProcessResult summary =
+  const test::CommandResult summary =
       run_cobuild("run " + kSmall + " --set radio.max_delay=3 --quiet");
   EXPECT_NE(summary.output.find("radio        delay 1..3 steps"), std::string::npos)
       << summary.output;
 }
 
 TEST(RadioCli, BadRadioModelNamesTheFlag) {
-  if (!test::have_cobuild_bin()) GTEST_SKIP() << "COBUILD_BIN not set";
-  const test::ProcessResult r = run_cobuild("run " + kSmall + " --radio-model bursty");
+  if (test::cobuild_binary().empty()) GTEST_SKIP() << "COBUILD_BIN not set";
+  const test::CommandResult r = run_cobuild("run " + kSmall + " --radio-model bursty");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(r.output,
             "cobuild run: error: --radio-model: expected independent, gilbert_elliott or "
@@ -139,11 +139,11 @@ TEST(RadioCli, BadRadioModelNamesTheFlag) {
 }
 
 TEST(RadioCli, SweepsTakeTheModelAsAGridKey) {
-  if (!test::have_cobuild_bin()) GTEST_SKIP() << "COBUILD_BIN not set";
+  if (test::cobuild_binary().empty()) GTEST_SKIP() << "COBUILD_BIN not set";
   const std::filesystem::path out =
       std::filesystem::path(COBUILD_BINARY_DIR) / "radio_cli_test" / "grid";
   std::filesystem::remove_all(out);
-  const test::ProcessResult r =
+  const test::CommandResult r =
       run_cobuild("sweep " + kSmall +
                   " --grid radio.model=independent,gilbert_elliott --loss 0.2 --runs 2"
                   " --quiet --out " +

@@ -96,14 +96,15 @@ TEST(SceneErrors, NegativeRobotCountOfATask) {
 TEST(SceneErrors, NegativeMassIsOutOfRange) {
   const std::string text = replaced(kValidScene, "mass = 15.0", "mass = -15.0");
   expect_scene_error(text, line_containing(text, "mass = -15.0"), "block_kind.B.mass",
-                     {"expected a number > 0", "got -15"});
+                     {"expected a number in [0.001, 1000000]", "got -15"});
 }
 
 TEST(SceneErrors, NegativeBackdriveForceIsOutOfRange) {
   const std::string text = replaced(kValidScene, "max_wheel_force = 25.0",
                                     "max_wheel_force = 25.0\nbackdrive_force = -8.0");
   expect_scene_error(text, line_containing(text, "backdrive_force = -8.0"),
-                     "robot_kind[0].backdrive_force", {"expected a number >= 0", "got -8"});
+                     "robot_kind[0].backdrive_force",
+                     {"expected a number in [0, 10000000]", "got -8"});
 }
 
 TEST(SceneErrors, LossAboveOne) {
@@ -356,7 +357,7 @@ TEST(SceneErrors, StepDurationMustBeAWholeMultipleOfPhysicsDt) {
 TEST(SceneErrors, PhysicsDtMustBePositive) {
   const std::string text = kValidScene + "\n[world]\nphysics_dt = 0.0\n";
   expect_scene_error(text, line_containing(text, "physics_dt = 0.0"), "world.physics_dt",
-                     {"expected a number > 0", "got 0"});
+                     {"expected a number in [1e-04, 1]", "got 0"});
 }
 
 TEST(SceneErrors, MaxStepsHasAnExplicitLimit) {

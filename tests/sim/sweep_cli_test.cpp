@@ -4,6 +4,8 @@
 // name themselves in errors; a non-empty --out is refused.
 #include <gtest/gtest.h>
 
+#include "support/command.hpp"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,30 +18,18 @@
 #include <string>
 #include <vector>
 
-#include "sim/cobuild_process.hpp"
-
 namespace {
 
 namespace fs = std::filesystem;
-
-using Result = cobuild::test::ProcessResult;
-
-Result cobuild(const std::string& args) {
-  return cobuild::test::run_cobuild(args);
-}
+using Result = cobuild::test::CommandResult;
+using cobuild::test::count_lines;
+using cobuild::test::run_cobuild;
 
 std::string read(const fs::path& path) {
   std::ifstream file(path, std::ios::binary);
   std::ostringstream text;
   text << file.rdbuf();
   return text.str();
-}
-
-long count_lines(const std::string& text) {
-  long lines = 0;
-  for (char c : text)
-    lines += c == '\n' ? 1 : 0;
-  return lines;
 }
 
 const std::string kScene = std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml";
@@ -62,7 +52,7 @@ class SweepCli : public ::testing::Test {
 
 TEST_F(SweepCli, ResumeAfterSigkillGivesTheUninterruptedRunsCsv) {
   const std::string grid = kScene + " --loss 0:1:0.1 --failures 0,1,2 --runs 10 --jobs 2 --quiet";
-  ASSERT_EQ(cobuild("sweep " + grid + " --out " + at("whole")).code, 0);
+  ASSERT_EQ(run_cobuild("sweep " + grid + " --out " + at("whole")).code, 0);
   const std::string whole = read(at("whole/runs.csv"));
   ASSERT_EQ(count_lines(whole), 1 + 11 * 3 * 10);
 
@@ -89,7 +79,7 @@ TEST_F(SweepCli, ResumeAfterSigkillGivesTheUninterruptedRunsCsv) {
   EXPECT_GE(kept, 40);
   EXPECT_LT(kept, count_lines(whole));
 
-  const Result resumed = cobuild("sweep " + grid + " --out " + at("killed") + " --resume");
+  const Result resumed = run_cobuild("sweep " + grid + " --out " + at("killed") + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resumed"), std::string::npos) << resumed.output;
   EXPECT_EQ(read(at("killed/runs.csv")), whole);
@@ -98,31 +88,31 @@ TEST_F(SweepCli, ResumeAfterSigkillGivesTheUninterruptedRunsCsv) {
 }
 
 TEST_F(SweepCli, AResumeWithOtherFlagsOrIntoAnotherFolderIsRefused) {
-  ASSERT_EQ(cobuild("sweep " + kGrid + " --out " + at("a")).code, 0);
-  Result r = cobuild("sweep " + kGrid + " --runs 5 --out " + at("a") + " --resume");
+  ASSERT_EQ(run_cobuild("sweep " + kGrid + " --out " + at("a")).code, 0);
+  Result r = run_cobuild("sweep " + kGrid + " --runs 5 --out " + at("a") + " --resume");
   EXPECT_EQ(r.code, 2) << r.output;
-  r = cobuild("sweep " + kScene + " --loss 0,0.5 --failures 0,1 --runs 4 --out " + at("a") +
-              " --resume");
+  r = run_cobuild("sweep " + kScene + " --loss 0,0.5 --failures 0,1 --runs 4 --out " + at("a") +
+                  " --resume");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("holds another sweep"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"losses\": [0, 0.3, 0.6]"), std::string::npos) << r.output;
   fs::create_directories(at("other"));
   std::ofstream(at("other/notes.txt")) << "mine\n";
-  r = cobuild("sweep " + kGrid + " --out " + at("other") + " --resume");
+  r = run_cobuild("sweep " + kGrid + " --out " + at("other") + " --resume");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("no manifest.json"), std::string::npos) << r.output;
   // A finished sweep resumed runs nothing and changes nothing.
   const std::string before = read(at("a/runs.csv"));
-  r = cobuild("sweep " + kGrid + " --out " + at("a") + " --resume");
+  r = run_cobuild("sweep " + kGrid + " --out " + at("a") + " --resume");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("24 resumed"), std::string::npos) << r.output;
   EXPECT_EQ(read(at("a/runs.csv")), before);
 }
 
 TEST_F(SweepCli, ANonEmptyOutIsRefusedAndForceReplacesTheOldOutputsAndPlots) {
-  ASSERT_EQ(cobuild("sweep " + kGrid + " --out " + at("a")).code, 0);
+  ASSERT_EQ(run_cobuild("sweep " + kGrid + " --out " + at("a")).code, 0);
   const std::string before = read(at("a/runs.csv"));
-  Result r = cobuild("sweep " + kScene + " --runs 1 --quiet --out " + at("a"));
+  Result r = run_cobuild("sweep " + kScene + " --runs 1 --quiet --out " + at("a"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--out: '" + at("a") + "' is not empty"), std::string::npos) << r.output;
   EXPECT_EQ(read(at("a/runs.csv")), before);  // untouched
@@ -130,7 +120,7 @@ TEST_F(SweepCli, ANonEmptyOutIsRefusedAndForceReplacesTheOldOutputsAndPlots) {
   std::ofstream(at("a/plots/completion.png")) << "old";
   std::ofstream(at("a/fig8_steps.png")) << "old";
   std::ofstream(at("a/notes.txt")) << "mine\n";
-  r = cobuild("sweep " + kScene + " --runs 1 --quiet --force --out " + at("a"));
+  r = run_cobuild("sweep " + kScene + " --runs 1 --quiet --force --out " + at("a"));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(count_lines(read(at("a/runs.csv"))), 2);
   EXPECT_FALSE(fs::exists(at("a/plots")));
@@ -139,16 +129,17 @@ TEST_F(SweepCli, ANonEmptyOutIsRefusedAndForceReplacesTheOldOutputsAndPlots) {
 }
 
 TEST_F(SweepCli, ShardsMergedEqualTheWholeSweep) {
-  ASSERT_EQ(cobuild("sweep " + kGrid + " --jobs 2 --out " + at("whole")).code, 0);
+  ASSERT_EQ(run_cobuild("sweep " + kGrid + " --jobs 2 --out " + at("whole")).code, 0);
   std::string shards;
   for (int k = 1; k <= 3; ++k) {
     const std::string dir = at("shard" + std::to_string(k));
-    ASSERT_EQ(cobuild("sweep " + kGrid + " --shard " + std::to_string(k) + "/3 --out " + dir).code,
-              0);
+    ASSERT_EQ(
+        run_cobuild("sweep " + kGrid + " --shard " + std::to_string(k) + "/3 --out " + dir).code,
+        0);
     EXPECT_EQ(count_lines(read(dir + "/runs.csv")), 1 + 8);  // 24 runs in three
     shards += " " + dir;
   }
-  const Result r = cobuild("merge" + shards + " --out " + at("merged"));
+  const Result r = run_cobuild("merge" + shards + " --out " + at("merged"));
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* file : {"runs.csv", "violations.csv", "table3.md", "scene.toml"})
     EXPECT_EQ(read(at("merged/") + file), read(at("whole/") + file)) << file;
@@ -159,39 +150,41 @@ TEST_F(SweepCli, ShardsMergedEqualTheWholeSweep) {
 
 TEST_F(SweepCli, MergeRefusesMismatchedDuplicateAndMissingShards) {
   for (int k = 1; k <= 2; ++k) {
-    ASSERT_EQ(cobuild("sweep " + kGrid + " --shard " + std::to_string(k) + "/2 --out " +
-                      at("s" + std::to_string(k)))
+    ASSERT_EQ(run_cobuild("sweep " + kGrid + " --shard " + std::to_string(k) + "/2 --out " +
+                          at("s" + std::to_string(k)))
                   .code,
               0);
   }
-  ASSERT_EQ(cobuild("sweep " + kGrid + " --seed-base 5 --shard 2/2 --out " + at("other")).code, 0);
-  ASSERT_EQ(cobuild("sweep " + kGrid + " --shard 2/3 --out " + at("thirds")).code, 0);
-  Result r = cobuild("merge " + at("s1") + " " + at("other") + " --out " + at("m"));
+  ASSERT_EQ(run_cobuild("sweep " + kGrid + " --seed-base 5 --shard 2/2 --out " + at("other")).code,
+            0);
+  ASSERT_EQ(run_cobuild("sweep " + kGrid + " --shard 2/3 --out " + at("thirds")).code, 0);
+  Result r = run_cobuild("merge " + at("s1") + " " + at("other") + " --out " + at("m"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("another sweep's plan"), std::string::npos) << r.output;
-  r = cobuild("merge " + at("s1") + " " + at("thirds") + " --out " + at("m"));
+  r = run_cobuild("merge " + at("s1") + " " + at("thirds") + " --out " + at("m"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("shard 2/3"), std::string::npos) << r.output;
-  r = cobuild("merge " + at("s1") + " " + at("s1") + " " + at("s2") + " --out " + at("m"));
+  r = run_cobuild("merge " + at("s1") + " " + at("s1") + " " + at("s2") + " --out " + at("m"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("a run given twice"), std::string::npos) << r.output;
-  r = cobuild("merge " + at("s1") + " --out " + at("m"));
+  r = run_cobuild("merge " + at("s1") + " --out " + at("m"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("12 of the plan's 24 runs are in none of the folders"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(at("m/runs.csv")));
-  r = cobuild("merge " + at("s1") + " " + at("s2") + " --out " + at("s1"));
+  r = run_cobuild("merge " + at("s1") + " " + at("s2") + " --out " + at("s1"));
   EXPECT_EQ(r.code, 2);  // not into a non-empty folder
 }
 
 TEST_F(SweepCli, ReportRebuildsTheTableAndDrawsThePlotsForAGrid) {
-  ASSERT_EQ(cobuild("sweep " + kScene +
-                    " --grid agent.busy_cost=1,50 --loss 0,0.5 --runs 2 --quiet --out " + at("r"))
-                .code,
-            0);
+  ASSERT_EQ(
+      run_cobuild("sweep " + kScene +
+                  " --grid agent.busy_cost=1,50 --loss 0,0.5 --runs 2 --quiet --out " + at("r"))
+          .code,
+      0);
   const std::string table = read(at("r/table3.md"));
   fs::remove(at("r/table3.md"));
-  const Result r = cobuild("report " + at("r"));
+  const Result r = run_cobuild("report " + at("r"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(read(at("r/table3.md")), table);
   for (const char* name : {"completion", "fig8_steps", "fig9_active_time", "fig10_messages"}) {
@@ -200,14 +193,14 @@ TEST_F(SweepCli, ReportRebuildsTheTableAndDrawsThePlotsForAGrid) {
       EXPECT_TRUE(fs::exists(plot) && fs::file_size(plot) > 1000) << plot;
     }
   }
-  EXPECT_EQ(cobuild("report " + at("nothing")).code, 1);
+  EXPECT_EQ(run_cobuild("report " + at("nothing")).code, 1);
 }
 
 TEST_F(SweepCli, GridAndListsAddColumnsAndTheManifestRecordsThePlan) {
-  const Result r = cobuild("sweep " + kScene +
-                           " --grid agent.auction_timeout=2,12 --variant paper,robust --set "
-                           "block_kind.B.mass=20 --runs 2 --quiet --out " +
-                           at("g"));
+  const Result r = run_cobuild("sweep " + kScene +
+                               " --grid agent.auction_timeout=2,12 --variant paper,robust --set "
+                               "block_kind.B.mass=20 --runs 2 --quiet --out " +
+                               at("g"));
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string csv = read(at("g/runs.csv"));
   EXPECT_EQ(csv.rfind("scene,scene_hash,backend,variant,agent.auction_timeout,loss,failures,"
@@ -234,7 +227,7 @@ TEST_F(SweepCli, GridAndListsAddColumnsAndTheManifestRecordsThePlan) {
 
 TEST_F(SweepCli, SetAndGridErrorsNameTheFlag) {
   auto expect_error = [&](const std::string& args, const std::string& text) {
-    const Result r = cobuild(args);
+    const Result r = run_cobuild(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     EXPECT_EQ(count_lines(r.output), 1) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(text), std::string::npos) << args << "\n" << r.output;
@@ -261,7 +254,7 @@ TEST_F(SweepCli, SetAndGridErrorsNameTheFlag) {
   expect_error("sweep " + kScene + " --backend kinematic,bullet" + out, "--backend");
   EXPECT_FALSE(fs::exists(at("e")));
   // An override valid alone can break the scene elsewhere: the error names the flag and the file.
-  const Result r = cobuild("run " + kScene + " --set block_kind.B.robots_needed=9");
+  const Result r = run_cobuild("run " + kScene + " --set block_kind.B.robots_needed=9");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.output.rfind("cobuild run: error: --set block_kind.B.robots_needed=9: ", 0), 0u)
       << r.output;
@@ -274,9 +267,9 @@ TEST_F(SweepCli, SetChangesTheRunAsTheSameValueInTheFileWould) {
   ASSERT_NE(at_agent, std::string::npos);
   text.insert(at_agent + header.size(), "busy_cost = 50\n");
   std::ofstream(at("edited.toml")) << text;
-  const Result edited = cobuild("run " + at("edited.toml") + " --loss 0.5 --json");
-  const Result set = cobuild("run " + kScene + " --loss 0.5 --json --set agent.busy_cost=50");
-  const Result plain = cobuild("run " + kScene + " --loss 0.5 --json");
+  const Result edited = run_cobuild("run " + at("edited.toml") + " --loss 0.5 --json");
+  const Result set = run_cobuild("run " + kScene + " --loss 0.5 --json --set agent.busy_cost=50");
+  const Result plain = run_cobuild("run " + kScene + " --loss 0.5 --json");
   auto hash = [](const std::string& json) { return json.substr(json.find("\"trace_hash\"")); };
   ASSERT_EQ(edited.code, 0) << edited.output;
   ASSERT_EQ(set.code, 0) << set.output;

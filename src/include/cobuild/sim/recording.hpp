@@ -27,6 +27,12 @@ struct RecordOptions {
   std::string codec;
 };
 
+// The recorder's limits, checked when the flags are read (naming the flag) and by the recorder.
+inline constexpr int kRecordMinWidth = 320;   // px, even
+inline constexpr int kRecordMinHeight = 200;  // px, even
+inline constexpr int kRecordMaxSide = 7680;   // px, even
+inline constexpr double kRecordMaxFramesPerSimSecond = 240.0;
+
 bool recording_requested(const RecordOptions& options);
 
 // Where the timeline goes: timeline_path when given, else beside the video as NAME.timeline.png,

@@ -1,5 +1,6 @@
 #pragma once
 // One run of a scene: the step loop of DESIGN.md (faults, medium, sense, decide, act, record).
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -26,6 +27,9 @@ struct RunConfig {
   int max_steps = 200;
   bool check_invariants = true;                   // sweeps, tests; `cobuild run` on request
   std::optional<coord::ProtocolVariant> variant;  // unset: the scene's agent.variant
+  // Set: the run ends after the step in which it turns true (Ctrl-C), its observers ended as after
+  // a whole run (a video gets its index).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Scene defaults (radio, faults, limits) as a RunConfig.
@@ -67,6 +71,7 @@ struct RunMetrics {
   bool feasible = true;                  // the surviving team could still do the remaining mission
   std::uint64_t trace_hash = 0;
   std::vector<InvariantViolation> violations;
+  bool interrupted = false;  // ended early by RunConfig::stop (no liveness verdict then)
 };
 
 // What an observer sees after each step.

@@ -17,6 +17,14 @@ struct RunLimits {
   int max_steps = 200;  // the paper's runs end at 200 steps
 };
 
+// Lines of the run-setup values in the scene file (0: not in the file), for the errors that only
+// setting up a run from them and the flags can find.
+struct SetupLines {
+  int failures = 0;
+  int fail_step = 0;
+  int max_steps = 0;
+};
+
 struct Scene {
   std::string path;
   std::string name;
@@ -27,6 +35,7 @@ struct Scene {
   RadioParams radio;
   FaultParams faults;
   RunLimits limits;
+  SetupLines lines;
 };
 
 // One clear error: "FILE:LINE: FIELD: what was wrong, what was expected".
