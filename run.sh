@@ -3,6 +3,7 @@
 #   bash run.sh mission [cobuild run flags...]  the paper's construction mission, video + summary
 #   bash run.sh test                            the whole test suite (release build)
 #   bash run.sh test-asan                       the whole test suite under ASan+UBSan
+#   bash run.sh fuzz [seconds]                  the fuzz targets, SECONDS (default 20) each (clang)
 #   bash run.sh setup                           only install the Debian packages
 #   bash run.sh build [preset]                  only build (default preset: release)
 set -euo pipefail
@@ -16,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib
+  clang libclang-rt-14-dev
   slurmctld slurmd slurm-client munge
 )
 
@@ -69,8 +71,14 @@ case "$cmd" in
     build "$preset"
     ctest --preset "$preset" -j "$jobs" --timeout 900
     ;;
+  fuzz)
+    # libFuzzer with ASan+UBSan in its own build (build/fuzz): the gcc builds stay as they are.
+    setup
+    build fuzz
+    bash tests/fuzz/run_fuzz.sh build/fuzz/tests/fuzz "${1:-20}"
+    ;;
   *)
-    sed -n '2,8p' "$0" >&2
+    sed -n '2,9p' "$0" >&2
     exit 2
     ;;
 esac

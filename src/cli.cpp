@@ -384,7 +384,7 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << "cobuild " << version() << '\n';
     return kExitOk;
   }
-  const std::string command = args[0];
+  const std::string command = one_line(args[0]);
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   try {
     if (command == "run") return run_command(rest, out, err);
@@ -399,13 +399,13 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     err << "cobuild " << command << ": error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const SceneOverrideError& e) {
-    err << "cobuild " << command << ": error: " << e.what() << '\n';
+    err << "cobuild " << command << ": error: " << one_line(e.what()) << '\n';
     return kExitUsage;
   } catch (const SceneError& e) {
     err << "cobuild " << command << ": error: " << e.what() << '\n';
     return kExitFailure;
   } catch (const std::exception& e) {
-    err << "cobuild " << command << ": error: " << e.what() << '\n';
+    err << "cobuild " << command << ": error: " << one_line(e.what()) << '\n';
     return kExitFailure;
   }
 }

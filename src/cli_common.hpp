@@ -10,6 +10,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -28,8 +29,31 @@ constexpr int kMaxRuns = 1'000'000;
 constexpr int kMaxJobs = 256;
 constexpr int kMaxSteps = 100'000;  // as a scene's run.max_steps
 
+// The text on one line: newlines, carriage returns and other control characters of an argument
+// echoed in an error are written as escapes (\n, \r, \xNN).
+inline std::string one_line(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (byte < 0x20 || byte == 0x7F) {
+      const char* const digits = "0123456789abcdef";
+      out += "\\x";
+      out += digits[byte >> 4];
+      out += digits[byte & 0xF];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// A bad flag or value: one line, naming the flag (exit code 2).
 struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit UsageError(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 // Strict number parsing: the whole text must be the number.
@@ -136,6 +160,20 @@ struct SceneArg {
     path = text;
   }
 };
+
+// `cobuild run`'s flags, every value checked; nullopt for --help. Throws UsageError.
+struct RunRequest {
+  SceneArg scene;
+  CommonFlags common;
+  std::optional<std::uint64_t> seed;
+  std::string trace_path;
+  std::string log_path;
+  bool json = false;
+  bool quiet = false;
+  bool check = false;
+  bool strict = false;
+};
+std::optional<RunRequest> parse_run_request(const std::vector<std::string>& argv);
 
 int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);

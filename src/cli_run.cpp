@@ -240,40 +240,33 @@ void print_summary(std::ostream& out, const Scene& scene, const RunConfig& confi
 
 }  // namespace
 
-int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+std::optional<RunRequest> parse_run_request(const std::vector<std::string>& argv) {
   Args args("run", argv);
-  SceneArg scene_arg;
-  CommonFlags common;
-  std::optional<std::uint64_t> seed;
-  std::string trace_path;
-  std::string log_path;
-  bool json = false;
-  bool quiet = false;
-  bool check = false;
-  bool strict = false;
+  RunRequest request;
+  SceneArg& scene_arg = request.scene;
+  CommonFlags& common = request.common;
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
-      out << kRunHelp;
-      return kExitOk;
+      return std::nullopt;
     } else if (flag == "--loss") {
       common.loss = parse_probability(flag, args.value(flag));
     } else if (flag == "--failures") {
       common.failures = static_cast<int>(parse_integer(flag, args.value(flag), 0, 1'000'000));
     } else if (flag == "--seed") {
-      seed = parse_seed(flag, args.value(flag));
+      request.seed = parse_seed(flag, args.value(flag));
     } else if (flag == "--trace") {
-      trace_path = parse_output_file(flag, args.value(flag), "", "trace file");
+      request.trace_path = parse_output_file(flag, args.value(flag), "", "trace file");
     } else if (flag == "--log") {
-      log_path = parse_output_file(flag, args.value(flag), "", "log file");
+      request.log_path = parse_output_file(flag, args.value(flag), "", "log file");
     } else if (flag == "--json") {
-      json = true;
+      request.json = true;
     } else if (flag == "--quiet") {
-      quiet = true;
+      request.quiet = true;
     } else if (flag == "--check-invariants") {
-      check = true;
+      request.check = true;
     } else if (flag == "--strict") {
-      strict = true;
+      request.strict = true;
     } else if (flag == "--video") {
       common.record.video_path = parse_output_file(flag, args.value(flag), ".mp4", "an MP4 video");
     } else if (flag == "--frames") {
@@ -289,6 +282,17 @@ int run_command(const std::vector<std::string>& argv, std::ostream& out, std::os
     }
   }
   if (!scene_arg.path) throw UsageError("missing SCENE (usage: cobuild run SCENE [options])");
+  return request;
+}
+
+int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+  const std::optional<RunRequest> request = parse_run_request(argv);
+  if (!request) {
+    out << kRunHelp;
+    return kExitOk;
+  }
+  const auto& [scene_arg, common, seed, trace_path, log_path, json, quiet, check, strict] =
+      *request;
   const Scene scene = load_scene_or_throw(*scene_arg.path, common.overrides);
   RunConfig config = default_config(scene);
   apply_common(common, config);

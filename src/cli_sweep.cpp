@@ -1,6 +1,7 @@
 // `cobuild sweep`: its flags, into a SweepSetup and the options of the run (cli_sweep_run.cpp).
 #include "cli_sweep.hpp"
 
+#include <limits>
 #include <set>
 
 #include "cobuild/sim/cli.hpp"
@@ -115,7 +116,7 @@ void check_swept_key(const std::string& origin, const std::string& key) {
 
 }  // namespace
 
-int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+std::optional<SweepOptions> parse_sweep_request(const std::vector<std::string>& argv) {
   Args args("sweep", argv);
   SceneArg scene_arg;
   CommonFlags common;
@@ -128,8 +129,7 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
-      out << kSweepHelp;
-      return kExitOk;
+      return std::nullopt;
     } else if (flag == "--loss") {
       const std::string text = args.value(flag);
       try {
@@ -246,7 +246,16 @@ int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::
   options.record = common.record;
   options.command_line = {"cobuild", "sweep"};
   options.command_line.insert(options.command_line.end(), argv.begin(), argv.end());
-  return run_sweep_command(options, out, err);
+  return options;
+}
+
+int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+  std::optional<SweepOptions> options = parse_sweep_request(argv);
+  if (!options) {
+    out << kSweepHelp;
+    return kExitOk;
+  }
+  return run_sweep_command(*options, out, err);
 }
 
 }  // namespace cobuild::sim::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Between `cobuild sweep`'s flags (cli_sweep.cpp) and its run (cli_sweep_run.cpp).
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct SweepOptions {
   std::vector<std::string> command_line;
 };
 
+// `cobuild sweep`'s flags, every value checked; nullopt for --help. Throws UsageError.
+std::optional<SweepOptions> parse_sweep_request(const std::vector<std::string>& argv);
 int run_sweep_command(SweepOptions& options, std::ostream& out, std::ostream& err);
 
 // What the summary of a finished sweep (or a merge) prints.

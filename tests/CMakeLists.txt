@@ -29,6 +29,8 @@ cobuild_module_tests(render cobuild::sim cobuild::render opencv_imgcodecs opencv
 add_dependencies(test_render cobuild_recorder)
 add_dependencies(test_sim cobuild_recorder)
 
+add_subdirectory(fuzz)
+
 # The installed package and coord's add_subdirectory, used from a project outside cobuild.
 foreach(mode installed subdirectory)
   add_test(NAME package_consumer_${mode}

@@ -208,7 +208,9 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
   for (std::size_t bucket = 0; pending > 0; ++bucket) {
     std::vector<std::pair<float, int>>& settling = ring[bucket % kRing];
     for (std::size_t i = 0; i < settling.size(); ++i) {
-      const auto [d, c] = settling[i];
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
+      const float d = settling[i].first;
+      const int c = settling[i].second;
       --pending;
       if (d > dist[c]) continue;
       for_each_step(c, [&](int n, float step) {

@@ -56,7 +56,9 @@ class BadInputCatalogue : public ::testing::Test {
  protected:
   void SetUp() override {
     if (cobuild_binary().empty()) GTEST_SKIP() << "COBUILD_BIN not set";
-    dir_ = fs::path(COBUILD_BINARY_DIR) / "bad_input_catalogue";
+    // One folder per test: ctest runs them at once.
+    dir_ = fs::path(COBUILD_BINARY_DIR) / "bad_input_catalogue" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     base_ = read_file(kSmall);
