@@ -141,7 +141,8 @@ class Agent {
   int coalition_rank_of(RobotId r) const;
   // selection.cpp
   void select_action();
-  bool switch_from_current_task(double best_cost);
+  bool switch_from_current_task(bool unblocks, double best_cost);
+  bool own_task_waits_on(TaskId id) const;
   bool can_do(TaskId id) const;
   double cost_for(TaskId id) const;
   void send_queries();

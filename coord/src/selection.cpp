@@ -45,9 +45,33 @@ const Message* Agent::valid_offer(TaskId id) const {
   return nullptr;
 }
 
+// Whether `id` is an uncompleted task the robot's current task waits on: reachable from it over
+// soft dependencies first (its hard ones were done before it started), then any.
+bool Agent::own_task_waits_on(TaskId id) const {
+  if (!executing_role() || !valid_task(st_.role_task) || completed(id)) return false;
+  const std::size_t n = model_.mission.tasks.size();
+  std::vector<TaskId> stack(task(st_.role_task).soft_deps.begin(),
+                            task(st_.role_task).soft_deps.end());
+  std::vector<bool> seen(n, false);
+  while (!stack.empty()) {
+    const TaskId dep = stack.back();
+    stack.pop_back();
+    if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
+    if (dep == id) return true;
+    seen[static_cast<std::size_t>(dep)] = true;
+    const Task& t = task(dep);
+    stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
+    stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
+  }
+  return false;
+}
+
 void Agent::select_action() {
   if (executing_role() && !st_.released) return;  // locked until released or the coalition ends
-  using Key = std::tuple<int, double, std::size_t, int, TaskId>;
+  // Robust release_for_blocking_dependency, for a released executor: a task its own task waits on
+  // comes first, and it leaves its task for it whatever the costs (its task cannot complete
+  // before; without this a lone finder waiting on a push that needs it holds out forever).
+  using Key = std::tuple<int, int, double, std::size_t, int, TaskId>;
   bool found = false;
   Key best{};
   for (const Task& t : model_.mission.tasks) {
@@ -69,22 +93,24 @@ void Agent::select_action() {
       priority = 2;
     }
     if (priority < 0) continue;
-    const Key key{priority, cost, t.soft_deps.size(), t.required_robots, id};
+    const bool unblocks = robust(ro().release_for_blocking_dependency) && own_task_waits_on(id);
+    const Key key{unblocks ? 0 : 1, priority, cost, t.soft_deps.size(), t.required_robots, id};
     if (!found || key < best) {
       best = key;
       found = true;
     }
   }
   if (!found) return;
-  const int priority = std::get<0>(best);
-  const TaskId id = std::get<4>(best);
-  if (executing_role() && !switch_from_current_task(std::get<1>(best))) return;
+  const bool unblocks = std::get<0>(best) == 0;
+  const int priority = std::get<1>(best);
+  const TaskId id = std::get<5>(best);
+  if (executing_role() && !switch_from_current_task(unblocks, std::get<2>(best))) return;
   if (priority == 0) {
     const RobotId leader = belief(id).holder;
     if (st_.role == Role::auctioneer) cancel_auction(true);
     Message join = make(MessageType::join_request, id, leader);
     join.leader = leader;
-    join.cost = std::get<1>(best);
+    join.cost = std::get<2>(best);
     send(std::move(join));
     st_.join_task = id;
     st_.join_leader = leader;
@@ -105,9 +131,10 @@ void Agent::select_action() {
 }
 
 // Fig. 4, in a coalition: a released executor (of a single-robot task) leaves its task for a
-// candidate only when that is cheaper than going on; then it cancels and tells the team.
-bool Agent::switch_from_current_task(double best_cost) {
-  if (!(best_cost < cost_for(st_.role_task))) return false;
+// candidate only when that is cheaper than going on (or, robust, when its task waits on the
+// candidate); then it cancels and tells the team.
+bool Agent::switch_from_current_task(bool unblocks, double best_cost) {
+  if (!unblocks && !(best_cost < cost_for(st_.role_task))) return false;
   if (st_.role == Role::leader) {
     cancel_coalition();
   } else {

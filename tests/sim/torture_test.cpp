@@ -90,10 +90,10 @@ TEST(Torture, ABrokenSceneIsReportedNotRun) {
 }
 
 TEST(Torture, ShrinkingKeepsTheFailureAndMakesTheMissionSmaller) {
-  // A liveness failure torture found (seed 1, mission 5: the only finder also needed by the push
-  // its find softly depends on); the shrinker must keep it failing while cutting it down.
+  // A liveness failure torture finds (seed 1, mission 13); the shrinker must keep it failing
+  // while cutting it down.
   const TortureRanges ranges;
-  const TortureMission m = generate_mission(1, 5, ranges);
+  const TortureMission m = generate_mission(1, 13, ranges);
   const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
   ASSERT_TRUE(o.liveness_failed) << "the mission completes now: pick another failing one";
   int tries = 0;
@@ -113,6 +113,37 @@ TEST(Torture, AFailureThatDoesNotReproduceIsNotShrunk) {
   const TortureMission same = shrink_mission(m, BackendKind::kinematic, ranges, fake, tries);
   EXPECT_GT(tries, 0);
   EXPECT_EQ(mission_scene_text(same, "x"), mission_scene_text(m, "x"));
+}
+
+// Found by torture (seed 1, mission 5, shrunk): robot 0 is the only finder and one of the three
+// robots the C push needs; the find of object 1 softly depends on that push. Robot 0 led the find,
+// which could not complete before the push, while the push waited for robot 0: a livelock
+// (robust release_for_blocking_dependency now makes a released executor take the task its own
+// task waits on first, whatever the costs).
+TEST(TortureFound, ALoneFinderJoinsThePushItsFindWaitsOn) {
+  TortureMission m;
+  m.seed = 15017046332441730916ull;
+  m.width = 11.5;
+  m.height = 11.0;
+  m.robots = {{true, true, false, 4.0, 1.0},
+              {false, true, false, 5.0, 1.8},
+              {false, true, false, 4.0, 2.6}};
+  m.objects = {{2, true, 7.1, 6.7}, {1, false, 9.3, 7.8}};
+  TortureTask find0;
+  TortureTask push0;
+  push0.push = true;
+  push0.hard = {0};
+  push0.robots = 3;
+  TortureTask find1;
+  find1.object = 1;
+  find1.soft = {1};
+  m.tasks = {find0, push0, find1};
+  m.max_steps = 460;
+  const TortureRanges ranges;
+  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.loaded) << o.load_error;
+  EXPECT_TRUE(o.completed) << "not completed in " << o.steps << " steps";
+  EXPECT_TRUE(o.safety.empty());
 }
 
 }  // namespace

@@ -65,8 +65,9 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
 //   cancel, so the member stops waiting (paper: no answer).
 // - release_for_blocking_dependency: a leader whose coalition waits on a free dependency (soft
-//   or hard, transitively) releases the member that can do it, or cancels when only it can
-//   (paper: the coalition waits).
+//   or hard, transitively) releases the member that can do it, or cancels when only it can; a
+//   released executor (of a single-robot task) takes a task its own task waits on before any
+//   other and leaves its task for it whatever the costs (paper: the coalition waits).
 // - situation_costs (aliases busy_cost_term, soft_wait_cost_term): the bid adds busy_cost while
 //   the robot is locked in another coalition and soft_wait_cost per open soft dependency (paper:
 //   energy + exchange cost).
