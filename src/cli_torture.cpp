@@ -185,6 +185,8 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   std::map<std::string, long> by_invariant;
   out << "cobuild torture --missions " << options.missions << " --seed " << options.seed
       << " --backend " << backend_name(options.backend) << '\n';
+  std::vector<int> safety_failures;  // and load failures
+  std::vector<int> liveness_failures;
   int shrunk = 0;
   int written = 0;
   long unwritten = 0;
@@ -215,11 +217,11 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
     unloaded += !r.kinematic.loaded;
     for (const InvariantViolation& v : r.kinematic.safety)
       ++by_invariant[v.invariant];
-    if (failed(r.kinematic) && keep()) {
-      const bool shrink = shrunk < options.shrink;
-      shrunk += shrink;
-      write_failure(options, i, options.backend, generate_mission(options.seed, i, ranges),
-                    r.kinematic, ranges, shrink, out);
+    // Safety failures are written first (below); liveness ones here while room is left.
+    if (r.kinematic.safety.empty() && r.kinematic.loaded && failed(r.kinematic)) {
+      liveness_failures.push_back(i);
+    } else if (failed(r.kinematic)) {
+      safety_failures.push_back(i);
     }
     if (r.box2d_run) {
       ++box2d_runs;
@@ -230,6 +232,15 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
         write_failure(options, i, BackendKind::box2d, generate_mission(options.seed, i, small),
                       r.box2d, small, false, out);
       }
+    }
+  }
+  for (const std::vector<int>* list : {&safety_failures, &liveness_failures}) {
+    for (const int i : *list) {
+      if (!keep()) continue;
+      const bool shrink = shrunk < options.shrink;
+      shrunk += shrink;
+      write_failure(options, i, options.backend, generate_mission(options.seed, i, ranges),
+                    records[static_cast<std::size_t>(i)].kinematic, ranges, shrink, out);
     }
   }
   const double seconds =
