@@ -54,12 +54,26 @@ InvariantBounds invariant_bounds(const coord::AgentParams& params) {
   return out;
 }
 
+InvariantBounds invariant_bounds(const coord::AgentParams& params, int oldest_delivery) {
+  InvariantBounds bounds = invariant_bounds(params);
+  const int late = std::max(0, oldest_delivery - 1);
+  bounds.two_coalitions += late;  // the member's last update in flight
+  // The leader's last sync in flight, and a leader query's round trip (two deliveries).
+  bounds.crashed_leader += 3 * late;
+  return bounds;
+}
+
+int oldest_delivery(int max_delay, double duplicate) {
+  const int delay = std::max(1, max_delay);
+  return duplicate > 0.0 ? 2 * delay : delay;
+}
+
 InvariantChecker::InvariantChecker(const coord::Mission& mission,
                                    std::span<const coord::RobotSpec> team,
-                                   const coord::AgentParams& params)
+                                   const coord::AgentParams& params, int oldest_delivery)
     : mission_(mission),
       team_(team.begin(), team.end()),
-      bounds_(invariant_bounds(params)),
+      bounds_(invariant_bounds(params, oldest_delivery)),
       completions_(mission.tasks.size(), 0) {}
 
 InvariantChecker::Episode& InvariantChecker::advance(const Key& key, int step, bool counts) {

@@ -157,7 +157,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   Medium medium(robots, make_loss_model(config.radio, config.loss, robots, config.seed),
                 config.seed, impairments_of(config.radio));
   FaultInjector faults(fault_plan(config), robots, config.seed);
-  InvariantChecker checker(scene.mission, scene.team, params);
+  InvariantChecker checker(scene.mission, scene.team, params,
+                           oldest_delivery(config.radio.max_delay, config.radio.duplicate));
   const bool check = config.check_invariants || kDebugBuild;
   TraceHasher hasher;
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "cobuild/sim/invariants.hpp"
 #include "cobuild/sim/run.hpp"
 #include "scene_test_util.hpp"
 #include "support/command.hpp"
@@ -110,6 +111,26 @@ TEST(RadioRun, ImpairmentsAreCountedInTheRunsMetrics) {
 }
 
 using test::run_cobuild;
+
+// Torture found members following a crashed leader, and robots in two coalitions, one step past
+// their bounds under delay at 85-90 % loss: the bounds allow for one step in flight, a delayed
+// (or duplicated) sync, update or query reply arrives later. The two bounds grow with the
+// medium's extra age (crashed_leader three times: a sync and a query's round trip).
+TEST(RadioInvariants, BoundsAllowForTheOldestDelivery) {
+  const coord::AgentParams params;
+  const InvariantBounds plain = invariant_bounds(params);
+  EXPECT_EQ(oldest_delivery(1, 0.0), 1);
+  EXPECT_EQ(oldest_delivery(4, 0.0), 4);
+  EXPECT_EQ(oldest_delivery(4, 0.1), 8);
+  EXPECT_EQ(oldest_delivery(1, 0.1), 2);
+  const InvariantBounds same = invariant_bounds(params, 1);
+  EXPECT_EQ(same.two_coalitions, plain.two_coalitions);
+  EXPECT_EQ(same.crashed_leader, plain.crashed_leader);
+  const InvariantBounds late = invariant_bounds(params, 4);
+  EXPECT_EQ(late.two_coalitions, plain.two_coalitions + 3);
+  EXPECT_EQ(late.crashed_leader, plain.crashed_leader + 9);
+  EXPECT_EQ(late.two_leaders, plain.two_leaders);
+}
 
 const std::string kSmall = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
 

@@ -69,6 +69,14 @@ struct InvariantBounds {
   int crashed_leader = 0;
 };
 InvariantBounds invariant_bounds(const coord::AgentParams& params);
+// The same for a medium whose deliveries may be up to `oldest_delivery` steps old (1: always the
+// next step), late = oldest_delivery - 1: two_coalitions grows by late (the member's last update
+// in flight), crashed_leader by 3 * late (the leader's last sync in flight and a leader query's
+// round trip, two deliveries).
+InvariantBounds invariant_bounds(const coord::AgentParams& params, int oldest_delivery);
+// The age of the oldest copy a medium delivers: max_delay, twice that with duplication (a
+// duplicate comes up to max_delay steps after a copy that took up to max_delay).
+int oldest_delivery(int max_delay, double duplicate);
 
 // The invariants, checked every step (robots are live ones unless said otherwise; a robot's
 // beliefs are its AgentState after decide, "done" is the backend's physical truth):
@@ -108,7 +116,7 @@ class InvariantChecker {
  public:
   // `params` as the run uses them (the variant resolved); `team` in id order.
   InvariantChecker(const coord::Mission& mission, std::span<const coord::RobotSpec> team,
-                   const coord::AgentParams& params);
+                   const coord::AgentParams& params, int oldest_delivery = 1);
 
   std::vector<InvariantViolation> check(const StepFacts& facts);
   const InvariantBounds& bounds() const { return bounds_; }
