@@ -339,7 +339,7 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors,
   const Source source(path_for_errors);
   const Table top(source, root, "",
                   {"name", "capabilities", "arena", "obstacle", "robot_kind", "robot", "block_kind",
-                   "object", "site", "task", "radio", "faults", "run", "world", "agent"});
+                   "object", "site", "task", "radio", "faults", "run", "world", "agent", "box2d"});
   Scene scene;
   scene.path = path_for_errors;
   scene.name = top.required_string("name");
@@ -356,6 +356,7 @@ Scene parse_scene(const std::string& text, const std::string& path_for_errors,
   scene.mission = read_mission(top, scene.world, scene.team, capabilities);
   read_world_params(top, scene.world.params);
   read_agent(top, scene.agent);
+  read_behaviour(top, scene.world.behaviour);
   read_run_setup(top, scene);
   return scene;
 }

@@ -1,20 +1,10 @@
 // The [agent] table: every field of coord::AgentParams (timeouts in steps, cost weights), and
 // [agent.robust] for coord::RobustOptions. Omitted fields keep coord's defaults.
-#include <span>
-#include <variant>
-
-#include "scene_internal.hpp"
+#include "scene_fields.hpp"
 
 namespace cobuild::sim::scene_detail {
 
 namespace {
-
-template <class Params>
-struct Field {
-  std::string_view key;
-  std::variant<int Params::*, double Params::*, bool Params::*> member;
-  Bounds bounds = Bounds::any();
-};
 
 using AgentField = Field<coord::AgentParams>;
 using RobustField = Field<coord::RobustOptions>;
@@ -89,37 +79,6 @@ const RobustField kRobustFields[] = {
     {"observe_completions", &RobustOptions::relay_dependency_completions},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
-
-template <class Params>
-std::vector<std::string_view> field_keys(std::span<const Field<Params>> fields,
-                                         std::initializer_list<std::string_view> extra) {
-  std::vector<std::string_view> keys(extra);
-  for (const auto& field : fields)
-    keys.push_back(field.key);
-  return keys;
-}
-
-template <class Params>
-void read_fields(const Table& table, std::span<const Field<Params>> fields, Params& params) {
-  for (const auto& field : fields) {
-    if (const auto* as_int = std::get_if<int Params::*>(&field.member)) {
-      params.** as_int = table.integer(field.key, params.**as_int, field.bounds);
-    } else if (const auto* as_double = std::get_if<double Params::*>(&field.member)) {
-      params.** as_double = table.number(field.key, params.**as_double, field.bounds);
-    } else {
-      const auto member = std::get<bool Params::*>(field.member);
-      params.*member = table.boolean(field.key, params.*member);
-    }
-  }
-}
-
-const toml::table* sub_table(const Table& parent, std::string_view key) {
-  const toml::node* node = parent.find(key);
-  if (node == nullptr) return nullptr;
-  const auto* table = node->as_table();
-  if (table == nullptr) parent.fail(key, "expected a table, got " + type_phrase(*node));
-  return table;
-}
 
 }  // namespace
 

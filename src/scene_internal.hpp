@@ -140,5 +140,6 @@ void read_faults(const Table& top, int robots, FaultParams& params);
 
 // The [agent] table: coord::AgentParams, its robust options in [agent.robust].
 void read_agent(const Table& top, coord::AgentParams& params);
+void read_behaviour(const Table& top, physics::BehaviourParams& params);
 
 }  // namespace cobuild::sim::scene_detail

@@ -21,6 +21,10 @@ cobuild_module_tests(physics cobuild::physics)
 # The box2d planners are tested on their own, through the backend's private headers.
 target_include_directories(test_physics PRIVATE ${PROJECT_SOURCE_DIR}/physics)
 target_link_libraries(test_physics PRIVATE box2d::box2d)
+# The controllers build without Box2D: nothing under physics/box2d/control includes it.
+add_test(NAME control_without_box2d
+         COMMAND ${CMAKE_COMMAND} -DPHYSICS_DIR=${PROJECT_SOURCE_DIR}/physics
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/control_without_box2d.cmake)
 cobuild_module_tests(sim cobuild::sim)
 # The render tests decode what cobuild wrote with OpenCV's own readers.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)

@@ -11,26 +11,18 @@ namespace {
 using coord::BodyTaskState;
 
 // Behaviour tuning (shared by every robot kind; speeds are fractions of the kind's top speed).
-constexpr double kTravelSpeed = 0.9;       // of max_wheel_speed
-constexpr double kPushSpeed = 0.8;         // of max_wheel_speed
-constexpr double kHeadingGain = 3.0;       // 1/s, yaw rate per radian of heading error
-constexpr double kWaypointReach = 0.3;     // m
-constexpr double kAvoidRange = 0.55;       // m, sonar echo closer than this bends the path
-constexpr double kFrontSonarPeriod = 0.2;  // s, forward transducers while travelling
-constexpr double kCameraPeriod = 0.2;      // s, camera while searching
-constexpr double kJamTime = 3.0;           // s without 0.15 m of progress: a jam
-constexpr double kPartnerWait = 6.0;       // s synchronised at the push pose before pushing alone
+constexpr double kPushSpeed = 0.8;     // of max_wheel_speed
+constexpr double kCameraPeriod = 0.2;  // s, camera while searching
+constexpr double kPartnerWait = 6.0;   // s synchronised at the push pose before pushing alone
 constexpr int kStallsBeforeStuck = 3;
 constexpr double kReadyGap = 0.3;      // m between bumper and block while waiting for sync
 constexpr double kCloseUpGap = 0.05;   // m, the same while a partner passes behind
 constexpr double kPartnerPass = 1.2;   // m, a partner this close on its way in passes behind
 constexpr double kKnownMatch = 1.2;    // m, a seen block this close to a known object is that one
 constexpr double kBlockMemory = 30.0;  // s a block seen stays on the robot's map
-constexpr double kIdleSonarPeriod = 0.5;  // s, full ring while idle
-constexpr double kKeepClear = 0.6;        // m, idle robots back away from echoes closer than this
-constexpr double kArrived = 0.08;         // m from the slot: stop pushing
-constexpr double kSettleTime = 2.0;       // s to come to rest in the slot before pushing again
-constexpr double kWellPlaced = 0.5;       // of the site's tolerance: a placed block needs no more
+constexpr double kArrived = 0.08;      // m from the slot: stop pushing
+constexpr double kSettleTime = 2.0;    // s to come to rest in the slot before pushing again
+constexpr double kWellPlaced = 0.5;    // of the site's tolerance: a placed block needs no more
 constexpr double kNudgeSpeed = 0.8 * kRestingSpeed;  // m/s, a placed block pushed on stays placed
 constexpr double kNudgeClear = 1.2;       // m from a placed block to a crashed robot: no nudge
 constexpr double kFaceHysteresis = 0.35;  // cosine margin before the pushers change face
@@ -40,7 +32,6 @@ constexpr double kTurnShift = 0.6;     // m of formation shift per radian the bl
 constexpr double kCarrot = 0.8;        // m, how far ahead on its route a block is steered to
 constexpr double kLaneSlip = 0.3;      // m off its lane before a pusher re-approaches
 constexpr double kLaneTrade = 0.3;     // m both ways must shrink by for partners to trade lanes
-constexpr double kSiteKeepOut = 1.0;   // m around the site that idle robots leave
 constexpr double kSpinRate = 1.5;      // rad/s, looking around on the spot
 constexpr double kGiveWayRange = 0.9;  // m, a robot of another task this close to a waiting pusher
 constexpr double kGiveWay = 0.6;       // m the waiting pusher steps back to let it out
@@ -68,11 +59,7 @@ double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 double wrap(double a) {
-  while (a > std::numbers::pi)
-    a -= 2.0 * std::numbers::pi;
-  while (a < -std::numbers::pi)
-    a += 2.0 * std::numbers::pi;
-  return a;
+  return control::wrap_angle(a);
 }
 Vec2 position(const RobotRuntime& r) {
   return from_b2(r.body->GetPosition());
@@ -107,46 +94,17 @@ DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only = false);
 bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius);
 
+Pose2 pose_of(const RobotRuntime& r) {
+  return Pose2{r.body->GetPosition().x, r.body->GetPosition().y, r.body->GetAngle()};
+}
+
 // Turn towards `target` and drive at up to `speed`, slowing for large heading errors.
 DriveCommand steer_to(const RobotRuntime& robot, Vec2 target, double speed) {
-  const Vec2 p = position(robot);
-  const double error = wrap(std::atan2(target.y - p.y, target.x - p.x) - heading(robot));
-  const double align = std::max(0.0, std::cos(error));
-  DriveCommand command;
-  command.forward = speed * align * align * align;
-  command.turn =
-      std::clamp(kHeadingGain * error, -max_turn_rate(*robot.kind), max_turn_rate(*robot.kind));
-  return command;
+  return control::steer_to(pose_of(robot), *robot.kind, target, speed, robot.behaviour->drive);
 }
 
 DriveCommand face(const RobotRuntime& robot, double direction) {
-  const double error = wrap(direction - heading(robot));
-  return DriveCommand{0.0, std::clamp(kHeadingGain * error, -max_turn_rate(*robot.kind),
-                                      max_turn_rate(*robot.kind))};
-}
-
-// Bends a drive command away from close sonar echoes in front of the robot.
-void avoid(BehaviourContext& ctx, RobotRuntime& robot, DriveCommand& command) {
-  if (ctx.time >= robot.next_front_sonar) {
-    robot.next_front_sonar = ctx.time + kFrontSonarPeriod;
-    robot.sonar.clear();
-    for (double bearing : sonar_bearings(robot.kind->sonar.transducers)) {
-      if (std::abs(bearing) > 1.0) continue;
-      robot.sonar.push_back(
-          read_transducer(*ctx.physics.world, *robot.body, *robot.kind, bearing, robot.rng));
-    }
-  }
-  double push_turn = 0.0;
-  double slow = 1.0;
-  for (const SonarReading& reading : robot.sonar) {
-    if (!reading.hit || std::abs(reading.angle) > 1.0 || reading.range >= kAvoidRange) continue;
-    const double closeness = (kAvoidRange - reading.range) / kAvoidRange;
-    push_turn += (reading.angle >= 0.0 ? -1.0 : 1.0) * closeness * 2.0;
-    if (std::abs(reading.angle) < 0.6) slow = std::min(slow, 1.0 - closeness);
-  }
-  command.forward *= std::max(0.15, slow);
-  command.turn =
-      std::clamp(command.turn + push_turn, -max_turn_rate(*robot.kind), max_turn_rate(*robot.kind));
+  return control::face(pose_of(robot), *robot.kind, direction, robot.behaviour->drive);
 }
 
 // The robot's map for a new plan: known map, the target block, blocks the camera saw lately, the
@@ -218,65 +176,51 @@ void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
   }
 }
 
-// Follows a planned path to `goal`; replans when the goal moves, after a jam, or when the set of
-// `standing` robots (a bit per id) to plan around changes. Returns true once within `tolerance`
-// of the goal.
+// The world side of a robot's controllers: its own sensors fired against the Box2D world, and
+// paths on its map (navigation_map: what it knows, and still some world truth, see issue 18).
+class BodyPort final : public control::ControlPort {
+ public:
+  BodyPort(const BehaviourContext& ctx, RobotRuntime& robot, int target_block)
+      : ctx_(ctx), robot_(robot), target_block_(target_block) {}
+  std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
+                                             std::uint64_t standing) override {
+    return navigation_map(ctx_, robot_, target_block_, with_robots, standing).plan(from, goal);
+  }
+  std::vector<SonarReading> fire_front_sonar() override {
+    std::vector<SonarReading> readings;
+    for (double bearing : sonar_bearings(robot_.kind->sonar.transducers)) {
+      if (std::abs(bearing) > 1.0) continue;
+      readings.push_back(
+          read_transducer(*ctx_.physics.world, *robot_.body, *robot_.kind, bearing, robot_.rng));
+    }
+    return readings;
+  }
+  std::vector<SonarReading> fire_sonar_ring() override {
+    return read_sonar(*ctx_.physics.world, *robot_.body, *robot_.kind, robot_.rng);
+  }
+
+ private:
+  const BehaviourContext& ctx_;
+  RobotRuntime& robot_;
+  int target_block_;
+};
+
+control::NavigationSelf self_of(RobotRuntime& robot) {
+  return control::NavigationSelf{pose_of(robot), *robot.kind, robot.sonar, robot.next_front_sonar,
+                                 robot.rng};
+}
+
+// Navigates towards `goal` (see control/navigator.hpp), the block `target_block` left off the map.
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
               int target_block, DriveCommand& out, std::uint64_t standing = 0) {
-  Navigation& nav = robot.nav;
-  const Vec2 p = position(robot);
-  const double to_goal = dist(p, goal);
-  if (to_goal <= tolerance) {
-    out = DriveCommand{};
-    return true;
-  }
-  if (nav.backoff_until > ctx.time) {
-    out = DriveCommand{-0.5 * robot.kind->max_wheel_speed, nav.backoff_turn};
-    return false;
-  }
-  const bool replan_after_jam = nav.active && nav.path.empty();
-  if (!nav.active || dist(nav.goal, goal) > 0.4 || replan_after_jam || standing != nav.standing) {
-    auto path = navigation_map(ctx, robot, target_block, nav.jams > 0, standing).plan(p, goal);
-    // Hemmed in by robots (a coalition waiting around it): the way out through them, since they
-    // give way, beats a straight line through a block.
-    if (!path && (nav.jams > 0 || standing != 0)) {
-      path = navigation_map(ctx, robot, target_block, false, 0).plan(p, goal);
-    }
-    nav.active = true;
-    nav.standing = standing;
-    nav.goal = goal;
-    nav.path = path ? *path : std::vector<Vec2>{p, goal};
-    nav.next = 1;
-    nav.best_distance = to_goal;
-    nav.best_time = ctx.time;
-  }
-  while (nav.next + 1 < nav.path.size() && dist(p, nav.path[nav.next]) < kWaypointReach) {
-    ++nav.next;
-  }
-  const Vec2 carrot = nav.next < nav.path.size() ? nav.path[nav.next] : goal;
-  const double speed = std::min(kTravelSpeed * robot.kind->max_wheel_speed, 0.8 * to_goal + 0.08);
-  out = steer_to(robot, carrot, speed);
-  if (to_goal > 1.0) avoid(ctx, robot, out);
-
-  if (to_goal < nav.best_distance - 0.15) {
-    nav.best_distance = to_goal;
-    nav.best_time = ctx.time;
-  } else if (ctx.time - nav.best_time > kJamTime) {
-    // Jammed (another robot, an unseen block): back off with a random turn, then replan.
-    ++nav.jams;
-    nav.backoff_until = ctx.time + 1.0;
-    nav.backoff_turn = robot.rng.uniform(-1.5, 1.5);
-    nav.path.clear();
-    nav.best_distance = to_goal;
-    nav.best_time = ctx.time + 1.0;
-  }
-  return false;
+  BodyPort port(ctx, robot, target_block);
+  control::NavigationSelf self = self_of(robot);
+  return control::navigate(robot.nav, self, port, ctx.model.behaviour, ctx.time, goal, tolerance,
+                           standing, out);
 }
 
 void reset_navigation(RobotRuntime& robot) {
-  const int jams = robot.nav.jams;
-  robot.nav = Navigation{};
-  robot.nav.jams = std::min(jams, 1);
+  control::reset_navigation(robot.nav);
 }
 
 // ---- find -------------------------------------------------------------------------------------
@@ -1222,7 +1166,7 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
     if (!other.alive || other.task != coord::kNone) continue;
     const double touching = robot.kind->radius + other.kind->radius;
     if (dist(position(other), start) < touching &&
-        dist(position(other), position(robot)) < touching + kKeepClear) {
+        dist(position(other), position(robot)) < touching + ctx.model.behaviour.keep_clear.range) {
       out = DriveCommand{};
       return true;
     }
@@ -1602,53 +1546,12 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   return DriveCommand{};
 }
 
-// Idle robots keep clear: anything closing in on the sonar ring pushes them away, so a robot
-// that finished its task does not stand in the way of a block being pushed.
+// Idle robots keep clear (see control/keep_clear.hpp).
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot) {
-  // Out of the site first, to the side of it rather than into the mouth in front of it.
-  const Vec2 p = position(robot);
-  const auto site =
-      std::find_if(ctx.model.sites.begin(), ctx.model.sites.end(),
-                   [&](const SiteSpec& s) { return site_contains(s, p, kSiteKeepOut); });
-  if (site != ctx.model.sites.end()) {
-    const Rect& area = site->area;
-    const double gx = area.half_extent.x + kSiteKeepOut + 0.5;
-    const double gy = area.half_extent.y + kSiteKeepOut + 0.5;
-    Vec2 exit = p;
-    double best = 1e18;
-    for (Vec2 corner : {Vec2{gx, gy}, Vec2{gx, -gy}, Vec2{-gx, gy}, Vec2{-gx, -gy}}) {
-      if (site->angle != 0.0) corner = rotate(corner, site->angle);
-      corner = Vec2{area.center.x + corner.x, area.center.y + corner.y};
-      if (!ctx.robot_maps[robot.kind_index].free_at(corner)) continue;
-      if (dist(corner, p) < best) {
-        best = dist(corner, p);
-        exit = corner;
-      }
-    }
-    DriveCommand out;
-    if (best < 1e17 && !navigate(ctx, robot, exit, 0.3, -1, out)) return out;
-  }
-  if (ctx.time >= robot.next_front_sonar) {
-    robot.next_front_sonar = ctx.time + kIdleSonarPeriod;
-    robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
-  }
-  double away_x = 0.0;
-  double away_y = 0.0;
-  for (const SonarReading& reading : robot.sonar) {
-    if (!reading.hit || reading.range > kKeepClear) continue;
-    const double weight = (kKeepClear - reading.range) / kKeepClear;
-    away_x -= weight * std::cos(reading.angle);
-    away_y -= weight * std::sin(reading.angle);
-  }
-  if (std::hypot(away_x, away_y) < 0.05) return DriveCommand{};
-  // Robot frame: drive forwards or backwards, whichever is closer to `away`, turning towards it.
-  const double bearing = std::atan2(away_y, away_x);
-  const bool forwards = std::cos(bearing) >= 0.0;
-  const double turn_error = forwards ? bearing : wrap(bearing - std::numbers::pi);
-  const double speed = 0.5 * robot.kind->max_wheel_speed * std::abs(std::cos(bearing));
-  return DriveCommand{forwards ? speed : -speed,
-                      std::clamp(kHeadingGain * turn_error, -max_turn_rate(*robot.kind),
-                                 max_turn_rate(*robot.kind))};
+  BodyPort port(ctx, robot, -1);
+  control::NavigationSelf self = self_of(robot);
+  return control::keep_clear(robot.nav, self, port, ctx.model, ctx.robot_maps[robot.kind_index],
+                             ctx.time);
 }
 
 }  // namespace

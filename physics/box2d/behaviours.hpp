@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "box2d/box2d_world.hpp"
+#include "box2d/control/grid_planner.hpp"
+#include "box2d/control/keep_clear.hpp"
+#include "box2d/control/navigator.hpp"
 #include "box2d/drive.hpp"
-#include "box2d/grid_planner.hpp"
 #include "box2d/sensors.hpp"
 #include "box2d/site.hpp"
 #include "cobuild/coord/body.hpp"
@@ -17,18 +19,7 @@
 
 namespace cobuild::physics::box2d {
 
-struct Navigation {
-  bool active = false;
-  Vec2 goal;
-  std::vector<Vec2> path;
-  std::size_t next = 0;
-  double best_distance = 0.0;   // m, closest to the goal since the last progress
-  double best_time = 0.0;       // s, when that was
-  double backoff_until = -1.0;  // s, reversing out of a jam until then
-  double backoff_turn = 0.0;    // rad/s while reversing
-  int jams = 0;
-  std::uint64_t standing = 0;  // robots the path was planned around (a bit per id)
-};
+using control::Navigation;
 
 // paused: pressing on the block, the coalition's synchronisation lost for now; stopped at the
 // block (its push pose) until it comes back.
@@ -137,6 +128,7 @@ struct RobotRuntime {
   RobotId id = coord::kNone;
   int kind_index = 0;
   const RobotKind* kind = nullptr;
+  const BehaviourParams* behaviour = nullptr;  // the scene's controller tuning
   b2Body* body = nullptr;
   bool alive = true;
   coord::Rng rng;  // sensor noise and jam recovery: derive_seed(seed, robot_sensors, id)

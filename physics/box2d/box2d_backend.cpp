@@ -81,6 +81,7 @@ class Box2dBackend final : public WorldBackend {
       robot.id = placement.id;
       robot.kind_index = placement.kind;
       robot.kind = &model_.robot_kinds[placement.kind];
+      robot.behaviour = &model_.behaviour;
       robot.body = physics_.robots[placement.id].body;
       robot.rng = coord::Rng(coord::derive_seed(seed, coord::Stream::robot_sensors,
                                                 static_cast<std::uint64_t>(placement.id)));

@@ -12,10 +12,6 @@ constexpr double kWheelLoopTime = 0.1;  // s
 constexpr double kWheelIntegralTime = 0.25;  // s
 }  // namespace
 
-double max_turn_rate(const RobotKind& kind) {
-  return 2.0 * kind.max_wheel_speed / kind.wheel_base;
-}
-
 WheelSpeeds wheel_speeds(const RobotKind& kind, DriveCommand command) {
   WheelSpeeds speeds{command.forward - command.turn * kind.wheel_base / 2.0,
                      command.forward + command.turn * kind.wheel_base / 2.0};

@@ -5,14 +5,10 @@
 // sets velocities.
 #include <box2d/box2d.h>
 
+#include "box2d/control/drive_control.hpp"
 #include "cobuild/physics/world_model.hpp"
 
 namespace cobuild::physics::box2d {
-
-struct DriveCommand {
-  double forward = 0.0;  // m/s, wanted speed of the axle centre
-  double turn = 0.0;     // rad/s, wanted yaw rate
-};
 
 // Wheel speeds wanted for `command`, scaled down together so neither exceeds the kind's limit.
 struct WheelSpeeds {
@@ -31,8 +27,5 @@ struct DriveState {
 // Returns the two wheels' force along the heading (N; negative while braking).
 double apply_drive(b2Body& body, const RobotKind& kind, DriveCommand command, double dt,
                    DriveState& state);
-
-// Largest yaw rate the wheels allow.
-double max_turn_rate(const RobotKind& kind);  // rad/s
 
 }  // namespace cobuild::physics::box2d

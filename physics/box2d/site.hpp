@@ -6,7 +6,7 @@
 #include <map>
 #include <vector>
 
-#include "box2d/grid_planner.hpp"
+#include "box2d/control/grid_planner.hpp"
 #include "cobuild/coord/body.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/physics/world_model.hpp"

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "box2d/grid_planner.hpp"  // the Box2D-free planning grid
+#include "box2d/control/grid_planner.hpp"  // the Box2D-free planning grid
 
 namespace cobuild::physics {
 namespace {

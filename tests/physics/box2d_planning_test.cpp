@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "box2d/grid_planner.hpp"
+#include "box2d/control/grid_planner.hpp"
 #include "box2d/site.hpp"
 #include "box2d_test_world.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "box2d/grid_planner.hpp"
+#include "box2d/control/grid_planner.hpp"
 #include "box2d/site.hpp"
 #include "box2d_test_world.hpp"
 #include "cobuild/physics/world_model.hpp"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cobuild/coord/types.hpp"
+#include "cobuild/physics/behaviour_params.hpp"
 
 namespace cobuild::physics {
 
@@ -167,6 +168,7 @@ struct WorldModel {
   std::vector<ObjectSpec> objects;  // objects[i].id == i
   std::vector<SiteSpec> sites;
   WorldParams params;
+  BehaviourParams behaviour;  // the box2d robots' controller tuning
 };
 
 // An object's block kind, site and slot (the loader checks the indices).
