@@ -61,8 +61,11 @@ Message decode_message(FuzzInput& in, RobotId self, int step) {
   m.formation.lanes = ids(in, 3, 0, 3);
   m.formation.regrip = static_cast<std::uint32_t>(in.below(3));
   m.regrip = in.flag();
-  m.in_place = in.flag();
-  m.pressing = in.flag();
+  m.pose = Pose2{in.fraction(20.0), in.fraction(20.0), in.fraction(6.0)};
+  m.body.phase = static_cast<std::uint8_t>(in.below(9));
+  m.body.in_place = in.flag();
+  m.body.pressing = in.flag();
+  m.body.shoving = in.flag();
   return m;
 }
 
@@ -76,8 +79,10 @@ BodyReport decode_body(FuzzInput& in, const AgentState& state, int step) {
   body.has_object_estimate = in.flag();
   body.object_estimate = {in.fraction(20.0), in.fraction(20.0)};
   if (in.flag()) body.observed_done.push_back(in.in(2, 3));
-  body.in_place = in.flag();
-  body.pressing = in.flag();
+  body.status.phase = static_cast<std::uint8_t>(in.below(9));
+  body.status.in_place = in.flag();
+  body.status.pressing = in.flag();
+  body.status.shoving = in.flag();
   return body;
 }
 
