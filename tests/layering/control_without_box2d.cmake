@@ -20,8 +20,9 @@ while(queue)
     if(line MATCHES "<box2d/" OR line MATCHES "\"box2d/box2d\\.h\"")
       list(APPEND offenders "${file}: ${line}")
     elseif(line MATCHES "\"([^\"]+)\"")
-      # A project header: under physics/ or physics/include/.
-      foreach(root "${PHYSICS_DIR}" "${PHYSICS_DIR}/include")
+      # A project header: beside the file, under physics/ or physics/include/.
+      get_filename_component(here "${file}" DIRECTORY)
+      foreach(root "${here}" "${PHYSICS_DIR}" "${PHYSICS_DIR}/include")
         if(EXISTS "${root}/${CMAKE_MATCH_1}")
           list(APPEND queue "${root}/${CMAKE_MATCH_1}")
         endif()

@@ -1,4 +1,4 @@
-#include "box2d/control/drive_control.hpp"
+#include "drive_control.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "box2d/control/grid_planner.hpp"
+#include "grid_planner.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "box2d/control/keep_clear.hpp"
+#include "keep_clear.hpp"
 
 #include <algorithm>
 #include <cmath>

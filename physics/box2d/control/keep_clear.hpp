@@ -2,8 +2,8 @@
 // An idle robot keeps clear: out of any site first (to the nearest free corner beyond its
 // keep-out margin, not into the mouth in front of it), then away from anything its sonar ring
 // hears closing in, so that a robot done with its task does not stand in a push's way.
-#include "box2d/control/grid_planner.hpp"
-#include "box2d/control/navigator.hpp"
+#include "grid_planner.hpp"
+#include "navigator.hpp"
 
 namespace cobuild::physics::box2d::control {
 

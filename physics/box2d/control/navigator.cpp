@@ -1,4 +1,4 @@
-#include "box2d/control/navigator.hpp"
+#include "navigator.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "box2d/control/drive_control.hpp"
 #include "cobuild/coord/random.hpp"
+#include "drive_control.hpp"
 
 namespace cobuild::physics::box2d::control {
 
