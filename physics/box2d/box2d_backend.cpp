@@ -359,20 +359,30 @@ class Box2dBackend final : public WorldBackend {
     return -1;
   }
 
-  bool slot_filled(const ObjectSpec& object) const {
-    for (std::size_t b = 0; b < physics_.blocks.size(); ++b) {
-      if (model_.objects[b].kind == object.kind && resting_in(static_cast<int>(b), object)) {
-        return true;
+  // A block built into a slot stays there while it is within the slot's tolerances
+  // (placed_in_slot); otherwise it is built into the first slot of its kind it rests in.
+  int built_into(int block, int was) const {
+    if (was >= 0) {
+      const ObjectSpec& object = model_.objects[static_cast<std::size_t>(was)];
+      if (placed_in_slot(
+              *physics_.blocks[static_cast<std::size_t>(block)],
+              kind_of(model_, model_.objects[static_cast<std::size_t>(block)]).half_extent,
+              site_of(model_, object), slot_of(model_, object), true)) {
+        return was;
       }
     }
-    return false;
+    return in_any_slot(block);
+  }
+
+  bool slot_built(const ObjectSpec& object) const {
+    return std::find(placed_slot_.begin(), placed_slot_.end(), object.id) != placed_slot_.end();
   }
 
   void update_truth() {
-    placed_slot_.assign(physics_.blocks.size(), -1);
+    placed_slot_.resize(physics_.blocks.size(), -1);
     found_block_.assign(physics_.blocks.size(), false);
     for (std::size_t b = 0; b < physics_.blocks.size(); ++b) {
-      placed_slot_[b] = in_any_slot(static_cast<int>(b));
+      placed_slot_[b] = built_into(static_cast<int>(b), placed_slot_[b]);
     }
     for (std::size_t o = 0; o < found_.size(); ++o) {
       if (found_[o]) found_block_[o] = true;
@@ -381,7 +391,7 @@ class Box2dBackend final : public WorldBackend {
     for (const coord::Task& task : mission_.tasks) {
       const ObjectSpec& object = model_.objects[task.object];
       done_[task.id] =
-          task.kind == coord::TaskKind::find ? bool(found_[task.object]) : slot_filled(object);
+          task.kind == coord::TaskKind::find ? bool(found_[task.object]) : slot_built(object);
     }
   }
 

@@ -17,6 +17,13 @@ bool resting_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site
          block.GetLinearVelocity().Length() < kRestingSpeed;
 }
 
+bool placed_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
+                    const SlotSpec& slot, bool was_placed) {
+  if (!was_placed) return resting_in_slot(block, half_extent, site, slot);
+  const b2Vec2 p = block.GetPosition();
+  return pose_in_slot(site, slot, half_extent, Pose2{p.x, p.y, block.GetAngle()});
+}
+
 GridMap block_map(const WorldModel& model, const BlockKindSpec& kind) {
   // A little more than the half size: the pushers' slight lateral wobble must not graze walls.
   return GridMap(model, 0.1, std::max(kind.half_extent.x, kind.half_extent.y) + 0.08);

@@ -18,6 +18,12 @@ namespace cobuild::physics::box2d {
 inline constexpr double kRestingSpeed = 0.05;  // m/s
 bool resting_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
                      const SlotSpec& slot);
+// Whether a block stays built into `slot` after a step: one that was placed (`was_placed`) stays
+// so while it is within the slot's tolerances, moving or not (a bump that leaves it in its slot
+// does not unbuild the structure, nor make its placement count twice); any other must come to
+// rest there.
+bool placed_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
+                    const SlotSpec& slot, bool was_placed);
 
 // Free space a block of `kind` may be pushed through (walls and obstacles inflated by its size).
 GridMap block_map(const WorldModel& model, const BlockKindSpec& kind);

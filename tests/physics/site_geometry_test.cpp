@@ -1,6 +1,7 @@
 // Sites and slots as data: placement respects a slot's orientation modulo the block's symmetry,
 // a turned site contains points in its own frame, and box2d's entry lanes follow a turned site's
 // axes or a slot's own entry direction.
+#include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,6 +83,27 @@ TEST(EntryLane, FollowsATurnedSitesAxesOrTheSlotsOwnEntry) {
   EXPECT_EQ(given.y, 1.0);
   EXPECT_NEAR(box2d::entry_run(site, slot.position, given), std::sqrt(2.0) + box2d::kEntryRunUp,
               1e-9);
+}
+
+TEST(SlotPlacement, ABuiltBlockBumpedWithinItsSlotStaysBuiltAndOneKnockedOutDoesNot) {
+  const SiteSpec site = site_with_slot(0.0);
+  const SlotSpec& slot = site.slots[0];
+  const Vec2 half{0.3, 0.3};
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.position.Set(2.1f, 6.0f);
+  b2Body& block = *world.CreateBody(&def);
+  block.SetLinearVelocity(b2Vec2(0.3f, 0.0f));  // a bump, faster than resting
+  // Not yet built: it must come to rest in the slot first.
+  EXPECT_FALSE(box2d::placed_in_slot(block, half, site, slot, false));
+  // Built already: the bump leaves it within the tolerance, so it stays built.
+  EXPECT_TRUE(box2d::placed_in_slot(block, half, site, slot, true));
+  block.SetTransform(b2Vec2(2.3f, 6.0f), 0.0f);  // knocked 0.3 m off, past the 0.25 m tolerance
+  EXPECT_FALSE(box2d::placed_in_slot(block, half, site, slot, true));
+  block.SetTransform(b2Vec2(2.1f, 6.0f), 0.0f);
+  block.SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  EXPECT_TRUE(box2d::placed_in_slot(block, half, site, slot, false));  // at rest in it: built again
 }
 
 }  // namespace
