@@ -40,7 +40,11 @@ double Agent::cost_for(TaskId id) const {
 
 const Message* Agent::valid_offer(TaskId id) const {
   for (const Message& offer : st_.pending_offers) {
-    if (offer.task == id && step_ - offer.step <= model_.params.offer_validity) return &offer;
+    if (offer.task != id || step_ - offer.step > model_.params.offer_validity) continue;
+    // Robust rejoin_guard: an offer heard before this robot last left the task's coalition is
+    // the coalition it gave up, not a new one.
+    if (robust(ro().rejoin_guard) && offer.step <= belief(id).left_step) continue;
+    return &offer;
   }
   return nullptr;
 }

@@ -191,5 +191,25 @@ TEST(WorldKnowledge, RobustSecondHandExecutionBeliefsAgeFromTheirEvidence) {
   EXPECT_EQ(d.state().tasks[0].status, TaskStatus::free);  // gossip did not keep it alive
 }
 
+// Found by cobuild torture (mission 27179 of seed 1): a member heard its auctioneer's repeated
+// offer while in the coalition; when its silent (crashed) leader's countdown ran out it left and,
+// in the same step, took that offer and followed the crashed leader again.
+TEST(RejoinGuard, AnOfferHeardBeforeLeavingDoesNotPutTheMemberBackUnderItsSilentLeader) {
+  Driver d(1, single_task(TaskKind::push, 2), uniform_team(3), fixed_robust());
+  d.step({offer(2, 0, {0, 1})});
+  ASSERT_EQ(d.state().role, Role::member);
+  ASSERT_EQ(d.state().leader, 0);
+  // Leader 0 is never heard; auctioneer 2 re-sends its offer every step (repeat_offers).
+  StepOutput out;
+  for (int i = 0; i < 40; ++i) {
+    out = d.step({offer(2, 0, {0, 1})});
+    if (!of_type(out.outbox, MessageType::leave).empty()) break;
+  }
+  ASSERT_EQ(of_type(out.outbox, MessageType::leave).size(), 1u);
+  EXPECT_TRUE(of_type(out.outbox, MessageType::accept).empty());
+  EXPECT_NE(d.state().role, Role::member);  // free to auction the task anew
+  EXPECT_EQ(d.state().leader, kNone);
+}
+
 }  // namespace
 }  // namespace cobuild::coord
