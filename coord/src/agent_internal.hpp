@@ -121,6 +121,7 @@ class Agent {
   void add_member(RobotId robot_id, double cost);
   void on_coalition_message(const Message& m);
   void adopt_standing_offer(const Message& m);
+  bool join_pending_elsewhere(TaskId id, RobotId leader) const;
   void refresh_coalition_summary();
   double coalition_max_cost() const;
   bool release_for_blocking_dependency();

@@ -433,14 +433,23 @@ void Agent::adopt_standing_offer(const Message& m) {
   if (robust(ro().rejoin_guard) && step_ - belief(id).left_step <= to_.coalition_countdown) return;
   if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
     if (m.sender != m.leader || !contains(m.members, self())) return;
+    if (join_pending_elsewhere(id, m.sender)) return;
     become_member(id, m.sender, m.members);
     return;
   }
-  if (m.leader != self()) return;
+  if (m.leader != self() || join_pending_elsewhere(id, self())) return;
   std::vector<RobotId> coalition = m.members;
   if (!contains(coalition, m.sender)) coalition.push_back(m.sender);
   become_leader(id, coalition);
   add_member(m.sender, m.cost);
+}
+
+// Robust rejoin_guard: the leader a robot asked to join lists it at once, the leader of a
+// coalition it left lately may still list it (the leave lost): no re-adopting that one meanwhile.
+bool Agent::join_pending_elsewhere(TaskId id, RobotId leader) const {
+  if (!robust(ro().rejoin_guard) || st_.join_task == kNone) return false;
+  if (step_ - belief(id).left_step > 2 * to_.coalition_countdown) return false;
+  return st_.join_task != id || st_.join_leader != leader;
 }
 
 void Agent::on_coalition_message(const Message& m) {

@@ -211,5 +211,47 @@ TEST(RejoinGuard, AnOfferHeardBeforeLeavingDoesNotPutTheMemberBackUnderItsSilent
   EXPECT_EQ(d.state().leader, kNone);
 }
 
+// Found by Table 3 under bursty loss (construction.toml, gilbert_elliott, 90 % loss, 2 failures,
+// seed 40): robot 5 left leader 7 (its leave lost, leader 7 still listed it), asked leader 6 to
+// join (leader 6 listed it at once) and, its request still out, re-adopted leader 7's standing
+// offer: listed by both leaders for 37 steps (bound 36).
+TEST(RejoinGuard, ARobotWhoseJoinRequestIsOutDoesNotReadoptTheCoalitionItJustLeft) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2));
+  m.tasks.push_back(make_task(1, TaskKind::push, 2));
+  const AgentParams p = fixed_robust();
+  Driver d(2, m, uniform_team(4), p);
+  d.step({offer(3, 0, {0, 2})});
+  ASSERT_EQ(d.state().role, Role::member);
+  int left = -1;  // leader 0 falls silent: robot 2 leaves when its countdown runs out
+  for (int i = 0; i < 40 && left < 0; ++i) {
+    if (!of_type(d.step().outbox, MessageType::leave).empty()) left = d.now() - 1;
+  }
+  ASSERT_GE(left, 0);
+  Message open_slot = msg(MessageType::max_cost, 1, 1);
+  open_slot.leader = 1;
+  open_slot.members = {1};
+  open_slot.cost = 1e9;  // an understaffed coalition: any capable robot may join
+  std::vector<Message> joins;
+  while (d.now() <= left + p.coalition_countdown)
+    joins = of_type(d.step({open_slot}).outbox, MessageType::join_request);
+  ASSERT_EQ(joins.size(), 1u);  // its request to leader 1 is out
+  ASSERT_EQ(joins[0].receiver, 1);
+  // Past the plain rejoin guard, leader 0's sync still names robot 2 (sync_as_offer).
+  Message sync = msg(MessageType::sync, 0, 0);
+  sync.leader = 0;
+  sync.members = {0, 2};
+  const StepOutput out = d.step({sync});
+  EXPECT_TRUE(of_type(out.outbox, MessageType::accept).empty());
+  EXPECT_NE(d.state().role, Role::member);
+  // Leader 1's answer makes it a member there.
+  Message accept = msg(MessageType::join_accept, 1, 1, 2);
+  accept.leader = 1;
+  accept.members = {1, 2};
+  d.step({accept});
+  EXPECT_EQ(d.state().role, Role::member);
+  EXPECT_EQ(d.state().leader, 1);
+}
+
 }  // namespace
 }  // namespace cobuild::coord
