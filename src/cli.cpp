@@ -186,14 +186,26 @@ namespace {
     throw UsageError("--fail-step: expected a step within the run's " + steps +
                      " steps when robots are to fail, got " + step);
   }
+  const SetupLines& lines = scene.lines;
+  const std::string fail_step_source = !lines.fail_step_flag.empty() ? lines.fail_step_flag
+                                       : lines.fail_step > 0
+                                           ? scene.path + ":" + std::to_string(lines.fail_step)
+                                           : std::string("its default");
   const std::string crash_step =
-      "the crash step " + step + " (faults.fail_step" +
-      (scene.lines.fail_step > 0 ? ", " + scene.path + ":" + std::to_string(scene.lines.fail_step)
-                                 : std::string(", its default")) +
-      ")";
+      "the crash step " + step + " (faults.fail_step, " + fail_step_source + ")";
+  const std::string fail_count = std::to_string(failures) + " robot(s) are to fail, got ";
+  if (!lines.fail_step_flag.empty()) {
+    throw UsageError(lines.fail_step_flag +
+                     ": faults.fail_step: expected a step within the run's " + steps +
+                     " steps when " + fail_count + step);
+  }
   if (given.max_steps) {
     throw UsageError("--max-steps: expected at least " + crash_step +
                      " when robots are to fail, got " + steps);
+  }
+  if (!lines.max_steps_flag.empty()) {
+    throw UsageError(lines.max_steps_flag + ": run.max_steps: expected at least " + crash_step +
+                     " when " + fail_count + steps);
   }
   if (scene.lines.fail_step > 0) {
     throw SceneError(scene.path, scene.lines.fail_step, "faults.fail_step",

@@ -305,15 +305,32 @@ void read_world_params(const Table& top, physics::WorldParams& params) {
 void read_run_setup(const Table& top, Scene& scene) {
   read_radio(top, scene.radio);
   read_faults(top, static_cast<int>(scene.team.size()), scene.faults);
+  // A value a --set put in the tree was parsed from the flag's own text, which is its source:
+  // errors found later name that flag, not a line of the file.
+  auto note = [&](const toml::node& node, int& line, std::string& flag) {
+    const auto& from = node.source().path;
+    if (from != nullptr && *from != top.source().file()) {
+      flag = *from;
+    } else {
+      line = line_of(node);
+    }
+  };
+  SetupLines& lines = scene.lines;
   if (const toml::table* faults = top.raw()["faults"].as_table()) {
-    if (const toml::node* node = faults->get("failures")) scene.lines.failures = line_of(*node);
-    if (const toml::node* node = faults->get("fail_step")) scene.lines.fail_step = line_of(*node);
+    if (const toml::node* node = faults->get("failures")) {
+      note(*node, lines.failures, lines.failures_flag);
+    }
+    if (const toml::node* node = faults->get("fail_step")) {
+      note(*node, lines.fail_step, lines.fail_step_flag);
+    }
   }
   if (const auto run = top.table("run", {"max_steps"})) {
     // cobuild's limit: at most 100000 steps per run.
     scene.limits.max_steps =
         run->integer("max_steps", scene.limits.max_steps, Bounds::closed(1, kMaxSteps));
-    if (run->has("max_steps")) scene.lines.max_steps = run->line_of("max_steps");
+    if (const toml::node* node = run->find("max_steps")) {
+      note(*node, lines.max_steps, lines.max_steps_flag);
+    }
   }
 }
 

@@ -211,6 +211,28 @@ std::vector<BadInput> flag_inputs() {
             kTooDeep),
       flags("set_out_of_range", "run {scene} --set world.robot_speed=1e300",
             "world.robot_speed: expected a number in (0, 100]"),
+      // A --set value the run setup finds wrong names the flag, not line 1 of the scene (its
+      // value was parsed from the flag's text).
+      flags("set_fail_step_beyond_the_run",
+            "run {scene} --set faults.failures=1 --set faults.fail_step=150",
+            "--set faults.fail_step=150: faults.fail_step: expected a step within the run's 100 "
+            "steps when 1 robot(s) are to fail, got 150"),
+      flags("set_faults_table_beyond_the_run",
+            "run {scene} --set 'faults={failures = 1, fail_step = 150}'",
+            "--set faults={failures = 1, fail_step = 150}: faults.fail_step: expected a step "
+            "within the run's 100 steps"),
+      append("set_max_steps_below_the_crash", "\n[faults]\nfailures = 1\nfail_step = 60\n", "",
+             "--set run.max_steps=50: run.max_steps: expected at least the crash step 60 "
+             "(faults.fail_step, ",
+             "run {scene} --set run.max_steps=50", 2),
+      flags("set_fail_step_beyond_max_steps_flag",
+            "run {scene} --set faults.failures=1 --set faults.fail_step=90 --max-steps 50",
+            "--set faults.fail_step=90: faults.fail_step: expected a step within the run's 50 "
+            "steps"),
+      flags("sweep_set_fail_step_beyond_the_run",
+            sweep + "--failures 1 --set faults.fail_step=150 --runs 1",
+            "--set faults.fail_step=150: faults.fail_step: expected a step within the run's 100 "
+            "steps"),
       flags("newline_in_a_value", "run {scene} --backend 'kine\nmatic'",
             "--backend: expected kinematic or box2d, got 'kine\\nmatic'"),
       flags("control_character_in_a_value", "run {scene} --codec 'a\tb'",

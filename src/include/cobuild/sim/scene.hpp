@@ -23,6 +23,10 @@ struct SetupLines {
   int failures = 0;
   int fail_step = 0;
   int max_steps = 0;
+  // The override ("--set faults.fail_step=90") that gave the value instead of the file, if any.
+  std::string failures_flag;
+  std::string fail_step_flag;
+  std::string max_steps_flag;
 };
 
 struct Scene {
