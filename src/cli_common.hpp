@@ -175,6 +175,35 @@ struct RunRequest {
 };
 std::optional<RunRequest> parse_run_request(const std::vector<std::string>& argv);
 
+// `cobuild merge`'s flags (nullopt for --help): the shard folders and the merged one.
+struct MergeRequest {
+  std::vector<std::string> dirs;  // at least one
+  std::string out_dir;            // not empty
+  bool force = false;
+};
+std::optional<MergeRequest> parse_merge_request(const std::vector<std::string>& argv);
+
+// `cobuild report`'s flags (nullopt for --help).
+struct ReportRequest {
+  std::string dir;  // not empty
+  bool plots = true;
+};
+std::optional<ReportRequest> parse_report_request(const std::vector<std::string>& argv);
+
+// `cobuild torture`'s flags (nullopt for --help), each within its range.
+struct TortureRequest {
+  int missions = 1000;
+  std::uint64_t seed = 1;
+  BackendKind backend = BackendKind::kinematic;
+  int box2d_every = 0;
+  int jobs = 1;
+  std::string out = "torture-failures";
+  int shrink = 5;
+  int keep = 50;
+};
+inline constexpr int kMaxTortureMissions = 100'000'000;
+std::optional<TortureRequest> parse_torture_request(const std::vector<std::string>& argv);
+
 int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int torture_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);

@@ -98,27 +98,14 @@ int run_plots(const std::string& dir) {
 }
 
 int merge_command(const std::vector<std::string>& argv, std::ostream& out) {
-  Args args("merge", argv);
-  std::vector<std::string> dirs;
-  std::string out_dir;
-  bool force = false;
-  while (!args.done()) {
-    const std::string flag = args.next();
-    if (flag == "--help" || flag == "-h") {
-      out << kMergeHelp;
-      return kExitOk;
-    } else if (flag == "--out") {
-      out_dir = args.value(flag);
-    } else if (flag == "--force") {
-      force = true;
-    } else if (flag.rfind("-", 0) == 0) {
-      throw UsageError("unknown flag '" + flag + "' (see cobuild merge --help)");
-    } else {
-      dirs.push_back(flag);
-    }
+  const std::optional<MergeRequest> request = parse_merge_request(argv);
+  if (!request) {
+    out << kMergeHelp;
+    return kExitOk;
   }
-  if (dirs.empty()) throw UsageError("missing DIR (usage: cobuild merge DIR... --out DIR)");
-  if (out_dir.empty()) throw UsageError("--out: expected an output directory (it is required)");
+  const std::vector<std::string>& dirs = request->dirs;
+  const std::string& out_dir = request->out_dir;
+  const bool force = request->force;
   const std::vector<std::string> entries = folder_entries(out_dir);
   if (!entries.empty() && !force) {
     throw UsageError("--out: '" + out_dir + "' is not empty: give --force to replace it");
@@ -199,25 +186,13 @@ int merge_command(const std::vector<std::string>& argv, std::ostream& out) {
 }
 
 int report_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
-  Args args("report", argv);
-  std::optional<std::string> dir;
-  bool plots = true;
-  while (!args.done()) {
-    const std::string flag = args.next();
-    if (flag == "--help" || flag == "-h") {
-      out << kReportHelp;
-      return kExitOk;
-    } else if (flag == "--no-plots") {
-      plots = false;
-    } else if (flag.rfind("-", 0) == 0) {
-      throw UsageError("unknown flag '" + flag + "' (see cobuild report --help)");
-    } else if (dir) {
-      throw UsageError("unexpected argument '" + flag + "' (report takes one DIR)");
-    } else {
-      dir = flag;
-    }
+  const std::optional<ReportRequest> request = parse_report_request(argv);
+  if (!request) {
+    out << kReportHelp;
+    return kExitOk;
   }
-  if (!dir) throw UsageError("missing DIR (usage: cobuild report DIR)");
+  const std::optional<std::string> dir = request->dir;
+  const bool plots = request->plots;
   SweepSetup setup;
   SweepManifest manifest;
   load_folder(*dir, setup, manifest);
@@ -244,6 +219,54 @@ int report_command(const std::vector<std::string>& argv, std::ostream& out, std:
 }
 
 }  // namespace
+
+std::optional<MergeRequest> parse_merge_request(const std::vector<std::string>& argv) {
+  Args args("merge", argv);
+  MergeRequest request;
+  while (!args.done()) {
+    const std::string flag = args.next();
+    if (flag == "--help" || flag == "-h") {
+      return std::nullopt;
+    } else if (flag == "--out") {
+      request.out_dir = args.value(flag);
+    } else if (flag == "--force") {
+      request.force = true;
+    } else if (flag.rfind("-", 0) == 0) {
+      throw UsageError("unknown flag '" + flag + "' (see cobuild merge --help)");
+    } else {
+      request.dirs.push_back(flag);
+    }
+  }
+  if (request.dirs.empty()) {
+    throw UsageError("missing DIR (usage: cobuild merge DIR... --out DIR)");
+  }
+  if (request.out_dir.empty()) {
+    throw UsageError("--out: expected an output directory (it is required)");
+  }
+  return request;
+}
+
+std::optional<ReportRequest> parse_report_request(const std::vector<std::string>& argv) {
+  Args args("report", argv);
+  std::optional<std::string> dir;
+  bool plots = true;
+  while (!args.done()) {
+    const std::string flag = args.next();
+    if (flag == "--help" || flag == "-h") {
+      return std::nullopt;
+    } else if (flag == "--no-plots") {
+      plots = false;
+    } else if (flag.rfind("-", 0) == 0) {
+      throw UsageError("unknown flag '" + flag + "' (see cobuild report --help)");
+    } else if (dir) {
+      throw UsageError("unexpected argument '" + flag + "' (report takes one DIR)");
+    } else {
+      dir = flag;
+    }
+  }
+  if (!dir || dir->empty()) throw UsageError("missing DIR (usage: cobuild report DIR)");
+  return ReportRequest{*dir, plots};
+}
 
 void print_sweep_summary(std::ostream& out, const SweepSetup& setup, std::span<const SweepRun> plan,
                          const SweepResults& results, const std::string& dir) {

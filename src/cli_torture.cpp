@@ -36,16 +36,7 @@ const char* const kTortureHelp =
     "exit: 0 no kinematic safety violation and every scene loaded; 3 a safety violation; 1 a\n"
     "generated scene the loader refused.\n";
 
-struct Options {
-  int missions = 1000;
-  std::uint64_t seed = 1;
-  BackendKind backend = BackendKind::kinematic;
-  int box2d_every = 0;
-  int jobs = 1;
-  std::string out = "torture-failures";
-  int shrink = 5;
-  int keep = 50;
-};
+using Options = TortureRequest;
 
 // What one mission contributes to the summary.
 struct Record {
@@ -99,23 +90,31 @@ void write_failure(const Options& options, int index, BackendKind backend,
       << "): " << describe(outcome) << "\n          " << command << "\n";
 }
 
-Options parse(const std::vector<std::string>& argv, std::ostream& out, bool& help) {
+// Box2d runs are small worlds: at most 4 robots, 2 objects.
+TortureRanges box2d_ranges(TortureRanges ranges) {
+  ranges.max_robots = 4;
+  ranges.max_objects = 2;
+  return ranges;
+}
+
+}  // namespace
+
+std::optional<TortureRequest> parse_torture_request(const std::vector<std::string>& argv) {
   Args args("torture", argv);
-  Options o;
+  TortureRequest o;
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--help" || flag == "-h") {
-      out << kTortureHelp;
-      help = true;
-      return o;
+      return std::nullopt;
     } else if (flag == "--missions") {
-      o.missions = static_cast<int>(parse_integer(flag, args.value(flag), 1, 100'000'000));
+      o.missions = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxTortureMissions));
     } else if (flag == "--seed") {
       o.seed = parse_seed(flag, args.value(flag));
     } else if (flag == "--backend") {
       o.backend = parse_backend(args.value(flag));
     } else if (flag == "--box2d-every") {
-      o.box2d_every = static_cast<int>(parse_integer(flag, args.value(flag), 0, 100'000'000));
+      o.box2d_every =
+          static_cast<int>(parse_integer(flag, args.value(flag), 0, kMaxTortureMissions));
     } else if (flag == "--jobs") {
       o.jobs = static_cast<int>(parse_integer(flag, args.value(flag), 1, kMaxJobs));
     } else if (flag == "--out") {
@@ -132,19 +131,13 @@ Options parse(const std::vector<std::string>& argv, std::ostream& out, bool& hel
   return o;
 }
 
-// Box2d runs are small worlds: at most 4 robots, 2 objects.
-TortureRanges box2d_ranges(TortureRanges ranges) {
-  ranges.max_robots = 4;
-  ranges.max_objects = 2;
-  return ranges;
-}
-
-}  // namespace
-
 int torture_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
-  bool help = false;
-  const Options options = parse(argv, out, help);
-  if (help) return kExitOk;
+  const std::optional<TortureRequest> request = parse_torture_request(argv);
+  if (!request) {
+    out << kTortureHelp;
+    return kExitOk;
+  }
+  const Options& options = *request;
   const TortureRanges ranges;
   const TortureRanges small = box2d_ranges(ranges);
   const auto start = std::chrono::steady_clock::now();

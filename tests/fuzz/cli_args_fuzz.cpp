@@ -1,7 +1,7 @@
-// Fuzz target: arbitrary bytes as the arguments (NUL-separated) of `cobuild run` and of
-// `cobuild sweep`, and as the lists of --loss and --failures. Parsing never touches a file: each
-// bad value must be one UsageError naming a flag, and every value accepted must be within its
-// documented range (what the run and the recorder rely on).
+// Fuzz target: arbitrary bytes as the arguments (NUL-separated) of `cobuild run`, `sweep`,
+// `merge`, `report` and `torture`, and as the lists of --loss and --failures. Parsing never touches
+// a file: each bad value must be one UsageError naming a flag, and every value accepted must be
+// within its documented range (what the run and the recorder rely on).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -74,6 +74,31 @@ void fuzz_sweep(const std::vector<std::string>& args) {
   }
 }
 
+// Parses `args` with `parse`, checking what it accepts with `check`: anything else must be one
+// UsageError line.
+template <class Parse, class Check>
+void fuzz_parser(const std::vector<std::string>& args, Parse parse, Check check) {
+  try {
+    const auto request = parse(args);
+    if (request) check(*request);
+  } catch (const UsageError& error) {
+    check_usage_error(error);
+  }
+}
+
+void fuzz_other_commands(const std::vector<std::string>& args) {
+  fuzz_parser(args, parse_merge_request,
+              [](const MergeRequest& r) { require(!r.dirs.empty() && !r.out_dir.empty()); });
+  fuzz_parser(args, parse_report_request, [](const ReportRequest& r) { require(!r.dir.empty()); });
+  fuzz_parser(args, parse_torture_request, [](const TortureRequest& r) {
+    require(r.missions >= 1 && r.missions <= kMaxTortureMissions);
+    require(r.box2d_every >= 0 && r.box2d_every <= kMaxTortureMissions);
+    require(r.jobs >= 1 && r.jobs <= kMaxJobs && r.shrink >= 0 && r.keep >= 0);
+    require(!r.out.empty());
+    require(r.backend == BackendKind::kinematic || r.backend == BackendKind::box2d);
+  });
+}
+
 void fuzz_lists(const std::string& text) {
   try {
     for (const double loss : parse_loss_list(text))
@@ -90,10 +115,18 @@ void fuzz_lists(const std::string& text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::vector<std::string> args = cobuild::fuzz::split_at_nul(data, size);
+  std::vector<std::string> args = cobuild::fuzz::split_at_nul(data, size);
   if (args.size() > 64) return 0;  // the parsers are linear; long lists add nothing
+  // A leading command word is main's, as on the command line: the parsers get the rest.
+  for (const char* command : {"run", "sweep", "merge", "report", "torture"}) {
+    if (!args.empty() && args.front() == command) {
+      args.erase(args.begin());
+      break;
+    }
+  }
   fuzz_run(args);
   fuzz_sweep(args);
+  fuzz_other_commands(args);
   for (const std::string& arg : args)
     fuzz_lists(arg);
   return 0;
