@@ -5,6 +5,7 @@
 #include "support/command.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cstdio>
@@ -25,6 +26,11 @@ void expect_usage_error(const std::string& args, const std::string& names) {
   EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
   EXPECT_EQ(count_lines(r.output), 1) << args << "\n" << r.output;
   EXPECT_NE(r.output.find(names), std::string::npos) << args << "\n" << r.output;
+}
+
+// A scratch path of this test process: worktrees' test runs share the temp folder.
+std::string scratch(const std::string& name) {
+  return ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
 }
 
 class Cli : public ::testing::Test {
@@ -151,7 +157,7 @@ TEST_F(Cli, AMissingSceneFileIsOneErrorLineNotACrash) {
 TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
   const std::string scene = std::string(COBUILD_SOURCE_DIR) + "/scenes/small.toml";
   // No video folder can be made where a file stands.
-  const std::string file = ::testing::TempDir() + "cobuild_cli_not_a_dir";
+  const std::string file = scratch("cobuild_cli_not_a_dir");
   std::FILE* blocker = std::fopen(file.c_str(), "w");
   ASSERT_NE(blocker, nullptr);
   std::fclose(blocker);
@@ -168,7 +174,7 @@ TEST_F(Cli, ABadCodecOrVideoPathIsOneErrorLine) {
 
 TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
   const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
-  const std::string trace = ::testing::TempDir() + "cobuild_cli_trace.txt";
+  const std::string trace = scratch("cobuild_cli_trace.txt");
   const Result r = run_cobuild("run " + scene +
                                " --json --loss 0.2 --seed 3 --check-invariants --trace " + trace);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -197,7 +203,7 @@ TEST_F(Cli, RunPrintsOneJsonObjectAndWritesTheTrace) {
 
 // A scene whose step budget is too short for its mission breaks bounded liveness at no loss.
 std::string short_budget_scene() {
-  const std::string path = ::testing::TempDir() + "cobuild_cli_short_budget.toml";
+  const std::string path = scratch("cobuild_cli_short_budget.toml");
   std::FILE* in = std::fopen(COBUILD_SOURCE_DIR "/scenes/small.toml", "r");
   if (in == nullptr) return "";
   std::string text;
@@ -230,7 +236,7 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
   EXPECT_NE(r.output.find("liveness: no loss, no crash"), std::string::npos) << r.output;
   EXPECT_EQ(run_cobuild("run " + scene).code, 0);  // not checked without a flag
 
-  const std::string dir = ::testing::TempDir() + "cobuild_cli_strict_sweep";
+  const std::string dir = scratch("cobuild_cli_strict_sweep");
   r = run_cobuild("sweep " + scene + " --runs 2 --force --out " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("invariant violations 2 (liveness 2)"), std::string::npos) << r.output;
@@ -253,7 +259,7 @@ TEST_F(Cli, StrictMakesAnInvariantViolationExitCode3) {
 // names each file written.
 TEST_F(Cli, RunCreatesOutputFoldersAndNamesEveryFileWritten) {
   const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
-  const std::filesystem::path dir = ::testing::TempDir() + "cobuild_cli_outputs";
+  const std::filesystem::path dir = scratch("cobuild_cli_outputs");
   std::filesystem::remove_all(dir);
   const std::string video = (dir / "v" / "run.mp4").string();
   const std::string frames = (dir / "f" / "frames").string();
@@ -283,7 +289,7 @@ TEST_F(Cli, RunCreatesOutputFoldersAndNamesEveryFileWritten) {
 
 TEST_F(Cli, ALogOrTraceThatCannotBeWrittenIsOneErrorLine) {
   const std::string scene = COBUILD_SOURCE_DIR "/scenes/small.toml";
-  const std::string file = ::testing::TempDir() + "cobuild_cli_log_blocker";
+  const std::string file = scratch("cobuild_cli_log_blocker");
   std::FILE* blocker = std::fopen(file.c_str(), "w");
   ASSERT_NE(blocker, nullptr);
   std::fclose(blocker);

@@ -40,7 +40,8 @@ class SweepCli : public ::testing::Test {
   void SetUp() override {
     if (std::getenv("COBUILD_BIN") == nullptr) GTEST_SKIP() << "COBUILD_BIN not set";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / (std::string("cobuild_sweep_cli_") + info->name());
+    dir_ = fs::path(::testing::TempDir()) /
+           (std::string("cobuild_sweep_cli_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
