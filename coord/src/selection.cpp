@@ -75,7 +75,7 @@ void Agent::select_action() {
   // Robust release_for_blocking_dependency, for a released executor: a task its own task waits on
   // comes first, and it leaves its task for it whatever the costs (its task cannot complete
   // before; without this a lone finder waiting on a push that needs it holds out forever).
-  using Key = std::tuple<int, int, double, std::size_t, int, TaskId>;
+  using Key = std::tuple<int, int, int, double, std::size_t, int, TaskId>;
   bool found = false;
   Key best{};
   for (const Task& t : model_.mission.tasks) {
@@ -97,8 +97,16 @@ void Agent::select_action() {
       priority = 2;
     }
     if (priority < 0) continue;
-    const bool unblocks = robust(ro().release_for_blocking_dependency) && own_task_waits_on(id);
-    const Key key{unblocks ? 0 : 1, priority, cost, t.soft_deps.size(), t.required_robots, id};
+    const bool blocking_rule = robust(ro().release_for_blocking_dependency);
+    const bool unblocks = blocking_rule && own_task_waits_on(id);
+    // A single-robot task waiting on a free dependency this robot can start comes after it:
+    // taken first, release_for_blocking_dependency would cancel it for the dependency at once
+    // (a lone executor has no member to release) and the cheaper waiting task would be taken
+    // again, round and round. A coalition's leader releases a member instead: no loop.
+    const bool waits =
+        blocking_rule && t.required_robots <= 1 && free_blocking_dependency(id) != kNone;
+    const Key key{unblocks ? 0 : 1,   waits ? 1 : 0,     priority, cost,
+                  t.soft_deps.size(), t.required_robots, id};
     if (!found || key < best) {
       best = key;
       found = true;
@@ -106,15 +114,16 @@ void Agent::select_action() {
   }
   if (!found) return;
   const bool unblocks = std::get<0>(best) == 0;
-  const int priority = std::get<1>(best);
-  const TaskId id = std::get<5>(best);
-  if (executing_role() && !switch_from_current_task(unblocks, std::get<2>(best))) return;
+  const int priority = std::get<2>(best);
+  const double best_cost = std::get<3>(best);
+  const TaskId id = std::get<6>(best);
+  if (executing_role() && !switch_from_current_task(unblocks, best_cost)) return;
   if (priority == 0) {
     const RobotId leader = belief(id).holder;
     if (st_.role == Role::auctioneer) cancel_auction(true);
     Message join = make(MessageType::join_request, id, leader);
     join.leader = leader;
-    join.cost = std::get<2>(best);
+    join.cost = best_cost;
     send(std::move(join));
     st_.join_task = id;
     st_.join_leader = leader;

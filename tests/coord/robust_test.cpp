@@ -253,5 +253,19 @@ TEST(RejoinGuard, ARobotWhoseJoinRequestIsOutDoesNotReadoptTheCoalitionItJustLef
   EXPECT_EQ(d.state().leader, 1);
 }
 
+// Found by cobuild torture (two robots, finds that wait softly on a two-robot push): each robot
+// auctioned its cheaper find, led it, cancelled it for the push it waits on
+// (release_for_blocking_dependency) and auctioned the find again, forever.
+TEST(SoftDependencies, AnIdleRobotAuctionsTheFreeDependencyBeforeTheTaskWaitingOnIt) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2));
+  m.tasks.push_back(make_task(1, TaskKind::find, 1, {}, {0}));
+  Driver d(0, m, uniform_team(2), fixed_robust());
+  d.set_reach({5.0, 1.0});  // the waiting find is the cheaper
+  d.step();
+  ASSERT_EQ(d.state().role, Role::auctioneer);
+  EXPECT_EQ(d.state().role_task, 0);
+}
+
 }  // namespace
 }  // namespace cobuild::coord
