@@ -59,7 +59,8 @@ std::string describe(const TortureOutcome& o) {
     const InvariantViolation& v = o.safety.front();
     return "step " + std::to_string(v.step) + " " + v.invariant + ": " + v.what;
   }
-  return "liveness: not completed within its " + std::to_string(o.steps) +
+  return "liveness (" + std::string(liveness_class_name(o.liveness_class)) +
+         "): not completed within its " + std::to_string(o.steps) +
          " steps, feasible and loss <= 0.3";
 }
 
@@ -157,6 +158,9 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
       r.spread = m.faults.spread > 0;
       r.given = !m.faults.crashes.empty();
       r.kinematic = run_torture_mission(m, options.backend, ranges);
+      if (r.kinematic.liveness_failed && r.kinematic.safety.empty()) {
+        r.kinematic.liveness_class = classify_liveness_failure(m, options.backend, ranges);
+      }
       if (options.box2d_every > 0 && i % options.box2d_every == 0) {
         r.box2d_run = true;
         r.box2d = run_torture_mission(generate_mission(options.seed, i, small), BackendKind::box2d,
@@ -176,6 +180,7 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   long completed = 0, live_checked = 0, live_failed = 0, violations = 0, unloaded = 0;
   long box2d_runs = 0, box2d_violations = 0, box2d_live_failed = 0, box2d_unloaded = 0;
   std::map<std::string, long> by_invariant;
+  std::map<std::string, long> by_liveness_class;
   out << "cobuild torture --missions " << options.missions << " --seed " << options.seed
       << " --backend " << backend_name(options.backend) << '\n';
   std::vector<int> safety_failures;  // and load failures
@@ -206,6 +211,9 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
     completed += r.kinematic.completed;
     live_checked += r.kinematic.liveness_checked;
     live_failed += r.kinematic.liveness_failed;
+    if (r.kinematic.liveness_failed) {
+      ++by_liveness_class[std::string(liveness_class_name(r.kinematic.liveness_class))];
+    }
     violations += static_cast<long>(r.kinematic.safety.size());
     unloaded += !r.kinematic.loaded;
     for (const InvariantViolation& v : r.kinematic.safety)
@@ -250,8 +258,11 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   out << "waves " << waves << ", spread " << spread << ", given crashes " << given << ")\n";
   out << "  completed     " << completed << " of " << options.missions << '\n';
   out << "  liveness      " << live_checked
-      << " checked (feasible, loss <= " << ranges.liveness_max_loss << "), " << live_failed
-      << " failed\n";
+      << " checked (feasible, loss <= " << ranges.liveness_max_loss
+      << ", a distance model's range at least the arena's diagonal), " << live_failed << " failed";
+  for (const auto& [name, count] : by_liveness_class)
+    out << (name == by_liveness_class.begin()->first ? ": " : ", ") << name << ' ' << count;
+  out << '\n';
   out << "  safety        " << violations << " violation(s)";
   for (const auto& [name, count] : by_invariant)
     out << (name == by_invariant.begin()->first ? ": " : ", ") << name << ' ' << count;

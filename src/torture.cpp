@@ -1,5 +1,6 @@
 // Torture runs and the shrinker (docs/torture.md).
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -31,10 +32,51 @@ TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind ba
     if (violation.invariant != invariant::liveness) outcome.safety.push_back(violation);
   }
   // Liveness where the mission stays feasible and the radio lets enough through: it completes
-  // within its step budget.
-  outcome.liveness_checked = metrics.feasible && config.loss <= ranges.liveness_max_loss;
+  // within its step budget. The distance model loses everything beyond its range, so a range
+  // shorter than the arena's diagonal can cut the team in two for the whole run, whatever its
+  // mean loss: liveness is asked of it only when every robot is in range of every other.
+  const bool connected = mission.radio.model != RadioModel::distance ||
+                         mission.radio.range >= std::hypot(mission.width, mission.height);
+  outcome.liveness_checked =
+      metrics.feasible && config.loss <= ranges.liveness_max_loss && connected;
   outcome.liveness_failed = outcome.liveness_checked && !metrics.completed;
   return outcome;
+}
+
+std::string_view liveness_class_name(LivenessClass c) {
+  switch (c) {
+    case LivenessClass::none:
+      return "none";
+    case LivenessClass::slow:
+      return "slow";
+    case LivenessClass::stuck_radio:
+      return "stuck_radio";
+    case LivenessClass::stuck_crashes:
+      return "stuck_crashes";
+    case LivenessClass::stuck:
+      return "stuck";
+  }
+  return "none";
+}
+
+LivenessClass classify_liveness_failure(const TortureMission& mission, BackendKind backend,
+                                        const TortureRanges& ranges) {
+  constexpr int kBudgets = 4;        // the reruns' budget, in the mission's budgets
+  constexpr int kMaxSteps = 100000;  // a scene's cap
+  TortureMission longer = mission;
+  longer.max_steps = std::min(kMaxSteps, kBudgets * mission.max_steps);
+  if (run_torture_mission(longer, backend, ranges).completed) return LivenessClass::slow;
+  TortureMission perfect = longer;
+  perfect.radio.model = RadioModel::independent;
+  perfect.radio.loss = 0.0;
+  perfect.radio.max_delay = 1;
+  perfect.radio.duplicate = 0.0;
+  perfect.radio.reorder = 0.0;
+  if (run_torture_mission(perfect, backend, ranges).completed) return LivenessClass::stuck_radio;
+  perfect.faults.failures = 0;
+  perfect.faults.crashes.clear();
+  if (run_torture_mission(perfect, backend, ranges).completed) return LivenessClass::stuck_crashes;
+  return LivenessClass::stuck;
 }
 
 namespace {

@@ -197,7 +197,7 @@ std::string mission_scene_text(const TortureMission& m, const std::string& name)
   std::string s;
   s += "# A torture mission (cobuild torture, docs/torture.md).\n";
   s += "name = \"" + name + "\"\n";
-  s += "capabilities = [\"eye\", \"arm\", \"lift\"]\n\n";
+  s += "capabilities = [\"blob_finder\", \"arm\", \"lift\"]\n\n";
   s += "[arena]\nwidth = " + number(m.width) + "\nheight = " + number(m.height) + "\n\n";
   const int rows = std::max(1, static_cast<int>(m.objects.size()));
   const double half_y = rows * kSlotPitch / 2.0 + 0.2;
@@ -228,7 +228,7 @@ std::string mission_scene_text(const TortureMission& m, const std::string& name)
   for (std::size_t i = 0; i < m.robots.size(); ++i) {
     const TortureRobot& robot = m.robots[i];
     std::vector<std::string> caps;
-    if (robot.eye) caps.push_back("\"eye\"");
+    if (robot.eye) caps.push_back("\"blob_finder\"");
     if (robot.arm) caps.push_back("\"arm\"");
     if (robot.lift) caps.push_back("\"lift\"");
     std::string list;
@@ -242,7 +242,8 @@ std::string mission_scene_text(const TortureMission& m, const std::string& name)
     s += "[[task]]\nid = " + std::to_string(t) + "\nkind = \"" + (task.push ? "push" : "find") +
          "\"\nobject = " + std::to_string(task.object) + "\n";
     s += std::string("capabilities = ") +
-         (task.push ? (task.lift ? "[\"arm\", \"lift\"]" : "[\"arm\"]") : "[\"eye\"]") + "\n";
+         (task.push ? (task.lift ? "[\"arm\", \"lift\"]" : "[\"arm\"]") : "[\"blob_finder\"]") +
+         "\n";
     if (!task.hard.empty()) s += "hard = " + id_list(task.hard) + "\n";
     if (!task.soft.empty()) s += "soft = " + id_list(task.soft) + "\n";
     if (task.push) s += "robots = " + std::to_string(task.robots) + "\n";

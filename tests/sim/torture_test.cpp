@@ -2,6 +2,7 @@
 // cover the models; runs check safety and liveness; the shrinker keeps a failure failing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "cobuild/sim/scene.hpp"
@@ -81,6 +82,42 @@ TEST(Torture, AnEasyMissionCompletesWithLivenessChecked) {
   EXPECT_TRUE(o.safety.empty());
 }
 
+TEST(Torture, ADistanceRadioThatCanCutTheTeamInTwoIsNotAskedForLiveness) {
+  TortureRanges ranges;
+  TortureMission m = generate_mission(1, 0, ranges);
+  m.radio = RadioParams{};
+  m.faults = FaultParams{};
+  m.radio.model = RadioModel::distance;
+  m.radio.range = 4.0;  // m, shorter than the arena's diagonal
+  EXPECT_FALSE(run_torture_mission(m, BackendKind::kinematic, ranges).liveness_checked);
+  m.radio.range = std::hypot(m.width, m.height);
+  EXPECT_TRUE(run_torture_mission(m, BackendKind::kinematic, ranges).liveness_checked);
+}
+
+TEST(Torture, ALivenessFailureThatCompletesWithMoreStepsIsSlow) {
+  TortureRanges ranges;
+  TortureMission m = generate_mission(1, 0, ranges);
+  m.radio = RadioParams{};
+  m.faults = FaultParams{};
+  // The easy mission above, given a quarter of the steps it takes.
+  m.objects.resize(1);
+  m.objects[0].kind = 0;
+  m.objects[0].pushed = true;
+  TortureTask push;
+  push.push = true;
+  push.hard = {0};
+  m.tasks = {TortureTask{}, push};
+  const TortureOutcome full = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(full.completed);
+  m.max_steps = (full.steps + 3) / 4;
+  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.liveness_failed) << o.steps << " of " << full.steps;
+  TortureMission longer = m;
+  longer.max_steps *= 4;
+  ASSERT_TRUE(run_torture_mission(longer, BackendKind::kinematic, ranges).completed);
+  EXPECT_EQ(classify_liveness_failure(m, BackendKind::kinematic, ranges), LivenessClass::slow);
+}
+
 TEST(Torture, ABrokenSceneIsReportedNotRun) {
   TortureMission m = generate_mission(1, 0, TortureRanges{});
   m.tasks[0].object = 99;
@@ -90,10 +127,10 @@ TEST(Torture, ABrokenSceneIsReportedNotRun) {
 }
 
 TEST(Torture, ShrinkingKeepsTheFailureAndMakesTheMissionSmaller) {
-  // A liveness failure torture finds (seed 1, mission 13); the shrinker must keep it failing
+  // A liveness failure torture finds (seed 1, mission 149); the shrinker must keep it failing
   // while cutting it down.
   const TortureRanges ranges;
-  const TortureMission m = generate_mission(1, 13, ranges);
+  const TortureMission m = generate_mission(1, 149, ranges);
   const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
   ASSERT_TRUE(o.liveness_failed) << "the mission completes now: pick another failing one";
   int tries = 0;

@@ -5,6 +5,7 @@
 // every step and for liveness where it stays feasible; a failure is shrunk to a minimal scene.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cobuild/sim/faults.hpp"
@@ -48,7 +49,9 @@ struct TortureTask {
 };
 
 struct TortureRobot {
-  bool eye = true;  // capabilities: eye (finds), arm (pushes), lift (heavy pushes)
+  // Capabilities: a camera, "blob_finder" (finds; the backends see blocks only with it), arm
+  // (pushes), lift (heavy pushes).
+  bool eye = true;
   bool arm = true;
   bool lift = false;
   double x = 0.0, y = 0.0;  // m
@@ -71,6 +74,13 @@ TortureMission generate_mission(std::uint64_t seed, int index, const TortureRang
 // Its scene file (TOML), loadable by load_scene / parse_scene.
 std::string mission_scene_text(const TortureMission& mission, const std::string& name);
 
+// What a liveness failure is, from reruns of its mission with 4 times its step budget
+// (docs/torture.md): `slow` completes then; else `stuck_radio` completes with a perfect radio
+// (no loss, delay, duplication, reordering), `stuck_crashes` only without the crashes as well,
+// and `stuck` completes with neither.
+enum class LivenessClass : std::uint8_t { none, slow, stuck_radio, stuck_crashes, stuck };
+std::string_view liveness_class_name(LivenessClass c);
+
 // What one mission's run gave.
 struct TortureOutcome {
   bool loaded = true;      // the loader accepted the scene (false: a generator defect)
@@ -78,12 +88,16 @@ struct TortureOutcome {
   std::vector<InvariantViolation> safety;  // violations other than liveness
   bool liveness_checked = false;
   bool liveness_failed = false;
+  LivenessClass liveness_class = LivenessClass::none;  // of a liveness failure
   bool completed = false;
   int steps = 0;
 };
 
 TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind backend,
                                    const TortureRanges& ranges);
+// The class of a liveness failure of `mission` (reruns it up to three times).
+LivenessClass classify_liveness_failure(const TortureMission& mission, BackendKind backend,
+                                        const TortureRanges& ranges);
 
 // The smallest mission found, by dropping tasks, objects and robots and simplifying the radio and
 // faults, that still fails as `outcome` did (a safety violation of the same invariant, or a
