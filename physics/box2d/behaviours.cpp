@@ -14,6 +14,7 @@ using coord::BodyTaskState;
 constexpr double kPushSpeed = 0.8;     // of max_wheel_speed
 constexpr double kCameraPeriod = 0.2;  // s, camera while searching
 constexpr double kPartnerWait = 6.0;   // s synchronised at the push pose before pushing alone
+constexpr int kFreshNews = 1;          // steps: news this young of a partner is taken as it is now
 constexpr int kStallsBeforeStuck = 3;
 constexpr double kReadyGap = 0.3;      // m between bumper and block while waiting for sync
 constexpr double kCloseUpGap = 0.05;   // m, the same while a partner passes behind
@@ -1189,13 +1190,20 @@ bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& t
   return true;
 }
 
-// Every robot the coalition needs is at the block, waiting or pushing: the robots stand side by
-// side, so each sees its partners there (modelled from their bodies' states).
 // The whole coalition stands in place at the block: this robot by its own phase, its partners
 // by what their last messages said.
 bool coalition_in_place(const RobotRuntime& robot, const coord::Task& task) {
   const int here = (in_place(robot.phase) ? 1 : 0) + robot.command.partners_in_place;
   return here >= std::max(task.required_robots, robot.command.coalition_size);
+}
+
+// A partner's latest news, fresh, says it is not at the block yet: pushing alone would only
+// shove the block askew (or creep it on unsynchronised) before it gets there.
+bool partner_on_its_way(const coord::Command& command) {
+  return std::any_of(command.partners.begin(), command.partners.end(),
+                     [](const coord::PartnerNews& news) {
+                       return news.age <= kFreshNews && !news.status.in_place;
+                     });
 }
 
 // Every robot the coalition needs presses on the block (presses_for_stall_clock): this one by
@@ -1298,9 +1306,10 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     robot.state = stalled_out && state != BodyTaskState::ready ? BodyTaskState::stuck : state;
   };
   // Waiting at the block (its waiting pose, or paused against it) until the partners are there
-  // too, or long enough to push alone.
+  // too, or long enough to push alone: but not while fresh news says a partner is on its way.
   const auto partners_in_place = [&] {
-    return coalition_in_place(robot, task) || ctx.time - robot.ready_since > kPartnerWait;
+    return coalition_in_place(robot, task) ||
+           (ctx.time - robot.ready_since > kPartnerWait && !partner_on_its_way(robot.command));
   };
   // Blocks moving near the slot: the route may have drifted; replan when far from it. A robot
   // that crashed, or a body moved, since the route was planned may lie on it. And a block that

@@ -1,7 +1,8 @@
 // What a coalition's bodies share goes by radio on the box2d backend (coord's Formation and the
 // partners' status): the leader's body decides the face and reports it, a member pushes on the
 // face its leader's formation names, a member re-grips when the formation's re-grip count rises,
-// not before, and a pusher does not start before it has heard its partners are in place.
+// not before, and a pusher does not start before it has heard its partners are in place, nor
+// push alone while fresh news says a partner is on its way.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <numbers>
 
+#include "box2d/behaviours.hpp"
 #include "box2d_test_world.hpp"
 
 namespace cobuild::physics {
@@ -121,6 +123,29 @@ TEST(Box2dPartners, PusherWaitsUntilItHearsItsPartnerIsInPlace) {
   };
   EXPECT_LT(block_moved(false), 0.02);  // both in place, neither has heard of the other
   EXPECT_GT(block_moved(true), 0.3);
+}
+
+TEST(Box2dPartners, PusherDoesNotPushAloneWhileFreshNewsSaysItsPartnerIsOnItsWay) {
+  // The leader waits at the B long past the partner wait. Its member (standing still here) is
+  // on its way in its latest news: heard this step, the leader waits on; heard only some steps
+  // ago (the radio lost the rest), the leader pushes alone in the end.
+  const auto pushes_alone = [](int news_age) {
+    Pair p = pair(0.05, true);
+    p.commands[1] = coord::Command{};
+    coord::BodyStatus on_its_way;
+    on_its_way.phase = static_cast<std::uint8_t>(box2d::PushPhase::approach);
+    const Pose2 far{kBlock.x + 6.0, kBlock.y, std::numbers::pi};
+    p.commands[0].partners = {coord::PartnerNews{1, 1, far, on_its_way, news_age}};
+    bool pushed = false;
+    for (int step = 0; step < 12; ++step) {
+      p.backend->act(p.commands, nullptr);
+      const coord::BodyStatus status = p.backend->sense(0, step + 1).status;
+      pushed = pushed || status.phase == static_cast<std::uint8_t>(box2d::PushPhase::push);
+    }
+    return pushed;
+  };
+  EXPECT_FALSE(pushes_alone(0));
+  EXPECT_TRUE(pushes_alone(3));
 }
 
 }  // namespace

@@ -33,9 +33,9 @@ TEST(Golden, ConstructionMissionTraceHashesArePinned) {
       {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x46684e28e35f219aULL},
       {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x95f14f074ac6bac1ULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xaa9bc7ac310cae0cULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x3be13f3789e29af0ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x44a927d0f401415dULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xb1399359b3f8125bULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x3cf12a099a078031ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x9c85ef52e7ad2463ULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const Golden& g : pinned) {
