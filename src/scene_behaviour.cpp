@@ -1,6 +1,6 @@
 // The [box2d.behaviour] tables: the box2d robots' controller tuning (physics::BehaviourParams),
-// one sub-table per controller ([box2d.behaviour.drive], .navigation, .keep_clear). Omitted
-// fields keep the defaults; the kinematic backend ignores them.
+// one sub-table per controller ([box2d.behaviour.drive], .navigation, .keep_clear, .formation).
+// Omitted fields keep the defaults; the kinematic backend ignores them.
 #include "scene_fields.hpp"
 
 namespace cobuild::sim::scene_detail {
@@ -8,6 +8,7 @@ namespace cobuild::sim::scene_detail {
 namespace {
 
 using physics::DriveParams;
+using physics::FormationParams;
 using physics::KeepClearParams;
 using physics::NavigationParams;
 
@@ -42,6 +43,12 @@ const Field<KeepClearParams> kKeepClearFields[] = {
     {"least_push", &KeepClearParams::least_push, Bounds::closed(0.0, 100.0)},
 };
 
+const Field<FormationParams> kFormationFields[] = {
+    {"lane_gap", &FormationParams::lane_gap, Bounds::closed(0.0, 10.0)},
+    {"row_gap", &FormationParams::row_gap, Bounds::closed(0.0, 10.0)},
+    {"staggered_leg_cost", &FormationParams::staggered_leg_cost, kLength},
+};
+
 template <class Params>
 void read_group(const Table& behaviour, std::string_view key, std::span<const Field<Params>> fields,
                 Params& params) {
@@ -62,10 +69,11 @@ void read_behaviour(const Table& top, physics::BehaviourParams& params) {
   const toml::table* raw = sub_table(box2d, "behaviour");
   if (raw == nullptr) return;
   const Table behaviour(top.source(), *raw, "box2d.behaviour",
-                        {"drive", "navigation", "keep_clear"});
+                        {"drive", "navigation", "keep_clear", "formation"});
   read_group<DriveParams>(behaviour, "drive", kDriveFields, params.drive);
   read_group<NavigationParams>(behaviour, "navigation", kNavigationFields, params.navigation);
   read_group<KeepClearParams>(behaviour, "keep_clear", kKeepClearFields, params.keep_clear);
+  read_group<FormationParams>(behaviour, "formation", kFormationFields, params.formation);
 }
 
 }  // namespace cobuild::sim::scene_detail

@@ -1,4 +1,5 @@
 #include "box2d/behaviours.hpp"
+#include "box2d/touch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -347,11 +348,11 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   }
   const BlockKindSpec& spec = block_spec(ctx, plan.block);
   const auto route = [&](const std::vector<Rect>& around) {
-    return plan_block_route(ctx.block_maps[static_cast<std::size_t>(object.kind)],
-                            site_of(ctx.model, object), block_position(ctx, plan.block),
-                            slot_of(ctx.model, object), others, ctx.robot_maps[0], spec.half_extent,
-                            ctx.model.robot_kinds[0].radius, around, task.required_robots,
-                            around.empty() ? std::vector<Rect>{} : unshovable);
+    return plan_block_route(
+        ctx.block_maps[static_cast<std::size_t>(object.kind)], site_of(ctx.model, object),
+        block_position(ctx, plan.block), slot_of(ctx.model, object), others, ctx.robot_maps[0],
+        spec.half_extent, ctx.model.robot_kinds[0].radius, around, task.required_robots,
+        around.empty() ? std::vector<Rect>{} : unshovable, ctx.model.behaviour.formation);
   };
   plan.route = route(bodies);
   plan.around_bodies = plan.route.valid;
@@ -419,28 +420,6 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
   replan_route(ctx, task, plan, robot.command.soft_deps_completed);
 }
 
-constexpr double kNoTouch = 1e9;
-
-// How far a robot of radius `r` can drive from `from` along the unit vector `d` before its body
-// touches `block` (kNoTouch: it would pass by): parallel rays across its width, each shortened
-// by the circle's profile, so the bumper meets a face or a corner.
-double sweep_to_block(const b2Body& block, Vec2 from, Vec2 d, double r) {
-  constexpr double kRange = 10.0;  // m
-  const Vec2 n{-d.y, d.x};
-  double travel = kNoTouch;
-  for (int i = -3; i <= 3; ++i) {
-    const double o = r * 0.95 * i / 3.0;
-    b2RayCastInput ray;
-    ray.p1 = to_b2(Vec2{from.x + n.x * o, from.y + n.y * o});
-    ray.p2 = to_b2(Vec2{from.x + n.x * o + d.x * kRange, from.y + n.y * o + d.y * kRange});
-    ray.maxFraction = 1.0f;
-    b2RayCastOutput hit;
-    if (!block.GetFixtureList()->RayCast(&hit, ray, 0)) continue;
-    travel = std::min(travel, hit.fraction * kRange - std::sqrt(r * r - o * o));
-  }
-  return travel;
-}
-
 struct PushGeometry {
   Vec2 block;
   Vec2 direction;  // unit, where the block should go now
@@ -458,6 +437,7 @@ struct PushGeometry {
   double reach = 0.0;          // m from the lanes' contact poses to the block's centre
   double half_width = 0.0;     // m, half the pushed face's width
   bool pushes_spacer = false;  // this pusher's bumper meets the crashed robot pushed through
+  double row_depth = 0.0;      // m, this pusher's row behind the front one (it pushes that row)
 };
 
 int lane_of(const PushPlan& plan, int rank, int size) {
@@ -522,7 +502,11 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
     return -(outward_normals[k].x * wanted.x + outward_normals[k].y * wanted.y);
   };
   const int size = std::max(1, robot.command.coalition_size);
-  const double lane = 2.0 * robot.kind->radius + 0.06;
+  const FormationParams& formation = ctx.model.behaviour.formation;
+  const double lane = 2.0 * robot.kind->radius + formation.lane_gap;
+  const auto places = [&](int k) {
+    return control::formation_places(size, widths[k], robot.kind->radius, formation);
+  };
   // A face whose pushers would stand in another block or a wall cannot be pushed on (a block that
   // drifted up against a built one near its slot, or against one waiting outside the site): the
   // best face the pushers fit behind is, as long as it pushes towards the slot at all.
@@ -533,11 +517,10 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
     fit[k] = 0;
     const Vec2 o = outward_normals[k];
     const Vec2 along{-o.y, o.x};
-    const double behind = depths[k] + robot.kind->radius + 0.02;
-    for (int i = 0; i < size; ++i) {
-      const double off = (i - (size - 1) / 2.0) * lane;
-      const Vec2 at{g.block.x + o.x * behind + along.x * off,
-                    g.block.y + o.y * behind + along.y * off};
+    for (const control::FormationPlace& place : places(k)) {
+      const double behind = depths[k] + robot.kind->radius + 0.02 + place.depth;
+      const Vec2 at{g.block.x + o.x * behind + along.x * place.along,
+                    g.block.y + o.y * behind + along.y * place.along};
       if (!map.free_at(at) || !clear_of_blocks(ctx, at, robot.kind->radius - kPlaceSlack))
         return false;
     }
@@ -575,20 +558,25 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
   const double turn =
       wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
   // The lane this robot takes, counted along the face (its rank's, unless partners traded).
+  // The formation: side by side, or staggered rows on a face too narrow (control/formation.hpp).
   const int rank = lane_of(plan, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
-  const double formation_half = (size - 1) / 2.0 * lane + 0.5 * robot.kind->radius;
+  const std::vector<control::FormationPlace> formation_places = places(face);
+  const int front = control::abreast_on_face(widths[face], robot.kind->radius, formation);
+  const int abreast = std::min(size, front);
+  const double formation_half = (abreast - 1) / 2.0 * lane + 0.5 * robot.kind->radius;
   const double room = std::max(0.0, widths[face] - formation_half);
   const double shift = std::clamp(-kTurnShift * turn, -room, room);
-  const double offset = shift + (rank - (size - 1) / 2.0) * lane;
+  const double offset = shift + formation_places[static_cast<std::size_t>(rank)].along;
   const double back = depths[face] + robot.kind->radius + 0.02;
-  g.contact = Vec2{g.block.x + out.x * back + normal.x * offset,
-                   g.block.y + out.y * back + normal.y * offset};
+  g.row_depth = formation_places[static_cast<std::size_t>(rank)].depth;
+  g.contact = Vec2{g.block.x + out.x * (back + g.row_depth) + normal.x * offset,
+                   g.block.y + out.y * (back + g.row_depth) + normal.y * offset};
   g.lane_origin = Vec2{g.block.x + out.x * back, g.block.y + out.y * back};
   g.face_out = out;
   g.face_normal = normal;
-  g.first_lane = shift - (size - 1) / 2.0 * lane;
+  g.first_lane = shift - (abreast - 1) / 2.0 * lane;
   g.lane = lane;
-  g.lanes = size;
+  g.lanes = abreast;
   g.reach = back;
   g.half_width = widths[face];
   if (plan.spacer >= 0) {
@@ -643,7 +631,9 @@ Vec2 along_line(Vec2 from, Vec2 direction, double length) {
 // whether it traded.
 bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
                  PushPlan& plan, const PushGeometry& g) {
-  if (g.lanes < 2 || plan.spacer >= 0 || robot.nav.jams == 0) return false;
+  if (g.lanes < 2 || g.lanes < robot.command.coalition_size || plan.spacer >= 0 ||
+      robot.nav.jams == 0)
+    return false;
   if (static_cast<int>(plan.lanes.size()) != g.lanes) {
     plan.lanes.resize(static_cast<std::size_t>(g.lanes));
     std::iota(plan.lanes.begin(), plan.lanes.end(), 0);
@@ -1216,14 +1206,6 @@ bool coalition_pressing(const BehaviourContext& ctx, const RobotRuntime& robot,
   return pressing >= std::max(task.required_robots, robot.command.coalition_size);
 }
 
-// The front bumper: the robot's body is in contact with `other`.
-bool bumper_touches(b2Body& robot, const b2Body* other) {
-  for (b2ContactEdge* edge = robot.GetContactList(); edge != nullptr; edge = edge->next) {
-    if (edge->other == other && edge->contact->IsTouching()) return true;
-  }
-  return false;
-}
-
 DriveCommand back_off(const RobotRuntime& robot) {
   return DriveCommand{-0.5 * robot.kind->max_wheel_speed, 0.0};
 }
@@ -1483,10 +1465,11 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase_until = ctx.time + 0.5;
         return DriveCommand{};
       }
-      // Pushing through a crashed robot, that body is what the bumper meets.
+      // Pushing through a crashed robot, that body is what the bumper meets; in a row behind, the
+      // partners ahead are.
       const b2Body* pushed =
           g.pushes_spacer ? ctx.robots[plan.spacer].body : ctx.physics.blocks[plan.block];
-      const bool touching = bumper_touches(*robot.body, pushed);
+      const bool touching = bumper_touches(*robot.body, g.row_depth > 0.0 ? nullptr : pushed);
       // The stall clock runs only while the whole coalition presses on the block: a pusher that
       // is alone at it for a moment (its partner still closing in or re-gripping) waits for it
       // instead of backing off, which would leave the partner alone in turn.
@@ -1515,8 +1498,9 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
       const double lead = robot.in_contact ? kContactLead : 0.6;  // m
       const Vec2 aim{g.contact.x + g.direction.x * lead, g.contact.y + g.direction.y * lead};
       // Close the last gap gently: ramming a block nudges it even when it is too heavy to push.
-      const double gap = sweep_to_block(*pushed, p, g.direction, robot.kind->radius);
-      if (gap >= kNoTouch) call_regrip(robot, ctx.time);  // it would slide past the block
+      const double sweep = sweep_to_block(*pushed, p, g.direction, robot.kind->radius);
+      if (sweep >= kNoTouch) call_regrip(robot, ctx.time);  // it would slide past the block
+      const double gap = sweep - g.row_depth;
       if (touching) robot.in_contact = true;
       const double full = kPushSpeed * robot.kind->max_wheel_speed;
       // Ease off towards the slot so the block stops in it instead of sliding past.

@@ -162,9 +162,14 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
                             const SlotSpec& slot_spec, const std::vector<Rect>& others,
                             const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
                             const std::vector<Rect>& bodies, int pushers,
-                            const std::vector<Rect>& unshovable) {
-  // A leg can only be pushed if a pusher fits behind the block where the leg starts.
-  const auto pusher_fits = [&](Vec2 a, Vec2 b) {
+                            const std::vector<Rect>& unshovable, const FormationParams& formation) {
+  // A leg can only be pushed if its pushers fit behind the block where the leg starts: side by
+  // side (every lane meeting the face: the middle one of three alone cannot move a C on its
+  // short face), or, with `staggered`, in the rows of control/formation.hpp.
+  const auto pushed_face = [&](Vec2 u) {
+    return std::abs(u.x) * half_extent.y + std::abs(u.y) * half_extent.x;
+  };
+  const auto pusher_fits = [&](Vec2 a, Vec2 b, bool staggered) {
     const double length = std::hypot(b.x - a.x, b.y - a.y);
     if (length < 1e-6) return true;
     const Vec2 u{(b.x - a.x) / length, (b.y - a.y) / length};
@@ -172,22 +177,35 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     const double back = depth + pusher_radius + 0.05;
     const Vec2 pose{a.x - u.x * back, a.y - u.y * back};
     if (!pusher_map.free_at(pose)) return false;
-    // Each pusher's lane across the face (as the formation stands, 6 cm between robots), and
-    // every lane must meet the face: three robots side by side do not fit on a C's short face,
-    // and the middle one alone cannot move it.
-    const double lane = 2.0 * pusher_radius + 0.06;
-    const double face_half = std::abs(u.x) * half_extent.y + std::abs(u.y) * half_extent.x;
-    if ((pushers - 1) / 2.0 * lane > face_half) return false;
-    for (int i = 0; i < pushers; ++i) {
-      const double offset = (i - (pushers - 1) / 2.0) * lane;
-      const Vec2 at{pose.x - u.y * offset, pose.y + u.x * offset};
+    const double face_half = pushed_face(u);
+    if (!staggered && control::abreast_on_face(face_half, pusher_radius, formation) < pushers)
+      return false;
+    for (const control::FormationPlace& place :
+         control::formation_places(pushers, face_half, pusher_radius, formation)) {
+      const Vec2 at{pose.x - u.y * place.along - u.x * place.depth,
+                    pose.y + u.x * place.along - u.y * place.depth};
+      if (place.row > 0 && !pusher_map.free_at(at)) return false;
       if (!disc_clear_of(unshovable, at, pusher_radius + 0.02)) return false;
     }
     return true;
   };
-  const auto clear = [&](Vec2 a, Vec2 b, const Vec2* into = nullptr) {
+  const auto clear = [&](Vec2 a, Vec2 b, const Vec2* into = nullptr, bool staggered = false) {
     return leg_clear(map, others, half_extent, a, b, into) &&
-           leg_clear_of_bodies(bodies, half_extent, kBodyClearance, a, b) && pusher_fits(a, b);
+           leg_clear_of_bodies(bodies, half_extent, kBodyClearance, a, b) &&
+           pusher_fits(a, b, staggered);
+  };
+  // Legs whose face is too narrow for the pushers side by side.
+  const auto staggered_legs = [&](const std::vector<Vec2>& points) {
+    int legs = 0;
+    for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+      const double length =
+          std::hypot(points[i + 1].x - points[i].x, points[i + 1].y - points[i].y);
+      if (length < 1e-6) continue;
+      const Vec2 u{(points[i + 1].x - points[i].x) / length,
+                   (points[i + 1].y - points[i].y) / length};
+      if (control::abreast_on_face(pushed_face(u), pusher_radius, formation) < pushers) ++legs;
+    }
+    return legs;
   };
   BlockRoute route;
   const Vec2 slot = slot_spec.position;
@@ -235,27 +253,34 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     }
   }
   constexpr double kCornerCost = 3.0;  // m-equivalent of one re-grip
+  // Side by side on every leg if any such route is clear; else with staggered legs, fewest first.
+  // Around bodies only side by side: a body on the way is better shoved off it than gone around
+  // on a narrow face (the caller plans without the bodies then).
   double best = 1e18;
-  for (std::vector<Vec2>& legs : candidates) {
-    // Drop zero-length legs (the block may already be on a line).
-    std::vector<Vec2> points{legs.front()};
-    for (std::size_t i = 1; i < legs.size(); ++i) {
-      if (std::hypot(legs[i].x - points.back().x, legs[i].y - points.back().y) > 0.05) {
-        points.push_back(legs[i]);
+  for (const bool staggered : {false, true}) {
+    if (staggered && !bodies.empty()) break;
+    for (std::vector<Vec2>& legs : candidates) {
+      // Drop zero-length legs (the block may already be on a line).
+      std::vector<Vec2> points{legs.front()};
+      for (std::size_t i = 1; i < legs.size(); ++i) {
+        if (std::hypot(legs[i].x - points.back().x, legs[i].y - points.back().y) > 0.05) {
+          points.push_back(legs[i]);
+        }
+      }
+      bool ok = points.size() >= 2;
+      for (std::size_t i = 0; ok && i + 1 < points.size(); ++i)
+        ok = clear(points[i], points[i + 1], nullptr, staggered);
+      if (!ok) continue;
+      const double cost = polyline_length(points) +
+                          kCornerCost * static_cast<double>(points.size() - 2) +
+                          (staggered ? formation.staggered_leg_cost * staggered_legs(points) : 0.0);
+      if (cost < best) {
+        best = cost;
+        route.points = points;
       }
     }
-    bool ok = points.size() >= 2;
-    for (std::size_t i = 0; ok && i + 1 < points.size(); ++i)
-      ok = clear(points[i], points[i + 1]);
-    if (!ok) continue;
-    const double cost =
-        polyline_length(points) + kCornerCost * static_cast<double>(points.size() - 2);
-    if (cost < best) {
-      best = cost;
-      route.points = points;
-    }
+    if (best < 1e17) return route;
   }
-  if (best < 1e17) return route;
   // The A* fallback knows no bodies: a route around them is legs or nothing.
   const auto path = bodies.empty() ? map.plan(from, lane_start) : std::nullopt;
   if (!path) {

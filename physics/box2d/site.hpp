@@ -6,6 +6,7 @@
 #include <map>
 #include <vector>
 
+#include "box2d/control/formation.hpp"
 #include "box2d/control/grid_planner.hpp"
 #include "cobuild/coord/body.hpp"
 #include "cobuild/coord/mission.hpp"
@@ -45,7 +46,9 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 // walls, obstacles and the `others` blocks (its sides kBlockClearance from theirs), ending
 // straight along the slot's entry lane; an A* path to the lane when no such legs are clear.
 // `pusher_map` (walls grown by a pusher's radius) checks that pushers fit behind the block, and
-// a leg is only pushed on a face all the `pushers` fit on side by side.
+// a leg is pushed on a face all the `pushers` fit on side by side; only when no route has such
+// legs alone, and there are no `bodies`, legs in `formation`'s staggered rows (each costing
+// formation.staggered_leg_cost).
 // `bodies` (crashed robots) are kept kBodyClearance clear of the block's sides on every leg, the
 // straight run in included, unless the block moves away from one. The `unshovable` ones (bodies
 // too, the coalition cannot move them) must not stand where one of the `pushers` side by side
@@ -61,7 +64,8 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
                             const SlotSpec& slot, const std::vector<Rect>& others,
                             const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,
                             const std::vector<Rect>& bodies = {}, int pushers = 1,
-                            const std::vector<Rect>& unshovable = {});
+                            const std::vector<Rect>& unshovable = {},
+                            const FormationParams& formation = {});
 
 // The block (of `half_extent`) comes within `margin` of `body` somewhere along `route`.
 bool route_passes_near(const std::vector<Vec2>& route, Vec2 half_extent, double margin,

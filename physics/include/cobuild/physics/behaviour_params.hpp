@@ -30,10 +30,20 @@ struct KeepClearParams {
   double least_push = 0.05;    // weight of echoes below which it stands still
 };
 
+// How a coalition stands behind the face it pushes (control/formation.hpp).
+struct FormationParams {
+  double lane_gap = 0.06;  // m between the bodies of pushers side by side
+  double row_gap = 0.02;   // m between a pusher in a row behind and the two it pushes
+  // m-equivalent a block route adds for each leg pushed in staggered rows (a face too narrow for
+  // the coalition side by side): such legs are taken only when no route does without them
+  double staggered_leg_cost = 6.0;
+};
+
 struct BehaviourParams {
   DriveParams drive;
   NavigationParams navigation;
   KeepClearParams keep_clear;
+  FormationParams formation;
 };
 
 }  // namespace cobuild::physics
