@@ -17,7 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev llvm-14
   slurmctld slurmd slurm-client munge
 )
 

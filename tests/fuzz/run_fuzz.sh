@@ -3,15 +3,21 @@
 # new inputs going to a scratch folder (the committed corpus is not touched), and prints each
 # target's executions and coverage. Exit 1 when a target crashed: its input is in OUT (default
 # build/fuzz/artifacts); once fixed, copy it into tests/fuzz/regressions/TARGET/ so ctest runs it.
-#   usage: run_fuzz.sh BIN_DIR SECONDS [OUT]
+# With NEW_CORPUS, the new inputs are kept there (NEW_CORPUS/TARGET) instead of a scratch folder.
+#   usage: run_fuzz.sh BIN_DIR SECONDS [OUT [NEW_CORPUS]]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 bin="$1"
 seconds="$2"
 out="${3:-$(dirname "$bin")/../artifacts}"
 mkdir -p "$out"
-scratch="$(mktemp -d)"
-trap 'rm -rf "$scratch"' EXIT
+if [ -n "${4:-}" ]; then
+  scratch="$4"
+  mkdir -p "$scratch"
+else
+  scratch="$(mktemp -d)"
+  trap 'rm -rf "$scratch"' EXIT
+fi
 status=0
 for target in scene_loader cli_args agent_inbox; do
   mkdir -p "$scratch/$target"
