@@ -20,19 +20,20 @@ trap 'rm -rf "$work"' EXIT
 results="$(LLVM_PROFILE_FILE="$work/fuzzing-%p.profraw" bash tests/fuzz/run_fuzz.sh "build/$preset/tests/fuzz" "$seconds" "build/$preset/artifacts" "$work/new")"
 echo "$results"
 
-# The code under test of each target (its own harness excluded).
+# The code under test of each target (its own harness excluded): the report rows whose file
+# matches (llvm-cov shows the paths with or without a leading ../..).
 under_test() {
   case "$1" in
-    scene_loader) ls src/scene*.cpp ;;
-    cli_args) echo src/cli.cpp src/cli_run.cpp src/cli_sweep.cpp src/cli_merge.cpp src/cli_torture.cpp ;;
-    agent_inbox) ls coord/src/*.cpp ;;
+    scene_loader) echo '(^|/)src/scene[a-z_]*[.](cpp|hpp)$' ;;
+    cli_args) echo '(^|/)src/cli[a-z_]*[.](cpp|hpp)$' ;;
+    agent_inbox) echo '(^|/)coord/src/[a-z_]*[.](cpp|hpp)$' ;;
   esac
 }
 what() {
   case "$1" in
-    scene_loader) echo "the scene loader (src/scene*.cpp)" ;;
-    cli_args) echo "the command files whose flag parsers it calls (src/cli.cpp, cli_run, cli_sweep, cli_merge, cli_torture; they also hold the commands, which it does not run)" ;;
-    agent_inbox) echo "the agent (coord/src/*.cpp)" ;;
+    scene_loader) echo "the scene loader (src/scene*.cpp, .hpp)" ;;
+    cli_args) echo "the command files (src/cli*.cpp, .hpp), which hold its flag parsers and also the commands it does not run" ;;
+    agent_inbox) echo "the agent (coord/src)" ;;
   esac
 }
 coverage=""
@@ -42,13 +43,13 @@ for target in scene_loader cli_args agent_inbox; do
   binary="build/fuzz-coverage/tests/fuzz/fuzz_$target"
   LLVM_PROFILE_FILE="$work/$target.profraw" "$binary" -runs=0 "${dirs[@]}" >"$work/$target.replay.log" 2>&1
   llvm-profdata-14 merge -sparse "$work/$target.profraw" -o "$work/$target.profdata"
-  # shellcheck disable=SC2046
-  total="$(llvm-cov-14 report "$binary" -instr-profile="$work/$target.profdata" $(under_test "$target") | grep '^TOTAL')"
-  lines="$(echo "$total" | awk '{print $8}')"
-  missed="$(echo "$total" | awk '{print $9}')"
-  percent="$(echo "$total" | awk '{print $10}')"
+  # The report's rows of the files under test: lines (column 8) and missed lines (column 9).
+  read -r lines missed < <(llvm-cov-14 report "$binary" -instr-profile="$work/$target.profdata" |
+    awk -v files="$(under_test "$target")" '$1 ~ files { l += $8; m += $9 } END { print l, m }')
+  covered=$((lines - missed))
+  percent="$(awk -v c="$covered" -v l="$lines" 'BEGIN { printf "%.1f %%", 100 * c / l }')"
   inputs="$(find "${dirs[@]}" -type f | wc -l)"
-  coverage+="fuzz $target: line coverage $percent ($((lines - missed)) of $lines lines) of $(what "$target"), replaying $inputs inputs"$'\n'
+  coverage+="fuzz $target: line coverage $percent ($covered of $lines lines) of $(what "$target"), replaying $inputs inputs"$'\n'
 done
 echo "$coverage"
 {
