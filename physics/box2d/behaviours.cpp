@@ -896,6 +896,11 @@ bool in_place(PushPhase phase) {
          phase == PushPhase::hold;
 }
 
+double closing_speed(bool in_contact, double gap, double full) {
+  if (in_contact && gap <= kRejoinGap) return full;
+  return std::min(full, 0.06 + 0.8 * gap);
+}
+
 bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time) {
   return phase == PushPhase::push && (in_contact || time - pushing_since > kStallTime);
 }
@@ -1510,8 +1515,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         robot.phase_until = ctx.time + kSettleTime;
         return DriveCommand{};
       }
-      double speed = std::min(robot.in_contact ? full : std::min(full, 0.06 + 0.8 * gap),
-                              0.08 + 0.6 * to_slot);
+      double speed = std::min(closing_speed(robot.in_contact, gap, full), 0.08 + 0.6 * to_slot);
       // A placed block pushed on is nudged slowly enough to stay at rest: it stays placed.
       if (plan.nudging && robot.in_contact) speed = std::min(speed, kNudgeSpeed);
       return steer_to(robot, aim, speed);

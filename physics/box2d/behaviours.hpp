@@ -84,6 +84,14 @@ constexpr double kCornerSlip = 0.05;  // m past the face's edge
 bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
                       bool pushing_through);
 
+// How fast a pusher drives at its block, `gap` m ahead of its bumper (0 touching), at most
+// `full` m/s: it closes a gap gently, since ramming a block nudges it even when it is too heavy
+// for the pusher alone, unless it has met the block in this push (`in_contact`) and trails it by
+// no more than the rejoin gap (a pusher that drops that little behind a block on the move
+// keeps up with it; one farther back closes in gently again: the block has stopped or will).
+inline constexpr double kRejoinGap = 0.15;                       // m
+double closing_speed(bool in_contact, double gap, double full);  // m/s
+
 // Whether a pusher in `phase` counts as pressing on its block for the stall clock at `time`: it
 // is pushing and has met the block since this push began (at `pushing_since`), or has pushed for
 // the stall time without meeting it (pressing on a crashed robot between them, say). That one

@@ -466,5 +466,18 @@ TEST(Box2dPush, PusherThatSlidPastTheFaceEdgeOntoTheCornerMakesTheCoalitionRegri
   EXPECT_FALSE(rides_the_corner(-0.55, -0.36, half, true, true));
 }
 
+TEST(Box2dPush, APusherClosesAGapGentlyUnlessItTrailsItsBlockByAFewCentimetres) {
+  using box2d::closing_speed;
+  const double full = 1.2;  // m/s
+  // Not yet at the block: gently, slower the nearer it is.
+  EXPECT_LT(closing_speed(false, 0.3, full), 0.35);
+  EXPECT_LT(closing_speed(false, 0.02, full), closing_speed(false, 0.3, full));
+  // Met it in this push and a few centimetres behind it: it keeps up with the block.
+  EXPECT_EQ(closing_speed(true, 0.05, full), full);
+  // Met it once, but half a metre back now (pushed off, or the block moved on and stopped): it
+  // closes in gently again instead of ramming it.
+  EXPECT_LT(closing_speed(true, 0.5, full), 0.5);
+}
+
 }  // namespace
 }  // namespace cobuild::physics
