@@ -191,7 +191,13 @@ void Agent::finish_own_task(TaskId id) {
   mark_completed(id);
   TaskBelief& b = belief(id);
   b.own_completion = true;
-  b.announce_left = robust(true) ? std::max(1, ro().completed_repeats) : 1;
+  int repeats = robust(true) ? std::max(1, ro().completed_repeats) : 1;
+  // Robust adaptive_timeouts: repeated completions (completed_repeats > 1) go on until a receiver
+  // misses every copy with probability below false_alarm, as a live peer's heartbeats would.
+  if (robust(ro().adaptive_timeouts) && repeats > 1) {
+    repeats = std::max(repeats, steps_for_heartbeat(ro().false_alarm));
+  }
+  b.announce_left = repeats;
 }
 
 }  // namespace detail

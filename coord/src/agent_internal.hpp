@@ -103,6 +103,7 @@ class Agent {
   void back_off();
   void send_bid(TaskId id, RobotId auctioneer, int auction_id);
   void resend_open_bids();
+  bool bid_open(const OpenBid& o, int step) const;
   bool recently_executing_other(RobotId robot_id, TaskId id) const;
 
   // coalition.cpp
@@ -122,6 +123,8 @@ class Agent {
   void on_coalition_message(const Message& m);
   void adopt_standing_offer(const Message& m);
   bool join_pending_elsewhere(TaskId id, RobotId leader) const;
+  bool heard_again_after_silent_leave(const Message& m) const;
+  bool adopt_from_leader_query(const Message& m);
   void refresh_coalition_summary();
   double coalition_max_cost() const;
   bool release_for_blocking_dependency();

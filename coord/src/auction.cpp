@@ -119,10 +119,20 @@ void Agent::send_bid(TaskId id, RobotId auctioneer, int auction_id) {
 // Robust repeat_auction: a bid is re-sent every step until the auction's deadline.
 void Agent::resend_open_bids() {
   for (OpenBid& o : st_.open_bids) {
-    if (o.last_sent_step == step_ || step_ >= o.deadline_step || !can_do(o.task)) continue;
+    if (o.last_sent_step == step_ || !bid_open(o, step_) || !can_do(o.task)) continue;
     o.last_sent_step = step_;
     send_bid(o.task, o.auctioneer, o.auction_id);
   }
+}
+
+// A bid is open until its auction's deadline; robust repeat_auction: past it too while the robot
+// still believes the auction open, since an auction short of bids is extended and the bidder may
+// have lost every announcement of the new deadline.
+bool Agent::bid_open(const OpenBid& o, int step) const {
+  if (step < o.deadline_step) return true;
+  const TaskBelief& b = belief(o.task);
+  return robust(ro().repeat_auction) && b.status == TaskStatus::under_auction &&
+         b.holder == o.auctioneer;
 }
 
 void Agent::on_bid(const Message& m) {

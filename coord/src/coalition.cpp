@@ -365,6 +365,7 @@ void Agent::member_duties() {
     st_.countdown = to_.coalition_countdown;
   } else if (st_.countdown <= 0) {
     leave_coalition(true);
+    belief(id).silent_leave_step = step_;
     return;
   } else {
     if (step_ - st_.last_leader_contact_step > model_.params.leader_query_after) {
@@ -430,7 +431,10 @@ void Agent::drop_role() {
 void Agent::adopt_standing_offer(const Message& m) {
   const TaskId id = m.task;
   if (executing_role() || completed(id) || !can_do(id) || !hard_deps_done(id)) return;
-  if (robust(ro().rejoin_guard) && step_ - belief(id).left_step <= to_.coalition_countdown) return;
+  if (robust(ro().rejoin_guard) && step_ - belief(id).left_step <= to_.coalition_countdown &&
+      !heard_again_after_silent_leave(m)) {
+    return;
+  }
   if (m.type == MessageType::sync || m.type == MessageType::max_cost) {
     if (m.sender != m.leader || !contains(m.members, self())) return;
     if (join_pending_elsewhere(id, m.sender)) return;
@@ -444,12 +448,36 @@ void Agent::adopt_standing_offer(const Message& m) {
   add_member(m.sender, m.cost);
 }
 
+// Robust rejoin_guard: a robot that left its coalition because the leader fell silent (its own
+// countdown, not a release, cancel or yield) takes a standing offer sent after it left: the
+// sender is alive and still counts on it. Older messages (delayed, or stored) may come from a
+// leader that crashed.
+bool Agent::heard_again_after_silent_leave(const Message& m) const {
+  const TaskBelief& b = belief(m.task);
+  return b.left_step == b.silent_leave_step && m.step > b.left_step;
+}
+
 // Robust rejoin_guard: the leader a robot asked to join lists it at once, the leader of a
 // coalition it left lately may still list it (the leave lost): no re-adopting that one meanwhile.
 bool Agent::join_pending_elsewhere(TaskId id, RobotId leader) const {
   if (!robust(ro().rejoin_guard) || st_.join_task == kNone) return false;
   if (step_ - belief(id).left_step > 2 * to_.coalition_countdown) return false;
   return st_.join_task != id || st_.join_leader != leader;
+}
+
+// Robust sync_as_offer: a member asking this robot whether it leads the member's coalition holds
+// the offer this robot missed (the auctioneer made it leader; the offer and the member's
+// execution messages were lost). Unless it left or cancelled that task's coalition lately (then
+// the query is stale, deny_stale_leader_queries), it takes the lead. Returns true when it did.
+bool Agent::adopt_from_leader_query(const Message& m) {
+  const TaskId id = m.task;
+  if (!robust(ro().sync_as_offer) || executing_role() || completed(id) || !can_do(id) ||
+      !hard_deps_done(id) || join_pending_elsewhere(id, self())) {
+    return false;
+  }
+  if (step_ - belief(id).left_step <= to_.coalition_countdown) return false;
+  become_leader(id, {self(), m.sender});
+  return true;
 }
 
 void Agent::on_coalition_message(const Message& m) {
@@ -538,6 +566,10 @@ void Agent::on_coalition_message(const Message& m) {
       return;
     case MessageType::leader_query:
       if (mine && st_.role == Role::leader) {
+        Message reply = make(MessageType::leader_reply, id, sender);
+        reply.leader = self();
+        send(std::move(reply));
+      } else if (!mine && m.leader == self() && adopt_from_leader_query(m)) {
         Message reply = make(MessageType::leader_reply, id, sender);
         reply.leader = self();
         send(std::move(reply));

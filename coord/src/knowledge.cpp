@@ -219,7 +219,7 @@ void Agent::expire_beliefs() {
   const int validity = model_.params.offer_validity;
   std::erase_if(st_.pending_offers,
                 [&](const Message& o) { return step_ - o.step > validity + 1; });
-  std::erase_if(st_.open_bids, [&](const OpenBid& o) { return o.deadline_step < step_; });
+  std::erase_if(st_.open_bids, [&](const OpenBid& o) { return !bid_open(o, step_ - 1); });
   if (st_.join_task != kNone && step_ - st_.join_step > validity + 1) st_.join_task = kNone;
 }
 

@@ -85,8 +85,11 @@ void Agent::select_action() {
     const double cost = cost_for(id);
     int priority = -1;
     if (executing_role() && id == st_.role_task) continue;  // its current task is the yardstick
-    const bool rejoin_ok =
-        !robust(ro().rejoin_guard) || step_ - b.left_step > to_.coalition_countdown;
+    // A join request is a handshake only a live leader completes: after leaving a silent leader
+    // (its own countdown) a robot may ask at once (robust rejoin_guard).
+    const bool rejoin_ok = !robust(ro().rejoin_guard) ||
+                           step_ - b.left_step > to_.coalition_countdown ||
+                           b.left_step == b.silent_leave_step;
     if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != self() &&
         step_ - b.max_cost_step <= to_.execution_timeout && cost < b.max_cost && rejoin_ok) {
       priority = 0;
@@ -170,6 +173,12 @@ void Agent::send_queries() {
     bool ask = b.status == TaskStatus::free &&
                (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
                 soft_dependency_of_own_task(t.id));
+    // Robust focused_queries: its own task waits on its soft dependencies' completion, so it asks
+    // about them until it knows them completed, whatever it believes of them meanwhile.
+    if (!ask && robust(ro().focused_queries) && !completed(t.id) &&
+        soft_dependency_of_own_task(t.id)) {
+      ask = true;
+    }
     // Robust: a find inferred completed without its object estimate is asked for it when the
     // robot could push that object.
     if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&

@@ -748,7 +748,7 @@ TEST(Completion, BodyReportingDoneCompletesTheTaskAndBroadcastsItWithTheObject) 
 }
 
 TEST(Completion, RobustVariantRepeatsTheCompletionBroadcast) {
-  AgentParams p;
+  AgentParams p = fixed_robust();  // the loss-adapted count: high_loss_test.cpp
   p.robust.completed_repeats = 3;
   Driver d(0, single_task(TaskKind::find, 1), uniform_team(2), p);
   d.step({offer(1, 0, {0})});

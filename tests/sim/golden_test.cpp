@@ -29,13 +29,13 @@ std::string hex(std::uint64_t value) {
 TEST(Golden, ConstructionMissionTraceHashesArePinned) {
   using coord::ProtocolVariant;
   const Golden pinned[] = {
-      {BackendKind::kinematic, ProtocolVariant::robust, 1, 0x56dbaf673fcab21dULL},
-      {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x46684e28e35f219aULL},
-      {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x95f14f074ac6bac1ULL},
+      {BackendKind::kinematic, ProtocolVariant::robust, 1, 0x4059ead263bc61e2ULL},
+      {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x0ec97f7debdd7c08ULL},
+      {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x324f2268ca69884fULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xb1399359b3f8125bULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x3cf12a099a078031ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x9c85ef52e7ad2463ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 1, 0x238ebcbfbf09cee7ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0xf7662f67977bc0e4ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x98ec9aaeb89870a9ULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const Golden& g : pinned) {

@@ -23,9 +23,12 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // into the related switch they now share; their old names still load as aliases of it.
 // - adaptive_timeouts: every robot estimates the loss rate from the gaps in its peers' broadcast
 //   sequence numbers; countdowns, heartbeat timeouts and auction deadlines grow so that a live
-//   peer is wrongly given up with probability below `false_alarm` (paper: fixed values).
+//   peer is wrongly given up with probability below `false_alarm`, and repeated completions
+//   (completed_repeats > 1) go on until a receiver misses every copy with that probability
+//   (paper: fixed values).
 // - repeat_auction: the auctioneer re-announces every step until its deadline, bidders re-send
-//   their bid every step until the deadline, and an auction short of bids is extended
+//   their bid every step until the deadline (and past it while they believe the auction open:
+//   the extension's announcements may all be lost), and an auction short of bids is extended
 //   auction_extensions times before it is cancelled (paper: one announcement, one bid, cancelled
 //   at the first deadline).
 // - repeat_offers: an auctioneer not in the coalition re-sends its offer until the leader is heard
@@ -33,7 +36,8 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   gone, and the auctioneer re-ranks the remaining bids (paper: one offer).
 // - sync_as_offer: a sync or max-cost message listing a robot as member is a standing offer, so a
 //   member that missed the offer or left too early re-joins a leader that is alive, and a leader
-//   that missed its offer adopts the coalition its members name (paper: only the offer counts).
+//   that missed its offer adopts the coalition its members name, or that a member's leader query
+//   names (unless it left that task's coalition lately) (paper: only the offer counts).
 // - completed_repeats: completions are broadcast this many steps in a row (paper: once); 1 is
 //   the paper's single try.
 // - answer_queries_with_completions: every robot that knows a task is completed answers queries
@@ -72,7 +76,9 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   the robot is locked in another coalition and soft_wait_cost per open soft dependency (paper:
 //   energy + exchange cost).
 // - rejoin_guard: a robot does not join or adopt a coalition of a task it left or was released
-//   from in the last coalition_countdown steps (paper: it may at once).
+//   from in the last coalition_countdown steps, except that one that left because its leader
+//   fell silent (its own countdown) may ask to join at once and takes a standing offer sent
+//   after it left (paper: it may at once).
 // - stale_evidence_filter (aliases ignore_stale_updates, distrust_stuck_estimate): evidence is
 //   weighed by its age: second-hand execution beliefs (warnings, status replies) age from the
 //   step of their evidence, no warning is raised on evidence older than the execution timeout, a
@@ -85,7 +91,8 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   slot is completed in its model (paper: only completion broadcasts and query answers inform;
 //   "robots are not able to infer the state of others by observation").
 // - focused_queries: a robot queries only the free tasks it can do and the soft dependencies of
-//   its own task (paper: "send query messages for the tasks which are free", every one).
+//   its own task, these whatever it believes of them until it knows them completed (paper: "send
+//   query messages for the tasks which are free", every one).
 struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
@@ -175,9 +182,10 @@ struct TaskBelief {
   int max_cost_step = -1000;  // step of the last max cost / sync heard for the task
   int announce_left = 0;      // steps the robot still broadcasts the task's completion
   int last_query_step = -1000;
-  bool own_completion = false;  // this robot's body completed it
-  int left_step = -1000;        // step this robot last left or cancelled the task's coalition
-  int holder_models = 0;        // under_auction: robot models its auctioneer announced
+  bool own_completion = false;    // this robot's body completed it
+  int left_step = -1000;          // step this robot last left or cancelled the task's coalition
+  int silent_leave_step = -1001;  // step it last left it because its leader fell silent
+  int holder_models = 0;          // under_auction: robot models its auctioneer announced
 };
 
 // One robot's model of another robot.
