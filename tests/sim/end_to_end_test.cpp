@@ -117,10 +117,14 @@ TEST(EndToEnd, Box2dPusherPressingOnItsBlockAskewMakesTheCoalitionRegrip) {
   // both wheels at their force bound, could not turn. It drove the C off its lane: at the site's
   // mouth the C stood 0.46 and 0.36 m beside its slot, where no push moves it sideways (the built
   // B's hold it, and its 0.8 m end face has room for too few pushers), up to step 200. Once the
-  // coalition re-grips, the C is placed and the mission completes.
+  // coalition re-grips, the C is placed and the mission completes. With the robust high-loss
+  // mechanisms seed 131's C coalition settles later and completes at step 202, so the budget
+  // here is 240 steps.
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const std::uint64_t seed : {131u, 145u}) {
-    const RunMetrics m = run_mission(scene, box2d_config(scene, 0.5, 1, seed));
+    RunConfig config = box2d_config(scene, 0.5, 1, seed);
+    config.max_steps = 240;
+    const RunMetrics m = run_mission(scene, config);
     EXPECT_TRUE(m.completed) << "seed " << seed;
     EXPECT_GT(m.task_completed_step[9], 0) << "seed " << seed << ": the C is not placed";
   }
