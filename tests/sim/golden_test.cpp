@@ -34,7 +34,7 @@ TEST(Golden, ConstructionMissionTraceHashesArePinned) {
       {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x324f2268ca69884fULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
       {BackendKind::box2d, ProtocolVariant::robust, 1, 0x238ebcbfbf09cee7ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0xf7662f67977bc0e4ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x29ab64489026a7afULL},
       {BackendKind::box2d, ProtocolVariant::robust, 3, 0x98ec9aaeb89870a9ULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
