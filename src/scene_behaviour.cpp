@@ -1,16 +1,18 @@
 // The [box2d.behaviour] tables: the box2d robots' controller tuning (physics::BehaviourParams),
-// one sub-table per controller ([box2d.behaviour.drive], .navigation, .keep_clear, .formation).
-// Omitted fields keep the defaults; the kinematic backend ignores them.
+// one sub-table per controller ([box2d.behaviour.drive], .navigation, .keep_clear, .formation,
+// .block_route, .push_pace). Omitted fields keep the defaults; the kinematic backend ignores them.
 #include "scene_fields.hpp"
 
 namespace cobuild::sim::scene_detail {
 
 namespace {
 
+using physics::BlockRouteParams;
 using physics::DriveParams;
 using physics::FormationParams;
 using physics::KeepClearParams;
 using physics::NavigationParams;
+using physics::PushPaceParams;
 
 const Bounds kFraction = Bounds::open(0.0, 1.0);    // of the kind's top speed
 const Bounds kLength = Bounds::closed(0.0, 100.0);  // m
@@ -49,6 +51,18 @@ const Field<FormationParams> kFormationFields[] = {
     {"staggered_leg_cost", &FormationParams::staggered_leg_cost, kLength},
 };
 
+const Field<BlockRouteParams> kBlockRouteFields[] = {
+    {"clearance", &BlockRouteParams::clearance, kLength},
+    {"clearance_weight", &BlockRouteParams::clearance_weight, Bounds::closed(0.0, 1000.0)},
+    {"turn_cost", &BlockRouteParams::turn_cost, kLength},
+    {"retry_period", &BlockRouteParams::retry_period, kTime},
+};
+
+const Field<PushPaceParams> kPushPaceFields[] = {
+    {"corner_floor", &PushPaceParams::corner_floor, Bounds::closed(0.0, 100.0)},
+    {"corner_gain", &PushPaceParams::corner_gain, Bounds::closed(0.0, 100.0)},
+};
+
 template <class Params>
 void read_group(const Table& behaviour, std::string_view key, std::span<const Field<Params>> fields,
                 Params& params) {
@@ -68,12 +82,15 @@ void read_behaviour(const Table& top, physics::BehaviourParams& params) {
   const Table box2d(top.source(), *box2d_raw, "box2d", {"behaviour"});
   const toml::table* raw = sub_table(box2d, "behaviour");
   if (raw == nullptr) return;
-  const Table behaviour(top.source(), *raw, "box2d.behaviour",
-                        {"drive", "navigation", "keep_clear", "formation"});
+  const Table behaviour(
+      top.source(), *raw, "box2d.behaviour",
+      {"drive", "navigation", "keep_clear", "formation", "block_route", "push_pace"});
   read_group<DriveParams>(behaviour, "drive", kDriveFields, params.drive);
   read_group<NavigationParams>(behaviour, "navigation", kNavigationFields, params.navigation);
   read_group<KeepClearParams>(behaviour, "keep_clear", kKeepClearFields, params.keep_clear);
   read_group<FormationParams>(behaviour, "formation", kFormationFields, params.formation);
+  read_group<BlockRouteParams>(behaviour, "block_route", kBlockRouteFields, params.block_route);
+  read_group<PushPaceParams>(behaviour, "push_pace", kPushPaceFields, params.push_pace);
 }
 
 }  // namespace cobuild::sim::scene_detail

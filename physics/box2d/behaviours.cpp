@@ -851,29 +851,6 @@ bool push_disc(const RobotRuntime& robot, Vec2 target, double reach, Vec2 s, Dri
 
 }  // namespace
 
-void restart_shove_clock(ShoveClock& clock, double time, double way_left) {
-  clock.stall_since = time;
-  clock.moved_at = time;
-  clock.way_left = way_left;
-}
-
-bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged,
-                        bool pinned) {
-  const double since_tended = time - clock.tended_at;
-  clock.tended_at = time;
-  if (since_tended >= kShoveUntended || way_left < clock.way_left - kShoveProgress) {
-    restart_shove_clock(clock, time, way_left);
-  } else if (!engaged) {
-    clock.stall_since += since_tended;  // the stall clock stands
-  }
-  return time - clock.stall_since > (pinned ? kPinnedStall : kShoveStall) ||
-         time - clock.moved_at > kShoveLineUp;
-}
-
-void tend_without_shove(ShoveClock& clock, double time) {
-  clock.tended_at = time;
-}
-
 bool rides_the_corner(double along, double lane_along, double half_width, bool at_block,
                       bool pushing_through) {
   return at_block && !pushing_through && std::abs(lane_along) <= half_width &&
@@ -1240,6 +1217,12 @@ void begin_pushing(RobotRuntime& robot, double time, Vec2 block) {
 DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
   ensure_plan(ctx, robot, task);
   PushPlan& plan = ctx.plans[task.id];
+  // No route (other blocks in the way, say): tried again now and then, as things move.
+  const double retry = robot.behaviour->block_route.retry_period;
+  if (retry > 0.0 && plan.block >= 0 && !plan.route.valid && ctx.time >= plan.route_retry_at) {
+    replan_route(ctx, task, plan, robot.command.soft_deps_completed);
+    plan.route_retry_at = ctx.time + retry;
+  }
   if (plan.block < 0 || !plan.route.valid) {
     robot.state = BodyTaskState::stuck;
     return DriveCommand{};
@@ -1516,6 +1499,11 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
         return DriveCommand{};
       }
       double speed = std::min(closing_speed(robot.in_contact, gap, full), 0.08 + 0.6 * to_slot);
+      const std::size_t corner = static_cast<std::size_t>(plan.segment) + 1;
+      if (corner + 1 < plan.route.points.size()) {
+        speed = control::ease_at_corner(speed, dist(g.block, plan.route.points[corner]),
+                                        robot.behaviour->push_pace);
+      }
       // A placed block pushed on is nudged slowly enough to stay at rest: it stays placed.
       if (plan.nudging && robot.in_contact) speed = std::min(speed, kNudgeSpeed);
       return steer_to(robot, aim, speed);

@@ -10,6 +10,8 @@
 #include "box2d/control/grid_planner.hpp"
 #include "box2d/control/keep_clear.hpp"
 #include "box2d/control/navigator.hpp"
+#include "box2d/control/push_pace.hpp"
+#include "box2d/control/shove_clock.hpp"
 #include "box2d/drive.hpp"
 #include "box2d/sensors.hpp"
 #include "box2d/site.hpp"
@@ -35,44 +37,9 @@ enum class PushPhase : std::uint8_t {
   done
 };
 
-// The push's stall clock: the whole coalition pressing for this long must move the block 0.1 m,
-// or it backs off and re-approaches.
-inline constexpr double kStallTime = 4.0;  // s
-
-// When a shove that does not get a crashed robot off is given up. The stall clock runs only
-// while the column drives into the body: not while it makes its way there and lines up (a
-// coalition waiting far off takes a while), nor while the coalition is away from the task (one
-// that comes back, or a new one, starts it afresh). A shove that gets nowhere for longer, the
-// column there or not, is given up as well: a column that cannot line up touches the body now and
-// then, and each touch would stop its stall clock again.
-constexpr double kShoveStall = 20.0;    // s driving into the body without 0.1 m of progress
-constexpr double kShoveLineUp = 40.0;   // s without 0.1 m of progress, all time counted
-constexpr double kShoveUntended = 1.0;  // s without a member at the shove: its clocks restart
-constexpr double kShoveProgress = 0.1;  // m the body's way out shrinks by to count as progress
-// A body pressed against a block along the way it is shoved (pinned) does not slide off it by
-// and by: the column driving into it this long without progress gives it up.
-constexpr double kPinnedStall = kStallTime;  // s
-struct ShoveClock {
-  double stall_since = 0.0;  // s, last progress (or start), less the time not driving into it
-  double moved_at = 0.0;     // s, last progress (or start)
-  double way_left = 0.0;     // m the body had to go then to be out of the way
-  double tended_at = -1e9;   // s, last time a member worked at the shove
-};
-
-// The shove begins (or takes a new way) at `time`, the body `way_left` from out of the way. Its
-// progress is that way shrinking: a body dragged along by a block, say, makes none.
-void restart_shove_clock(ShoveClock& clock, double time, double way_left);
-// A member works at the shove at `time`, the body `way_left` from out of the way and the column
-// driving into it (`engaged`) or not, the body pressed against a block along the shove
-// (`pinned`) or not. True once the shove gets nowhere: it is to be given up.
-bool shove_gets_nowhere(ShoveClock& clock, double time, double way_left, bool engaged,
-                        bool pinned = false);
 // Whether a (crashed robot's) body is pressed against a block along the unit vector `s`: it
 // touches the block, the contact's normal (from the body to the block) within 60 degrees of `s`.
 bool pinned_against_block(const b2Body& body, Vec2 s);
-// A member works at the task with no shove on: a shove begun later starts afresh only if the
-// coalition was away meanwhile.
-void tend_without_shove(ShoveClock& clock, double time);
 
 // Whether a pusher at the block (`at_block`: its bumper has met it since the push began),
 // `along` m from the middle of the pushed face along it, its lane at `lane_along`, has slid past
@@ -126,7 +93,8 @@ struct PushPlan {
   // goes around them, even near the site.
   std::uint64_t route_around = 0;
   bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
-  bool around_bodies = true;  // the route keeps clear of the bodies asked (false: none was found)
+  bool around_bodies = true;    // the route keeps clear of the bodies asked (false: none was found)
+  double route_retry_at = 0.0;  // s, when a route is tried again after none was found
   // The lane (counted along the face) of each coalition rank: in rank order, unless partners on
   // their way to each other's lanes traded them.
   std::vector<int> lanes;

@@ -69,8 +69,12 @@ class Box2dBackend final : public WorldBackend {
     for (const RobotKind& kind : model_.robot_kinds) {
       robot_maps_.emplace_back(model_, 0.1, kind.radius + 0.05);
     }
-    for (const BlockKindSpec& kind : model_.block_kinds)
+    for (const BlockKindSpec& kind : model_.block_kinds) {
       block_maps_.push_back(block_map(model_, kind));
+      const BlockRouteParams& route = model_.behaviour.block_route;
+      block_maps_.back().set_path_style(
+          PathStyle{route.clearance, route.clearance_weight, route.turn_cost});
+    }
     // The map is fixed, so is every slot's entry direction.
     for (const ObjectSpec& object : model_.objects) {
       entry_axes_.push_back(slot_entry_direction(block_maps_[static_cast<std::size_t>(object.kind)],

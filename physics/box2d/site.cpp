@@ -281,8 +281,43 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     }
     if (best < 1e17) return route;
   }
-  // The A* fallback knows no bodies: a route around them is legs or nothing.
-  const auto path = bodies.empty() ? map.plan(from, lane_start) : std::nullopt;
+  // The A* fallback knows no bodies: a route around them is legs or nothing. With a path style
+  // (a turn cost) it goes around the other blocks as around walls: axis-aligned legs (the map's
+  // path style, if it has a turn cost) on which the pushers fit behind the block all along, clear
+  // of the other blocks too.
+  std::optional<std::vector<Vec2>> path;
+  if (bodies.empty()) {
+    GridMap around = map;
+    GridMap pushers_around = pusher_map;
+    // A map without a path style plans as it always has, through the other blocks.
+    for (const Rect& r : map.turn_cost() > 0.0 ? others : std::vector<Rect>{}) {
+      around.block_rect(r, map.inflation());
+      pushers_around.block_rect(r, pusher_map.inflation());
+    }
+    // A pusher's waiting pose behind the block (kPusherRoom behind its face) is free, and the
+    // coalition fits behind the face (in staggered rows on a narrow one).
+    const auto can_push = [&](Vec2 p, Vec2 u) {
+      const double depth = std::abs(u.x) * half_extent.x + std::abs(u.y) * half_extent.y;
+      const double back = depth + pusher_radius + kPusherRoom;
+      return pushers_around.free_at(Vec2{p.x - u.x * back, p.y - u.y * back}) &&
+             pusher_fits(p, Vec2{p.x + u.x, p.y + u.y}, true);
+    };
+    if (around.turn_cost() > 0.0) {
+      // The lane starts where the pushers fit behind the block for the run in (a wall across
+      // the full run-up: nearer the site, a metre of run-up at least).
+      Vec2 start = lane_start;
+      for (double run = out; run >= out - kEntryRunUp + 1.0; run -= map.resolution()) {
+        start = Vec2{slot.x + axis.x * run, slot.y + axis.y * run};
+        if (around.free_at(start) && can_push(start, Vec2{-axis.x, -axis.y})) break;
+      }
+      path = around.plan_legs(from, start, can_push);
+    }
+    // None such (the pushers' room is tight about the site, say): the shortest way.
+    if (!path) {
+      around.set_path_style(PathStyle{});
+      path = around.plan(from, lane_start);
+    }
+  }
   if (!path) {
     route.valid = false;
     return route;

@@ -60,6 +60,8 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 inline constexpr double kBlockClearance = 0.6;  // m between a routed block's sides and another's
 inline constexpr double kBodyClearance = 0.6;   // m between a routed block's sides and a body's
 inline constexpr double kRunInSlack = 0.3;      // m off its lane a block still goes straight in
+// m behind a block's face a pusher needs to stand, waiting to push (its fallback routes)
+inline constexpr double kPusherRoom = 0.35;
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
                             const SlotSpec& slot, const std::vector<Rect>& others,
                             const GridMap& pusher_map, Vec2 half_extent, double pusher_radius,

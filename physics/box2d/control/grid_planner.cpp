@@ -40,6 +40,7 @@ void GridMap::for_each_step(int c, Step step) const {
 
 GridMap::GridMap(const WorldModel& model, double resolution, double inflation)
     : resolution_(resolution),
+      inflation_(inflation),
       nx_(std::max(1, static_cast<int>(std::ceil(model.width / resolution)))),
       ny_(std::max(1, static_cast<int>(std::ceil(model.height / resolution)))),
       blocked_(static_cast<std::size_t>(nx_) * ny_, 0) {
@@ -127,10 +128,109 @@ bool GridMap::line_free(Vec2 a, Vec2 b) const {
   return true;
 }
 
+std::vector<float> GridMap::clearance_field() const {
+  constexpr float kFar = 1e9f;
+  const float straight = static_cast<float>(resolution_);
+  const float diagonal = static_cast<float>(resolution_ * kDiagonal);
+  std::vector<float> d(blocked_.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = blocked_[i] ? 0.0f : kFar;
+  const auto relax = [&](int x, int y, int ax, int ay, float step) {
+    if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) return;
+    float& here = d[index(x, y)];
+    here = std::min(here, d[index(ax, ay)] + step);
+  };
+  // Two raster passes of the chamfer mask: each cell takes the best of the neighbours already
+  // swept (above and left, then below and right).
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      relax(x, y, x - 1, y, straight);
+      relax(x, y, x, y - 1, straight);
+      relax(x, y, x - 1, y - 1, diagonal);
+      relax(x, y, x + 1, y - 1, diagonal);
+    }
+  }
+  for (int y = ny_ - 1; y >= 0; --y) {
+    for (int x = nx_ - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y, straight);
+      relax(x, y, x, y + 1, straight);
+      relax(x, y, x + 1, y + 1, diagonal);
+      relax(x, y, x - 1, y + 1, diagonal);
+    }
+  }
+  return d;
+}
+
+bool GridMap::line_clear(Vec2 a, Vec2 b, const std::vector<float>& clearance, float need) const {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / (resolution_ * 0.5))));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    if (!free_at(p) || clearance[index(cell_x(p.x), cell_y(p.y))] < need) return false;
+  }
+  return true;
+}
+
+std::vector<Vec2> GridMap::shorten(const std::vector<Vec2>& cells,
+                                   const std::vector<float>& clearance,
+                                   const std::vector<int>& cell_of) const {
+  // From each kept point jump to the farthest visible one.
+  const bool keep_clearance = !clearance.empty();
+  const float preferred = static_cast<float>(style_.clearance);
+  // A straight line between two cells of a staircase crosses cells half a cell nearer a wall.
+  const float slack = static_cast<float>(0.5 * resolution_);
+  std::vector<Vec2> path{cells.front()};
+  std::size_t i = 0;
+  while (i + 1 < cells.size()) {
+    std::size_t j = cells.size() - 1;
+    while (j > i + 1) {
+      if (!keep_clearance) {
+        if (line_free(cells[i], cells[j])) break;
+      } else {
+        float need = preferred;
+        for (std::size_t k = i; k <= j; ++k)
+          need = std::min(need, cell_of[k] < 0 ? 0.0f : clearance[cell_of[k]]);
+        if (line_clear(cells[i], cells[j], clearance, std::max(0.0f, need - slack))) break;
+      }
+      --j;
+    }
+    path.push_back(cells[j]);
+    i = j;
+  }
+  return path;
+}
+
+float GridMap::step_cost(const std::vector<float>& clearance, int c, int n, float length) const {
+  if (clearance.empty()) return length;
+  // The mean clearance of the step's two cells; never cheaper than its length, so the
+  // straight-line heuristics stay admissible.
+  const float preferred = static_cast<float>(style_.clearance);
+  const float near = 0.5f * (clearance[c] + clearance[n]);
+  const float shortfall = std::max(0.0f, preferred - near) / preferred;
+  return length * (1.0f + static_cast<float>(style_.clearance_weight) * shortfall);
+}
+
+void GridMap::attach_ends(std::vector<Vec2>& cells, std::vector<int>& cell_of, Vec2 from,
+                          Vec2 to) const {
+  cells.front() = free_at(from) ? from : cells.front();
+  // A goal within the inflation (a pose beside a block or a robot: the margins are conservative)
+  // is reached by a last straight leg from the nearest free cell.
+  if (free_at(to)) {
+    cells.back() = to;
+  } else {
+    cells.push_back(to);
+    cell_of.push_back(-1);
+  }
+}
+
 std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
+  if (style_.turn_cost > 0.0) return plan_legs(from, to);
   const int start = nearest_free(index(cell_x(from.x), cell_y(from.y)));
   const int goal = nearest_free(index(cell_x(to.x), cell_y(to.y)));
   if (start < 0 || goal < 0) return std::nullopt;
+  const bool keep_clearance = style_.clearance > 0.0 && style_.clearance_weight > 0.0;
+  const std::vector<float> clearance = keep_clearance ? clearance_field() : std::vector<float>{};
   const Vec2 goal_centre = cell_centre(goal);
   const auto heuristic = [&](int c) {
     const Vec2 p = cell_centre(c);
@@ -156,7 +256,7 @@ std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
     }
     for_each_step(c, [&](int n, float step) {
       if (closed[n]) return;
-      const float g = cost[c] + step;
+      const float g = cost[c] + step_cost(clearance, c, n, step);
       if (cost[n] < 0.0f || g < cost[n]) {
         cost[n] = g;
         parent[n] = c;
@@ -166,28 +266,92 @@ std::optional<std::vector<Vec2>> GridMap::plan(Vec2 from, Vec2 to) const {
   }
   if (!reached) return std::nullopt;
   std::vector<Vec2> cells;
-  for (int c = goal; c != -1; c = parent[c])
+  std::vector<int> cell_of;
+  for (int c = goal; c != -1; c = parent[c]) {
     cells.push_back(cell_centre(c));
+    cell_of.push_back(c);
+  }
   std::reverse(cells.begin(), cells.end());
-  cells.front() = free_at(from) ? from : cells.front();
-  // A goal within the inflation (a pose beside a block or a robot: the margins are conservative)
-  // is reached by a last straight leg from the nearest free cell.
-  if (free_at(to)) {
-    cells.back() = to;
-  } else {
-    cells.push_back(to);
+  std::reverse(cell_of.begin(), cell_of.end());
+  attach_ends(cells, cell_of, from, to);
+  return shorten(cells, clearance, cell_of);
+}
+
+std::optional<std::vector<Vec2>> GridMap::plan_legs(Vec2 from, Vec2 to,
+                                                    const CanDrive& can_drive) const {
+  const int start = nearest_free(index(cell_x(from.x), cell_y(from.y)));
+  const int goal = nearest_free(index(cell_x(to.x), cell_y(to.y)));
+  if (start < 0 || goal < 0) return std::nullopt;
+  const bool keep_clearance = style_.clearance > 0.0 && style_.clearance_weight > 0.0;
+  const std::vector<float> clearance = keep_clearance ? clearance_field() : std::vector<float>{};
+  const float straight = static_cast<float>(resolution_);
+  const float turn = static_cast<float>(std::max(0.0, style_.turn_cost));
+  // Search states: a cell and the heading it was entered with (the first four of kDx, kDy);
+  // turning costs `turn`, turning back twice that. Any heading at the start is free.
+  const Vec2 goal_centre = cell_centre(goal);
+  const auto heuristic = [&](int c) {
+    const Vec2 p = cell_centre(c);
+    return static_cast<float>(std::abs(p.x - goal_centre.x) + std::abs(p.y - goal_centre.y));
+  };
+  const std::size_t states = blocked_.size() * 4;
+  std::vector<float> cost(states, -1.0f);
+  std::vector<int> parent(states, -1);
+  std::vector<char> closed(states, 0);
+  OpenQueue open;
+  for (int k = 0; k < 4; ++k) {
+    cost[start * 4 + k] = 0.0f;
+    open.push({heuristic(start), start * 4 + k});
   }
-  // Shorten by line of sight: from each kept point jump to the farthest visible one.
-  std::vector<Vec2> path{cells.front()};
-  std::size_t i = 0;
-  while (i + 1 < cells.size()) {
-    std::size_t j = cells.size() - 1;
-    while (j > i + 1 && !line_free(cells[i], cells[j]))
-      --j;
-    path.push_back(cells[j]);
-    i = j;
+  int reached = -1;
+  while (!open.empty()) {
+    const int s = open.top().cell;
+    open.pop();
+    if (closed[s]) continue;
+    closed[s] = 1;
+    const int c = s / 4;
+    const int heading = s % 4;
+    if (c == goal) {
+      reached = s;
+      break;
+    }
+    for (int k = 0; k < 4; ++k) {
+      const int ax = c % nx_ + kDx[k];
+      const int ay = c / nx_ + kDy[k];
+      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+      const int n = index(ax, ay);
+      const int t = n * 4 + k;
+      if (blocked_[n] || closed[t]) continue;
+      // The start cell is driven from as well as the cell a step reaches.
+      const Vec2 axis{static_cast<double>(kDx[k]), static_cast<double>(kDy[k])};
+      if (can_drive && (!can_drive(cell_centre(n), axis) || !can_drive(cell_centre(c), axis)))
+        continue;
+      // Headings 0/1 and 2/3 are opposite.
+      const float turning = k == heading ? 0.0f : ((k ^ 1) == heading ? 2.0f * turn : turn);
+      const float g = cost[s] + step_cost(clearance, c, n, straight) + turning;
+      if (cost[t] < 0.0f || g < cost[t]) {
+        cost[t] = g;
+        parent[t] = s;
+        open.push({g + heuristic(n), t});
+      }
+    }
   }
-  return path;
+  if (reached < 0) return std::nullopt;
+  std::vector<int> chain;  // start to goal
+  for (int s = reached; s != -1; s = parent[s])
+    chain.push_back(s);
+  std::reverse(chain.begin(), chain.end());
+  // Keep the two ends and the cells where the heading changes: the corners of the legs.
+  std::vector<Vec2> points{cell_centre(chain.front() / 4)};
+  std::vector<int> cell_of{chain.front() / 4};
+  for (std::size_t i = 1; i + 1 < chain.size(); ++i) {
+    if (chain[i + 1] % 4 == chain[i] % 4) continue;
+    points.push_back(cell_centre(chain[i] / 4));
+    cell_of.push_back(chain[i] / 4);
+  }
+  points.push_back(cell_centre(chain.back() / 4));
+  cell_of.push_back(chain.back() / 4);
+  attach_ends(points, cell_of, from, to);
+  return points;
 }
 
 std::vector<float> GridMap::distance_field(Vec2 target) const {

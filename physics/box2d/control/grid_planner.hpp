@@ -1,12 +1,22 @@
 #pragma once
 // Occupancy grid of the known map (arena walls and obstacles, plus what a caller adds) inflated by
-// a body's radius, with A* paths and Dijkstra distance fields on it.
+// a body's radius, with A* paths and Dijkstra distance fields on it. A map may have a path style:
+// paths that keep clear of blocked cells where there is room (the middle of a door, wide of a
+// wall's end), paying for the detour, and paths of legs along the grid's axes that pay for each
+// turn (a pushed box goes where its face points: each turn is a re-grip).
+#include <functional>
 #include <optional>
 #include <vector>
 
 #include "cobuild/physics/world_model.hpp"
 
 namespace cobuild::physics::box2d {
+
+struct PathStyle {
+  double clearance = 0.0;         // m from blocked cells a path keeps where it can (0: none)
+  double clearance_weight = 0.0;  // extra cost per metre of a step with no clearance at all
+  double turn_cost = 0.0;         // m-equivalent of a turn: > 0 plans axis-aligned legs
+};
 
 class GridMap {
  public:
@@ -18,10 +28,26 @@ class GridMap {
 
   bool free_at(Vec2 p) const;
   double resolution() const { return resolution_; }
+  double inflation() const { return inflation_; }  // m, the walls' and obstacles' margin
+  // Paths keep style.clearance from blocked cells where they can: each metre of a step with
+  // `shortfall` m less clearance than that costs 1 + weight * shortfall / clearance metres. With
+  // a turn cost they are axis-aligned legs, fewest turns first. The default style: shortest
+  // 8-connected paths however close they pass, shortened by line of sight.
+  void set_path_style(const PathStyle& style) { style_ = style; }
+  double turn_cost() const { return style_.turn_cost; }
+  // Per cell: the distance (m) from its centre to the nearest blocked cell's (0 in a blocked
+  // cell), by an 8-neighbour chamfer.
+  std::vector<float> clearance_field() const;
   // A* path (8-connected, no corner cutting), shortened by line-of-sight; the first point is
   // `from`, the last `to`. A start inside a blocked cell snaps to the nearest free cell; a goal
   // inside one is reached by a last straight leg from the free cell nearest it.
   std::optional<std::vector<Vec2>> plan(Vec2 from, Vec2 to) const;
+  // Whether a body at `p` can be driven along the unit axis `heading` (a pusher fits behind it).
+  using CanDrive = std::function<bool(Vec2 p, Vec2 heading)>;
+  // The same along axis-aligned legs (whatever the map's style): `from`, the corners, `to`; each
+  // cell of a leg one where `can_drive` (if given) allows the leg's heading.
+  std::optional<std::vector<Vec2>> plan_legs(Vec2 from, Vec2 to,
+                                             const CanDrive& can_drive = nullptr) const;
   // Path lengths to `target` from every cell (negative: unreachable).
   std::vector<float> distance_field(Vec2 target) const;
   // Path length from `from` looked up in a field made by distance_field (negative: unreachable).
@@ -39,8 +65,20 @@ class GridMap {
   // blocked corner, `length` (m) the step's.
   template <typename Step>
   void for_each_step(int c, Step step) const;
+  // Shortens an A* cell path by line of sight, each jump keeping the clearance its cells had
+  // (up to the preferred one) when a clearance is preferred.
+  std::vector<Vec2> shorten(const std::vector<Vec2>& cells, const std::vector<float>& clearance,
+                            const std::vector<int>& cell_of) const;
+  bool line_clear(Vec2 a, Vec2 b, const std::vector<float>& clearance, float need) const;
+  // What a step from cell `c` to cell `n` of `length` m costs in this style.
+  float step_cost(const std::vector<float>& clearance, int c, int n, float length) const;
+  // The path's two ends: `from` for the start cell's centre if free, `to` for the goal's (or a
+  // last leg to it if blocked).
+  void attach_ends(std::vector<Vec2>& cells, std::vector<int>& cell_of, Vec2 from, Vec2 to) const;
 
   double resolution_;
+  double inflation_;
+  PathStyle style_;
   int nx_;
   int ny_;
   std::vector<char> blocked_;
