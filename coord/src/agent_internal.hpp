@@ -128,7 +128,8 @@ class Agent {
   void refresh_coalition_summary();
   double coalition_max_cost() const;
   bool release_for_blocking_dependency();
-  TaskId free_blocking_dependency(TaskId id) const;
+  TaskId open_blocking_dependency(TaskId id) const;
+  int free_robots_outside(TaskId blocking, const CapabilitySet& needed) const;
   bool coalition_can_do(TaskId id) const;
   bool merge_into_understaffed();
 

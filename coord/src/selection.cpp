@@ -102,12 +102,13 @@ void Agent::select_action() {
     if (priority < 0) continue;
     const bool blocking_rule = robust(ro().release_for_blocking_dependency);
     const bool unblocks = blocking_rule && own_task_waits_on(id);
-    // A single-robot task waiting on a free dependency this robot can start comes after it:
-    // taken first, release_for_blocking_dependency would cancel it for the dependency at once
-    // (a lone executor has no member to release) and the cheaper waiting task would be taken
-    // again, round and round. A coalition's leader releases a member instead: no loop.
-    const bool waits =
-        blocking_rule && t.required_robots <= 1 && free_blocking_dependency(id) != kNone;
+    // A task waiting on a free dependency this robot can start comes after it: taken first,
+    // release_for_blocking_dependency would give it up for the dependency (a lone executor at
+    // once, a coalition when it needs the coalition's robots) and it would be taken again. While
+    // the dependency is under auction it is not taken at all: the robot stays free to bid.
+    const TaskId blocking = blocking_rule ? open_blocking_dependency(id) : kNone;
+    if (blocking != kNone && belief(blocking).status == TaskStatus::under_auction) continue;
+    const bool waits = blocking != kNone;
     const Key key{unblocks ? 0 : 1,   waits ? 1 : 0,     priority, cost,
                   t.soft_deps.size(), t.required_robots, id};
     if (!found || key < best) {

@@ -267,5 +267,58 @@ TEST(SoftDependencies, AnIdleRobotAuctionsTheFreeDependencyBeforeTheTaskWaitingO
   EXPECT_EQ(d.state().role_task, 0);
 }
 
+// Found by cobuild torture (mission 3503: a two-robot push waits softly on a three-robot push,
+// and the only three robots able to push are the waiting coalition): released one at a time, each
+// auctioned the dependency alone, found no bidder and went back to the waiting coalition.
+TEST(SoftDependencies, LeaderCancelsWhenTheDependencyItWaitsOnNeedsTheWholeCoalition) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2, {}, {1}));
+  m.tasks.push_back(make_task(1, TaskKind::push, 3));
+  Driver d(0, m, uniform_team(3), fixed_robust());
+  // Robot 2 leads task 1 while robot 0 takes the lead of task 0 with member 1.
+  d.step({offer(1, 0, {0, 1}), execution(2, 1, 2, 1.0, 0)});
+  ASSERT_EQ(d.state().role, Role::leader);
+  ASSERT_EQ(d.state().role_task, 0);
+  for (int s = 1; s < 10; ++s) {
+    d.step({execution(1, 0, 0, 1.0, s - 1), execution(2, 1, 2, 1.0, s - 1)});
+    ASSERT_EQ(d.state().role, Role::leader);
+  }
+  // Robot 2 gives task 1 up: it is free, and one robot outside cannot take it alone.
+  const auto out =
+      d.step({execution(1, 0, 0, 1.0, 9), msg(MessageType::coalition_cancel, 2, 1)}).outbox;
+  EXPECT_NE(d.state().role, Role::leader);
+  EXPECT_EQ(of_type(out, MessageType::coalition_cancel).size(), 1u);
+  EXPECT_TRUE(of_type(out, MessageType::release).empty());
+}
+
+TEST(SoftDependencies, LeaderReleasesAsManyMembersAsTheDependencyNeedsAtOnce) {
+  // Task 1 needs two robots; nobody outside the coalition of three is heard free: the leader
+  // releases both members in one step and keeps its own task's role.
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 3, {}, {1}));
+  m.tasks.push_back(make_task(1, TaskKind::push, 2));
+  Driver d(0, m, uniform_team(3), fixed_robust());
+  d.set_reach({1.0, -1.0});  // the leader itself cannot do task 1
+  d.step({offer(2, 0, {0, 1, 2})});
+  ASSERT_EQ(d.state().role, Role::leader);
+  const auto releases = of_type(d.step().outbox, MessageType::release);
+  EXPECT_EQ(d.state().role, Role::leader);
+  ASSERT_EQ(releases.size(), 2u);
+  EXPECT_EQ(releases[0].receiver, 1);
+  EXPECT_EQ(releases[1].receiver, 2);
+}
+
+TEST(SoftDependencies, AnIdleRobotAuctionsAFreeDependencyBeforeTheCoalitionTaskWaitingOnIt) {
+  // After the waiting coalition is cancelled, its robots must not take the waiting task again.
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 2, {}, {1}));
+  m.tasks.push_back(make_task(1, TaskKind::push, 3));
+  Driver d(0, m, uniform_team(3), fixed_robust());
+  d.set_reach({1.0, 20.0});  // the waiting task is by far the cheaper
+  d.step();
+  ASSERT_EQ(d.state().role, Role::auctioneer);
+  EXPECT_EQ(d.state().role_task, 1);
+}
+
 }  // namespace
 }  // namespace cobuild::coord

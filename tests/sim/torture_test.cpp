@@ -127,10 +127,10 @@ TEST(Torture, ABrokenSceneIsReportedNotRun) {
 }
 
 TEST(Torture, ShrinkingKeepsTheFailureAndMakesTheMissionSmaller) {
-  // A liveness failure torture finds (seed 1, mission 1058); the shrinker must keep it failing
+  // A liveness failure torture finds (seed 1, mission 5248, stuck with crashes); the shrinker must keep it failing
   // while cutting it down.
   const TortureRanges ranges;
-  const TortureMission m = generate_mission(1, 1058, ranges);
+  const TortureMission m = generate_mission(1, 5248, ranges);
   const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
   ASSERT_TRUE(o.liveness_failed) << "the mission completes now: pick another failing one";
   int tries = 0;

@@ -68,10 +68,14 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   that leader free the task at once (paper: the leave goes to the leader only).
 // - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
 //   cancel, so the member stops waiting (paper: no answer).
-// - release_for_blocking_dependency: a leader whose coalition waits on a free dependency (soft
-//   or hard, transitively) releases the member that can do it, or cancels when only it can; a
-//   released executor (of a single-robot task) takes a task its own task waits on before any
-//   other and leaves its task for it whatever the costs (paper: the coalition waits).
+// - release_for_blocking_dependency: a leader whose coalition waits on a dependency (soft or
+//   hard, transitively) that is free or under auction releases at once the members able to do
+//   it that robots heard free outside the coalition cannot make up (at least one when it is
+//   free), and cancels the coalition when it is wanted too; an idle robot takes such a
+//   dependency before the task waiting on it, and does not take the waiting task while the
+//   dependency is under auction; a released executor (of a single-robot task) takes a task its
+//   own task waits on before any other and leaves its task for it whatever the costs (paper:
+//   the coalition waits).
 // - situation_costs (aliases busy_cost_term, soft_wait_cost_term): the bid adds busy_cost while
 //   the robot is locked in another coalition and soft_wait_cost per open soft dependency (paper:
 //   energy + exchange cost).
