@@ -26,8 +26,8 @@ fi
 
 # Boolean switches are turned off; the counted ones go to the paper's single try.
 SWITCHES=(adaptive_timeouts repeat_auction repeat_offers sync_as_offer
-  answer_queries_with_completions leader_alive_resets_countdown resolve_contention open_slots
-  busy_no_bid release_failed_always broadcast_leave deny_stale_leader_queries
+  answer_queries_with_completions leader_liveness resolve_contention open_slots
+  busy_no_bid release_failed_always
   release_for_blocking_dependency situation_costs rejoin_guard stale_evidence_filter
   focused_queries relay_dependency_completions)
 COUNTED=(completed_repeats sync_window)

@@ -27,10 +27,9 @@ RobustOptions RobustOptions::paper_equivalent() {
   RobustOptions o;
   for (bool* option :
        {&o.adaptive_timeouts, &o.repeat_auction, &o.repeat_offers, &o.sync_as_offer,
-        &o.answer_queries_with_completions, &o.leader_alive_resets_countdown, &o.open_slots,
-        &o.busy_no_bid, &o.resolve_contention, &o.release_failed_always, &o.broadcast_leave,
-        &o.deny_stale_leader_queries, &o.release_for_blocking_dependency, &o.situation_costs,
-        &o.rejoin_guard, &o.stale_evidence_filter, &o.focused_queries,
+        &o.answer_queries_with_completions, &o.leader_liveness, &o.open_slots, &o.busy_no_bid,
+        &o.resolve_contention, &o.release_failed_always, &o.release_for_blocking_dependency,
+        &o.situation_costs, &o.rejoin_guard, &o.stale_evidence_filter, &o.focused_queries,
         &o.relay_dependency_completions}) {
     *option = false;
   }

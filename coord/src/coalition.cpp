@@ -285,7 +285,7 @@ void Agent::leader_duties() {
 void Agent::member_duties() {
   const TaskId id = st_.role_task;
   st_.current_cost = cost_for(id);
-  const bool alive_news = robust(ro().leader_alive_resets_countdown) && leader_heard_this_step_;
+  const bool alive_news = robust(ro().leader_liveness) && leader_heard_this_step_;
   if (synced_this_step_ || alive_news) {
     st_.countdown = to_.coalition_countdown;
   } else if (st_.countdown <= 0) {
@@ -326,7 +326,7 @@ void Agent::leave_coalition(bool tell_leader) {
   if (tell_leader && st_.leader != kNone) {
     // Robust: broadcast, so robots that also lost the leader drop the execution from their models.
     Message leave =
-        make(MessageType::leave, id, robust(ro().broadcast_leave) ? kBroadcast : st_.leader);
+        make(MessageType::leave, id, robust(ro().leader_liveness) ? kBroadcast : st_.leader);
     leave.leader = st_.leader;
     send(std::move(leave));
   }
@@ -393,7 +393,7 @@ bool Agent::join_pending_elsewhere(TaskId id, RobotId leader) const {
 // Robust sync_as_offer: a member asking this robot whether it leads the member's coalition holds
 // the offer this robot missed (the auctioneer made it leader; the offer and the member's
 // execution messages were lost). Unless it left or cancelled that task's coalition lately (then
-// the query is stale, deny_stale_leader_queries), it takes the lead. Returns true when it did.
+// the query is stale, leader_liveness), it takes the lead. Returns true when it did.
 bool Agent::adopt_from_leader_query(const Message& m) {
   const TaskId id = m.task;
   if (!robust(ro().sync_as_offer) || executing_role() || completed(id) || !can_do(id) ||
@@ -498,7 +498,7 @@ void Agent::on_coalition_message(const Message& m) {
         Message reply = make(MessageType::leader_reply, id, sender);
         reply.leader = self();
         send(std::move(reply));
-      } else if (robust(ro().deny_stale_leader_queries) && !mine && m.leader == self()) {
+      } else if (robust(ro().leader_liveness) && !mine && m.leader == self()) {
         send(make(MessageType::coalition_cancel, id, sender));  // "no": stop waiting for me
       }
       return;

@@ -68,13 +68,11 @@ sync_as_offer = false
 completed_repeats = 1
 answer_queries_with_completions = false
 sync_window = 3
-leader_alive_resets_countdown = false
+leader_liveness = false
 resolve_contention = false
 open_slots = false
 busy_no_bid = false
 release_failed_always = false
-broadcast_leave = false
-deny_stale_leader_queries = false
 release_for_blocking_dependency = false
 situation_costs = false
 rejoin_guard = false
@@ -96,13 +94,11 @@ max_adaptive_steps = 40
   EXPECT_EQ(robust.completed_repeats, 1);
   EXPECT_FALSE(robust.answer_queries_with_completions);
   EXPECT_EQ(robust.sync_window, 3);
-  EXPECT_FALSE(robust.leader_alive_resets_countdown);
+  EXPECT_FALSE(robust.leader_liveness);
   EXPECT_FALSE(robust.resolve_contention);
   EXPECT_FALSE(robust.open_slots);
   EXPECT_FALSE(robust.busy_no_bid);
   EXPECT_FALSE(robust.release_failed_always);
-  EXPECT_FALSE(robust.broadcast_leave);
-  EXPECT_FALSE(robust.deny_stale_leader_queries);
   EXPECT_FALSE(robust.release_for_blocking_dependency);
   EXPECT_FALSE(robust.situation_costs);
   EXPECT_FALSE(robust.rejoin_guard);
@@ -125,6 +121,9 @@ TEST(SceneAgent, MergedSwitchesLoadUnderTheirOldNames) {
       {"ignore_stale_updates", &coord::RobustOptions::stale_evidence_filter},
       {"distrust_stuck_estimate", &coord::RobustOptions::stale_evidence_filter},
       {"observe_completions", &coord::RobustOptions::relay_dependency_completions},
+      {"leader_alive_resets_countdown", &coord::RobustOptions::leader_liveness},
+      {"broadcast_leave", &coord::RobustOptions::leader_liveness},
+      {"deny_stale_leader_queries", &coord::RobustOptions::leader_liveness},
   };
   for (const auto& [key, member] : aliases) {
     const std::string text = kValidScene + "\n[agent.robust]\n" + key + " = false\n";

@@ -44,8 +44,13 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   about it (paper: only the executor answers).
 // - sync_window: the leader synchronises when every member was heard within the last window
 //   steps, not only since the previous sync; 0 is the paper's rule.
-// - leader_alive_resets_countdown: any message from the leader (sync, max cost, reply) keeps a
-//   member in the coalition; pushing still needs a recent sync (paper: only a sync resets it).
+// - leader_liveness (aliases leader_alive_resets_countdown, broadcast_leave,
+//   deny_stale_leader_queries): what a member knows of its leader's liveness goes further than
+//   the paper's syncs. Any message from the leader (sync, max cost, reply) keeps a member in the
+//   coalition, though pushing still needs a recent sync (paper: only a sync resets it); a member
+//   leaving a silent leader tells everybody, so robots that also lost that leader free the task
+//   at once (paper: the leave goes to the leader only); a robot asked about a coalition it no
+//   longer leads answers with a cancel, so the member stops waiting (paper: no answer).
 // - resolve_contention (aliases yield_parallel, yield_concurrent_auctions, merge_understaffed,
 //   retry_jitter): rivals yield by id instead of all cancelling or all waiting: of two
 //   coalitions executing one task the one with the smaller leader id goes on (only the other
@@ -64,10 +69,6 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
 // - release_failed_always: a failed member is released even when too few members remain, so its
 //   slot reopens (paper: only "if there is enough number of members").
-// - broadcast_leave: a member leaving a silent leader tells everybody, so robots that also lost
-//   that leader free the task at once (paper: the leave goes to the leader only).
-// - deny_stale_leader_queries: a robot asked about a coalition it no longer leads answers with a
-//   cancel, so the member stops waiting (paper: no answer).
 // - release_for_blocking_dependency: a leader whose coalition waits on a dependency (soft or
 //   hard, transitively) that is free or under auction releases at once the members able to do
 //   it that robots heard free outside the coalition cannot make up (at least one when it is
@@ -110,13 +111,11 @@ struct RobustOptions {
   int completed_repeats = 4;  // steps a completion is broadcast
   bool answer_queries_with_completions = true;
   int sync_window = 1;  // steps; 1 = heard this step, 0 the paper rule; adaptive may widen it
-  bool leader_alive_resets_countdown = true;
+  bool leader_liveness = true;
   bool resolve_contention = true;
   bool open_slots = true;
   bool busy_no_bid = true;
   bool release_failed_always = true;
-  bool broadcast_leave = true;
-  bool deny_stale_leader_queries = true;
   bool release_for_blocking_dependency = true;
   bool situation_costs = true;
   bool rejoin_guard = true;
