@@ -147,7 +147,15 @@ class KinematicBackend final : public WorldBackend {
     report.estimates.reserve(mission_.tasks.size());
     for (const coord::Task& task : mission_.tasks)
       report.estimates.push_back(estimate(body, task));
-    if (blob_finder_ && body.caps.has(*blob_finder_)) {
+    const bool camera = blob_finder_ && body.caps.has(*blob_finder_);
+    // A pusher at its block touches it: without a camera it still knows where the block is, so
+    // the block it moved is not lost to the robots that take the push over from it.
+    if (!camera && body.at_block && body.task != coord::kNone &&
+        mission_.tasks[body.task].kind == TaskKind::push) {
+      const ObjectId object = mission_.tasks[body.task].object;
+      report.sightings.push_back({object, noisy(body, blocks_[object].position)});
+    }
+    if (camera) {
       const Vec2 here{body.pose.x, body.pose.y};
       for (std::size_t i = 0; i < blocks_.size(); ++i) {
         if (distance(here, blocks_[i].position) > world_.params.sensor_range) continue;

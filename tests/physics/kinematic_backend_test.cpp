@@ -496,13 +496,36 @@ TEST(KinematicBackend, SightingsNeedTheCapabilityNamedBlobFinderWhereverItIsDecl
     commands[0] = task_command(1, {{0, a}}, false);
     for (int s = 0; s < 60; ++s)
       world->act(commands, nullptr);
-    return !world->sense(0, 60).sightings.empty();
+    commands[0] = Command{};  // it steps back from its block: no touch, only its eyes
+    world->act(commands, nullptr);
+    return !world->sense(0, 61).sightings.empty();
   };
   // Robot 0 has capabilities 0, 1 and 2.
   EXPECT_TRUE(sees_its_block({"blob_finder", "sonar", "prod_ac", "prod_b"}));
   EXPECT_TRUE(sees_its_block({"sonar", "gripper", "blob_finder", "prod_b"}));
   EXPECT_FALSE(sees_its_block({"gripper", "sonar", "prod_ac", "blob_finder"}));
   EXPECT_FALSE(sees_its_block({"camera", "sonar", "prod_ac", "prod_b"}));
+}
+
+// Touch is not a camera, but a pusher at its block feels where it is: a robot without the camera
+// reports its block while it stands at it (so a block it moved is not lost to whoever takes the
+// push over), and nothing while it travels.
+TEST(KinematicBackend, APusherWithoutACameraFeelsTheBlockItStandsAt) {
+  Fixture f;
+  f.mission.capability_names = {"camera", "sonar", "prod_ac", "prod_b"};
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  std::vector<Command> commands(3);
+  commands[0] = task_command(1, {{0, a}}, false);
+  world->act(commands, nullptr);
+  EXPECT_TRUE(world->sense(0, 1).sightings.empty());  // on its way
+  for (int s = 1; s < 60; ++s)
+    world->act(commands, nullptr);
+  const coord::BodyReport report = world->sense(0, 60);
+  ASSERT_EQ(report.task_state, BodyTaskState::ready);
+  ASSERT_EQ(report.sightings.size(), 1u);
+  EXPECT_EQ(report.sightings[0].object, 0);
+  EXPECT_LT(dist(report.sightings[0].position, a), 0.3);  // small seeded noise
 }
 
 class CountingSink final : public SubstepSink {
