@@ -163,8 +163,13 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
       }
       if (options.box2d_every > 0 && i % options.box2d_every == 0) {
         r.box2d_run = true;
-        r.box2d = run_torture_mission(generate_mission(options.seed, i, small), BackendKind::box2d,
-                                      small);
+        const TortureMission small_mission = generate_mission(options.seed, i, small);
+        r.box2d = run_torture_mission(small_mission, BackendKind::box2d, small);
+        // The same classifier, on box2d: its reruns are box2d runs of the same small world.
+        if (r.box2d.liveness_failed && r.box2d.safety.empty()) {
+          r.box2d.liveness_class =
+              classify_liveness_failure(small_mission, BackendKind::box2d, small);
+        }
       }
     }
   };
@@ -181,6 +186,7 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   long box2d_runs = 0, box2d_violations = 0, box2d_live_failed = 0, box2d_unloaded = 0;
   std::map<std::string, long> by_invariant;
   std::map<std::string, long> by_liveness_class;
+  std::map<std::string, long> box2d_by_liveness_class;
   out << "cobuild torture --missions " << options.missions << " --seed " << options.seed
       << " --backend " << backend_name(options.backend) << '\n';
   std::vector<int> safety_failures;  // and load failures
@@ -228,6 +234,9 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
       ++box2d_runs;
       box2d_violations += static_cast<long>(r.box2d.safety.size());
       box2d_live_failed += r.box2d.liveness_failed;
+      if (r.box2d.liveness_failed) {
+        ++box2d_by_liveness_class[std::string(liveness_class_name(r.box2d.liveness_class))];
+      }
       box2d_unloaded += !r.box2d.loaded;
       if (failed(r.box2d) && keep()) {
         write_failure(options, i, BackendKind::box2d, generate_mission(options.seed, i, small),
@@ -270,7 +279,10 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   out << "  not loaded    " << unloaded << " (generator defects)\n";
   if (box2d_runs > 0) {
     out << "  box2d         " << box2d_runs << " small missions: " << box2d_violations
-        << " violation(s), " << box2d_live_failed << " liveness failure(s), " << box2d_unloaded
+        << " violation(s), " << box2d_live_failed << " liveness failure(s)";
+    for (const auto& [name, count] : box2d_by_liveness_class)
+      out << (name == box2d_by_liveness_class.begin()->first ? " (" : ", ") << name << ' ' << count;
+    out << (box2d_by_liveness_class.empty() ? "" : ")") << ", " << box2d_unloaded
         << " not loaded (reported, not failing: issue 18)\n";
   }
   out << "  wall time     " << fixed(seconds, 1) << " s (" << options.jobs << " job(s))\n";

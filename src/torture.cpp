@@ -53,6 +53,8 @@ std::string_view liveness_class_name(LivenessClass c) {
       return "stuck_radio";
     case LivenessClass::stuck_crashes:
       return "stuck_crashes";
+    case LivenessClass::stuck_radio_crashes:
+      return "stuck_radio_crashes";
     case LivenessClass::stuck:
       return "stuck";
   }
@@ -60,23 +62,36 @@ std::string_view liveness_class_name(LivenessClass c) {
 }
 
 LivenessClass classify_liveness_failure(const TortureMission& mission, BackendKind backend,
-                                        const TortureRanges& ranges) {
+                                        const TortureRanges& ranges, int* runs) {
   constexpr int kBudgets = 4;        // the reruns' budget, in the mission's budgets
   constexpr int kMaxSteps = 100000;  // a scene's cap
   TortureMission longer = mission;
   longer.max_steps = std::min(kMaxSteps, kBudgets * mission.max_steps);
-  if (run_torture_mission(longer, backend, ranges).completed) return LivenessClass::slow;
-  TortureMission perfect = longer;
+  const auto completes = [&](const TortureMission& m) {
+    if (runs != nullptr) ++*runs;
+    return run_torture_mission(m, backend, ranges).completed;
+  };
+  if (completes(longer)) return LivenessClass::slow;
+  TortureMission perfect = longer;  // its crashes kept
   perfect.radio.model = RadioModel::independent;
   perfect.radio.loss = 0.0;
   perfect.radio.max_delay = 1;
   perfect.radio.duplicate = 0.0;
   perfect.radio.reorder = 0.0;
-  if (run_torture_mission(perfect, backend, ranges).completed) return LivenessClass::stuck_radio;
-  perfect.faults.failures = 0;
-  perfect.faults.crashes.clear();
-  if (run_torture_mission(perfect, backend, ranges).completed) return LivenessClass::stuck_crashes;
-  return LivenessClass::stuck;
+  TortureMission no_crashes = longer;  // its radio kept
+  no_crashes.faults.failures = 0;
+  no_crashes.faults.crashes.clear();
+  const bool with_perfect_radio = completes(perfect);
+  const bool without_crashes = completes(no_crashes);
+  if (with_perfect_radio) {
+    // Removing the crashes instead gets it done as well: the wedge takes both (a crash hitting a
+    // state only the impaired radio leads to, or a perfect radio finishing before the crashes).
+    return without_crashes ? LivenessClass::stuck_radio_crashes : LivenessClass::stuck_radio;
+  }
+  if (without_crashes) return LivenessClass::stuck_crashes;
+  TortureMission neither = perfect;
+  neither.faults = no_crashes.faults;
+  return completes(neither) ? LivenessClass::stuck_crashes : LivenessClass::stuck;
 }
 
 namespace {
@@ -184,11 +199,16 @@ TortureMission shrink_mission(const TortureMission& mission, BackendKind backend
     for (TortureMission& candidate : simpler(best)) {
       if (tries >= kMaxTries) break;
       ++tries;
-      if (same_failure(outcome, run_torture_mission(candidate, backend, ranges))) {
-        best = std::move(candidate);
-        progress = true;
-        break;
+      if (!same_failure(outcome, run_torture_mission(candidate, backend, ranges))) continue;
+      // A liveness failure keeps its class: a smaller mission stuck for another reason (or
+      // only slow) reproduces another failure.
+      if (outcome.safety.empty() && outcome.liveness_class != LivenessClass::none &&
+          classify_liveness_failure(candidate, backend, ranges, &tries) != outcome.liveness_class) {
+        continue;
       }
+      best = std::move(candidate);
+      progress = true;
+      break;
     }
   }
   return best;

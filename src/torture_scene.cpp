@@ -159,7 +159,50 @@ std::string id_list(const std::vector<int>& ids) {
   return out + "]";
 }
 
+// Where object `o`'s slot is: the column of mission_scene_text, one slot per object.
+coord::Vec2 slot_position(const TortureMission& m, std::size_t o) {
+  const int rows = std::max(1, static_cast<int>(m.objects.size()));
+  return {kSiteX, m.height / 2 + (static_cast<double>(o) - (rows - 1) / 2.0) * kSlotPitch};
+}
+
 }  // namespace
+
+// docs/torture.md, "Budget": the steps of executing the tasks one at a time, each from anywhere in
+// the arena, plus a recovery per scheduled crash. Timeouts and speeds are the defaults every
+// torture scene runs with.
+int mission_step_budget(const TortureMission& m, const TortureRanges& ranges) {
+  const coord::AgentParams agent;
+  const physics::WorldParams world;
+  const double step = world.step_duration;  // s
+  const double loss = std::min(m.radio.loss, ranges.liveness_max_loss);
+  // An auction and its extensions, the retry jitter, the offer: each message repeated until one
+  // gets through, 1 / (1 - loss) times on average.
+  const double handshake = ((1 + agent.robust.auction_extensions) * agent.auction_duration +
+                            agent.auction_retry_jitter + agent.offer_validity) /
+                           (1.0 - loss);
+  const double reach = std::hypot(m.width, m.height) / (world.robot_speed * step);
+  const double region_perimeter = 8.0 * kRegionHalf;                 // m
+  const double region_half_diagonal = std::sqrt(2.0) * kRegionHalf;  // m
+  double serial = 0.0;
+  double longest = 0.0;
+  for (const TortureTask& task : m.tasks) {
+    const std::size_t o = static_cast<std::size_t>(task.object);
+    const TortureObject& object = m.objects[o];
+    const coord::Vec2 slot = slot_position(m, o);
+    const double work =
+        task.push ? (std::hypot(object.x - slot.x, object.y - slot.y) + region_half_diagonal) /
+                        (world.push_speed * step)
+                  : region_perimeter / (world.robot_speed * step);
+    serial += handshake + reach + work;
+    longest = std::max(longest, handshake + reach + work);
+  }
+  // A crash is noticed after the execution and understaffed timeouts, its block may have to be
+  // searched for, and its task is done again from the start.
+  const double recovery = agent.execution_timeout + agent.understaffed_timeout +
+                          world.block_search_time / step + longest;
+  return ranges.base_steps +
+         static_cast<int>(std::ceil(serial + scheduled_crashes(m.faults) * recovery));
+}
 
 TortureMission generate_mission(std::uint64_t seed, int index, const TortureRanges& ranges) {
   coord::Rng rng(coord::derive_seed(seed, coord::Stream::scene,
@@ -188,8 +231,7 @@ TortureMission generate_mission(std::uint64_t seed, int index, const TortureRang
   make_feasible(m);
   generate_radio(rng, m, ranges);
   generate_faults(rng, m, ranges);
-  m.max_steps = ranges.base_steps + ranges.steps_per_task * static_cast<int>(m.tasks.size());
-  m.max_steps = std::max(m.max_steps, last_crash_step(m.faults));
+  m.max_steps = std::max(mission_step_budget(m, ranges), last_crash_step(m.faults));
   return m;
 }
 
@@ -204,8 +246,9 @@ std::string mission_scene_text(const TortureMission& m, const std::string& name)
   s += "[site]\narea = { center = [" + number(kSiteX) + ", " + number(m.height / 2) +
        "], half_extent = [1.2, " + number(half_y) + "] }\ntolerance = 0.25\n\n";
   for (int row = 0; row < rows; ++row) {
-    const double y = m.height / 2 + (row - (rows - 1) / 2.0) * kSlotPitch;
-    s += "[[site.slot]]\nposition = [" + number(kSiteX) + ", " + number(y) + "]\norder = 0\n\n";
+    const coord::Vec2 slot = slot_position(m, static_cast<std::size_t>(row));
+    s +=
+        "[[site.slot]]\nposition = [" + number(slot.x) + ", " + number(slot.y) + "]\norder = 0\n\n";
   }
   s += "[[robot_kind]]\nname = \"pioneer\"\nradius = 0.25\nmass = 9.0\nwheel_base = 0.33\n"
        "max_wheel_speed = 0.6\nmax_wheel_force = 25.0\n\n";

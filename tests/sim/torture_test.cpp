@@ -2,6 +2,7 @@
 // cover the models; runs check safety and liveness; the shrinker keeps a failure failing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -116,6 +117,46 @@ TEST(Torture, ALivenessFailureThatCompletesWithMoreStepsIsSlow) {
   longer.max_steps *= 4;
   ASSERT_TRUE(run_torture_mission(longer, BackendKind::kinematic, ranges).completed);
   EXPECT_EQ(classify_liveness_failure(m, BackendKind::kinematic, ranges), LivenessClass::slow);
+}
+
+// The budget is the steps of doing the tasks one at a time (docs/torture.md): it grows with the
+// work of each task (a block farther from its slot), with the number of tasks, with the loss and
+// with every scheduled crash, and holds the old 60 steps per task where a push is far.
+TEST(Torture, TheStepBudgetGrowsWithTheWorkTheLossAndTheCrashes) {
+  const TortureRanges ranges;
+  TortureMission m = generate_mission(1, 0, ranges);
+  m.radio = RadioParams{};
+  m.faults = FaultParams{};
+  m.objects.resize(1);
+  m.objects[0] = {0, true, 7.0, m.height / 2};
+  TortureTask push;
+  push.push = true;
+  push.hard = {0};
+  m.tasks = {TortureTask{}, push};
+  const int near = mission_step_budget(m, ranges);
+  EXPECT_GT(near, ranges.base_steps);
+  TortureMission far = m;
+  far.width = 16.0;
+  far.objects[0].x = 13.8;  // 6.8 m farther from its slot: 27 more steps at the push speed
+  EXPECT_GE(mission_step_budget(far, ranges) - near, 27);
+  TortureMission more = m;
+  more.tasks.push_back(TortureTask{});
+  EXPECT_GT(mission_step_budget(more, ranges), near);
+  TortureMission lossy = m;
+  lossy.radio.loss = 0.3;
+  const int at_limit = mission_step_budget(lossy, ranges);
+  EXPECT_GT(at_limit, near);
+  lossy.radio.loss = 0.9;  // beyond the liveness limit: budgeted as at the limit
+  EXPECT_EQ(mission_step_budget(lossy, ranges), at_limit);
+  TortureMission crashes = m;
+  crashes.faults.failures = 1;
+  const int one = mission_step_budget(crashes, ranges) - near;
+  crashes.faults.failures = 2;
+  EXPECT_GT(one, 0);
+  EXPECT_NEAR(mission_step_budget(crashes, ranges) - near, 2 * one, 1);  // rounded up once
+  EXPECT_EQ(generate_mission(1, 0, ranges).max_steps,
+            std::max(mission_step_budget(generate_mission(1, 0, ranges), ranges),
+                     last_crash_step(generate_mission(1, 0, ranges).faults)));
 }
 
 TEST(Torture, ABrokenSceneIsReportedNotRun) {

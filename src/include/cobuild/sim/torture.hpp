@@ -25,8 +25,7 @@ struct TortureRanges {
   double max_loss = 0.9;         // mean loss drawn in [0, max_loss]
   int max_delay = 4;             // steps
   int max_failures = 2;          // per wave
-  int steps_per_task = 60;       // the step budget: base_steps + steps_per_task * tasks
-  int base_steps = 100;
+  int base_steps = 100;          // the step budget's margin (mission_step_budget)
   // Liveness is checked in missions that stay feasible with mean loss at most this.
   double liveness_max_loss = 0.3;
 };
@@ -71,14 +70,26 @@ struct TortureMission {
 
 // Mission `index` of the torture run seeded `seed` (the same pair gives the same mission).
 TortureMission generate_mission(std::uint64_t seed, int index, const TortureRanges& ranges);
+// The step budget of a mission (docs/torture.md): base_steps plus the steps of doing its tasks one
+// at a time (each task's auction and offer under the mission's loss, the travel to it from
+// anywhere in the arena, its work), plus a recovery per scheduled crash.
+int mission_step_budget(const TortureMission& mission, const TortureRanges& ranges);
 // Its scene file (TOML), loadable by load_scene / parse_scene.
 std::string mission_scene_text(const TortureMission& mission, const std::string& name);
 
 // What a liveness failure is, from reruns of its mission with 4 times its step budget
-// (docs/torture.md): `slow` completes then; else `stuck_radio` completes with a perfect radio
-// (no loss, delay, duplication, reordering), `stuck_crashes` only without the crashes as well,
-// and `stuck` completes with neither.
-enum class LivenessClass : std::uint8_t { none, slow, stuck_radio, stuck_crashes, stuck };
+// (docs/torture.md): `slow` completes then; else, with a perfect radio (no loss, delay,
+// duplication, reordering) and its crashes, `stuck_radio` completes but not without the crashes
+// under its own radio, `stuck_radio_crashes` completes either way (the wedge takes both);
+// `stuck_crashes` completes only without the crashes, and `stuck` completes with neither.
+enum class LivenessClass : std::uint8_t {
+  none,
+  slow,
+  stuck_radio,
+  stuck_radio_crashes,
+  stuck_crashes,
+  stuck
+};
 std::string_view liveness_class_name(LivenessClass c);
 
 // What one mission's run gave.
@@ -95,13 +106,14 @@ struct TortureOutcome {
 
 TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind backend,
                                    const TortureRanges& ranges);
-// The class of a liveness failure of `mission` (reruns it up to three times).
+// The class of a liveness failure of `mission` (reruns it up to four times; `runs`, when given,
+// counts them).
 LivenessClass classify_liveness_failure(const TortureMission& mission, BackendKind backend,
-                                        const TortureRanges& ranges);
+                                        const TortureRanges& ranges, int* runs = nullptr);
 
 // The smallest mission found, by dropping tasks, objects and robots and simplifying the radio and
 // faults, that still fails as `outcome` did (a safety violation of the same invariant, or a
-// liveness failure); `tries` counts the runs it took.
+// liveness failure of the same class when `outcome` has one); `tries` counts the runs it took.
 TortureMission shrink_mission(const TortureMission& mission, BackendKind backend,
                               const TortureRanges& ranges, const TortureOutcome& outcome,
                               int& tries);
