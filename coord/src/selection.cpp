@@ -91,7 +91,8 @@ void Agent::select_action() {
                            step_ - b.left_step > to_.coalition_countdown ||
                            b.left_step == b.silent_leave_step;
     if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != self() &&
-        step_ - b.max_cost_step <= to_.execution_timeout && cost < b.max_cost && rejoin_ok) {
+        step_ - b.max_cost_step <= to_.execution_timeout && cost < b.max_cost && rejoin_ok &&
+        !join_request_out_elsewhere(b.holder)) {
       priority = 0;
     } else if (valid_offer(id) != nullptr) {
       priority = 1;
@@ -145,6 +146,15 @@ void Agent::select_action() {
   } else {
     start_auction(id);
   }
+}
+
+// Robust rejoin_guard: "the leader getting join request message, directly adds the robot to the
+// coalition" and counts it until its member timeout; a robot whose last join request went to
+// another leader within that time (its join accept lost) asks no other leader meanwhile, or two
+// leaders count it at once for as long as it keeps asking both by turns.
+bool Agent::join_request_out_elsewhere(RobotId leader) const {
+  return robust(ro().rejoin_guard) && st_.join_leader != kNone && st_.join_leader != leader &&
+         step_ - st_.join_step <= to_.member_timeout;
 }
 
 // Fig. 4, in a coalition: a released executor (of a single-robot task) leaves its task for a
