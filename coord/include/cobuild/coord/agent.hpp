@@ -83,7 +83,9 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - rejoin_guard: a robot does not join or adopt a coalition of a task it left or was released
 //   from in the last coalition_countdown steps, except that one that left because its leader
 //   fell silent (its own countdown) may ask to join at once and takes a standing offer sent
-//   after it left (paper: it may at once).
+//   after it left; and a robot whose last join request went to another leader within its member
+//   timeout asks no other leader meanwhile, since that one counts it at once (paper: it may at
+//   once, and ask any leader any step).
 // - stale_evidence_filter (aliases ignore_stale_updates, distrust_stuck_estimate): evidence is
 //   weighed by its age: second-hand execution beliefs (warnings, status replies) age from the
 //   step of their evidence, no warning is raised on evidence older than the execution timeout, a
