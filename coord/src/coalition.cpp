@@ -40,6 +40,7 @@ void Agent::become_leader(TaskId id, const std::vector<RobotId>& coalition) {
   st_.understaffed_steps = 0;
   st_.leader_since_step = step_;
   st_.join_task = kNone;
+  st_.join_leader = kNone;  // its join request is answered or superseded: nobody else counts it
   std::erase_if(st_.pending_offers, [id](const Message& o) { return o.task == id; });
   set_status(id, TaskStatus::under_execution, self());
   st_.current_cost = cost_for(id);
@@ -67,6 +68,7 @@ void Agent::become_member(TaskId id, RobotId leader, const std::vector<RobotId>&
   st_.last_sync_step = -1000;
   st_.leader_since_step = step_;
   st_.join_task = kNone;
+  st_.join_leader = kNone;
   std::erase_if(st_.pending_offers, [id](const Message& o) { return o.task == id; });
   set_status(id, TaskStatus::under_execution, leader);
   st_.current_cost = cost_for(id);
