@@ -167,19 +167,26 @@ TEST(Torture, ABrokenSceneIsReportedNotRun) {
   EXPECT_NE(o.load_error.find("object"), std::string::npos) << o.load_error;
 }
 
-TEST(Torture, ShrinkingKeepsTheFailureAndMakesTheMissionSmaller) {
-  // A liveness failure torture finds (seed 1, mission 5248, stuck with crashes); the shrinker must keep it failing
-  // while cutting it down.
+TEST(Torture, ShrinkingKeepsTheFailureAndItsClassAndMakesTheMissionSmaller) {
+  // Mission 2 of seed 1 (8 tasks, 6 robots, no loss, no crash) given half the steps it takes: a
+  // liveness failure of class slow. The shrinker must keep it failing, and slow, while cutting it
+  // down (a smaller mission that completes in time, or that is stuck, is another failure).
   const TortureRanges ranges;
-  const TortureMission m = generate_mission(1, 5248, ranges);
-  const TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
-  ASSERT_TRUE(o.liveness_failed) << "the mission completes now: pick another failing one";
+  TortureMission m = generate_mission(1, 2, ranges);
+  const TortureOutcome full = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(full.completed);
+  m.max_steps = full.steps / 2;
+  TortureOutcome o = run_torture_mission(m, BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.liveness_failed);
+  o.liveness_class = classify_liveness_failure(m, BackendKind::kinematic, ranges);
+  ASSERT_EQ(o.liveness_class, LivenessClass::slow);
   int tries = 0;
   const TortureMission small = shrink_mission(m, BackendKind::kinematic, ranges, o, tries);
   EXPECT_GT(tries, 0);
   EXPECT_LT(small.tasks.size() + small.robots.size() + small.objects.size(),
             m.tasks.size() + m.robots.size() + m.objects.size());
   EXPECT_TRUE(run_torture_mission(small, BackendKind::kinematic, ranges).liveness_failed);
+  EXPECT_EQ(classify_liveness_failure(small, BackendKind::kinematic, ranges), LivenessClass::slow);
 }
 
 TEST(Torture, AFailureThatDoesNotReproduceIsNotShrunk) {
