@@ -1,5 +1,6 @@
 #pragma once
-// The encoders behind VideoFile. Each takes 8-bit BGR frames of its one size, in order.
+// The encoders behind VideoFile. Each takes 8-bit BGR frames of its one size, in order, and
+// some also yuv420p frames their caller converted.
 #include <memory>
 #include <string>
 
@@ -18,6 +19,10 @@ class FrameSink {
 
   // Throws std::runtime_error naming the file.
   virtual void write(const cv::Mat& frame) = 0;
+  // Whether write() also takes yuv420p frames: one 8-bit single-channel Mat of 3/2 the height,
+  // the Y plane then U and V at half size (OpenCV's I420), so a caller on another thread can
+  // convert.
+  virtual bool takes_i420() const { return false; }
   // Encodes the frames the encoder holds back and completes the file; called at most once,
   // never after a write() threw. Throws std::runtime_error naming the file.
   virtual void finish() = 0;
@@ -35,8 +40,9 @@ std::unique_ptr<FrameSink> open_libav_mp4(const std::string& path, cv::Size size
 // Writes `image` (8-bit BGR or gray) as a PNG file through libpng. Throws std::runtime_error
 // saying why (without the path).
 void write_png_file(const std::string& path, const cv::Mat& image);
-// Runs `sink` on a worker thread behind a bounded queue of copied frames. A failure of the worker
-// is thrown by the next write() or by finish().
+// Runs `sink` on a worker thread behind a bounded queue of copied frames (converted to yuv420p
+// on the caller's thread when the sink takes it, so the worker only encodes). A failure of the
+// worker is thrown by the next write() or by finish().
 std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames);
 
 }  // namespace cobuild::render::detail

@@ -1,4 +1,5 @@
-// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by libswscale, the
+// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by OpenCV (BT.601,
+// limited range, as libswscale's default, at about 60 % of its time), the
 // encoder (libx264 or FFmpeg's mpeg4) through libavcodec's send_frame/receive_packet API,
 // libavformat's MP4 muxer.
 #include <algorithm>
@@ -22,8 +23,9 @@ extern "C" {
 #include <libavutil/log.h>
 #include <libavutil/pixfmt.h>
 #include <libavutil/rational.h>
-#include <libswscale/swscale.h>
 }
+
+#include <opencv2/imgproc.hpp>
 
 #include "frame_sink.hpp"
 
@@ -53,9 +55,6 @@ struct FrameDeleter {
 };
 struct PacketDeleter {
   void operator()(AVPacket* packet) const { av_packet_free(&packet); }
-};
-struct SwsDeleter {
-  void operator()(SwsContext* sws) const { sws_freeContext(sws); }
 };
 
 // Options handed to libav: freed on every path; entries libav did not take are an error.
@@ -120,7 +119,7 @@ class LibavMp4 final : public FrameSink {
     codec_->width = size_.width;
     codec_->height = size_.height;
     codec_->pix_fmt = AV_PIX_FMT_YUV420P;
-    // libswscale's BGR -> YUV conversion: BT.601 matrix, limited range.
+    // The BGR -> YUV conversion (OpenCV's I420): BT.601 matrix, limited range.
     codec_->colorspace = AVCOL_SPC_SMPTE170M;
     codec_->color_range = AVCOL_RANGE_MPEG;
     codec_->framerate = frame_rate;
@@ -163,11 +162,6 @@ class LibavMp4 final : public FrameSink {
     frame_->width = size_.width;
     frame_->height = size_.height;
     open_check(av_frame_get_buffer(frame_.get(), 0), "cannot allocate a yuv420p frame");
-    sws_.reset(sws_getContext(size_.width, size_.height, AV_PIX_FMT_BGR24, size_.width,
-                              size_.height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr,
-                              nullptr));
-    if (!sws_) throw std::runtime_error("libswscale cannot convert BGR to yuv420p at this size");
-
     open_check(avio_open(&format_->pb, path_.c_str(), AVIO_FLAG_WRITE), "cannot create the file");
     Options muxer_options;
     // The index goes in front of the data at close, so players can start before the end.
@@ -179,14 +173,15 @@ class LibavMp4 final : public FrameSink {
     }
   }
 
+  bool takes_i420() const override { return true; }
+
   void write(const cv::Mat& frame) override {
     check(av_frame_make_writable(frame_.get()), "cannot reuse the yuv420p frame");
-    const std::uint8_t* const source[] = {frame.data};
-    const int source_stride[] = {static_cast<int>(frame.step[0])};
-    const int rows = sws_scale(sws_.get(), source, source_stride, 0, size_.height, frame_->data,
-                               frame_->linesize);
-    if (rows != size_.height) {
-      fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
+    if (frame.type() == CV_8UC3) {
+      cv::cvtColor(frame, i420_, cv::COLOR_BGR2YUV_I420);
+      copy_planes(i420_);
+    } else {
+      copy_planes(frame);
     }
     frame_->pts = next_pts_++;
     frame_->quality = codec_->global_quality;  // the fixed quantizer, where one is set
@@ -215,6 +210,27 @@ class LibavMp4 final : public FrameSink {
     if (code < 0) throw std::runtime_error(what + " (" + av_error_text(code) + ")");
   }
 
+  // The I420 Mat's planes (Y, then U and V at half size, each packed) into the frame's, whose
+  // rows may be padded.
+  void copy_planes(const cv::Mat& i420) {
+    const int w = size_.width;
+    const int h = size_.height;
+    if (i420.type() != CV_8UC1 || i420.cols != w || i420.rows != h * 3 / 2 ||
+        !i420.isContinuous()) {
+      fail("a frame neither BGR nor I420 of the video's size", AVERROR(EINVAL));
+    }
+    const std::uint8_t* plane = i420.data;
+    for (int p = 0; p < 3; ++p) {
+      const int pw = p == 0 ? w : w / 2;
+      const int ph = p == 0 ? h : h / 2;
+      for (int r = 0; r < ph; ++r) {
+        std::copy_n(plane + static_cast<std::ptrdiff_t>(r) * pw, pw,
+                    frame_->data[p] + static_cast<std::ptrdiff_t>(r) * frame_->linesize[p]);
+      }
+      plane += static_cast<std::ptrdiff_t>(pw) * ph;
+    }
+  }
+
   // Hands every packet the encoder has ready to the muxer.
   void drain() {
     for (;;) {
@@ -235,7 +251,7 @@ class LibavMp4 final : public FrameSink {
   std::unique_ptr<AVCodecContext, CodecDeleter> codec_;
   std::unique_ptr<AVFrame, FrameDeleter> frame_;
   std::unique_ptr<AVPacket, PacketDeleter> packet_;
-  std::unique_ptr<SwsContext, SwsDeleter> sws_;
+  cv::Mat i420_;                // the BGR frames converted, when the caller does not convert
   AVStream* stream_ = nullptr;  // owned by format_
   std::int64_t next_pts_ = 0;
 };

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "frame_sink.hpp"
 
 namespace cobuild::render {
@@ -22,13 +24,15 @@ std::string size_text(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
-// The caller copies each frame into a recycled buffer and queues it; one worker thread hands the
-// frames to the inner sink in order. The queue is bounded, so a slow encoder slows the caller
-// down rather than piling up frames.
+// The caller copies each frame into a recycled buffer (converting it to yuv420p when the inner sink
+// takes that: the worker, the slower side, then only encodes) and queues it; one worker thread
+// hands the frames to the inner sink in order. The queue is bounded, so a slow encoder slows the
+// caller down rather than piling up frames.
 class BackgroundSink final : public detail::FrameSink {
  public:
   BackgroundSink(std::unique_ptr<detail::FrameSink> inner, int queue_frames)
       : inner_(std::move(inner)),
+        to_i420_(inner_->takes_i420()),
         capacity_(static_cast<std::size_t>(queue_frames)),
         worker_([this] { run(); }) {}
 
@@ -45,7 +49,12 @@ class BackgroundSink final : public detail::FrameSink {
         spare_.pop_back();
       }
     }
-    frame.copyTo(buffer);  // reuses the recycled buffer; outside the lock
+    // Both reuse the recycled buffer; outside the lock.
+    if (to_i420_) {
+      cv::cvtColor(frame, buffer, cv::COLOR_BGR2YUV_I420);
+    } else {
+      frame.copyTo(buffer);
+    }
     {
       const std::lock_guard lock(mutex_);
       queued_.push_back(std::move(buffer));
@@ -100,6 +109,7 @@ class BackgroundSink final : public detail::FrameSink {
   }
 
   std::unique_ptr<detail::FrameSink> inner_;
+  const bool to_i420_;
   const std::size_t capacity_;
   std::mutex mutex_;
   std::condition_variable changed_;
