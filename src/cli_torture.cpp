@@ -183,6 +183,7 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
   std::map<std::string, long> models, targets;
   long delay = 0, duplicate = 0, reorder = 0, waves = 0, spread = 0, given = 0, crashed = 0;
   long completed = 0, live_checked = 0, live_failed = 0, violations = 0, unloaded = 0;
+  long knowledge_lost = 0;
   long box2d_runs = 0, box2d_violations = 0, box2d_live_failed = 0, box2d_unloaded = 0;
   std::map<std::string, long> by_invariant;
   std::map<std::string, long> by_liveness_class;
@@ -216,6 +217,7 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
     crashed += r.crashes;
     completed += r.kinematic.completed;
     live_checked += r.kinematic.liveness_checked;
+    knowledge_lost += r.kinematic.knowledge_lost;
     live_failed += r.kinematic.liveness_failed;
     if (r.kinematic.liveness_failed) {
       ++by_liveness_class[std::string(liveness_class_name(r.kinematic.liveness_class))];
@@ -271,7 +273,8 @@ int torture_command(const std::vector<std::string>& argv, std::ostream& out, std
       << ", a distance model's range at least the arena's diagonal), " << live_failed << " failed";
   for (const auto& [name, count] : by_liveness_class)
     out << (name == by_liveness_class.begin()->first ? ": " : ", ") << name << ' ' << count;
-  out << '\n';
+  out << "; not asked of " << knowledge_lost
+      << " whose needed knowledge died with the crashed robots\n";
   out << "  safety        " << violations << " violation(s)";
   for (const auto& [name, count] : by_invariant)
     out << (name == by_invariant.begin()->first ? ": " : ", ") << name << ' ' << count;

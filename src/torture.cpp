@@ -10,6 +10,71 @@
 
 namespace cobuild::sim {
 
+namespace {
+
+// The agents and who is alive at the run's last step (when it runs its whole budget).
+class FinalAgents final : public RunObserver {
+ public:
+  explicit FinalAgents(int last_step) : last_step_(last_step) {}
+  void on_start(const Scene&, const RunConfig&, const physics::WorldSnapshot&) override {}
+  void on_step(const StepView& view) override {
+    if (view.step < last_step_) return;
+    agents.assign(view.agents.begin(), view.agents.end());
+    alive.assign(view.alive.begin(), view.alive.end());
+  }
+  void on_end(const RunMetrics&) override {}
+  std::vector<coord::AgentState> agents;
+  std::vector<bool> alive;
+
+ private:
+  int last_step_;
+};
+
+// Whether what the remaining tasks need known is still known to, or findable by, a live robot:
+// each hard dependency of a remaining task is completed in a live robot's model or doable by a
+// live robot, and a remaining push's block is known to a live robot or findable by one. Else it
+// died with the crashed robots (a finder that crashed before its completion got out, the last
+// camera gone): feasible by capabilities, but nobody can ever learn what it takes.
+bool knowledge_survives(const Scene& scene, const RunMetrics& metrics, const FinalAgents& end) {
+  if (end.agents.size() != scene.team.size() || end.alive.size() != scene.team.size()) return true;
+  const auto live_can_do = [&](const coord::Task& t) {
+    for (std::size_t r = 0; r < scene.team.size(); ++r) {
+      if (end.alive[r] && scene.team[r].caps.covers(t.required_caps)) return true;
+    }
+    return false;
+  };
+  const auto live_knows = [&](auto known) {
+    for (std::size_t r = 0; r < end.agents.size(); ++r) {
+      if (end.alive[r] && known(end.agents[r])) return true;
+    }
+    return false;
+  };
+  for (const coord::Task& t : scene.mission.tasks) {
+    if (metrics.task_completed_step[static_cast<std::size_t>(t.id)] >= 0) continue;
+    for (const coord::TaskId d : t.hard_deps) {
+      const coord::Task& dep = scene.mission.tasks[static_cast<std::size_t>(d)];
+      const bool known = live_knows([d](const coord::AgentState& a) {
+        return a.tasks[static_cast<std::size_t>(d)].status == coord::TaskStatus::completed;
+      });
+      if (!known && !live_can_do(dep)) return false;
+    }
+    if (t.kind != coord::TaskKind::push) continue;
+    const bool block_known = live_knows([&t](const coord::AgentState& a) {
+      return static_cast<std::size_t>(t.object) < a.objects.size() &&
+             a.objects[static_cast<std::size_t>(t.object)].known;
+    });
+    bool findable = false;
+    for (const coord::Task& find : scene.mission.tasks) {
+      findable = findable || (find.kind == coord::TaskKind::find && find.object == t.object &&
+                              live_can_do(find));
+    }
+    if (!block_known && !findable) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind backend,
                                    const TortureRanges& ranges) {
   TortureOutcome outcome;
@@ -25,7 +90,8 @@ TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind ba
   config.backend = backend;
   config.seed = mission.seed;
   config.check_invariants = true;
-  const RunMetrics metrics = run_mission(scene, config);
+  FinalAgents end(config.max_steps);
+  const RunMetrics metrics = run_mission(scene, config, &end);
   outcome.completed = metrics.completed;
   outcome.steps = metrics.steps;
   for (const InvariantViolation& violation : metrics.violations) {
@@ -37,8 +103,9 @@ TortureOutcome run_torture_mission(const TortureMission& mission, BackendKind ba
   // mean loss: liveness is asked of it only when every robot is in range of every other.
   const bool connected = mission.radio.model != RadioModel::distance ||
                          mission.radio.range >= std::hypot(mission.width, mission.height);
-  outcome.liveness_checked =
-      metrics.feasible && config.loss <= ranges.liveness_max_loss && connected;
+  const bool asked = metrics.feasible && config.loss <= ranges.liveness_max_loss && connected;
+  outcome.knowledge_lost = asked && !metrics.completed && !knowledge_survives(scene, metrics, end);
+  outcome.liveness_checked = asked && !outcome.knowledge_lost;
   outcome.liveness_failed = outcome.liveness_checked && !metrics.completed;
   return outcome;
 }

@@ -231,5 +231,21 @@ TEST(TortureFound, ALoneFinderJoinsThePushItsFindWaitsOn) {
   EXPECT_TRUE(o.safety.empty());
 }
 
+// Found by torture (seed 1, mission 21926 at 6de4e25, stuck_crashes): robot 0 found block 0 at step
+// 19 and crashed at 20 with robot 3, the other camera, before its completion got out; the
+// survivors have arms and no camera, so nobody can learn that the find is done nor where the
+// block is. Feasible by capabilities, but not a mission the protocol can finish: liveness is not
+// asked of it.
+TEST(TortureFound, AMissionWhoseKnowledgeDiedWithItsFindersIsNotAskedForLiveness) {
+  const TortureRanges ranges;
+  const TortureOutcome o =
+      run_torture_mission(generate_mission(1, 21926, ranges), BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.loaded) << o.load_error;
+  ASSERT_FALSE(o.completed) << "it completes now: pick another such mission";
+  EXPECT_TRUE(o.knowledge_lost);
+  EXPECT_FALSE(o.liveness_checked);
+  EXPECT_FALSE(o.liveness_failed);
+}
+
 }  // namespace
 }  // namespace cobuild::sim

@@ -97,6 +97,9 @@ struct TortureOutcome {
   bool loaded = true;      // the loader accepted the scene (false: a generator defect)
   std::string load_error;  // the loader's message when not
   std::vector<InvariantViolation> safety;  // violations other than liveness
+  // Feasible by capabilities, but what a remaining task needs known (a dependency's completion,
+  // its block's position) died with the crashed robots: liveness is not asked of it.
+  bool knowledge_lost = false;
   bool liveness_checked = false;
   bool liveness_failed = false;
   LivenessClass liveness_class = LivenessClass::none;  // of a liveness failure
