@@ -31,10 +31,10 @@ class FinalAgents final : public RunObserver {
 };
 
 // Whether what the remaining tasks need known is still known to, or findable by, a live robot:
-// each hard dependency of a remaining task is completed in a live robot's model or doable by a
-// live robot, and a remaining push's block is known to a live robot or findable by one. Else it
-// died with the crashed robots (a finder that crashed before its completion got out, the last
-// camera gone): feasible by capabilities, but nobody can ever learn what it takes.
+// each dependency (hard or soft) of a remaining task is completed in a live robot's model or
+// doable by a live robot, and a remaining push's block is known to a live robot or findable by one.
+// Else it died with the crashed robots (a finder that crashed before its completion got out, the
+// last camera gone): feasible by capabilities, but nobody can ever learn what it takes.
 bool knowledge_survives(const Scene& scene, const RunMetrics& metrics, const FinalAgents& end) {
   if (end.agents.size() != scene.team.size() || end.alive.size() != scene.team.size()) return true;
   const auto live_can_do = [&](const coord::Task& t) {
@@ -51,7 +51,9 @@ bool knowledge_survives(const Scene& scene, const RunMetrics& metrics, const Fin
   };
   for (const coord::Task& t : scene.mission.tasks) {
     if (metrics.task_completed_step[static_cast<std::size_t>(t.id)] >= 0) continue;
-    for (const coord::TaskId d : t.hard_deps) {
+    std::vector<coord::TaskId> deps = t.hard_deps;  // a push also holds short of its soft ones
+    deps.insert(deps.end(), t.soft_deps.begin(), t.soft_deps.end());
+    for (const coord::TaskId d : deps) {
       const coord::Task& dep = scene.mission.tasks[static_cast<std::size_t>(d)];
       const bool known = live_knows([d](const coord::AgentState& a) {
         return a.tasks[static_cast<std::size_t>(d)].status == coord::TaskStatus::completed;

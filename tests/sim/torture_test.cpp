@@ -247,5 +247,19 @@ TEST(TortureFound, AMissionWhoseKnowledgeDiedWithItsFindersIsNotAskedForLiveness
   EXPECT_FALSE(o.liveness_failed);
 }
 
+// Found by torture (seed 1, mission 31871 at 7ac5bab, stuck_radio_crashes): the survivor, robot 1,
+// has an arm and no camera; it pushed block 2 to its slot's edge and held short there for 700
+// steps, because the find its push softly depends on was completed by a robot that crashed before
+// robot 1 heard of it. A soft dependency's completion dead with its finder is lost knowledge too.
+TEST(TortureFound, ASoftDependencyWhoseCompletionDiedWithItsFinderIsLostKnowledge) {
+  const TortureRanges ranges;
+  const TortureOutcome o =
+      run_torture_mission(generate_mission(1, 31871, ranges), BackendKind::kinematic, ranges);
+  ASSERT_TRUE(o.loaded) << o.load_error;
+  ASSERT_FALSE(o.completed) << "it completes now: pick another such mission";
+  EXPECT_TRUE(o.knowledge_lost);
+  EXPECT_FALSE(o.liveness_failed);
+}
+
 }  // namespace
 }  // namespace cobuild::sim
