@@ -91,6 +91,14 @@ set -e
   echo "  completed at 5e5b6d5 (in 211 and 155 steps); no duplicated or late message replayed into a"
   echo "  state it no longer applies to was found in the traces read."
   echo
+  echo "- **In this run** the 10 failures are 8 slow (the new budget still under by a few steps, e.g."
+  echo "  22343: 253 steps of 242, a three-robot push under Gilbert-Elliott 0.3 with bursts of 5) and 2"
+  echo "  stuck_radio_crashes (68266, 73221, not read); 3 missions are not asked for liveness because"
+  echo "  what their remaining tasks need known died with the crashed robots (21926, 9479: the finder"
+  echo "  crashed the step after its find, before its completion got out, with the last camera; 31871:"
+  echo "  the survivor, with no camera, held its push short of the slot for 700 steps waiting on a find"
+  echo "  completed by a robot that crashed before it heard). Box2d had no liveness failure."
+  echo
   echo "Fixed before the run at 5e5b6d5 (each with a unit test in tests/coord or tests/sim): the"
   echo "generator's finders had no camera, liveness was asked of distance radios whose range could"
   echo "split the team, and a lone executor of a task waiting on a free dependency cancelled and"
