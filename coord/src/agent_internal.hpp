@@ -143,6 +143,7 @@ class Agent {
   void attach_body_status(Message& m) const;
   void note_body_status(const Message& m);
   void command_partner_status(Command& c) const;
+  void command_heard(Command& c) const;
   int coalition_rank_of(RobotId r) const;
   // selection.cpp
   void select_action();

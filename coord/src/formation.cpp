@@ -5,6 +5,8 @@
 //   leader's body gets the request in its command.
 // - Each body's status (in place, pressing) rides on its execution / sync / max-cost messages,
 //   and every robot of the coalition counts its partners from the latest it heard.
+// - How long ago each robot was heard at all, and which fell silent while they executed, so that
+//   a body can tell a crashed robot from a live one standing still.
 #include <algorithm>
 
 #include "agent_internal.hpp"
@@ -97,6 +99,22 @@ void Agent::command_partner_status(Command& c) const {
   }
   std::sort(c.partners.begin(), c.partners.end(),
             [](const PartnerNews& a, const PartnerNews& b) { return a.robot < b.robot; });
+}
+
+// Any message counts: the body tells a crashed robot (silent) from a live one standing still.
+void Agent::command_heard(Command& c) const {
+  c.heard_ago.assign(st_.robots.size(), -1);
+  c.silent.clear();
+  for (std::size_t i = 0; i < st_.robots.size(); ++i) {
+    const RobotBelief& r = st_.robots[i];
+    if (r.last_heard_step < 0 || static_cast<RobotId>(i) == self()) continue;
+    const int ago = step_ - r.last_heard_step;
+    c.heard_ago[i] = ago;
+    const bool heartbeat_last = r.executing != kNone && r.status_step == r.last_heard_step &&
+                                valid_task(r.status_task) && !completed(r.status_task);
+    if (heartbeat_last && ago >= to_.member_timeout)
+      c.silent.push_back(SilentRobot{static_cast<RobotId>(i), ago, r.pose});
+  }
 }
 
 }  // namespace cobuild::coord::detail

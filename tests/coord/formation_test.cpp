@@ -195,5 +195,44 @@ TEST(PartnerStatus, CommandListsEachPartnersPoseRankAndAgeFromItsLatestMessage) 
   EXPECT_EQ(later.partners[1].age, 1);
 }
 
+// The body tells a crashed robot from a live one standing still by its agent's silence: the
+// command says how many steps ago each robot was last heard, by any message, -1 never.
+TEST(Formation, CommandSaysHowLongAgoEachRobotWasHeard) {
+  Driver d = member();
+  const Command first = d.step({member_update(2, 0)}).command;
+  ASSERT_EQ(first.heard_ago.size(), 5u);
+  EXPECT_EQ(first.heard_ago[2], 0);
+  EXPECT_EQ(first.heard_ago[3], -1);  // never heard
+  EXPECT_EQ(first.heard_ago[1], -1);  // itself
+  d.step();
+  const Command later = d.step({sync_from(0, {})}).command;
+  EXPECT_EQ(later.heard_ago[2], 2);  // silent since
+  EXPECT_EQ(later.heard_ago[0], 0);
+  EXPECT_EQ(later.heard_ago[3], -1);
+}
+
+// A robot that falls silent while it executes (its last message a heartbeat) is named once its
+// silence is as long as a leader gives a member up, with the pose of its last heartbeat; one whose
+// last message was no heartbeat is not (an idle robot need not talk).
+TEST(Formation, CommandNamesRobotsThatFellSilentWhileExecuting) {
+  Driver d = member();
+  Message beat = member_update(2, 0);
+  beat.pose = Pose2{3.0, 4.0, 0.5};
+  d.step({beat, msg(MessageType::query, 3, 0)});
+  int steps = 1;
+  Command c = d.step().command;
+  while (c.silent.empty() && steps < 30) {
+    c = d.step({sync_from(0, {}, {0, 1, 2})}).command;
+    ++steps;
+  }
+  ASSERT_EQ(c.silent.size(), 1u);
+  EXPECT_EQ(c.silent[0].robot, 2);
+  EXPECT_GE(c.silent[0].steps, 6);  // fixed_robust's member timeout
+  EXPECT_DOUBLE_EQ(c.silent[0].pose.x, 3.0);
+  EXPECT_DOUBLE_EQ(c.silent[0].pose.y, 4.0);
+  // Heard again: no longer named.
+  EXPECT_TRUE(d.step({member_update(2, 0)}).command.silent.empty());
+}
+
 }  // namespace
 }  // namespace cobuild::coord

@@ -83,6 +83,16 @@ struct BodyReport {
   BodyStatus status;
 };
 
+// A robot that fell silent while it executed a task: its last message was a heartbeat (execution,
+// sync or max cost, sent every step while it executes), none came for `steps` (at least the
+// silence after which a leader gives a member up), and its task is not known completed. It may
+// well have crashed, where its body last said it was.
+struct SilentRobot {
+  RobotId robot = kNone;
+  int steps = 0;
+  Pose2 pose;  // m, rad, from its last heartbeat
+};
+
 enum class ExecutionRole : std::uint8_t { none, leader, member };
 
 struct Command {
@@ -109,6 +119,10 @@ struct Command {
   std::vector<PartnerNews> partners;
   int partners_in_place = 0;
   int partners_pressing = 0;
+  // How many steps ago the agent last heard each robot, by id (-1 never, or itself): a robot
+  // that fell silent may have crashed, one heard lately has not.
+  std::vector<int> heard_ago;
+  std::vector<SilentRobot> silent;  // id order
 };
 
 }  // namespace cobuild::coord
