@@ -15,7 +15,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libbox2d-dev libopencv-dev libtomlplusplus-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libavcodec-dev libavformat-dev libavutil-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   ffmpeg python3 python3-matplotlib
   clang libclang-rt-14-dev llvm-14
   slurmctld slurmd slurm-client munge

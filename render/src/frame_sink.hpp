@@ -19,10 +19,10 @@ class FrameSink {
 
   // Throws std::runtime_error naming the file.
   virtual void write(const cv::Mat& frame) = 0;
-  // Whether write() also takes yuv420p frames: one 8-bit single-channel Mat of 3/2 the height,
-  // the Y plane then U and V at half size (OpenCV's I420), so a caller on another thread can
-  // convert.
-  virtual bool takes_i420() const { return false; }
+  // Converts `frame` into `out` in the layout write() also takes, so a caller on another thread
+  // can do it (yuv420p: one 8-bit single-channel Mat of 3/2 the height, the Y plane then U and V
+  // at half size, OpenCV's I420 layout); false when the sink takes only BGR.
+  virtual bool prepare(const cv::Mat& /*frame*/, cv::Mat& /*out*/) { return false; }
   // Encodes the frames the encoder holds back and completes the file; called at most once,
   // never after a write() threw. Throws std::runtime_error naming the file.
   virtual void finish() = 0;

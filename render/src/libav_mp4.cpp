@@ -1,5 +1,4 @@
-// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by OpenCV (BT.601,
-// limited range, as libswscale's default, at about 60 % of its time), the
+// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by libswscale, the
 // encoder (libx264 or FFmpeg's mpeg4) through libavcodec's send_frame/receive_packet API,
 // libavformat's MP4 muxer.
 #include <algorithm>
@@ -23,9 +22,8 @@ extern "C" {
 #include <libavutil/log.h>
 #include <libavutil/pixfmt.h>
 #include <libavutil/rational.h>
+#include <libswscale/swscale.h>
 }
-
-#include <opencv2/imgproc.hpp>
 
 #include "frame_sink.hpp"
 
@@ -55,6 +53,9 @@ struct FrameDeleter {
 };
 struct PacketDeleter {
   void operator()(AVPacket* packet) const { av_packet_free(&packet); }
+};
+struct SwsDeleter {
+  void operator()(SwsContext* sws) const { sws_freeContext(sws); }
 };
 
 // Options handed to libav: freed on every path; entries libav did not take are an error.
@@ -119,7 +120,7 @@ class LibavMp4 final : public FrameSink {
     codec_->width = size_.width;
     codec_->height = size_.height;
     codec_->pix_fmt = AV_PIX_FMT_YUV420P;
-    // The BGR -> YUV conversion (OpenCV's I420): BT.601 matrix, limited range.
+    // libswscale's BGR -> YUV conversion: BT.601 matrix, limited range.
     codec_->colorspace = AVCOL_SPC_SMPTE170M;
     codec_->color_range = AVCOL_RANGE_MPEG;
     codec_->framerate = frame_rate;
@@ -162,6 +163,11 @@ class LibavMp4 final : public FrameSink {
     frame_->width = size_.width;
     frame_->height = size_.height;
     open_check(av_frame_get_buffer(frame_.get(), 0), "cannot allocate a yuv420p frame");
+    sws_.reset(sws_getContext(size_.width, size_.height, AV_PIX_FMT_BGR24, size_.width,
+                              size_.height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr,
+                              nullptr));
+    if (!sws_) throw std::runtime_error("libswscale cannot convert BGR to yuv420p at this size");
+
     open_check(avio_open(&format_->pb, path_.c_str(), AVIO_FLAG_WRITE), "cannot create the file");
     Options muxer_options;
     // The index goes in front of the data at close, so players can start before the end.
@@ -173,12 +179,29 @@ class LibavMp4 final : public FrameSink {
     }
   }
 
-  bool takes_i420() const override { return true; }
+  // The conversion alone touches only sws_ and `out`: the background encoder's caller runs it
+  // while the worker encodes the frame before.
+  bool prepare(const cv::Mat& frame, cv::Mat& out) override {
+    if (frame.type() != CV_8UC3 || frame.cols != size_.width || frame.rows != size_.height) {
+      fail("a frame not 8-bit BGR of the video's size", AVERROR(EINVAL));
+    }
+    const int w = size_.width;
+    const int h = size_.height;
+    out.create(h * 3 / 2, w, CV_8UC1);
+    std::uint8_t* const planes[] = {out.data, out.data + static_cast<std::ptrdiff_t>(w) * h,
+                                    out.data + static_cast<std::ptrdiff_t>(w) * h * 5 / 4};
+    const int strides[] = {w, w / 2, w / 2};
+    const std::uint8_t* const source[] = {frame.data};
+    const int source_stride[] = {static_cast<int>(frame.step[0])};
+    const int rows = sws_scale(sws_.get(), source, source_stride, 0, h, planes, strides);
+    if (rows != h) fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
+    return true;
+  }
 
   void write(const cv::Mat& frame) override {
     check(av_frame_make_writable(frame_.get()), "cannot reuse the yuv420p frame");
     if (frame.type() == CV_8UC3) {
-      cv::cvtColor(frame, i420_, cv::COLOR_BGR2YUV_I420);
+      prepare(frame, i420_);
       copy_planes(i420_);
     } else {
       copy_planes(frame);
@@ -251,6 +274,7 @@ class LibavMp4 final : public FrameSink {
   std::unique_ptr<AVCodecContext, CodecDeleter> codec_;
   std::unique_ptr<AVFrame, FrameDeleter> frame_;
   std::unique_ptr<AVPacket, PacketDeleter> packet_;
+  std::unique_ptr<SwsContext, SwsDeleter> sws_;
   cv::Mat i420_;                // the BGR frames converted, when the caller does not convert
   AVStream* stream_ = nullptr;  // owned by format_
   std::int64_t next_pts_ = 0;

@@ -12,8 +12,6 @@
 #include <utility>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
-
 #include "frame_sink.hpp"
 
 namespace cobuild::render {
@@ -32,7 +30,6 @@ class BackgroundSink final : public detail::FrameSink {
  public:
   BackgroundSink(std::unique_ptr<detail::FrameSink> inner, int queue_frames)
       : inner_(std::move(inner)),
-        to_i420_(inner_->takes_i420()),
         capacity_(static_cast<std::size_t>(queue_frames)),
         worker_([this] { run(); }) {}
 
@@ -50,11 +47,7 @@ class BackgroundSink final : public detail::FrameSink {
       }
     }
     // Both reuse the recycled buffer; outside the lock.
-    if (to_i420_) {
-      cv::cvtColor(frame, buffer, cv::COLOR_BGR2YUV_I420);
-    } else {
-      frame.copyTo(buffer);
-    }
+    if (!inner_->prepare(frame, buffer)) frame.copyTo(buffer);
     {
       const std::lock_guard lock(mutex_);
       queued_.push_back(std::move(buffer));
@@ -109,7 +102,6 @@ class BackgroundSink final : public detail::FrameSink {
   }
 
   std::unique_ptr<detail::FrameSink> inner_;
-  const bool to_i420_;
   const std::size_t capacity_;
   std::mutex mutex_;
   std::condition_variable changed_;
