@@ -148,6 +148,7 @@ class Agent {
   // selection.cpp
   void select_action();
   bool switch_from_current_task(bool unblocks, double best_cost);
+  bool waits_on(TaskId task_id, TaskId dep_id) const;
   bool own_task_waits_on(TaskId id) const;
   bool join_request_out_elsewhere(RobotId leader) const;
   bool can_do(TaskId id) const;

@@ -49,25 +49,30 @@ const Message* Agent::valid_offer(TaskId id) const {
   return nullptr;
 }
 
-// Whether `id` is an uncompleted task the robot's current task waits on: reachable from it over
-// soft dependencies first (its hard ones were done before it started), then any.
-bool Agent::own_task_waits_on(TaskId id) const {
-  if (!executing_role() || !valid_task(st_.role_task) || completed(id)) return false;
+// Whether `task` waits on the uncompleted task `dep`: reachable from it over its dependencies,
+// soft and hard, through uncompleted tasks.
+bool Agent::waits_on(TaskId task_id, TaskId dep_id) const {
+  if (!valid_task(task_id) || !valid_task(dep_id) || completed(dep_id)) return false;
   const std::size_t n = model_.mission.tasks.size();
-  std::vector<TaskId> stack(task(st_.role_task).soft_deps.begin(),
-                            task(st_.role_task).soft_deps.end());
+  std::vector<TaskId> stack(task(task_id).soft_deps.begin(), task(task_id).soft_deps.end());
+  stack.insert(stack.end(), task(task_id).hard_deps.begin(), task(task_id).hard_deps.end());
   std::vector<bool> seen(n, false);
   while (!stack.empty()) {
     const TaskId dep = stack.back();
     stack.pop_back();
     if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
-    if (dep == id) return true;
+    if (dep == dep_id) return true;
     seen[static_cast<std::size_t>(dep)] = true;
     const Task& t = task(dep);
     stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
     stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
   }
   return false;
+}
+
+// Whether `id` is an uncompleted task the robot's current task waits on.
+bool Agent::own_task_waits_on(TaskId id) const {
+  return executing_role() && waits_on(st_.role_task, id);
 }
 
 void Agent::select_action() {
@@ -102,6 +107,9 @@ void Agent::select_action() {
     }
     if (priority < 0) continue;
     const bool blocking_rule = robust(ro().release_for_blocking_dependency);
+    // Leaving its task for one that waits on it gains nothing: the task would be free again, and
+    // the other, waiting on it, given up for it in turn.
+    if (blocking_rule && executing_role() && waits_on(id, st_.role_task)) continue;
     const bool unblocks = blocking_rule && own_task_waits_on(id);
     // A task waiting on a free dependency this robot can start comes after it: taken first,
     // release_for_blocking_dependency would give it up for the dependency (a lone executor at

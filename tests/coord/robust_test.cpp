@@ -320,5 +320,24 @@ TEST(SoftDependencies, AnIdleRobotAuctionsAFreeDependencyBeforeTheCoalitionTaskW
   EXPECT_EQ(d.state().role_task, 1);
 }
 
+// Found by cobuild torture (mission 73221): the last robot able to push led the push, left it for
+// a cheaper find that waits softly on that push, gave the find up for the push it waits on (now
+// free), and so on every few steps, for 800 steps.
+TEST(SoftDependencies, AnExecutorDoesNotLeaveItsTaskForATaskWaitingOnIt) {
+  Mission m;
+  m.tasks.push_back(make_task(0, TaskKind::push, 1));
+  m.tasks.push_back(make_task(1, TaskKind::find, 1, {}, {0}));
+  Driver d(0, m, uniform_team(2), fixed_robust());
+  d.set_reach({80.0, 1.0});  // the waiting find is by far the cheaper
+  for (int s = 0; s < 12 && d.state().role != Role::leader; ++s)
+    d.step();
+  ASSERT_EQ(d.state().role, Role::leader);
+  ASSERT_EQ(d.state().role_task, 0);
+  for (int s = 0; s < 10; ++s) {
+    d.step();
+    EXPECT_EQ(d.state().role_task, 0) << "step " << s;
+  }
+}
+
 }  // namespace
 }  // namespace cobuild::coord
