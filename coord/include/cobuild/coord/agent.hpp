@@ -75,8 +75,8 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   free), and cancels the coalition when it is wanted too; an idle robot takes such a
 //   dependency before the task waiting on it, and does not take the waiting task while the
 //   dependency is under auction; a released executor (of a single-robot task) takes a task its
-//   own task waits on before any other and leaves its task for it whatever the costs (paper:
-//   the coalition waits).
+//   own task waits on before any other and leaves its task for it whatever the costs, and never
+//   leaves its task for one that waits on it (paper: the coalition waits).
 // - situation_costs (aliases busy_cost_term, soft_wait_cost_term): the bid adds busy_cost while
 //   the robot is locked in another coalition and soft_wait_cost per open soft dependency (paper:
 //   energy + exchange cost).
