@@ -145,11 +145,14 @@ class Agent {
   void command_partner_status(Command& c) const;
   void command_heard(Command& c) const;
   int coalition_rank_of(RobotId r) const;
+  // dependencies.cpp: what a task waits on, through uncompleted tasks.
+  template <class Match>
+  TaskId first_waited_on(TaskId id, bool hard_roots, Match&& match) const;
+  std::vector<bool> tasks_waited_on_by(TaskId id) const;
+  std::vector<bool> tasks_waiting_on(TaskId dep) const;
   // selection.cpp
   void select_action();
   bool switch_from_current_task(bool unblocks, double best_cost);
-  bool waits_on(TaskId task_id, TaskId dep_id) const;
-  bool own_task_waits_on(TaskId id) const;
   bool join_request_out_elsewhere(RobotId leader) const;
   bool can_do(TaskId id) const;
   double cost_for(TaskId id) const;
@@ -168,5 +171,27 @@ class Agent {
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
 };
+
+// Depth-first over the uncompleted tasks `id` waits on: its soft dependencies (and its hard ones
+// too when `hard_roots`), then both kinds below each, the last listed first. Returns the first
+// task `match` accepts, kNone when none does.
+template <class Match>
+TaskId Agent::first_waited_on(TaskId id, bool hard_roots, Match&& match) const {
+  if (!valid_task(id)) return kNone;
+  std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
+  if (hard_roots) stack.insert(stack.end(), task(id).hard_deps.begin(), task(id).hard_deps.end());
+  std::vector<bool> seen(model_.mission.tasks.size(), false);
+  while (!stack.empty()) {
+    const TaskId dep = stack.back();
+    stack.pop_back();
+    if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
+    if (match(dep)) return dep;
+    seen[static_cast<std::size_t>(dep)] = true;
+    const Task& t = task(dep);
+    stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
+    stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
+  }
+  return kNone;
+}
 
 }  // namespace cobuild::coord::detail

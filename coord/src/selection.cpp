@@ -49,38 +49,18 @@ const Message* Agent::valid_offer(TaskId id) const {
   return nullptr;
 }
 
-// Whether `task` waits on the uncompleted task `dep`: reachable from it over its dependencies,
-// soft and hard, through uncompleted tasks.
-bool Agent::waits_on(TaskId task_id, TaskId dep_id) const {
-  if (!valid_task(task_id) || !valid_task(dep_id) || completed(dep_id)) return false;
-  const std::size_t n = model_.mission.tasks.size();
-  std::vector<TaskId> stack(task(task_id).soft_deps.begin(), task(task_id).soft_deps.end());
-  stack.insert(stack.end(), task(task_id).hard_deps.begin(), task(task_id).hard_deps.end());
-  std::vector<bool> seen(n, false);
-  while (!stack.empty()) {
-    const TaskId dep = stack.back();
-    stack.pop_back();
-    if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
-    if (dep == dep_id) return true;
-    seen[static_cast<std::size_t>(dep)] = true;
-    const Task& t = task(dep);
-    stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
-    stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
-  }
-  return false;
-}
-
-// Whether `id` is an uncompleted task the robot's current task waits on.
-bool Agent::own_task_waits_on(TaskId id) const {
-  return executing_role() && waits_on(st_.role_task, id);
-}
-
 void Agent::select_action() {
   if (executing_role() && !st_.released) return;  // locked until released or the coalition ends
   // Robust release_for_blocking_dependency, for a released executor: a task its own task waits on
   // comes first, and it leaves its task for it whatever the costs (its task cannot complete
   // before; without this a lone finder waiting on a push that needs it holds out forever).
   using Key = std::tuple<int, int, int, double, std::size_t, int, TaskId>;
+  const bool blocking_rule = robust(ro().release_for_blocking_dependency);
+  const bool weigh_own_task = blocking_rule && executing_role();
+  const std::vector<bool> own_task_waits_on =
+      weigh_own_task ? tasks_waited_on_by(st_.role_task) : std::vector<bool>{};
+  const std::vector<bool> waits_on_own_task =
+      weigh_own_task ? tasks_waiting_on(st_.role_task) : std::vector<bool>{};
   bool found = false;
   Key best{};
   for (const Task& t : model_.mission.tasks) {
@@ -106,11 +86,11 @@ void Agent::select_action() {
       priority = 2;
     }
     if (priority < 0) continue;
-    const bool blocking_rule = robust(ro().release_for_blocking_dependency);
     // Leaving its task for one that waits on it gains nothing: the task would be free again, and
     // the other, waiting on it, given up for it in turn.
-    if (blocking_rule && executing_role() && waits_on(id, st_.role_task)) continue;
-    const bool unblocks = blocking_rule && own_task_waits_on(id);
+    const auto index = static_cast<std::size_t>(id);
+    if (weigh_own_task && waits_on_own_task[index]) continue;
+    const bool unblocks = weigh_own_task && own_task_waits_on[index];
     // A task waiting on a free dependency this robot can start comes after it: taken first,
     // release_for_blocking_dependency would give it up for the dependency (a lone executor at
     // once, a coalition when it needs the coalition's robots) and it would be taken again. While

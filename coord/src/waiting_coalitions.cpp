@@ -22,11 +22,12 @@ bool Agent::release_for_blocking_dependency() {
   // A free dependency gets at least one robot; one under auction only those its bidders lack.
   const bool auctioned = belief(blocking).status == TaskStatus::under_auction;
   const CapabilitySet needed = task(blocking).required_caps;
-  std::vector<RobotId> able;
-  for (const CoalitionMember& c : st_.members) {
-    if (valid_robot(c.robot) && static_cast<std::size_t>(c.robot) < model_.team.size() &&
-        model_.team[static_cast<std::size_t>(c.robot)].caps.covers(needed)) {
-      able.push_back(c.robot);
+  std::vector<std::size_t> able;  // member indices, ascending
+  for (std::size_t i = 0; i < st_.members.size(); ++i) {
+    const RobotId r = st_.members[i].robot;
+    if (valid_robot(r) && static_cast<std::size_t>(r) < model_.team.size() &&
+        model_.team[static_cast<std::size_t>(r)].caps.covers(needed)) {
+      able.push_back(i);
     }
   }
   const int wanted = std::max(auctioned ? 0 : 1, std::max(1, task(blocking).required_robots) -
@@ -38,14 +39,9 @@ bool Agent::release_for_blocking_dependency() {
   }
   if (able.empty()) return false;
   able.resize(std::min(able.size(), static_cast<std::size_t>(wanted)));
-  for (RobotId r : able) {
-    for (std::size_t i = 0; i < st_.members.size(); ++i) {
-      if (st_.members[i].robot == r) {
-        release_member(i);
-        break;
-      }
-    }
-  }
+  // Each release erases its member: the later indices move down by one per release before them.
+  for (std::size_t k = 0; k < able.size(); ++k)
+    release_member(able[k] - k);
   refresh_coalition_summary();
   st_.dependency_release_step = step_;
   return false;
@@ -75,24 +71,11 @@ int Agent::free_robots_outside(TaskId blocking, const CapabilitySet& needed) con
 // free or under auction in this robot's model (nobody executes it), startable (its hard
 // dependencies completed) and doable by a robot of the coalition; kNone if none.
 TaskId Agent::open_blocking_dependency(TaskId id) const {
-  const std::size_t n = model_.mission.tasks.size();
-  std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
-  std::vector<bool> seen(n, false);
-  while (!stack.empty()) {
-    const TaskId dep = stack.back();
-    stack.pop_back();
-    if (!valid_task(dep) || seen[static_cast<std::size_t>(dep)] || completed(dep)) continue;
-    seen[static_cast<std::size_t>(dep)] = true;
+  return first_waited_on(id, false, [&](TaskId dep) {
     const TaskStatus status = belief(dep).status;
     const bool open = status == TaskStatus::free || status == TaskStatus::under_auction;
-    if (open && hard_deps_done(dep) && coalition_can_do(dep)) {
-      return dep;
-    }
-    const Task& t = task(dep);
-    stack.insert(stack.end(), t.soft_deps.begin(), t.soft_deps.end());
-    stack.insert(stack.end(), t.hard_deps.begin(), t.hard_deps.end());
-  }
-  return kNone;
+    return open && hard_deps_done(dep) && coalition_can_do(dep);
+  });
 }
 
 // Robust resolve_contention: two understaffed coalitions wait for each other's robots; the one

@@ -1,0 +1,48 @@
+// What a task waits on: the uncompleted tasks reachable from it over its dependencies, soft and
+// hard, through uncompleted tasks (a completed dependency waits on nothing any more).
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+
+// For every task, whether `id` waits on it.
+std::vector<bool> Agent::tasks_waited_on_by(TaskId id) const {
+  std::vector<bool> waited(model_.mission.tasks.size(), false);
+  first_waited_on(id, true, [&](TaskId dep) {
+    waited[static_cast<std::size_t>(dep)] = true;
+    return false;
+  });
+  return waited;
+}
+
+// For every task, whether it waits on `dep`: walked backwards from `dep` over the dependents of
+// each uncompleted task, so once for all tasks rather than once per task.
+std::vector<bool> Agent::tasks_waiting_on(TaskId dep) const {
+  const std::size_t n = model_.mission.tasks.size();
+  std::vector<bool> waiting(n, false);
+  if (!valid_task(dep) || completed(dep)) return waiting;
+  std::vector<std::vector<TaskId>> dependents(n);
+  for (const Task& t : model_.mission.tasks) {
+    for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
+      for (TaskId d : *deps) {
+        if (valid_task(d)) dependents[static_cast<std::size_t>(d)].push_back(t.id);
+      }
+    }
+  }
+  std::vector<bool> expanded(n, false);
+  std::vector<TaskId> frontier{dep};
+  expanded[static_cast<std::size_t>(dep)] = true;
+  while (!frontier.empty()) {
+    const TaskId v = frontier.back();
+    frontier.pop_back();
+    for (TaskId u : dependents[static_cast<std::size_t>(v)]) {
+      waiting[static_cast<std::size_t>(u)] = true;
+      // A completed task waits on nothing: its own dependents do not wait on `dep` through it.
+      if (completed(u) || expanded[static_cast<std::size_t>(u)]) continue;
+      expanded[static_cast<std::size_t>(u)] = true;
+      frontier.push_back(u);
+    }
+  }
+  return waiting;
+}
+
+}  // namespace cobuild::coord::detail
