@@ -17,7 +17,8 @@
 //   block searches locally, as a real robot would: an Archimedean spiral out from the believed
 //   position whose turns are spaced like the find sweep's lanes, for at most block_search_time
 //   of driving, reporting `searching`; only then does it report `stuck`. A new belief starts
-//   over.
+//   over; the same belief again (the push taken up anew) goes on with the robot's own spiral
+//   where it stopped (physics/kinematic/block_search.hpp).
 // - Bodies report only what they can know. A push is `done` for a body only when its block is
 //   within its sensor range and placed (in its slot within the site tolerance): a body whose
 //   block was placed while it was away keeps travelling to its believed push pose (and searches
@@ -40,6 +41,8 @@
 
 #include "cobuild/coord/random.hpp"
 #include "cobuild/physics/backend.hpp"
+#include "kinematic/block_search.hpp"
+#include "kinematic/kinematic_body.hpp"
 
 namespace cobuild::physics {
 namespace {
@@ -48,58 +51,19 @@ using coord::BodyTaskState;
 using coord::Command;
 using coord::TaskId;
 using coord::TaskKind;
+using kinematic::Block;
+using kinematic::Body;
+using kinematic::distance;
+using kinematic::kArrived;
 
 constexpr double kInternalDt = 0.25;     // s, longest internal sub-step
 constexpr double kEstimateNoise = 0.05;  // m, stddev of reported object positions
-constexpr double kArrived = 1e-6;        // m, at a waypoint or push pose
-constexpr double kLaneOverlap = 0.75;    // lanes spaced at 2 * this * sensor range
-
-double distance(Vec2 a, Vec2 b) {
-  const double dx = a.x - b.x;
-  const double dy = a.y - b.y;
-  return std::sqrt(dx * dx + dy * dy);  // not hypot: several times faster, precise enough here
-}
-
-struct Body {
-  Pose2 pose;
-  bool alive = true;
-  CapabilitySet caps;
-  double radius = 0.25;  // m
-  TaskId task = coord::kNone;
-  BodyTaskState state = BodyTaskState::idle;
-  bool push_enabled = false;
-  bool soft_deps_completed = true;  // the command's: the agent knows every soft dependency done
-  int coalition_size = 0;
-  int coalition_rank = 0;
-  std::vector<coord::ObjectSighting> known;  // from the last command
-  // find progress
-  std::size_t waypoint = 0;
-  bool reversed = false;
-  bool found = false;
-  Vec2 estimate;  // m
-  // push progress
-  bool at_block = false;
-  // local search for a block that was not where it was believed to be
-  bool block_search = false;       // spiralling around search_centre
-  bool block_search_over = false;  // spiral spent without seeing the block: stuck
-  Vec2 search_centre;              // m, the believed position that proved wrong
-  int search_waypoint = 0;
-  double search_travelled = 0.0;  // m
-  coord::Rng sensors;
-};
-
-struct Block {
-  Vec2 position;       // m
-  double angle = 0.0;  // rad
-  Vec2 half_extent;    // m
-  bool placed = false;
-};
 
 class KinematicBackend final : public WorldBackend {
  public:
   KinematicBackend(const WorldModel& world, const coord::Mission& mission, std::uint64_t seed)
       : world_(world), mission_(mission), blob_finder_(mission.capability(kBlobFinderCapability)) {
-    validate();
+    kinematic::validate_kinematic_world(world_, mission_);
     coord::Rng world_rng(coord::derive_seed(seed, coord::Stream::world));
     for (const ObjectSpec& object : world_.objects) {
       Block block;
@@ -126,7 +90,8 @@ class KinematicBackend final : public WorldBackend {
     sweeps_.resize(mission_.tasks.size());
     for (const coord::Task& task : mission_.tasks) {
       if (task.kind == TaskKind::find)
-        sweeps_[task.id] = make_sweep(world_.objects[task.object].region);
+        sweeps_[task.id] = kinematic::coverage_sweep(world_.objects[task.object].region,
+                                                     world_.params.sensor_range);
     }
   }
 
@@ -236,70 +201,6 @@ class KinematicBackend final : public WorldBackend {
   double distance_travelled() const override { return distance_; }
 
  private:
-  void validate() const {
-    for (std::size_t i = 0; i < world_.robots.size(); ++i) {
-      if (world_.robots[i].id != static_cast<RobotId>(i)) {
-        throw std::invalid_argument("kinematic backend: robots[" + std::to_string(i) +
-                                    "].id must be " + std::to_string(i));
-      }
-    }
-    for (std::size_t i = 0; i < world_.objects.size(); ++i) {
-      const ObjectSpec& object = world_.objects[i];
-      if (object.id != static_cast<ObjectId>(i)) {
-        throw std::invalid_argument("kinematic backend: objects[" + std::to_string(i) +
-                                    "].id must be " + std::to_string(i));
-      }
-      if (object.kind < 0 || object.kind >= static_cast<int>(world_.block_kinds.size())) {
-        throw std::invalid_argument("kinematic backend: object " + object.name +
-                                    " names an unknown block kind " + std::to_string(object.kind));
-      }
-      if (object.site < 0 || object.site >= static_cast<int>(world_.sites.size())) {
-        throw std::invalid_argument("kinematic backend: object " + object.name + " names site " +
-                                    std::to_string(object.site) +
-                                    ", which the world does not have");
-      }
-      if (object.slot < 0 ||
-          object.slot >= static_cast<int>(site_of(world_, object).slots.size())) {
-        throw std::invalid_argument("kinematic backend: object " + object.name + " names slot " +
-                                    std::to_string(object.slot) + ", which its site does not have");
-      }
-    }
-    for (const coord::Task& task : mission_.tasks) {
-      if (task.object < 0 || task.object >= static_cast<int>(world_.objects.size())) {
-        throw std::invalid_argument("kinematic backend: task " + task.name +
-                                    " names an unknown object " + std::to_string(task.object));
-      }
-    }
-    if (!(world_.params.robot_speed > 0.0) || !(world_.params.push_speed > 0.0) ||
-        !(world_.params.step_duration > 0.0) || !(world_.params.sensor_range > 0.0)) {
-      throw std::invalid_argument(
-          "kinematic backend: robot_speed, push_speed, step_duration and sensor_range must be > 0");
-    }
-    if (!(world_.params.block_search_time >= 0.0) ||
-        !std::isfinite(world_.params.block_search_time)) {
-      throw std::invalid_argument("kinematic backend: block_search_time must be finite and >= 0");
-    }
-  }
-
-  // Boustrophedon lanes along x, spaced so every point of the area is within sensor range.
-  std::vector<Vec2> make_sweep(const Rect& region) const {
-    const double range = world_.params.sensor_range;
-    const double x0 = region.center.x - region.half_extent.x;
-    const double x1 = region.center.x + region.half_extent.x;
-    const double y0 = region.center.y - region.half_extent.y;
-    const double y1 = region.center.y + region.half_extent.y;
-    const double spacing = 2.0 * kLaneOverlap * range;
-    const int lanes = std::max(1, static_cast<int>(std::ceil((y1 - y0) / spacing - 1e-9)));
-    std::vector<Vec2> points;
-    for (int lane = 0; lane < lanes; ++lane) {
-      const double y = lanes == 1 ? region.center.y : y0 + (y1 - y0) * (lane + 0.5) / lanes;
-      const bool forward = lane % 2 == 0;
-      points.push_back({forward ? x0 : x1, y});
-      points.push_back({forward ? x1 : x0, y});
-    }
-    return points;
-  }
-
   double sweep_length(TaskId task) const {
     const std::vector<Vec2>& points = sweeps_[task];
     double length = 0.0;
@@ -350,7 +251,7 @@ class KinematicBackend final : public WorldBackend {
     body.at_block = false;
     body.waypoint = 0;
     body.reversed = false;
-    end_block_search(body);
+    kinematic::end_block_search(body);  // its spent searches it keeps: it may take the task again
     body.state = task == coord::kNone ? BodyTaskState::idle : BodyTaskState::travelling;
     if (task == coord::kNone || mission_.tasks[task].kind != TaskKind::find) return;
     // Start the sweep at whichever end of it is nearer.
@@ -361,19 +262,7 @@ class KinematicBackend final : public WorldBackend {
 
   // Moves toward `target` by at most `budget`; returns the budget left.
   double move_toward(Body& body, Vec2 target, double budget) {
-    const double dx = target.x - body.pose.x;
-    const double dy = target.y - body.pose.y;
-    const double gap = std::sqrt(dx * dx + dy * dy);
-    if (gap <= kArrived) return budget;
-    const double travel = std::min(gap, budget);
-    body.pose.theta = std::atan2(dy, dx);
-    if (travel >= gap) {
-      body.pose.x = target.x;
-      body.pose.y = target.y;
-    } else {
-      body.pose.x += dx / gap * travel;
-      body.pose.y += dy / gap * travel;
-    }
+    const double travel = kinematic::move_toward(body, target, budget);
     distance_ += travel;
     return budget - travel;
   }
@@ -457,7 +346,8 @@ class KinematicBackend final : public WorldBackend {
     if (block.placed && sees(body, block)) {
       body.state = BodyTaskState::done;  // it sees its block in its slot
       body.at_block = false;
-      end_block_search(body);
+      kinematic::end_block_search(body);
+      kinematic::forget_spent_searches(body, task.object);
       return;
     }
     const Vec2 here{body.pose.x, body.pose.y};
@@ -472,9 +362,12 @@ class KinematicBackend final : public WorldBackend {
       body.at_block = false;
       return;
     }
-    if (sees_block || distance(believed, body.search_centre) > kArrived) end_block_search(body);
-    if (body.block_search || body.block_search_over) {
-      search_for_block(body, block, budget);
+    if (sees_block || distance(believed, body.search.centre) > kArrived) {
+      kinematic::end_block_search(body);
+      if (sees_block) kinematic::forget_spent_searches(body, task.object);
+    }
+    if (body.search.active || body.search.over) {
+      kinematic::search_for_block(body, task.object, block, budget, search_limits(), distance_);
       return;
     }
     const Vec2 pose = push_pose(body, task.object, believed);
@@ -488,9 +381,8 @@ class KinematicBackend final : public WorldBackend {
     if (!sees_block && !sees(body, block)) {
       // The block is not where it was believed to be.
       body.at_block = false;
-      body.block_search = true;
-      body.search_centre = believed;
-      search_for_block(body, block, 0.0);
+      kinematic::begin_block_search(body, task.object, believed, world_.params.sensor_range);
+      kinematic::search_for_block(body, task.object, block, 0.0, search_limits(), distance_);
       return;
     }
     if (!sees_block) return;  // it now sees the block; it goes to the true pose next sub-step
@@ -502,48 +394,9 @@ class KinematicBackend final : public WorldBackend {
     return distance({body.pose.x, body.pose.y}, block.position) <= world_.params.sensor_range;
   }
 
-  static void end_block_search(Body& body) {
-    body.block_search = false;
-    body.block_search_over = false;
-    body.search_centre = {std::nan(""), std::nan("")};  // no belief has proved wrong yet
-    body.search_waypoint = 0;
-    body.search_travelled = 0.0;
-  }
-
-  // The k-th corner of the search spiral: eight per turn, the radius growing by one lane spacing
-  // per turn, so every point near the centre comes within sensor range.
-  Vec2 spiral_point(Vec2 centre, int k) const {
-    const double spacing = 2.0 * kLaneOverlap * world_.params.sensor_range;
-    const double angle = 0.25 * std::acos(-1.0) * k;
-    const double radius = spacing * k / 8.0;
-    return {centre.x + radius * std::cos(angle), centre.y + radius * std::sin(angle)};
-  }
-
-  // Follows the spiral with `budget` of driving until the block is in sight or the search time
-  // is spent; then reports stuck and stays put.
-  void search_for_block(Body& body, const Block& block, double budget) {
-    const double limit = world_.params.block_search_time * world_.params.robot_speed;  // m
-    while (body.block_search && !sees(body, block)) {
-      if (body.search_travelled >= limit) {
-        body.block_search = false;
-        body.block_search_over = true;
-        break;
-      }
-      if (budget <= 0.0) break;
-      const Vec2 target = spiral_point(body.search_centre, body.search_waypoint);
-      const double leg = std::min(budget, limit - body.search_travelled);
-      const double left = move_toward(body, target, leg);
-      body.search_travelled += leg - left;
-      budget -= leg - left;
-      if (distance({body.pose.x, body.pose.y}, target) <= kArrived) ++body.search_waypoint;
-    }
-    body.at_block = false;
-    if (body.block_search && sees(body, block)) {
-      end_block_search(body);  // found: the next sub-step drives to the true push pose
-      body.state = BodyTaskState::travelling;
-      return;
-    }
-    body.state = body.block_search_over ? BodyTaskState::stuck : BodyTaskState::searching;
+  kinematic::SearchLimits search_limits() const {
+    return {world_.params.sensor_range,
+            world_.params.block_search_time * world_.params.robot_speed};
   }
 
   bool task_done(TaskId id) const {

@@ -245,6 +245,32 @@ TEST(KinematicBackend, LocalBlockSearchIsBoundedThenStuckUntilANewBelief) {
   EXPECT_TRUE(world->tasks_done()[1]);
 }
 
+// A robot given the same wrong belief again (its push re-auctioned and won back) goes on with its
+// own spiral where the last search stopped, so repeated attempts reach farther each time instead
+// of driving the same turns around the same centre.
+TEST(KinematicBackend, AFailedBlockSearchTakenUpAgainResumesItsSpiralWhereItStopped) {
+  Fixture f;
+  auto world = f.make();
+  const Vec2 a = block_position(*world, 0);
+  const Command push = task_command(1, {{0, {a.x, a.y - 8.0}}}, true);  // beyond one spiral
+  std::vector<Command> commands(3);
+  int step = 0;
+  int attempts = 0;
+  for (; attempts < 30 && !world->tasks_done()[1]; ++attempts) {
+    commands[0] = push;
+    const int stuck = first_step_in(*world, commands, BodyTaskState::stuck, step, step + 400);
+    if (stuck < 0) break;  // it found the block and is pushing it
+    step = stuck;
+    commands[0] = task_command(coord::kNone, {{0, {a.x, a.y - 8.0}}});  // gives the push up
+    world->act(commands, nullptr);
+    ++step;
+  }
+  EXPECT_GT(attempts, 1);  // one spiral's drive does not reach the block
+  commands[0] = push;
+  push_until_done(*world, commands, 1, 400);
+  EXPECT_TRUE(world->tasks_done()[1]) << "after " << attempts << " searches";
+}
+
 TEST(KinematicBackend, ZeroBlockSearchTimeIsStuckOnArrival) {
   Fixture f;
   f.world.params.block_search_time = 0.0;
