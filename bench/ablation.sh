@@ -24,12 +24,13 @@ if [ -z "${COBUILD:-}" ]; then
   COBUILD="$BUILD/src/cobuild"
 fi
 
-# Boolean switches are turned off; the counted ones go to the paper's single try.
-SWITCHES=(adaptive_timeouts repeat_auction repeat_offers sync_as_offer
-  answer_queries_with_completions leader_liveness resolve_contention open_slots
-  busy_no_bid release_failed_always
-  release_for_blocking_dependency situation_costs rejoin_guard stale_evidence_filter
-  focused_queries relay_dependency_completions)
+# Boolean switches are turned off; the counted ones go to the paper's single try. Settings whose
+# runs mostly fail (each runs to the step limit) take longest and come last, so an interrupted
+# sweep has the close calls first.
+SWITCHES=(busy_no_bid rejoin_guard answer_queries_with_completions situation_costs
+  relay_dependency_completions focused_queries release_for_blocking_dependency leader_liveness
+  release_failed_always resolve_contention stale_evidence_filter open_slots repeat_offers
+  sync_as_offer repeat_auction adaptive_timeouts)
 COUNTED=(completed_repeats sync_window)
 PAPER_COUNT=(1 0)
 
