@@ -1,0 +1,137 @@
+// Perception memory and navigation: what a robot remembers of the blocks it saw, the map it plans
+// on, and its navigator and keep-clear controllers driven through its own sensors.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "box2d/behaviour_internal.hpp"
+
+namespace cobuild::physics::box2d {
+namespace {
+
+constexpr double kBlockMemory = 30.0;  // s a block seen stays on the robot's map
+
+// The world side of a robot's controllers: its own sensors fired against the Box2D world, and
+// paths on its map (navigation_map: what it knows, and still some world truth, see issue 18).
+class BodyPort final : public control::ControlPort {
+ public:
+  BodyPort(const BehaviourContext& ctx, RobotRuntime& robot, int target_block)
+      : ctx_(ctx), robot_(robot), target_block_(target_block) {}
+  std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
+                                             std::uint64_t standing) override {
+    return navigation_map(ctx_, robot_, target_block_, with_robots, standing).plan(from, goal);
+  }
+  std::vector<SonarReading> fire_front_sonar() override {
+    std::vector<SonarReading> readings;
+    for (double bearing : sonar_bearings(robot_.kind->sonar.transducers)) {
+      if (std::abs(bearing) > 1.0) continue;
+      readings.push_back(
+          read_transducer(*ctx_.physics.world, *robot_.body, *robot_.kind, bearing, robot_.rng));
+    }
+    return readings;
+  }
+  std::vector<SonarReading> fire_sonar_ring() override {
+    return read_sonar(*ctx_.physics.world, *robot_.body, *robot_.kind, robot_.rng);
+  }
+
+ private:
+  const BehaviourContext& ctx_;
+  RobotRuntime& robot_;
+  int target_block_;
+};
+
+control::NavigationSelf self_of(RobotRuntime& robot) {
+  return control::NavigationSelf{pose_of(robot), *robot.kind, robot.sonar, robot.next_front_sonar,
+                                 robot.rng};
+}
+
+}  // namespace
+
+GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
+                       bool with_robots, std::uint64_t standing) {
+  GridMap map = ctx.robot_maps[robot.kind_index];
+  const double margin = robot.kind->radius + 0.08;
+  for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
+    if (seen.index == target_block || ctx.time - seen.seen > kBlockMemory) continue;
+    map.block_rect(Rect{seen.at, block_spec(ctx, seen.index).half_extent}, margin);
+  }
+  // Objects the team has found, where they were found (a block not yet moved is still there),
+  // except the one this robot is going to push and those already built into the site.
+  const Vec2 target = target_block >= 0 ? block_position(ctx, target_block) : Vec2{-1e9, -1e9};
+  for (const coord::ObjectSighting& known : robot.command.known_objects) {
+    const BlockKindSpec& spec = block_spec(ctx, known.object);
+    if (in_a_site(ctx, known.position) || dist(known.position, target) < kKnownMatch) continue;
+    map.block_rect(Rect{known.position, spec.half_extent}, margin);
+  }
+  // The target, and the blocks in the site (built or going in: driving into one would knock it
+  // out of its slot).
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    const int block = static_cast<int>(b);
+    if (block != target_block && !in_a_site(ctx, block_position(ctx, block))) continue;
+    const b2AABB box = ctx.physics.blocks[b]->GetFixtureList()->GetAABB(0);
+    const b2Vec2 c = box.GetCenter();
+    const b2Vec2 e = box.GetExtents();
+    map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
+  }
+  // Crashed robots stand still where they died: the sonar has them, they are obstacles.
+  for (const RobotRuntime& other : ctx.robots) {
+    if (!other.alive) map.block_disc(position(other), other.kind->radius + margin);
+  }
+  // Robots standing at their poses (partners waiting at the block): planned around, passing
+  // close, since they will not give way.
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.id != robot.id && (standing >> other.id & 1u) != 0) {
+      map.block_disc(position(other), other.kind->radius + robot.kind->radius + 0.02);
+    }
+  }
+  if (with_robots) {
+    // After a jam: robots the sonar has been running into count as obstacles for this plan.
+    const Vec2 me = position(robot);
+    for (const RobotRuntime& other : ctx.robots) {
+      if (other.id == robot.id) continue;
+      const Vec2 p = position(other);
+      if (dist(p, me) < 3.0) map.block_disc(p, other.kind->radius + margin);
+    }
+  }
+  return map;
+}
+
+// Keeps the latest sighting of every block the camera sees (the blob's range is to the near face:
+// the centre lies half the block's smaller size further on).
+void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
+  for (const Sighting& s : robot.sightings) {
+    if (s.tag != BodyTag::block) continue;
+    const BlockKindSpec& spec = block_spec(ctx, s.index);
+    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob,
+                                      std::min(spec.half_extent.x, spec.half_extent.y));
+    auto it = std::find_if(robot.seen_blocks.begin(), robot.seen_blocks.end(),
+                           [&](const RobotRuntime::SeenBlock& b) { return b.index == s.index; });
+    if (it == robot.seen_blocks.end()) {
+      robot.seen_blocks.push_back(RobotRuntime::SeenBlock{s.index, at, ctx.time});
+    } else {
+      *it = RobotRuntime::SeenBlock{s.index, at, ctx.time};
+    }
+  }
+}
+
+bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
+              int target_block, DriveCommand& out, std::uint64_t standing) {
+  BodyPort port(ctx, robot, target_block);
+  control::NavigationSelf self = self_of(robot);
+  return control::navigate(robot.nav, self, port, ctx.model.behaviour, ctx.time, goal, tolerance,
+                           standing, out);
+}
+
+void reset_navigation(RobotRuntime& robot) {
+  control::reset_navigation(robot.nav);
+}
+
+DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot) {
+  BodyPort port(ctx, robot, -1);
+  control::NavigationSelf self = self_of(robot);
+  return control::keep_clear(robot.nav, self, port, ctx.model, ctx.robot_maps[robot.kind_index],
+                             ctx.time);
+}
+
+}  // namespace cobuild::physics::box2d

@@ -1,0 +1,70 @@
+// Blocks and slots as they lie: whether a slot is built, and whether a disc (a robot, a crashed
+// robot's body) overlaps a block, a slot still to be built or its straight run in.
+#include <algorithm>
+#include <cmath>
+
+#include "box2d/behaviour_internal.hpp"
+
+namespace cobuild::physics::box2d {
+
+bool slot_built(const BehaviourContext& ctx, const ObjectSpec& object) {
+  const Vec2 at = slot_of(ctx.model, object).position;
+  const double tolerance = site_of(ctx.model, object).tolerance;
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    if (dist(block_position(ctx, static_cast<int>(b)), at) < tolerance) return true;
+  }
+  return false;
+}
+
+bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius) {
+  const SlotSpec& slot = slot_of(ctx.model, object);
+  const Vec2 half = kind_of(ctx.model, object).half_extent;
+  Vec2 d{q.x - slot.position.x, q.y - slot.position.y};
+  if (slot.angle != 0.0) d = rotate(d, -slot.angle);  // in the frame of the block as placed
+  return std::abs(d.x) < half.x + radius + 0.05 && std::abs(d.y) < half.y + radius + 0.05;
+}
+
+bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
+  for (const ObjectSpec& object : ctx.model.objects) {
+    if (!slot_built(ctx, object) && in_slot_of(ctx, object, q, radius)) return true;
+  }
+  return false;
+}
+
+bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
+  const double pusher = ctx.model.robot_kinds[0].radius;
+  for (const coord::Task& task : ctx.mission.tasks) {
+    if (task.kind != coord::TaskKind::push) continue;
+    const ObjectSpec& object = ctx.model.objects[task.object];
+    if (slot_built(ctx, object)) continue;
+    const Vec2 slot = slot_of(ctx.model, object).position;
+    const BlockKindSpec& spec = kind_of(ctx.model, object);
+    const Vec2 axis = ctx.entry_axes[static_cast<std::size_t>(task.object)];
+    const double run = entry_run(site_of(ctx.model, object), slot, axis);
+    const double across_half =
+        std::abs(axis.x) * spec.half_extent.y + std::abs(axis.y) * spec.half_extent.x;
+    const double formation_half = (task.required_robots - 1) / 2.0 * (2.0 * pusher + 0.06) + pusher;
+    const double half_width = std::max(across_half, formation_half) + radius + kShoveClear;
+    const double along = (q.x - slot.x) * axis.x + (q.y - slot.y) * axis.y;
+    const double across = std::abs((q.x - slot.x) * axis.y - (q.y - slot.y) * axis.x);
+    if (along > 0.0 && along < run && across < half_width) return true;
+  }
+  return false;
+}
+
+double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
+  const Vec2 half = block_spec(ctx, b).half_extent;
+  const b2Vec2 local = ctx.physics.blocks[static_cast<std::size_t>(b)]->GetLocalPoint(to_b2(at));
+  return std::hypot(std::max(0.0, std::abs(local.x) - half.x),
+                    std::max(0.0, std::abs(local.y) - half.y));
+}
+
+bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only) {
+  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
+    if (built_only && !ctx.block_in_site(static_cast<int>(b))) continue;
+    if (distance_to_block(ctx, static_cast<int>(b), at) < radius) return false;
+  }
+  return true;
+}
+
+}  // namespace cobuild::physics::box2d

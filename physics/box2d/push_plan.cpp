@@ -1,0 +1,150 @@
+// The push plan: which physical block a push task moves, the route its coalition pushes it along
+// (replanned as crashed robots and blocks move), and the lanes its pushers take on the face.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "box2d/behaviour_internal.hpp"
+
+namespace cobuild::physics::box2d {
+namespace {
+
+constexpr double kLaneWeight = 3.0;  // m of distance one metre off a slot's lane is worth
+constexpr double kLaneTrade = 0.3;   // m both ways must shrink by for partners to trade lanes
+constexpr double kBodyMoved = 0.3;   // m a crashed robot moves before the routes are planned anew
+
+}  // namespace
+
+void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan,
+                  bool deps_known) {
+  const ObjectSpec& object = ctx.model.objects[task.object];
+  std::vector<Rect> others;
+  for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
+    if (static_cast<int>(b) == plan.block) continue;
+    others.push_back(Rect{block_position(ctx, static_cast<int>(b)),
+                          block_spec(ctx, static_cast<int>(b)).half_extent});
+  }
+  // Around crashed robots out in the open; one in or near the site's mouth cannot be avoided
+  // (the last run is straight in), so that one is shoved.
+  std::vector<Rect> bodies;
+  std::vector<Rect> unshovable;
+  plan.planned_with_deps = deps_known;
+  plan.crashed_at.clear();
+  for (const RobotRuntime& robot : ctx.robots) {
+    if (robot.alive) continue;
+    const Vec2 q = position(robot);
+    plan.crashed_at.push_back(q);
+    const Rect body{q, {robot.kind->radius, robot.kind->radius}};
+    if ((plan.route_around >> robot.id) & 1U) {
+      unshovable.push_back(body);
+    } else if (in_a_site(ctx, q, kEntryRunUp)) {
+      continue;
+    }
+    bodies.push_back(body);
+  }
+  const BlockKindSpec& spec = block_spec(ctx, plan.block);
+  const auto route = [&](const std::vector<Rect>& around) {
+    return plan_block_route(
+        ctx.block_maps[static_cast<std::size_t>(object.kind)], site_of(ctx.model, object),
+        block_position(ctx, plan.block), slot_of(ctx.model, object), others, ctx.robot_maps[0],
+        spec.half_extent, ctx.model.robot_kinds[0].radius, around, task.required_robots,
+        around.empty() ? std::vector<Rect>{} : unshovable, ctx.model.behaviour.formation);
+  };
+  plan.route = route(bodies);
+  plan.around_bodies = plan.route.valid;
+  if (!plan.route.valid && !bodies.empty()) plan.route = route({});
+  plan.segment = 0;
+}
+
+bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan) {
+  const Vec2 half = block_spec(ctx, plan.block).half_extent;
+  const Vec2 block = block_position(ctx, plan.block);
+  std::size_t k = 0;
+  for (const RobotRuntime& robot : ctx.robots) {
+    if (robot.alive) continue;
+    if (k >= plan.crashed_at.size()) return true;
+    const Vec2 then = plan.crashed_at[k++];
+    const Vec2 now = position(robot);
+    const double r = robot.kind->radius;
+    const bool at_block = std::abs(now.x - block.x) < r + half.x + kBodyMoved &&
+                          std::abs(now.y - block.y) < r + half.y + kBodyMoved;
+    if (robot.id == plan.shove_robot || robot.id == plan.spacer || at_block ||
+        dist(now, then) < kBodyMoved) {
+      continue;
+    }
+    if (body_moved_onto_route(plan.route.points, half, then, now, r)) return true;
+  }
+  return k != plan.crashed_at.size();
+}
+
+void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  PushPlan& plan = ctx.plans[task.id];
+  const ObjectSpec& object = ctx.model.objects[task.object];
+  if (plan.block >= 0 &&
+      !(ctx.block_in_site(plan.block) && !ctx.block_placed_for(task.id, plan.block))) {
+    return;
+  }
+  const Vec2 believed = believed_object_position(ctx, robot, task.object);
+  const Vec2 slot = slot_of(ctx.model, object).position;
+  const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
+  plan = PushPlan{};
+  double best = 1e18;
+  for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
+    if (ctx.model.objects[b].kind != object.kind) continue;
+    const int block = static_cast<int>(b);
+    if (ctx.block_in_site(block) && !ctx.block_placed_for(task.id, block)) continue;
+    bool taken = false;
+    for (std::size_t t = 0; t < ctx.plans.size(); ++t) {
+      if (static_cast<int>(t) != task.id && ctx.plans[t].block == block) taken = true;
+    }
+    if (taken) continue;
+    // Blocks of a kind are interchangeable: prefer the one already in line with this slot's
+    // entry lane (a straight push that crosses no other block's lane), then the nearest.
+    const Vec2 at = block_position(ctx, block);
+    const double across = std::abs((at.x - slot.x) * lane.y - (at.y - slot.y) * lane.x);
+    const double d = kLaneWeight * across + dist(at, believed);
+    if (d < best) {
+      best = d;
+      plan.block = block;
+    }
+  }
+  if (plan.block < 0) return;
+  replan_route(ctx, task, plan, robot.command.soft_deps_completed);
+}
+
+bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
+                 PushPlan& plan, const PushGeometry& g) {
+  if (g.lanes < 2 || g.lanes < robot.command.coalition_size || plan.spacer >= 0 ||
+      robot.nav.jams == 0)
+    return false;
+  if (static_cast<int>(plan.lanes.size()) != g.lanes) {
+    plan.lanes.resize(static_cast<std::size_t>(g.lanes));
+    std::iota(plan.lanes.begin(), plan.lanes.end(), 0);
+  }
+  const auto ready_of = [&](int lane) {
+    return along_line(along_line(g.lane_origin, g.face_normal, g.first_lane + lane * g.lane),
+                      g.direction, -kReadyGap);
+  };
+  const int mine = std::clamp(robot.command.coalition_rank, 0, g.lanes - 1);
+  const Vec2 p = position(robot);
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.id == robot.id || !other.alive || other.task != task.id ||
+        other.phase != PushPhase::approach)
+      continue;
+    const int theirs = std::clamp(other.command.coalition_rank, 0, g.lanes - 1);
+    if (theirs == mine) continue;
+    const Vec2 q = position(other);
+    const Vec2 my_pose = ready_of(plan.lanes[mine]);
+    const Vec2 their_pose = ready_of(plan.lanes[theirs]);
+    if (dist(p, their_pose) + dist(q, my_pose) + kLaneTrade <
+        dist(p, my_pose) + dist(q, their_pose)) {
+      std::swap(plan.lanes[mine], plan.lanes[theirs]);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace cobuild::physics::box2d
