@@ -60,16 +60,16 @@ inline DriveCommand face(const RobotRuntime& robot, double direction) {
 // ---- perception memory and navigation (behaviour_navigation.cpp) --------------------------------
 
 // The robot's map for a new plan: known map, the target block, blocks the camera saw lately, the
-// blocks in the site, crashed robots, and the robots in `standing` (a bit per id).
+// blocks in the site, crashed robots, and the robots in `standing`.
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots, std::uint64_t standing);
+                       bool with_robots, const control::RobotSet& standing);
 
 // Keeps the latest sighting of every block the camera sees.
 void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot);
 
 // Navigates towards `goal` (see control/navigator.hpp), the block `target_block` left off the map.
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
-              int target_block, DriveCommand& out, std::uint64_t standing = 0);
+              int target_block, DriveCommand& out, const control::RobotSet& standing = {});
 
 void reset_navigation(RobotRuntime& robot);
 

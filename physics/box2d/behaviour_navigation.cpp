@@ -19,7 +19,7 @@ class BodyPort final : public control::ControlPort {
   BodyPort(const BehaviourContext& ctx, RobotRuntime& robot, int target_block)
       : ctx_(ctx), robot_(robot), target_block_(target_block) {}
   std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                             std::uint64_t standing) override {
+                                             const control::RobotSet& standing) override {
     return navigation_map(ctx_, robot_, target_block_, with_robots, standing).plan(from, goal);
   }
   std::vector<SonarReading> fire_front_sonar() override {
@@ -49,7 +49,7 @@ control::NavigationSelf self_of(RobotRuntime& robot) {
 }  // namespace
 
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots, std::uint64_t standing) {
+                       bool with_robots, const control::RobotSet& standing) {
   GridMap map = ctx.robot_maps[robot.kind_index];
   const double margin = robot.kind->radius + 0.08;
   for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
@@ -81,7 +81,7 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
   // Robots standing at their poses (partners waiting at the block): planned around, passing
   // close, since they will not give way.
   for (const RobotRuntime& other : ctx.robots) {
-    if (other.id != robot.id && (standing >> other.id & 1u) != 0) {
+    if (other.id != robot.id && standing.contains(other.id)) {
       map.block_disc(position(other), other.kind->radius + robot.kind->radius + 0.02);
     }
   }
@@ -116,7 +116,7 @@ void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
 }
 
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
-              int target_block, DriveCommand& out, std::uint64_t standing) {
+              int target_block, DriveCommand& out, const control::RobotSet& standing) {
   BodyPort port(ctx, robot, target_block);
   control::NavigationSelf self = self_of(robot);
   return control::navigate(robot.nav, self, port, ctx.model.behaviour, ctx.time, goal, tolerance,

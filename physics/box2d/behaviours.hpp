@@ -89,9 +89,9 @@ struct PushPlan {
   // Where the crashed robots lay (by id) when the route was planned: it keeps clear of them.
   std::vector<Vec2> crashed_at;
   bool planned_with_deps = false;  // the route was planned once the earlier slots were built
-  // Crashed robots (a bit per id) the coalition can neither shove nor push through: the route
-  // goes around them, even near the site.
-  std::uint64_t route_around = 0;
+  // Crashed robots the coalition can neither shove nor push through: the route goes around them,
+  // even near the site.
+  control::RobotSet route_around;
   bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
   bool around_bodies = true;    // the route keeps clear of the bodies asked (false: none was found)
   double route_retry_at = 0.0;  // s, when a route is tried again after none was found

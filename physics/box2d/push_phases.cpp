@@ -108,12 +108,12 @@ void call_regrip(RobotRuntime& robot, double time) {
 DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
                            PushPlan& plan, const PushGeometry& g) {
   set_push_state(robot, BodyTaskState::travelling);
-  std::uint64_t partners_standing = 0;
+  control::RobotSet partners_standing;
   for (const RobotRuntime& other : ctx.robots) {
     if (other.id != robot.id && other.alive && other.task == task.id &&
         other.phase != PushPhase::approach && other.phase != PushPhase::back_off &&
         other.phase != PushPhase::done) {
-      partners_standing |= std::uint64_t{1} << other.id;
+      partners_standing.insert(other.id);
     }
   }
   if (trade_lanes(ctx, robot, task, plan, g)) {

@@ -37,7 +37,7 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
     const Vec2 q = position(robot);
     plan.crashed_at.push_back(q);
     const Rect body{q, {robot.kind->radius, robot.kind->radius}};
-    if ((plan.route_around >> robot.id) & 1U) {
+    if (plan.route_around.contains(robot.id)) {
       unshovable.push_back(body);
     } else if (in_a_site(ctx, q, kEntryRunUp)) {
       continue;

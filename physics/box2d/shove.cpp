@@ -273,11 +273,11 @@ double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPl
 // it as well as it can (the stall check tells when it cannot).
 void without_a_way_out(BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
                        PushPlan& plan, const PushGeometry& g, const Shove& shove, bool whole) {
-  const bool routed_around = (plan.route_around >> shove.dead.id) & 1U;
+  const bool routed_around = plan.route_around.contains(shove.dead.id);
   if (can_push_through(ctx, robot, plan, g, shove, whole)) {
     plan.spacer = shove.blocker;
   } else if (!routed_around && whole) {
-    plan.route_around |= std::uint64_t{1} << shove.dead.id;
+    plan.route_around.insert(shove.dead.id);
     replan_route(ctx, task, plan, robot.command.soft_deps_completed);
   } else if (routed_around && !plan.around_bodies && whole && behind_the_block(g, shove)) {
     plan.spacer = shove.blocker;
@@ -289,7 +289,7 @@ void without_a_way_out(BehaviourContext& ctx, const RobotRuntime& robot, const c
 // Fixes the plan's shove order and the column's.
 void order_column(const BehaviourContext& ctx, const RobotRuntime& robot, PushPlan& plan,
                   Shove& shove) {
-  const GridMap around = navigation_map(ctx, robot, plan.block, false, 0);
+  const GridMap around = navigation_map(ctx, robot, plan.block, false, {});
   const std::vector<float> field =
       around.distance_field(column_place(robot, shove, plan.shove_direction, 0));
   std::vector<std::pair<double, const RobotRuntime*>> by_way;

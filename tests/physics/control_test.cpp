@@ -39,7 +39,7 @@ class FakePort final : public ControlPort {
   int front_firings = 0;
   int ring_firings = 0;
   std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                             std::uint64_t) override {
+                                             const control::RobotSet&) override {
     ++plans;
     plans_with_robots += with_robots ? 1 : 0;
     if (!path) return std::nullopt;
@@ -76,17 +76,17 @@ TEST(Navigator, SteersForTheNextWaypointOfItsPlannedPathAndArrives) {
   const BehaviourParams params;
   DriveCommand out;
   NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-  EXPECT_FALSE(navigate(robot.nav, self, port, params, 0.0, {2.0, 2.0}, 0.2, 0, out));
+  EXPECT_FALSE(navigate(robot.nav, self, port, params, 0.0, {2.0, 2.0}, 0.2, {}, out));
   EXPECT_EQ(port.plans, 1);
   EXPECT_GT(out.turn, 0.0) << "facing east, the first waypoint is north: it turns left";
   // Past the corner, it heads for the goal.
   NavigationSelf at_corner = robot.self(Pose2{0.0, 1.9, 0.0});
-  navigate(robot.nav, at_corner, port, params, 0.1, {2.0, 2.0}, 0.2, 0, out);
+  navigate(robot.nav, at_corner, port, params, 0.1, {2.0, 2.0}, 0.2, {}, out);
   EXPECT_GT(out.forward, 0.0);
   EXPECT_NEAR(out.turn, 0.0, 0.2);
   EXPECT_EQ(port.plans, 1) << "the goal did not move: no new plan";
   NavigationSelf there = robot.self(Pose2{1.9, 2.0, 0.0});
-  EXPECT_TRUE(navigate(robot.nav, there, port, params, 0.2, {2.0, 2.0}, 0.2, 0, out));
+  EXPECT_TRUE(navigate(robot.nav, there, port, params, 0.2, {2.0, 2.0}, 0.2, {}, out));
   EXPECT_EQ(out.forward, 0.0);
 }
 
@@ -101,17 +101,17 @@ TEST(Navigator, JammedForTheJamTimeBacksOffThenPlansAroundRobots) {
   // Pressed against something unseen: it never gets nearer.
   for (; t < 2.0 + 2 * kDt; t += kDt) {
     NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-    navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, 0, out);
+    navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, {}, out);
   }
   EXPECT_EQ(robot.nav.jams, 1);
   NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-  navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, 0, out);
+  navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, {}, out);
   EXPECT_LT(out.forward, 0.0) << "it reverses out of the jam";
   EXPECT_LE(std::abs(out.turn), params.navigation.backoff_turn);
   EXPECT_EQ(port.plans_with_robots, 0);
   // After the back-off it plans again, with the robots close by on its map.
   t += params.navigation.backoff_time;
-  navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, 0, out);
+  navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, {}, out);
   EXPECT_EQ(port.plans_with_robots, 1);
   EXPECT_GT(out.forward, 0.0);
 }
@@ -127,7 +127,7 @@ TEST(Navigator, TheSceneJamTimeIsTheOneItWaits) {
     double jammed_at = -1.0;
     for (double t = 0.0; t < 6.0 && jammed_at < 0.0; t += kDt) {
       NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-      navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, 0, out);
+      navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, {}, out);
       if (robot.nav.jams > 0) jammed_at = t;
     }
     EXPECT_NEAR(jammed_at, jam_time, 2 * kDt) << "jam_time " << jam_time;
@@ -143,7 +143,7 @@ TEST(Navigator, BendsAwayFromAForwardEchoAndFiresItsSonarAtItsOwnRate) {
   DriveCommand out;
   for (double t = 0.0; t < 1.0 - 1e-9; t += kDt) {
     NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-    navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, 0, out);
+    navigate(robot.nav, self, port, params, t, {5.0, 0.0}, 0.2, {}, out);
   }
   EXPECT_LT(out.turn, 0.0) << "the echo is on the left: it turns right";
   EXPECT_LT(out.forward, params.drive.travel_speed * robot.kind.max_wheel_speed * 0.9);
@@ -159,7 +159,7 @@ TEST(Navigator, IgnoresEchoesNearItsGoal) {
   const BehaviourParams params;
   DriveCommand out;
   NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
-  navigate(robot.nav, self, port, params, 0.0, {0.8, 0.0}, 0.2, 0, out);
+  navigate(robot.nav, self, port, params, 0.0, {0.8, 0.0}, 0.2, {}, out);
   EXPECT_EQ(port.front_firings, 0);
   EXPECT_NEAR(out.turn, 0.0, 1e-9);
 }
@@ -202,6 +202,43 @@ TEST(KeepClear, LeavesASiteForItsNearestFreeCornerFirst) {
   EXPECT_GT(out.forward, 0.0);
   EXPECT_NEAR(robot.nav.goal.x, 10.0 + 1.0 + 1.0 + 0.5, 1e-9);
   EXPECT_NEAR(robot.nav.goal.y, 10.0 + 1.0 + 1.0 + 0.5, 1e-9);
+}
+
+TEST(RobotSet, HoldsAnyIdsOnceInAscendingOrder) {
+  RobotSet set;
+  EXPECT_TRUE(set.empty());
+  for (coord::RobotId id : {999, 70, 6, 70, 0, 1023})
+    set.insert(id);
+  EXPECT_EQ(set.ids(), (std::vector<coord::RobotId>{0, 6, 70, 999, 1023}));
+  EXPECT_TRUE(set.contains(70));
+  EXPECT_TRUE(set.contains(6));
+  // 6 + 64 and 70 - 64: a 64-bit mask would alias them.
+  EXPECT_FALSE(set.contains(134));
+  RobotSet seventy;
+  seventy.insert(70);
+  RobotSet six;
+  six.insert(6);
+  EXPECT_NE(seventy, six);
+  EXPECT_FALSE(six.contains(70));
+}
+
+TEST(Navigator, PlansAgainWhenTheRobotsStandingChangeAtAnyIds) {
+  Robot robot;
+  FakePort port;
+  port.path = std::vector<Vec2>{{0.0, 2.0}};
+  const BehaviourParams params;
+  DriveCommand out;
+  RobotSet standing;
+  standing.insert(70);
+  NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
+  navigate(robot.nav, self, port, params, 0.0, {2.0, 2.0}, 0.2, standing, out);
+  navigate(robot.nav, self, port, params, 0.1, {2.0, 2.0}, 0.2, standing, out);
+  EXPECT_EQ(port.plans, 1) << "the same robots standing: no new plan";
+  RobotSet other;
+  other.insert(6);
+  navigate(robot.nav, self, port, params, 0.2, {2.0, 2.0}, 0.2, other, out);
+  EXPECT_EQ(port.plans, 2) << "robot 6 standing instead of robot 70: a new plan";
+  EXPECT_EQ(robot.nav.standing, other);
 }
 
 TEST(DriveControl, WrapsAnyAngleIntoAHalfTurnEitherWay) {

@@ -43,7 +43,7 @@ DriveCommand keep_clear(Navigation& nav, NavigationSelf& self, ControlPort& port
   if (site != model.sites.end()) {
     if (const auto exit = site_exit(*site, known_map, p, keep.site_keep_out)) {
       DriveCommand out;
-      if (!navigate(nav, self, port, params, time, *exit, kExitReached, 0, out)) return out;
+      if (!navigate(nav, self, port, params, time, *exit, kExitReached, {}, out)) return out;
     }
   }
   if (time >= self.next_sonar) {

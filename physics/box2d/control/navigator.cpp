@@ -14,12 +14,12 @@ double dist(Vec2 a, Vec2 b) {
 }
 
 void plan(Navigation& nav, NavigationSelf& self, ControlPort& port, double time, Vec2 goal,
-          double to_goal, std::uint64_t standing) {
+          double to_goal, const RobotSet& standing) {
   const Vec2 p{self.pose.x, self.pose.y};
   auto path = port.plan_path(p, goal, nav.jams > 0, standing);
   // Hemmed in by robots (a coalition waiting around it): the way out through them, since they
   // give way, beats a straight line through a block.
-  if (!path && (nav.jams > 0 || standing != 0)) path = port.plan_path(p, goal, false, 0);
+  if (!path && (nav.jams > 0 || !standing.empty())) path = port.plan_path(p, goal, false, {});
   nav.active = true;
   nav.standing = standing;
   nav.goal = goal;
@@ -33,7 +33,7 @@ void plan(Navigation& nav, NavigationSelf& self, ControlPort& port, double time,
 
 bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
               const BehaviourParams& params, double time, Vec2 goal, double tolerance,
-              std::uint64_t standing, DriveCommand& out) {
+              const RobotSet& standing, DriveCommand& out) {
   const NavigationParams& np = params.navigation;
   const Vec2 p{self.pose.x, self.pose.y};
   const double to_goal = dist(p, goal);

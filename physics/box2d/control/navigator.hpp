@@ -9,6 +9,7 @@
 
 #include "cobuild/coord/random.hpp"
 #include "drive_control.hpp"
+#include "robot_set.hpp"
 
 namespace cobuild::physics::box2d::control {
 
@@ -22,7 +23,7 @@ struct Navigation {
   double backoff_until = -1.0;  // s, reversing out of a jam until then
   double backoff_turn = 0.0;    // rad/s while reversing
   int jams = 0;
-  std::uint64_t standing = 0;  // robots the path was planned around (a bit per id)
+  RobotSet standing;  // robots the path was planned around
 };
 
 // What a controller may ask of its own robot and its map (the world side implements it).
@@ -30,10 +31,10 @@ class ControlPort {
  public:
   virtual ~ControlPort() = default;
   // A path from `from` to `goal` on the robot's map; with the robots close by as obstacles
-  // (`with_robots`, after a jam) and around the robots in `standing` (a bit per id); none if
+  // (`with_robots`, after a jam) and around the robots in `standing`; none if
   // the map has no way.
   virtual std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                                     std::uint64_t standing) = 0;
+                                                     const RobotSet& standing) = 0;
   // Fires the forward transducers (within a radian of the heading) now.
   virtual std::vector<SonarReading> fire_front_sonar() = 0;
   // Fires the whole sonar ring now.
@@ -54,7 +55,7 @@ struct NavigationSelf {
 // `tolerance` (m) of the goal.
 bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
               const BehaviourParams& params, double time, Vec2 goal, double tolerance,
-              std::uint64_t standing, DriveCommand& out);
+              const RobotSet& standing, DriveCommand& out);
 
 // Forgets the path (a new goal follows); a robot that jammed keeps planning around robots once.
 void reset_navigation(Navigation& nav);
