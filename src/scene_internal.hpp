@@ -17,12 +17,14 @@
 namespace cobuild::sim::scene_detail {
 
 // Explicit limits: sizes beyond these are errors, never silent truncation or runaway runs.
-inline constexpr int kMaxRobots = 64;
+// Teams of a thousand robots and more: the objects, slots and tasks (a find and a push per
+// object) of such a team's missions fit with room to spare.
+inline constexpr int kMaxRobots = 1024;
 inline constexpr int kMaxRobotKinds = 16;
-inline constexpr int kMaxTasks = 256;
-inline constexpr int kMaxObjects = 256;
-inline constexpr int kMaxObstacles = 1024;
-inline constexpr int kMaxSlots = 256;
+inline constexpr int kMaxTasks = 8192;
+inline constexpr int kMaxObjects = 4096;
+inline constexpr int kMaxObstacles = 4096;
+inline constexpr int kMaxSlots = 4096;
 inline constexpr int kMaxCapabilities = 1024;
 inline constexpr std::size_t kMaxCapabilityNameLength = 64;
 inline constexpr int kMaxSteps = 100000;
@@ -33,7 +35,7 @@ inline constexpr int kMaxRaysPerCone = 32;
 inline constexpr int kMaxImageWidth = 8192;             // px
 inline constexpr double kStepMultipleTolerance = 1e-9;  // s
 inline constexpr std::size_t kMaxFileBytes = 4u << 20;
-inline constexpr int kMaxSites = 64;
+inline constexpr int kMaxSites = 1024;
 inline constexpr double kGeometryTolerance = 1e-9;  // m
 
 // Float-safe ranges of the physical fields: Box2D computes in 32-bit floats (a mass of 1e39 is

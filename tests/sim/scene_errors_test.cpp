@@ -90,7 +90,7 @@ TEST(SceneErrors, NegativeCountIsOutOfRange) {
 TEST(SceneErrors, NegativeRobotCountOfATask) {
   const std::string text = replaced(kValidScene, "robots = 2", "robots = -2");
   expect_scene_error(text, line_containing(text, "robots = -2"), "task[1].robots",
-                     {"expected an integer in 1..64", "got -2"});
+                     {"expected an integer in 1..1024", "got -2"});
 }
 
 TEST(SceneErrors, NegativeMassIsOutOfRange) {
@@ -375,14 +375,15 @@ TEST(SceneErrors, FailuresBeyondTheTeam) {
 TEST(SceneErrors, RobotCountHasAnExplicitLimit) {
   std::string text = replaced(kValidScene, "width = 8.0", "width = 100.0");
   text = replaced(text, "height = 6.0", "height = 100.0");
-  for (int id = 3; id < 65; ++id) {
+  for (int id = 3; id < 1025; ++id) {
     text += "\n[[robot]]\nid = " + std::to_string(id) +
-            "\nkind = \"pioneer\"\ncapabilities = []\nstart = [" + std::to_string(10 + id) +
-            ".0, 50.0, 0.0]\n";
+            "\nkind = \"pioneer\"\ncapabilities = []\nstart = [" +
+            std::to_string(10 + 2 * (id % 40)) + ".0, " + std::to_string(10 + 3 * (id / 40)) +
+            ".0, 0.0]\n";
   }
-  // The 65th [[robot]] table of the file.
-  expect_scene_error(text, line_containing(text, "[[robot]]", 64), "robot[64]",
-                     {"too many robots: 65", "limit is 64"});
+  // The 1025th [[robot]] table of the file.
+  expect_scene_error(text, line_containing(text, "[[robot]]", 1024), "robot[1024]",
+                     {"too many robots: 1025", "limit is 1024"});
 }
 
 TEST(SceneErrors, PushWithoutItsFindAmongHardDependencies) {
