@@ -229,6 +229,9 @@ void Agent::build_command() {
     if (!st_.objects[i].known) continue;
     c.known_objects.push_back({static_cast<ObjectId>(i), st_.objects[i].position});
   }
+  for (const Task& t : model_.mission.tasks) {
+    if (completed(t.id)) c.completed.push_back(t.id);
+  }
   st_.bidding.clear();
   for (const OpenBid& o : st_.open_bids)
     st_.bidding.push_back(o.task);

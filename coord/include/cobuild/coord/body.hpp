@@ -108,6 +108,9 @@ struct Command {
   bool soft_deps_completed = true;
   // Objects the agent knows of (from its finds and from messages), for navigation and estimates.
   std::vector<ObjectSighting> known_objects;
+  // Tasks completed in the agent's model, id order: a push completed has its block in its slot,
+  // which the body may take for built (a find completed reported its object).
+  std::vector<TaskId> completed;
   // Push: the coalition's formation as the agent knows it (leader: its own body's; member: the
   // last its leader's synchronisation brought), and, for a leader, whether a member (or its own
   // body) asked for a re-grip since the last command.
