@@ -41,6 +41,28 @@ class BodyPort final : public control::ControlPort {
   int target_block_;
 };
 
+// After a jam: what the robot's sonar echoes from and the robots its camera sees within reach
+// count as obstacles for this plan.
+void block_sensed_obstacles(const RobotRuntime& robot, GridMap& map, double margin) {
+  constexpr double kReach = 3.0;  // m around the robot
+  const Pose2 me = pose_of(robot);
+  std::vector<Vec2> echoes;  // from what the map does not have yet (not a wall, not a known block)
+  for (const SonarReading& echo : robot.sonar) {
+    if (!echo.hit || echo.range > kReach) continue;
+    const double along = robot.kind->radius + echo.range;
+    const Vec2 at{me.x + along * std::cos(me.theta + echo.angle),
+                  me.y + along * std::sin(me.theta + echo.angle)};
+    if (map.free_at(at)) echoes.push_back(at);
+  }
+  for (Vec2 at : echoes)
+    map.block_disc(at, margin);
+  for (const Sighting& s : robot.sightings) {
+    if (s.blob.channel != kRobotBlobChannel) continue;
+    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob, robot.kind->radius);
+    if (dist(at, {me.x, me.y}) < kReach) map.block_disc(at, robot.kind->radius + margin);
+  }
+}
+
 control::NavigationSelf self_of(RobotRuntime& robot) {
   return control::NavigationSelf{pose_of(robot), *robot.kind, robot.sonar, robot.next_front_sonar,
                                  robot.rng};
@@ -48,6 +70,20 @@ control::NavigationSelf self_of(RobotRuntime& robot) {
 
 }  // namespace
 
+namespace {
+
+// The axis-aligned box around a block of half extent `half` turned by `angle`.
+Rect turned_box(Vec2 center, Vec2 half, double angle) {
+  const double c = std::abs(std::cos(angle));
+  const double s = std::abs(std::sin(angle));
+  return Rect{center, {c * half.x + s * half.y, s * half.x + c * half.y}};
+}
+
+}  // namespace
+
+// The robot's map is what it knows: the static map (walls and obstacles, known a priori), the
+// blocks it saw lately, the objects its agent knows of, the slots its agent knows built, and after
+// a jam what its sonar and camera sense around it.
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
                        bool with_robots, const control::RobotSet& standing) {
   GridMap map = ctx.robot_maps[robot.kind_index];
@@ -64,17 +100,26 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     if (in_a_site(ctx, known.position) || dist(known.position, target) < kKnownMatch) continue;
     map.block_rect(Rect{known.position, spec.half_extent}, margin);
   }
-  // The target, and the blocks in the site (built or going in: driving into one would knock it
-  // out of its slot).
-  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
-    const int block = static_cast<int>(b);
-    if (block != target_block && !in_a_site(ctx, block_position(ctx, block))) continue;
-    const b2AABB box = ctx.physics.blocks[b]->GetFixtureList()->GetAABB(0);
+  // The target where it lies: the push poses are still worked out from its true pose (issue 18),
+  // and the map must agree with them.
+  if (target_block >= 0) {
+    const b2AABB box =
+        ctx.physics.blocks[static_cast<std::size_t>(target_block)]->GetFixtureList()->GetAABB(0);
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
     map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
   }
-  // Crashed robots stand still where they died: the sonar has them, they are obstacles.
+  // Built slots (driving into a built block would knock it out of its slot).
+  for (coord::TaskId id : robot.command.completed) {
+    const coord::Task& task = ctx.mission.tasks[static_cast<std::size_t>(id)];
+    if (task.kind != coord::TaskKind::push) continue;
+    const ObjectSpec& object = ctx.model.objects[task.object];
+    const SlotSpec& slot = slot_of(ctx.model, object);
+    map.block_rect(turned_box(slot.position, kind_of(ctx.model, object).half_extent, slot.angle),
+                   margin);
+  }
+  // Crashed robots stand still where they died: the sonar has them, they are obstacles. (Still the
+  // world's alive flags: the crash belief from silence and the camera is issue 18's next step.)
   for (const RobotRuntime& other : ctx.robots) {
     if (!other.alive) map.block_disc(position(other), other.kind->radius + margin);
   }
@@ -85,15 +130,7 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
       map.block_disc(position(other), other.kind->radius + robot.kind->radius + 0.02);
     }
   }
-  if (with_robots) {
-    // After a jam: robots the sonar has been running into count as obstacles for this plan.
-    const Vec2 me = position(robot);
-    for (const RobotRuntime& other : ctx.robots) {
-      if (other.id == robot.id) continue;
-      const Vec2 p = position(other);
-      if (dist(p, me) < 3.0) map.block_disc(p, other.kind->radius + margin);
-    }
-  }
+  if (with_robots) block_sensed_obstacles(robot, map, margin);
   return map;
 }
 

@@ -96,9 +96,10 @@ TEST(Box2dApproach, PartnersOnTheirWayToEachOthersLanesTradeThemInsteadOfJamming
 
 TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {
   // An A rests in its slot between a robot and the block it is to push. The robot has not seen
-  // the built A when it plans its way, but the team built it there: the way goes around it and
-  // the A stays in its slot. (Planned through it, the robot's sonar avoidance turned it too late:
-  // it shoved the A 0.32 m, out of its slot for 12 of the 15 steps.)
+  // the built A when it plans its way, but its agent knows the team built it there (the push is
+  // completed in its model): the way goes around it and the A stays in its slot. (Planned through
+  // it, the robot's sonar avoidance turned it too late: it shoved the A 0.32 m, out of its slot for
+  // 12 of the 15 steps.)
   WorldModel world = open_world();
   const Vec2 slot{2.5, 6.0};
   const Vec2 other{4.1, 6.0};
@@ -107,7 +108,8 @@ TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {
   add_robot(world, Pose2{1.3, 6.4, -1.0});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 6);
-  const std::vector<coord::Command> commands = {push_command(3, 1, 0, 1, other)};
+  std::vector<coord::Command> commands = {push_command(3, 1, 0, 1, other)};
+  commands[0].completed = {0, 1};  // find and push of A0
   for (int step = 1; step <= 15; ++step) {
     backend->act(commands, nullptr);
     EXPECT_LT(distance(slot, backend->snapshot().blocks[0].pose), 0.03)

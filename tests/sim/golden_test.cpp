@@ -33,9 +33,9 @@ TEST(Golden, ConstructionMissionTraceHashesArePinned) {
       {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x0ec97f7debdd7c08ULL},
       {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x324f2268ca69884fULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xc2d054c65d2ba707ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x9ef39b11ee8fa430ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 3, 0xc57ed7cf28d6e47dULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 1, 0x9b67876bc12274f2ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0xfdd87cd32b8c5fb3ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x5e8923b0967f281cULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const Golden& g : pinned) {
