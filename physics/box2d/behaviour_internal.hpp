@@ -16,6 +16,7 @@ inline constexpr double kKnownMatch = 1.2;   // m, a seen block this close to a 
 inline constexpr double kShoveClear = 0.08;  // m between a crashed robot and a lane once clear
 inline constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
 inline constexpr double kPlaceSlack = 0.05;     // m a column's place may overlap a built block
+inline constexpr double kBlockMemory = 30.0;    // s a block seen stays in the robot's memory
 
 inline double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -78,19 +79,22 @@ DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
 
 // ---- blocks and slots as they lie (block_space.cpp) ---------------------------------------------
 
-// Whether a block rests in the slot of `object` (any block: those of a kind are interchangeable).
-bool slot_built(const BehaviourContext& ctx, const ObjectSpec& object);
+// Whether `robot` knows the slot of `object` built: its agent knows the push of the object
+// completed, or its camera saw a block resting there lately (any block: those of a kind are
+// interchangeable).
+bool slot_built(const BehaviourContext& ctx, const RobotRuntime& robot, const ObjectSpec& object);
 
 // Whether a disc of `radius` at `q` overlaps where the block of `object` will rest in its slot.
 bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, double radius);
 
-// Whether a disc at `q` overlaps a slot no block rests in yet.
-bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius);
+// Whether a disc at `q` overlaps a slot `robot` does not know built.
+bool in_unbuilt_slot(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 q, double radius);
 
-// Whether a disc at `q` lies on the straight run in of a slot no block rests in yet: the strip
-// along its entry lane, from the slot out to where the run starts, as wide as the block or its
-// coalition side by side, whichever is wider.
-bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius);
+// Whether a disc at `q` lies on the straight run in of a slot `robot` does not know built: the
+// strip along its entry lane, from the slot out to where the run starts, as wide as the block or
+// its coalition side by side, whichever is wider.
+bool on_unbuilt_entry_lane(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 q,
+                           double radius);
 
 // Distance from `at` to the outline of block `b` as it lies now (0 inside it).
 double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at);

@@ -10,8 +10,6 @@
 namespace cobuild::physics::box2d {
 namespace {
 
-constexpr double kBlockMemory = 30.0;  // s a block seen stays on the robot's map
-
 // The world side of a robot's controllers: its own sensors fired against the Box2D world, and
 // paths on its map (navigation_map: what it knows, and still some world truth, see issue 18).
 class BodyPort final : public control::ControlPort {

@@ -1,4 +1,4 @@
-// Blocks and slots as they lie: whether a slot is built, and whether a disc (a robot, a crashed
+// Blocks and slots: whether a robot knows a slot built, and whether a disc (a robot, a crashed
 // robot's body) overlaps a block, a slot still to be built or its straight run in.
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,15 @@
 
 namespace cobuild::physics::box2d {
 
-bool slot_built(const BehaviourContext& ctx, const ObjectSpec& object) {
+bool slot_built(const BehaviourContext& ctx, const RobotRuntime& robot, const ObjectSpec& object) {
+  for (coord::TaskId id : robot.command.completed) {
+    const coord::Task& task = ctx.mission.tasks[static_cast<std::size_t>(id)];
+    if (task.kind == coord::TaskKind::push && task.object == object.id) return true;
+  }
   const Vec2 at = slot_of(ctx.model, object).position;
   const double tolerance = site_of(ctx.model, object).tolerance;
-  for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
-    if (dist(block_position(ctx, static_cast<int>(b)), at) < tolerance) return true;
+  for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
+    if (ctx.time - seen.seen <= kBlockMemory && dist(seen.at, at) < tolerance) return true;
   }
   return false;
 }
@@ -24,19 +28,21 @@ bool in_slot_of(const BehaviourContext& ctx, const ObjectSpec& object, Vec2 q, d
   return std::abs(d.x) < half.x + radius + 0.05 && std::abs(d.y) < half.y + radius + 0.05;
 }
 
-bool in_unbuilt_slot(const BehaviourContext& ctx, Vec2 q, double radius) {
+bool in_unbuilt_slot(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 q,
+                     double radius) {
   for (const ObjectSpec& object : ctx.model.objects) {
-    if (!slot_built(ctx, object) && in_slot_of(ctx, object, q, radius)) return true;
+    if (!slot_built(ctx, robot, object) && in_slot_of(ctx, object, q, radius)) return true;
   }
   return false;
 }
 
-bool on_unbuilt_entry_lane(const BehaviourContext& ctx, Vec2 q, double radius) {
+bool on_unbuilt_entry_lane(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 q,
+                           double radius) {
   const double pusher = ctx.model.robot_kinds[0].radius;
   for (const coord::Task& task : ctx.mission.tasks) {
     if (task.kind != coord::TaskKind::push) continue;
     const ObjectSpec& object = ctx.model.objects[task.object];
-    if (slot_built(ctx, object)) continue;
+    if (slot_built(ctx, robot, object)) continue;
     const Vec2 slot = slot_of(ctx.model, object).position;
     const BlockKindSpec& spec = kind_of(ctx.model, object);
     const Vec2 axis = ctx.entry_axes[static_cast<std::size_t>(task.object)];

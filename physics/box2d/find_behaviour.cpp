@@ -21,7 +21,7 @@ bool known_as_other(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2
                     coord::ObjectId sought) {
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
     if (known.object == sought || dist(known.position, p) >= kKnownMatch) continue;
-    if (!slot_built(ctx, ctx.model.objects[known.object])) return true;
+    if (!slot_built(ctx, robot, ctx.model.objects[known.object])) return true;
   }
   return false;
 }

@@ -62,8 +62,8 @@ double way_out(const BehaviourContext& ctx, const RobotRuntime& robot, const Pus
                const PushPlan& plan, int body, Vec2 q, Vec2 way) {
   const double radius = ctx.robots[body].kind->radius;
   const auto in_the_way = [&](Vec2 at) {
-    return on_lanes(robot, g, at, radius) || in_unbuilt_slot(ctx, at, radius) ||
-           on_unbuilt_entry_lane(ctx, at, radius) ||
+    return on_lanes(robot, g, at, radius) || in_unbuilt_slot(ctx, robot, at, radius) ||
+           on_unbuilt_entry_lane(ctx, robot, at, radius) ||
            on_waiting_route(ctx, g, plan, body, at, radius);
   };
   double travel = 0.0;
@@ -82,8 +82,8 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     if (on_lanes(robot, g, q, r)) return static_cast<int>(i);
     // In the site, a slot's straight run in is as good as the slot: once its neighbours are built
     // there may be no room left to shove a body off it either.
-    const bool in_slot_or_run_in =
-        in_unbuilt_slot(ctx, q, r) || (in_a_site(ctx, q) && on_unbuilt_entry_lane(ctx, q, r));
+    const bool in_slot_or_run_in = in_unbuilt_slot(ctx, robot, q, r) ||
+                                   (in_a_site(ctx, q) && on_unbuilt_entry_lane(ctx, robot, q, r));
     if (!in_slot_or_run_in &&
         (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), q, r) ||
          by_another_coalitions_block(ctx, task.id, q, r))) {

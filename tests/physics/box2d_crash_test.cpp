@@ -214,7 +214,8 @@ TEST(Box2dCrash, CrashedRobotThatRollsOffItsShoveLineIsNotShovedIntoABuiltBlock)
   BodyBehindB t = body_behind_b(1.05);
   const Vec2 built{9.2, 7.2};
   add_block(t.world, kBlockA, built, built);
-  const auto backend = testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40);
+  // The pushers' agents know the A built (its find and push, tasks 2 and 3, completed).
+  const auto backend = testing::push_past_crashed_robot(t.world, 2, t.block, 14, 40, {2, 3});
   const WorldSnapshot end = backend->snapshot();
   EXPECT_LT(distance(built, end.blocks[1].pose), 0.05) << "the A was shoved";
   EXPECT_TRUE(backend->tasks_done()[3]) << "the A is no longer in its slot";

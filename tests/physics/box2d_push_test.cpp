@@ -384,7 +384,8 @@ TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
 
 TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
   // Blocks of a kind are interchangeable: A0's find reported the block at (10, 6), but A0's push
-  // built another A. That old sighting must not hide the block from the find of A1.
+  // built another A, as the finder's agent knows. That old sighting must not hide the block from
+  // the find of A1.
   WorldModel world = testing::open_world();
   const Vec2 far_block{10.0, 6.0};
   testing::add_block(world, kBlockA, Vec2{2.5, 5.0}, Vec2{2.5, 5.0});  // A0, built
@@ -396,6 +397,7 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
   find.task = 2;  // find A1
   find.role = coord::ExecutionRole::leader;
   find.known_objects.push_back(coord::ObjectSighting{0, far_block});
+  find.completed = {0, 1};  // A0's find and push
   const std::vector<coord::Command> commands = {find};
   coord::BodyReport report;
   for (int step = 0; step < 5 && !report.has_object_estimate; ++step) {

@@ -155,15 +155,18 @@ inline void relay(WorldBackend& backend, const coord::Mission& mission,
 
 // Robot 0 of `world` crashed at its start; robots 1..`pushers` a synchronised coalition (rank =
 // id - 1) on push task 1 (object 0, believed at `believed`), acting for `steps` steps.
-inline std::unique_ptr<WorldBackend> push_past_crashed_robot(const WorldModel& world, int pushers,
-                                                             Vec2 believed, std::uint64_t seed,
-                                                             int steps) {
+// `completed`: the tasks the pushers' agents know completed (blocks built before).
+inline std::unique_ptr<WorldBackend> push_past_crashed_robot(
+    const WorldModel& world, int pushers, Vec2 believed, std::uint64_t seed, int steps,
+    const std::vector<coord::TaskId>& completed = {}) {
   const coord::Mission mission = find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, seed);
   backend->crash(0);
   std::vector<coord::Command> commands(1);
-  for (int rank = 0; rank < pushers; ++rank)
+  for (int rank = 0; rank < pushers; ++rank) {
     commands.push_back(push_command(1, pushers, rank, 0, believed));
+    commands.back().completed = completed;
+  }
   for (int step = 0; step < steps; ++step) {
     relay(*backend, mission, commands);
     backend->act(commands, nullptr);
