@@ -182,27 +182,20 @@ class LibavMp4 final : public FrameSink {
   // The conversion alone touches only sws_ and `out`: the background encoder's caller runs it
   // while the worker encodes the frame before.
   bool prepare(const cv::Mat& frame, cv::Mat& out) override {
-    if (frame.type() != CV_8UC3 || frame.cols != size_.width || frame.rows != size_.height) {
-      fail("a frame not 8-bit BGR of the video's size", AVERROR(EINVAL));
-    }
     const int w = size_.width;
     const int h = size_.height;
     out.create(h * 3 / 2, w, CV_8UC1);
     std::uint8_t* const planes[] = {out.data, out.data + static_cast<std::ptrdiff_t>(w) * h,
                                     out.data + static_cast<std::ptrdiff_t>(w) * h * 5 / 4};
     const int strides[] = {w, w / 2, w / 2};
-    const std::uint8_t* const source[] = {frame.data};
-    const int source_stride[] = {static_cast<int>(frame.step[0])};
-    const int rows = sws_scale(sws_.get(), source, source_stride, 0, h, planes, strides);
-    if (rows != h) fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
+    convert(frame, planes, strides);
     return true;
   }
 
   void write(const cv::Mat& frame) override {
     check(av_frame_make_writable(frame_.get()), "cannot reuse the yuv420p frame");
     if (frame.type() == CV_8UC3) {
-      prepare(frame, i420_);
-      copy_planes(i420_);
+      convert(frame, frame_->data, frame_->linesize);  // straight into the encoder's frame
     } else {
       copy_planes(frame);
     }
@@ -231,6 +224,17 @@ class LibavMp4 final : public FrameSink {
   }
   static void open_check(int code, const std::string& what) {
     if (code < 0) throw std::runtime_error(what + " (" + av_error_text(code) + ")");
+  }
+
+  // BGR `frame` to yuv420p planes (Y, U, V) of the given strides.
+  void convert(const cv::Mat& frame, std::uint8_t* const planes[], const int strides[]) {
+    if (frame.type() != CV_8UC3 || frame.cols != size_.width || frame.rows != size_.height) {
+      fail("a frame not 8-bit BGR of the video's size", AVERROR(EINVAL));
+    }
+    const std::uint8_t* const source[] = {frame.data};
+    const int source_stride[] = {static_cast<int>(frame.step[0])};
+    const int rows = sws_scale(sws_.get(), source, source_stride, 0, size_.height, planes, strides);
+    if (rows != size_.height) fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
   }
 
   // The I420 Mat's planes (Y, then U and V at half size, each packed) into the frame's, whose
@@ -275,7 +279,6 @@ class LibavMp4 final : public FrameSink {
   std::unique_ptr<AVFrame, FrameDeleter> frame_;
   std::unique_ptr<AVPacket, PacketDeleter> packet_;
   std::unique_ptr<SwsContext, SwsDeleter> sws_;
-  cv::Mat i420_;                // the BGR frames converted, when the caller does not convert
   AVStream* stream_ = nullptr;  // owned by format_
   std::int64_t next_pts_ = 0;
 };
