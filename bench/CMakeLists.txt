@@ -13,3 +13,6 @@ target_link_libraries(render_bench PRIVATE cobuild::render opencv_videoio)
 # startup_bench spawns the cobuild binary (it links nothing of cobuild's itself).
 target_compile_definitions(startup_bench PRIVATE COBUILD_BIN_DEFAULT="$<TARGET_FILE:cobuild>")
 add_dependencies(startup_bench cobuild)
+# box2d_floor_bench steps the backend's own Box2D world bare: it reaches into physics' internals.
+target_include_directories(box2d_floor_bench PRIVATE ${PROJECT_SOURCE_DIR}/physics)
+target_link_libraries(box2d_floor_bench PRIVATE box2d::box2d)
