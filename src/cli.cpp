@@ -287,6 +287,8 @@ const char* const kMainHelp =
     "       cobuild merge DIR... --out DIR  join the folders of a sweep's shards (--shard K/N)\n"
     "       cobuild report DIR              rebuild table3.md and the plots from DIR/runs.csv\n"
     "       cobuild torture [options]       random missions, radio and faults, safety checked\n"
+    "       cobuild generate [options]      a scene of any size: robots, capability mix, blocks,\n"
+    "                                       sites, arena, obstacles, seed (a scale series)\n"
     "       cobuild COMMAND --help          the options of a command\n"
     "       cobuild --version               the version (git describe at build time)\n"
     "\n"
@@ -402,9 +404,10 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     if (command == "run") return run_command(rest, out, err);
     if (command == "sweep") return sweep_command(rest, out, err);
     if (command == "torture") return torture_command(rest, out, err);
+    if (command == "generate") return generate_command(rest, out, err);
     if (command == "merge" || command == "report") return merge_or_report(command, rest, out, err);
     err << "cobuild: error: unknown command '" << command
-        << "' (expected run, sweep, torture, merge or report; see "
+        << "' (expected run, sweep, torture, generate, merge or report; see "
         << "cobuild --help)\n";
     return kExitUsage;
   } catch (const UsageError& e) {

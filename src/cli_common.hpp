@@ -17,6 +17,7 @@
 #include "cobuild/sim/recording.hpp"
 #include "cobuild/sim/run.hpp"
 #include "cobuild/sim/scene.hpp"
+#include "cobuild/sim/scene_generate.hpp"
 #include "cobuild/sim/scene_overrides.hpp"
 
 namespace cobuild::sim::cli {
@@ -204,7 +205,16 @@ struct TortureRequest {
 inline constexpr int kMaxTortureMissions = 100'000'000;
 std::optional<TortureRequest> parse_torture_request(const std::vector<std::string>& argv);
 
+// `cobuild generate`'s flags (nullopt for --help): the generator's parameters, each within its
+// range, and the file to write (none: the scene goes to the standard output).
+struct GenerateRequest {
+  GenerateParams params;
+  std::optional<std::string> out;
+};
+std::optional<GenerateRequest> parse_generate_request(const std::vector<std::string>& argv);
+
 int run_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int generate_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int sweep_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int torture_command(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 // `merge` or `report`.

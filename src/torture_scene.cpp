@@ -1,11 +1,11 @@
 // Torture missions: random and feasible by construction, written as scene files (docs/torture.md).
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "cobuild/coord/random.hpp"
 #include "cobuild/sim/torture.hpp"
+#include "scene_text.hpp"
 
 namespace cobuild::sim {
 namespace {
@@ -146,18 +146,8 @@ void generate_faults(coord::Rng& rng, TortureMission& m, const TortureRanges& r)
   }
 }
 
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3f", value);
-  return text;
-}
-
-std::string id_list(const std::vector<int>& ids) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    out += (i ? ", " : "") + std::to_string(ids[i]);
-  return out + "]";
-}
+using scene_text::id_list;
+using scene_text::number;
 
 // Where object `o`'s slot is: the column of mission_scene_text, one slot per object.
 coord::Vec2 slot_position(const TortureMission& m, std::size_t o) {
@@ -252,12 +242,7 @@ std::string mission_scene_text(const TortureMission& m, const std::string& name)
   }
   s += "[[robot_kind]]\nname = \"pioneer\"\nradius = 0.25\nmass = 9.0\nwheel_base = 0.33\n"
        "max_wheel_speed = 0.6\nmax_wheel_force = 25.0\n\n";
-  s +=
-      "[block_kind.A]\nhalf_extent = [0.3, 0.3]\nmass = 5.0\nfriction = 0.5\nrobots_needed = 1\n\n";
-  s += "[block_kind.B]\nhalf_extent = [0.4, 0.4]\nmass = 15.0\nfriction = 0.5\n"
-       "robots_needed = 2\n\n";
-  s += "[block_kind.C]\nhalf_extent = [0.4, 0.8]\nmass = 25.0\nfriction = 0.5\n"
-       "robots_needed = 3\n\n";
+  s += scene_text::paper_block_kinds();
   int slot = 0;
   for (std::size_t o = 0; o < m.objects.size(); ++o) {
     const TortureObject& object = m.objects[o];

@@ -1,7 +1,7 @@
 // Fuzz target: arbitrary bytes as the arguments (NUL-separated) of `cobuild run`, `sweep`,
-// `merge`, `report` and `torture`, and as the lists of --loss and --failures. Parsing never touches
-// a file: each bad value must be one UsageError naming a flag, and every value accepted must be
-// within its documented range (what the run and the recorder rely on).
+// `merge`, `report`, `torture` and `generate`, and as the lists of --loss and --failures. Parsing
+// never touches a file: each bad value must be one UsageError naming a flag, and every value
+// accepted must be within its documented range (what the run and the recorder rely on).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -97,6 +97,21 @@ void fuzz_other_commands(const std::vector<std::string>& args) {
     require(!r.out.empty());
     require(r.backend == BackendKind::kinematic || r.backend == BackendKind::box2d);
   });
+  fuzz_parser(args, parse_generate_request, [](const GenerateRequest& r) {
+    const GenerateParams& p = r.params;
+    require(p.robots >= 1 && p.robots <= kGenerateMaxRobots);
+    require(p.sites >= 1 && p.sites <= kGenerateMaxSites);
+    require(p.obstacles >= 0 && p.obstacles <= kGenerateMaxObstacles);
+    const int blocks = p.blocks[0] + p.blocks[1] + p.blocks[2];
+    require(blocks >= 1 && blocks <= kGenerateMaxBlocks);
+    require(p.mix[0] >= 0.0 && p.mix[1] >= 0.0 && p.mix[2] >= 0.0 &&
+            p.mix[0] + p.mix[1] + p.mix[2] > 0.0);
+    if (p.arena) {
+      for (const double side : *p.arena)
+        require(side > 0.0 && side <= kGenerateMaxSide);
+    }
+    if (r.out) require(!r.out->empty());
+  });
 }
 
 void fuzz_lists(const std::string& text) {
@@ -118,7 +133,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::string> args = cobuild::fuzz::split_at_nul(data, size);
   if (args.size() > 64) return 0;  // the parsers are linear; long lists add nothing
   // A leading command word is main's, as on the command line: the parsers get the rest.
-  for (const char* command : {"run", "sweep", "merge", "report", "torture"}) {
+  for (const char* command : {"run", "sweep", "merge", "report", "torture", "generate"}) {
     if (!args.empty() && args.front() == command) {
       args.erase(args.begin());
       break;

@@ -12,7 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -301,6 +303,67 @@ TEST_F(Cli, ALogOrTraceThatCannotBeWrittenIsOneErrorLine) {
     EXPECT_NE(r.output.find(flag), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
   }
+}
+
+}  // namespace
+
+namespace {
+
+class CliGenerate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::getenv("COBUILD_BIN") == nullptr) GTEST_SKIP() << "COBUILD_BIN not set";
+  }
+};
+
+TEST_F(CliGenerate, WritesASceneThatRunsOnBothBackends) {
+  const Result help = run_cobuild("generate --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.output.find("--mix F,A,B"), std::string::npos) << help.output;
+  EXPECT_NE(run_cobuild("--help").output.find("cobuild generate"), std::string::npos);
+  const std::string path = scratch("generated.toml");
+  const Result wrote =
+      run_cobuild("generate --robots 12 --blocks 1,2,1 --obstacles 2 --seed 3 --out " + path);
+  EXPECT_EQ(wrote.code, 0) << wrote.output;
+  EXPECT_NE(wrote.output.find("wrote " + path + ": 12 robots"), std::string::npos) << wrote.output;
+  for (const char* backend : {"kinematic", "box2d"}) {
+    const Result run = run_cobuild("run " + path + " --backend " + backend + " --max-steps 4");
+    EXPECT_EQ(run.code, 0) << run.output;
+  }
+  // Without --out the scene goes to the standard output, the same text.
+  const Result printed = run_cobuild("generate --robots 12 --blocks 1,2,1 --obstacles 2 --seed 3");
+  std::ifstream file(path);
+  const std::string written((std::istreambuf_iterator<char>(file)), {});
+  EXPECT_EQ(printed.output, written);
+  std::filesystem::remove(path);
+}
+
+TEST_F(CliGenerate, BadFlagsNameTheFlag) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"generate --robots 0", "--robots: expected a whole number in [1, 1024]"},
+      {"generate --robots 1025", "--robots"},
+      {"generate --mix 1,2", "--mix: expected three non-negative shares F,A,B"},
+      {"generate --mix 1,-2,3", "--mix"},
+      {"generate --mix 0,0,0", "--mix: expected a share above 0"},
+      {"generate --robots 10 --mix 10,0,0", "--mix: the C blocks need 3 robots with prod_ac"},
+      {"generate --blocks 1,x,1", "--blocks: expected three whole numbers A,B,C"},
+      {"generate --blocks 0,0,0", "--blocks: expected 1..4096 blocks in all"},
+      {"generate --blocks 1,2,1,", "--blocks"},
+      {"generate --sites 0", "--sites"},
+      {"generate --blocks 1,1,0 --sites 3", "--sites: expected at most one site per block"},
+      {"generate --arena 10", "--arena: expected WIDTHxHEIGHT"},
+      {"generate --arena 2000x10", "--arena"},
+      {"generate --arena 100x4", "--arena: a height of 4.000 m is too low"},
+      {"generate --arena 12x8", "--arena: 12.000 m x 8.000 m is too narrow"},
+      {"generate --obstacles -1", "--obstacles"},
+      {"generate --seed -3", "--seed"},
+      {"generate --name 'a b'", "--name: expected 1-64 letters"},
+      {"generate --out scene.txt", "--out: expected a file name ending in .toml"},
+      {"generate --robots 5 --robots 6", "--robots: expected once"},
+      {"generate --frob", "unknown argument '--frob'"},
+  };
+  for (const auto& [args, names] : cases)
+    expect_usage_error(args, names);
 }
 
 }  // namespace
