@@ -6,10 +6,13 @@
 // Beside it, the whole cobuild mission on the same scene and seed for as many steps. floor_ratio =
 // cobuild's time per step over the floor's (target: at most 1.3).
 //   build-release/bench/box2d_floor_bench --benchmark_repetitions=5
-//     --benchmark_report_aggregates_only (env COBUILD_FLOOR_SCENES: scene files, ':'-separated)
+//     --benchmark_report_aggregates_only (env COBUILD_FLOOR_SCENES: scene files, ':'-separated;
+//     COBUILD_FLOOR_MAX_STEPS: at most this many steps per mission, for large teams)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -117,6 +120,9 @@ void CobuildOverFloor(benchmark::State& state, const std::string& path) {
   config.backend = cobuild::sim::BackendKind::box2d;
   config.loss = 0.0;
   config.failures = 0;
+  if (const char* cap = std::getenv("COBUILD_FLOOR_MAX_STEPS")) {
+    config.max_steps = std::min(config.max_steps, std::max(1, std::atoi(cap)));
+  }
   double cobuild_s = 0.0;
   double floor_s = 0.0;
   long steps = 0;
