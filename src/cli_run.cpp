@@ -166,6 +166,7 @@ std::string radio_text(const RadioParams& radio) {
     text = "distance, range " + fixed(radio.range, 1) + " m";
   }
   auto add = [&text](const std::string& part) { text += (text.empty() ? "" : ", ") + part; };
+  if (radio.range_limited) add("heard within " + fixed(radio.range, 1) + " m only");
   if (radio.max_delay > 1) add("delay 1.." + std::to_string(radio.max_delay) + " steps");
   if (radio.duplicate > 0.0) add("duplicate " + fixed(radio.duplicate, 3));
   if (radio.reorder > 0.0) add("reorder " + fixed(radio.reorder, 3));

@@ -7,7 +7,12 @@
 namespace cobuild::sim {
 
 MediumImpairments impairments_of(const RadioParams& radio) {
-  return {radio.max_delay, radio.duplicate, radio.reorder};
+  MediumImpairments impairments;
+  impairments.max_delay = radio.max_delay;
+  impairments.duplicate = radio.duplicate;
+  impairments.reorder = radio.reorder;
+  impairments.reach = radio.range_limited ? radio.range : 0.0;
+  return impairments;
 }
 
 Medium::Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed,
@@ -50,6 +55,35 @@ void Medium::decide(int step, const coord::Message& message, int index, coord::R
     const int later = 1 + (spread > 1 ? static_cast<int>(duplicate_rng_.below(spread)) : 0);
     ++last_.duplicated;
     held_.push_back({step + extra + later, receiver, message});
+  }
+}
+
+void Medium::decide_receivers(int step, const coord::Message& message, int index,
+                              std::span<const bool> alive, std::span<const coord::Pose2> poses) {
+  const int robots = static_cast<int>(inboxes_.size());
+  const coord::RobotId sender = message.sender;
+  const bool placed = !poses.empty() && sender >= 0 && sender < robots;
+  const auto hears = [&](coord::RobotId receiver) {
+    return receiver != sender && alive[static_cast<std::size_t>(receiver)] &&
+           (!placed || in_reach(poses[static_cast<std::size_t>(sender)],
+                                poses[static_cast<std::size_t>(receiver)], impairments_.reach));
+  };
+  if (message.receiver != coord::kBroadcast) {
+    if (message.receiver >= 0 && message.receiver < robots && hears(message.receiver))
+      decide(step, message, index, message.receiver);
+    return;
+  }
+  if (placed && impairments_.search == ReachSearch::grid) {
+    // The grid's robots within reach, ascending: the same as testing every robot below.
+    grid_.within(sender, hearers_);
+    for (const coord::RobotId receiver : hearers_) {
+      if (receiver != sender && alive[static_cast<std::size_t>(receiver)])
+        decide(step, message, index, receiver);
+    }
+    return;
+  }
+  for (coord::RobotId receiver = 0; receiver < robots; ++receiver) {
+    if (hears(receiver)) decide(step, message, index, receiver);
   }
 }
 
@@ -111,16 +145,12 @@ void Medium::deliver(int step, std::span<const bool> alive, std::span<const coor
     }
   }
   pending_.resize(kept);
-  const int robots = static_cast<int>(inboxes_.size());
+  const bool limited = impairments_.reach > 0.0 && poses.size() == inboxes_.size();
+  if (limited && impairments_.search == ReachSearch::grid) grid_.build(poses, impairments_.reach);
   const std::size_t on_time = due_.size();
   for (std::size_t index = 0; index < on_time; ++index) {
-    const coord::Message& message = due_[index];
-    const bool unicast = message.receiver != coord::kBroadcast;
-    for (coord::RobotId receiver = 0; receiver < robots; ++receiver) {
-      if (receiver == message.sender || !alive[receiver]) continue;
-      if (unicast && receiver != message.receiver) continue;
-      decide(step, message, static_cast<int>(index), receiver);
-    }
+    decide_receivers(step, due_[index], static_cast<int>(index), alive,
+                     limited ? poses : std::span<const coord::Pose2>{});
   }
   deliver_held(step, alive);
   if (impairments_.reorder > 0.0) shuffle_inboxes();

@@ -35,7 +35,7 @@ BurstScope read_scope(const Table& radio, BurstScope fallback) {
 
 void read_radio(const Table& top, RadioParams& params) {
   const auto radio = top.table("radio", {"model", "loss", "burst_length", "burst_scope", "range",
-                                         "max_delay", "duplicate", "reorder"});
+                                         "range_limited", "max_delay", "duplicate", "reorder"});
   if (!radio) return;
   params.model = read_model(*radio, params.model);
   params.loss = radio->number("loss", params.loss, Bounds::closed(0.0, 1.0));
@@ -43,6 +43,7 @@ void read_radio(const Table& top, RadioParams& params) {
       radio->number("burst_length", params.burst_length, Bounds::closed(1.0, kMaxBurstLength));
   params.burst_scope = read_scope(*radio, params.burst_scope);
   params.range = radio->number("range", params.range, Bounds::open_closed(0.0, kMaxRange));
+  params.range_limited = radio->boolean("range_limited", params.range_limited);
   params.max_delay = radio->integer("max_delay", params.max_delay, Bounds::closed(1, kMaxDelay));
   params.duplicate = radio->number("duplicate", params.duplicate, Bounds::closed(0.0, 1.0));
   params.reorder = radio->number("reorder", params.reorder, Bounds::closed(0.0, 1.0));

@@ -25,13 +25,15 @@ std::string with_radio(const std::string& keys) {
 TEST(RadioScene, EveryKeyIsRead) {
   const Scene scene = parse_scene(
       with_radio("model = \"gilbert_elliott\"\nburst_length = 7.5\nburst_scope = \"receiver\"\n"
-                 "range = 4.0\nmax_delay = 3\nduplicate = 0.25\nreorder = 0.5"),
+                 "range = 4.0\nrange_limited = true\nmax_delay = 3\nduplicate = 0.25\n"
+                 "reorder = 0.5"),
       "radio.toml");
   EXPECT_EQ(scene.radio.model, RadioModel::gilbert_elliott);
   EXPECT_EQ(scene.radio.loss, 0.1);
   EXPECT_EQ(scene.radio.burst_length, 7.5);
   EXPECT_EQ(scene.radio.burst_scope, BurstScope::receiver);
   EXPECT_EQ(scene.radio.range, 4.0);
+  EXPECT_TRUE(scene.radio.range_limited);
   EXPECT_EQ(scene.radio.max_delay, 3);
   EXPECT_EQ(scene.radio.duplicate, 0.25);
   EXPECT_EQ(scene.radio.reorder, 0.5);

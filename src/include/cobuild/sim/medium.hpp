@@ -10,16 +10,27 @@
 
 #include "cobuild/coord/message.hpp"
 #include "cobuild/coord/random.hpp"
+#include "cobuild/sim/neighbour_grid.hpp"
 #include "cobuild/sim/radio.hpp"
 #include "cobuild/sim/run.hpp"
 
 namespace cobuild::sim {
 
-// What the medium does to messages that are not lost (RadioParams' last three fields).
+// How the medium finds the robots within reach of a sender: through the grid, or by testing
+// every robot (the brute force the grid is checked and measured against; the same receptions).
+enum class ReachSearch : std::uint8_t { grid, every_robot };
+
+// What the medium does to messages that are not lost (RadioParams' last three fields), and who
+// hears them at all.
 struct MediumImpairments {
   int max_delay = 1;       // steps: each reception arrives 1..max_delay steps after sending
   double duplicate = 0.0;  // probability a reception is delivered a second time, later
   double reorder = 0.0;    // probability a receiver's inbox of one step is shuffled
+  // m: robots further than this from the sender (at the delivering step's start) do not hear
+  // it; 0: every robot hears every broadcast (radio.range_limited off), as do all robots when
+  // their poses are not given.
+  double reach = 0.0;
+  ReachSearch search = ReachSearch::grid;
 };
 MediumImpairments impairments_of(const RadioParams& radio);
 
@@ -44,8 +55,9 @@ class Medium {
   void send(int step, std::span<const coord::Message> messages);
 
   // Step 2: decides everything due in `step` for the robots alive now (a broadcast for every
-  // live robot but its sender, a unicast for its live receiver only) and delivers what is not
-  // lost and not held back, then the held copies that come due now.
+  // live robot but its sender, a unicast for its live receiver only; with a reach and `poses`,
+  // only those within reach) and delivers what is not lost and not held back, then the held
+  // copies that come due now.
   void deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses = {});
 
   // Results of the last deliver(): the messages, one reception per loss decision or late copy,
@@ -69,6 +81,9 @@ class Medium {
     coord::Message message;
   };
   void decide(int step, const coord::Message& message, int index, coord::RobotId receiver);
+  // Decides `message` (on-time index `index`) for every live robot that hears it, in id order.
+  void decide_receivers(int step, const coord::Message& message, int index,
+                        std::span<const bool> alive, std::span<const coord::Pose2> poses);
   void deliver_held(int step, std::span<const bool> alive);
   void shuffle_inboxes();
 
@@ -85,6 +100,8 @@ class Medium {
   std::vector<std::vector<coord::Message>> inboxes_;
   MediumCounters totals_;
   MediumCounters last_;
+  NeighbourGrid grid_;                   // range-limited: the robots by cell, this step
+  std::vector<coord::RobotId> hearers_;  // range-limited: those within reach of one sender
 };
 
 }  // namespace cobuild::sim

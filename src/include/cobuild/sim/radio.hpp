@@ -25,7 +25,10 @@ struct RadioParams {
   double loss = 0.0;          // mean probability each receiver loses each message
   double burst_length = 5.0;  // steps, gilbert_elliott: mean stay in the bad state (>= 1)
   BurstScope burst_scope = BurstScope::link;
-  double range = 10.0;     // m, distance: every message beyond it is lost
+  double range = 10.0;  // m, distance: every message beyond it is lost
+  // Radios that reach `range` and no further, under any model: a robot beyond it does not hear
+  // a message at all (no reception, no loss draw), found through a spatial index.
+  bool range_limited = false;
   int max_delay = 1;       // steps: a message that is not lost arrives 1..max_delay steps later
   double duplicate = 0.0;  // probability a delivered message arrives once more, later
   double reorder = 0.0;    // probability a receiver's inbox of one step arrives shuffled
