@@ -28,6 +28,8 @@ const char* const kGenerateHelp =
     "  --arena WxH       the arena in m, each side up to 1000 (default: the smallest of about 4:3\n"
     "                    that holds the layout)\n"
     "  --obstacles N     pillars among the blocks, 0..4096 (default 0)\n"
+    "  --range R         radios that reach R m and no further (radio.range_limited), R in\n"
+    "                    [0.01, 1000000]; default: global broadcast\n"
     "  --seed S          where blocks and pillars go, and the pillars' sizes (default 1)\n"
     "  --name NAME       the scene's name, 1-64 letters, digits, '_' or '-' (default generated)\n"
     "  --out FILE.toml   where to write it (default: the standard output)\n"
@@ -117,6 +119,13 @@ std::optional<GenerateRequest> parse_generate_request(const std::vector<std::str
     } else if (flag == "--obstacles") {
       p.obstacles =
           static_cast<int>(parse_integer(flag, args.value(flag), 0, kGenerateMaxObstacles));
+    } else if (flag == "--range") {
+      const std::string text = args.value(flag);
+      const auto value = parse_number<double>(text);
+      if (!value || *value < kGenerateMinRange || *value > kGenerateMaxRange) {
+        throw UsageError(flag + ": expected a range in m in [0.01, 1000000], got '" + text + "'");
+      }
+      p.range = *value;
     } else if (flag == "--seed") {
       p.seed = parse_seed(flag, args.value(flag));
     } else if (flag == "--name") {

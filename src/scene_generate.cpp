@@ -261,25 +261,26 @@ GeneratedScene generate_scene(const GenerateParams& p) {
     objects[b].y = at[1];
   }
 
-  const auto share = [](double v) {
-    std::string text = number(v);
-    while (text.back() == '0')
-      text.pop_back();
-    if (text.back() == '.') text.pop_back();
+  const auto share = [](double v) {  // as a flag takes it: 2 for 2.0, exact
+    std::string text = scene_text::exact(v);
+    if (text.size() > 2 && text.compare(text.size() - 2, 2, ".0") == 0)
+      text.resize(text.size() - 2);
     return text;
   };
-  std::string s =
-      "# Written by: cobuild generate --robots " + std::to_string(p.robots) + " --mix " +
-      share(p.mix[0]) + "," + share(p.mix[1]) + "," + share(p.mix[2]) + " --blocks " +
-      std::to_string(p.blocks[0]) + "," + std::to_string(p.blocks[1]) + "," +
-      std::to_string(p.blocks[2]) + " --sites " + std::to_string(p.sites) +
-      (p.arena ? " --arena " + share(width) + "x" + share(height) : "") + " --obstacles " +
-      std::to_string(p.obstacles) + " --seed " + std::to_string(p.seed) + " --name " + p.name +
-      "\n# The team: " + std::to_string(team[0]) + " finders, " + std::to_string(team[1]) +
-      " A/C pushers, " + std::to_string(team[2]) + " B pushers.\n";
+  std::string s = "# Written by: cobuild generate --robots " + std::to_string(p.robots) +
+                  " --mix " + share(p.mix[0]) + "," + share(p.mix[1]) + "," + share(p.mix[2]) +
+                  " --blocks " + std::to_string(p.blocks[0]) + "," + std::to_string(p.blocks[1]) +
+                  "," + std::to_string(p.blocks[2]) + " --sites " + std::to_string(p.sites) +
+                  (p.arena ? " --arena " + share(width) + "x" + share(height) : "") +
+                  (p.range ? " --range " + share(*p.range) : "") + " --obstacles " +
+                  std::to_string(p.obstacles) + " --seed " + std::to_string(p.seed) + " --name " +
+                  p.name + "\n# The team: " + std::to_string(team[0]) + " finders, " +
+                  std::to_string(team[1]) + " A/C pushers, " + std::to_string(team[2]) +
+                  " B pushers.\n";
   s += "name = \"" + p.name + "\"\n";
   s += "capabilities = [\"blob_finder\", \"sonar\", \"prod_ac\", \"prod_b\"]\n\n";
-  s += "[arena]\nwidth = " + number(width) + "\nheight = " + number(height) + "\n\n";
+  s += "[arena]\nwidth = " + scene_text::exact(width) + "\nheight = " + scene_text::exact(height) +
+       "\n\n";
   for (std::size_t site = 0; site < sites.counts.size(); ++site) {
     const double centre_y = sites.centre_y[site] + sites_offset;
     s += "[[site]]\narea = { center = [1.8, " + number(centre_y) + "], half_extent = [1.5, " +
@@ -351,6 +352,9 @@ GeneratedScene generate_scene(const GenerateParams& p) {
   for (const auto& count : sites.counts)
     fullest = std::max(fullest, count[0] + count[1] + count[2]);
   const int steps = std::min(kMostSteps, 200 + 40 * std::max(0, fullest - 5));
+  if (p.range) {
+    s += "[radio]\nrange = " + scene_text::exact(*p.range) + "\nrange_limited = true\n\n";
+  }
   s += "[run]\nmax_steps = " + std::to_string(steps) + "\n";
   return GeneratedScene{s, width, height, team};
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Pieces of scene-file text shared by the scene generators (torture missions, cobuild generate).
+#include <charconv>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -11,6 +12,16 @@ inline std::string number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3f", value);
   return text;
+}
+
+// A number as given, exactly: the shortest text that reads back as `value` (always with a
+// decimal point or an exponent, so TOML reads a float).
+inline std::string exact(double value) {
+  char text[64];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  std::string out(text, end);
+  if (out.find_first_of(".en") == std::string::npos) out += ".0";
+  return out;
 }
 
 inline std::string id_list(const std::vector<int>& ids) {

@@ -110,6 +110,7 @@ void fuzz_other_commands(const std::vector<std::string>& args) {
       for (const double side : *p.arena)
         require(side > 0.0 && side <= kGenerateMaxSide);
     }
+    if (p.range) require(*p.range >= kGenerateMinRange && *p.range <= kGenerateMaxRange);
     if (r.out) require(!r.out->empty());
   });
 }

@@ -356,6 +356,8 @@ TEST_F(CliGenerate, BadFlagsNameTheFlag) {
       {"generate --arena 100x4", "--arena: a height of 4.000 m is too low"},
       {"generate --arena 12x8", "--arena: 12.000 m x 8.000 m is too narrow"},
       {"generate --obstacles -1", "--obstacles"},
+      {"generate --range 0", "--range: expected a range in m in [0.01, 1000000]"},
+      {"generate --range 1e7", "--range"},
       {"generate --seed -3", "--seed"},
       {"generate --name 'a b'", "--name: expected 1-64 letters"},
       {"generate --out scene.txt", "--out: expected a file name ending in .toml"},

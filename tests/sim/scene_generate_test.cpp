@@ -118,12 +118,17 @@ TEST(SceneGenerate, ParametersThatMakeNoSceneNameTheirFlag) {
   expect_error(low, "--arena", "too low");
 }
 
-TEST(SceneGenerate, AGivenArenaIsKept) {
+TEST(SceneGenerate, AGivenArenaAndRangeAreKeptExactly) {
   GenerateParams p = team_of(10, {1, 3, 1}, 1, 0);
-  p.arena = std::array<double, 2>{40.0, 25.0};
-  const Scene scene = parse_scene(generate_scene(p).text, "given.toml");
-  EXPECT_EQ(scene.world.width, 40.0);
-  EXPECT_EQ(scene.world.height, 25.0);
+  p.arena = std::array<double, 2>{40.123456789, 25.0};
+  const Scene global = parse_scene(generate_scene(p).text, "given.toml");
+  EXPECT_EQ(global.world.width, 40.123456789);
+  EXPECT_EQ(global.world.height, 25.0);
+  EXPECT_FALSE(global.radio.range_limited);
+  p.range = 7.25;
+  const Scene limited = parse_scene(generate_scene(p).text, "range.toml");
+  EXPECT_TRUE(limited.radio.range_limited);
+  EXPECT_EQ(limited.radio.range, 7.25);
 }
 
 }  // namespace

@@ -22,7 +22,9 @@ struct GenerateParams {
   int sites = 1;
   // m, width and height; none: the smallest arena of about 4:3 that holds the layout.
   std::optional<std::array<double, 2>> arena;
-  int obstacles = 0;       // pillars among the blocks
+  int obstacles = 0;  // pillars among the blocks
+  // m: radios that reach this far and no further ([radio] range_limited); none: global broadcast.
+  std::optional<double> range;
   std::uint64_t seed = 1;  // where blocks and pillars go, and the pillars' sizes
 };
 
@@ -49,5 +51,7 @@ inline constexpr int kGenerateMaxBlocks = 4096;  // all kinds together
 inline constexpr int kGenerateMaxSites = 1024;
 inline constexpr int kGenerateMaxObstacles = 4096;
 inline constexpr double kGenerateMaxSide = 1000.0;  // m
+inline constexpr double kGenerateMinRange = 0.01;   // m, --range
+inline constexpr double kGenerateMaxRange = 1e6;    // m, the scene's radio.range at most
 
 }  // namespace cobuild::sim
