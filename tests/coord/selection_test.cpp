@@ -120,6 +120,23 @@ TEST(Roles, LockedCoalitionMemberIgnoresOffersButStillBidsInThePaperVariant) {
   EXPECT_EQ(d.state().role_task, 0);
 }
 
+// Robust busy_no_bid: a member locked in its coalition does not bid, so no auctioneer drafts it
+// into a second coalition whose leader would count it beside its own leader.
+TEST(Roles, RobustBusyNoBidKeepsALockedMemberFromBidding) {
+  for (const bool busy_no_bid : {true, false}) {
+    AgentParams p = fixed_robust();
+    p.robust.busy_no_bid = busy_no_bid;
+    Driver d(1, selection_mission(), uniform_team(6), p);
+    d.set_reach({2.0, 5.0, 0.0});
+    d.step({offer(4, 0, {0, 1})});
+    ASSERT_EQ(d.state().role, Role::member);
+    const StepOutput out = d.step({msg(MessageType::auction, 3, 2)});
+    EXPECT_EQ(of_type(out.outbox, MessageType::bid, 2).size(), busy_no_bid ? 0u : 1u)
+        << "busy_no_bid " << busy_no_bid;
+    EXPECT_EQ(d.state().role_task, 0);
+  }
+}
+
 // --- Queries and completions (Fig. 3 duties) ---
 
 TEST(Queries, RobotsQueryFreeTasksAndExecutorsAnswer) {

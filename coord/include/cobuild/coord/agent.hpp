@@ -66,7 +66,9 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 //   cost of its members only, so a joiner replaces the costliest member, and a single-robot
 //   executor advertises none (paper: only robots cheaper than the max cost, which counts the
 //   leader, may join; a costliest leader hands the coalition to its cheapest member).
-// - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids).
+// - busy_no_bid: robots locked in a coalition do not bid (paper: every valid receiver bids). It
+//   costs completions at 80-90 % loss, but without it a locked member is drafted into a second
+//   coalition and counted by two leaders at once.
 // - release_failed_always: a failed member is released even when too few members remain, so its
 //   slot reopens (paper: only "if there is enough number of members").
 // - release_for_blocking_dependency: a leader whose coalition waits on a dependency (soft or
