@@ -1,6 +1,7 @@
 // The [box2d.behaviour] tables: the box2d robots' controller tuning (physics::BehaviourParams),
 // one sub-table per controller ([box2d.behaviour.drive], .navigation, .keep_clear, .formation,
-// .block_route, .push_pace). Omitted fields keep the defaults; the kinematic backend ignores them.
+// .block_route, .push_pace, .perception). Omitted fields keep the defaults; the kinematic backend
+// ignores them.
 #include "scene_fields.hpp"
 
 namespace cobuild::sim::scene_detail {
@@ -12,6 +13,7 @@ using physics::DriveParams;
 using physics::FormationParams;
 using physics::KeepClearParams;
 using physics::NavigationParams;
+using physics::PerceptionParams;
 using physics::PushPaceParams;
 
 const Bounds kFraction = Bounds::open(0.0, 1.0);    // of the kind's top speed
@@ -63,6 +65,10 @@ const Field<PushPaceParams> kPushPaceFields[] = {
     {"corner_gain", &PushPaceParams::corner_gain, Bounds::closed(0.0, 100.0)},
 };
 
+const Field<PerceptionParams> kPerceptionFields[] = {
+    {"block_memory", &PerceptionParams::block_memory, kTime},
+};
+
 template <class Params>
 void read_group(const Table& behaviour, std::string_view key, std::span<const Field<Params>> fields,
                 Params& params) {
@@ -84,13 +90,14 @@ void read_behaviour(const Table& top, physics::BehaviourParams& params) {
   if (raw == nullptr) return;
   const Table behaviour(
       top.source(), *raw, "box2d.behaviour",
-      {"drive", "navigation", "keep_clear", "formation", "block_route", "push_pace"});
+      {"drive", "navigation", "keep_clear", "formation", "block_route", "push_pace", "perception"});
   read_group<DriveParams>(behaviour, "drive", kDriveFields, params.drive);
   read_group<NavigationParams>(behaviour, "navigation", kNavigationFields, params.navigation);
   read_group<KeepClearParams>(behaviour, "keep_clear", kKeepClearFields, params.keep_clear);
   read_group<FormationParams>(behaviour, "formation", kFormationFields, params.formation);
   read_group<BlockRouteParams>(behaviour, "block_route", kBlockRouteFields, params.block_route);
   read_group<PushPaceParams>(behaviour, "push_pace", kPushPaceFields, params.push_pace);
+  read_group<PerceptionParams>(behaviour, "perception", kPerceptionFields, params.perception);
 }
 
 }  // namespace cobuild::sim::scene_detail

@@ -16,7 +16,6 @@ inline constexpr double kKnownMatch = 1.2;   // m, a seen block this close to a 
 inline constexpr double kShoveClear = 0.08;  // m between a crashed robot and a lane once clear
 inline constexpr double kShoveMaxTravel = 3.0;  // m, a way out longer than this is no way out
 inline constexpr double kPlaceSlack = 0.05;     // m a column's place may overlap a built block
-inline constexpr double kBlockMemory = 30.0;    // s a block seen stays in the robot's memory
 
 inline double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);

@@ -87,7 +87,9 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
   GridMap map = ctx.robot_maps[robot.kind_index];
   const double margin = robot.kind->radius + 0.08;
   for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
-    if (seen.index == target_block || ctx.time - seen.seen > kBlockMemory) continue;
+    if (seen.index == target_block ||
+        ctx.time - seen.seen > robot.behaviour->perception.block_memory)
+      continue;
     map.block_rect(Rect{seen.at, block_spec(ctx, seen.index).half_extent}, margin);
   }
   // Objects the team has found, where they were found (a block not yet moved is still there),

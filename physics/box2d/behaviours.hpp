@@ -109,6 +109,7 @@ struct RobotRuntime {
   bool alive = true;
   coord::Rng rng;  // sensor noise and jam recovery: derive_seed(seed, robot_sensors, id)
   coord::Command command;
+  std::vector<bool> known_built;  // per object: its agent knows the push that builds it completed
   coord::TaskId task = coord::kNone;
   coord::BodyTaskState state = coord::BodyTaskState::idle;
   double task_start = 0.0;  // s
@@ -188,6 +189,10 @@ coord::BodyStatus body_status(const RobotRuntime& robot, bool pushes, double tim
 // A pusher in `phase` stands in place at its block: at its waiting pose, pushing, paused against
 // the block or holding it (what its partners wait for before they push).
 bool in_place(PushPhase phase);
+
+// Takes in what the robot's new command says is built: the objects whose push its agent knows
+// completed (once per command, not per query).
+void note_known_built(const BehaviourContext& ctx, RobotRuntime& robot);
 
 // Sets up a robot for a newly commanded task (or none).
 void start_task(BehaviourContext& ctx, RobotRuntime& robot);

@@ -7,15 +7,23 @@
 
 namespace cobuild::physics::box2d {
 
-bool slot_built(const BehaviourContext& ctx, const RobotRuntime& robot, const ObjectSpec& object) {
+void note_known_built(const BehaviourContext& ctx, RobotRuntime& robot) {
+  robot.known_built.assign(ctx.model.objects.size(), false);
   for (coord::TaskId id : robot.command.completed) {
     const coord::Task& task = ctx.mission.tasks[static_cast<std::size_t>(id)];
-    if (task.kind == coord::TaskKind::push && task.object == object.id) return true;
+    if (task.kind == coord::TaskKind::push) robot.known_built[task.object] = true;
   }
+}
+
+bool slot_built(const BehaviourContext& ctx, const RobotRuntime& robot, const ObjectSpec& object) {
+  const auto index = static_cast<std::size_t>(object.id);
+  if (index < robot.known_built.size() && robot.known_built[index]) return true;
   const Vec2 at = slot_of(ctx.model, object).position;
   const double tolerance = site_of(ctx.model, object).tolerance;
   for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
-    if (ctx.time - seen.seen <= kBlockMemory && dist(seen.at, at) < tolerance) return true;
+    if (ctx.time - seen.seen <= robot.behaviour->perception.block_memory &&
+        dist(seen.at, at) < tolerance)
+      return true;
   }
   return false;
 }

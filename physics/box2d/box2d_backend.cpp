@@ -145,6 +145,7 @@ class Box2dBackend final : public WorldBackend {
       const coord::Command& command = commands[robot.id];
       const bool new_task = command.task != robot.task;
       robot.command = command;
+      note_known_built(ctx, robot);
       if (new_task) start_task(ctx, robot);
       absorb_formation(robot, time_);
     }

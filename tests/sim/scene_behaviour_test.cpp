@@ -22,7 +22,8 @@ TEST(SceneBehaviour, EachControllersTableSetsItsFields) {
   const std::string text = std::string(kValidScene) +
                            "\n[box2d.behaviour.navigation]\njam_time = 5.0\nwaypoint_reach = 0.2\n"
                            "[box2d.behaviour.drive]\ntravel_speed = 0.7\n"
-                           "[box2d.behaviour.keep_clear]\nsite_keep_out = 2.0\n";
+                           "[box2d.behaviour.keep_clear]\nsite_keep_out = 2.0\n"
+                           "[box2d.behaviour.perception]\nblock_memory = 12.5\n";
   const Scene scene = parse_scene(text, "tuned.toml");
   EXPECT_EQ(scene.world.behaviour.navigation.jam_time, 5.0);
   EXPECT_EQ(scene.world.behaviour.navigation.waypoint_reach, 0.2);
@@ -30,6 +31,7 @@ TEST(SceneBehaviour, EachControllersTableSetsItsFields) {
       << "an omitted field keeps its default";
   EXPECT_EQ(scene.world.behaviour.drive.travel_speed, 0.7);
   EXPECT_EQ(scene.world.behaviour.keep_clear.site_keep_out, 2.0);
+  EXPECT_EQ(scene.world.behaviour.perception.block_memory, 12.5);
 }
 
 TEST(SceneBehaviour, UnknownControllerOrKeyNamesItsTable) {

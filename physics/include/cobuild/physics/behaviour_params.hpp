@@ -57,6 +57,11 @@ struct PushPaceParams {
   double corner_gain = 0.0;   // 1/s, more per metre from it (0: no easing off; 0.5 tried)
 };
 
+// What a robot remembers of what its camera saw.
+struct PerceptionParams {
+  double block_memory = 30.0;  // s a block seen stays in the robot's memory (out of view since)
+};
+
 struct BehaviourParams {
   DriveParams drive;
   NavigationParams navigation;
@@ -64,6 +69,7 @@ struct BehaviourParams {
   FormationParams formation;
   BlockRouteParams block_route;
   PushPaceParams push_pace;
+  PerceptionParams perception;
 };
 
 }  // namespace cobuild::physics
