@@ -5,7 +5,7 @@
 #                                         COBUILD=binary skips the build)
 # Writes OUT/<switch>/runs.csv per setting and bench/results/ablation_<backend>.md (the table,
 # with the command); bench/ablation_table.py makes the table from the CSVs. A finished setting's
-# runs.csv is kept, so a rerun after an interruption only sweeps the missing settings.
+# runs.csv is kept, and an interrupted one resumed, so a rerun only sweeps the missing runs.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BACKEND=${1:?usage: bench/ablation.sh kinematic|box2d}
@@ -45,9 +45,10 @@ sweep() {  # name, then the [agent.robust] lines of the setting
     printf '\n[agent.robust]  # ablation setting %s\n' "$name" >> "$scene"
     printf '%s\n' "$@" >> "$scene"
   fi
-  rm -rf "$OUT/$name.partial"
+  # An interrupted setting's runs are kept: the sweep resumes them.
   "$COBUILD" sweep "$scene" --backend "$BACKEND" --variant robust --loss "$LOSS" \
-    --failures "$FAILURES" --runs "$RUNS" --jobs "$JOBS" --out "$OUT/$name.partial" > /dev/null
+    --failures "$FAILURES" --runs "$RUNS" --jobs "$JOBS" --out "$OUT/$name.partial" --resume \
+    > /dev/null
   mv "$OUT/$name.partial" "$OUT/$name"
   echo "ablation: $name done" >&2
 }
