@@ -247,3 +247,12 @@ RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* igno
 }
 
 }  // namespace cobuild::physics::box2d
+
+// Box2D 2.4.1 times every step, island and solver phase with gettimeofday for its b2Profile,
+// which cobuild never reads. The library calls its timer through its PLT, so these definitions
+// take the place of its own: a world step makes no clock calls (the profile reads zero).
+b2Timer::b2Timer() : m_start_sec(0), m_start_usec(0) {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const {
+  return 0.0f;
+}
