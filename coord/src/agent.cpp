@@ -103,7 +103,35 @@ int Agent::steps_for_heartbeat(double miss) const {
   return std::clamp(static_cast<int>(steps), 1, ro().max_adaptive_steps);
 }
 
+namespace {
+
+// The chance that a bidder misses an auction of `duration` steps at loss rate `q`: it first hears
+// one of the repeated announcements, then one of its repeated bids must arrive, so
+// P(miss by deadline d) = q^(d-1) (1 + (d-1) p) with p = 1 - q. It falls strictly with d.
+double auction_miss_chance(double q, int duration) {
+  return std::pow(q, duration - 1) * (1.0 + (duration - 1) * (1.0 - q));
+}
+
+// The shortest duration from `start` up to `cap` whose miss chance is at most `miss` (`cap` if
+// none is): found by bisection, since the chance falls with the duration.
+int shortest_auction(double q, int start, int cap, double miss) {
+  if (start >= cap || auction_miss_chance(q, start) <= miss) return start;
+  int missed = start;  // the chance is above `miss` here
+  int enough = cap;
+  while (enough - missed > 1) {
+    const int mid = missed + (enough - missed) / 2;
+    (auction_miss_chance(q, mid) > miss ? missed : enough) = mid;
+  }
+  return enough;
+}
+
+}  // namespace
+
 void Agent::compute_timeouts() {
+  // Adapted to the loss estimate alone: unchanged since the last call, so are they.
+  const double loss = estimated_loss();
+  if (loss == timeouts_loss_) return;
+  timeouts_loss_ = loss;
   const AgentParams& p = model_.params;
   to_.auction_duration = p.auction_duration;
   to_.auction_timeout = p.auction_timeout;
@@ -116,14 +144,8 @@ void Agent::compute_timeouts() {
   to_.sync_hold = std::max(1, p.sync_hold);
   if (!robust(ro().adaptive_timeouts)) return;
   const int heartbeat = steps_for_heartbeat(ro().false_alarm);
-  // A bidder first hears one of the repeated announcements, then one of its repeated bids must
-  // arrive: P(miss by deadline d) = q^(d-1) (1 + (d-1) p) with q the loss rate, p = 1 - q.
-  const double q = estimated_loss();
-  int duration = std::max(2, p.auction_duration);
-  while (duration < ro().max_adaptive_steps &&
-         std::pow(q, duration - 1) * (1.0 + (duration - 1) * (1.0 - q)) > ro().auction_miss) {
-    ++duration;
-  }
+  const int duration = shortest_auction(loss, std::max(2, p.auction_duration),
+                                        ro().max_adaptive_steps, ro().auction_miss);
   to_.auction_duration = std::max(p.auction_duration, duration);
   to_.auction_timeout = std::max(p.auction_timeout, to_.auction_duration + heartbeat);
   to_.execution_timeout = std::max(p.execution_timeout, heartbeat + 1);

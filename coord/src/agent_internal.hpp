@@ -168,6 +168,7 @@ class Agent {
   StepOutput& out_;
   const int step_;
   Timeouts to_;
+  double timeouts_loss_ = -1.0;    // the loss estimate `to_` was adapted to (-1: not yet)
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
 };
