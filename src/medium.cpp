@@ -45,7 +45,7 @@ void Medium::decide(int step, const coord::Message& message, int index, coord::R
   if (extra == 0) {
     receptions_.push_back({index, receiver, true});
     ++last_.delivered;
-    inboxes_[receiver].push_back(message);
+    inboxes_[static_cast<std::size_t>(receiver)].push_back(static_cast<std::uint32_t>(index));
   } else {
     ++last_.delayed;
     held_.push_back({step + extra, receiver, message});
@@ -103,7 +103,8 @@ void Medium::deliver_held(int step, std::span<const bool> alive) {
     }
     receptions_.push_back({static_cast<int>(due_.size()), copy.receiver, true});
     ++last_.delivered;
-    inboxes_[copy.receiver].push_back(copy.message);
+    inboxes_[static_cast<std::size_t>(copy.receiver)].push_back(
+        static_cast<std::uint32_t>(due_.size()));
     due_.push_back(std::move(copy.message));
   }
   held_.resize(kept);
@@ -117,13 +118,12 @@ void Medium::shuffle_inboxes() {
     std::iota(order.begin(), order.end(), std::size_t{0});
     for (std::size_t i = order.size() - 1; i > 0; --i)
       std::swap(order[i], order[reorder_rng_.below(i + 1)]);
-    std::vector<coord::Message> shuffled;
-    shuffled.reserve(inbox.size());
+    shuffled_.clear();
     for (std::size_t i = 0; i < order.size(); ++i) {
-      shuffled.push_back(inbox[order[i]]);
+      shuffled_.push_back(inbox[order[i]]);
       if (order[i] != i) ++last_.reordered;
     }
-    inbox = std::move(shuffled);
+    inbox.swap(shuffled_);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cobuild/coord/body.hpp"
+#include "cobuild/coord/inbox.hpp"
 #include "cobuild/coord/message.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/coord/random.hpp"
@@ -314,7 +315,7 @@ AgentState make_agent_state(const AgentModel& model);
 
 struct StepInput {
   int step = 0;
-  std::span<const Message> inbox;
+  Inbox inbox;  // viewed in place: it must outlive the agent_step it is given to
   BodyReport body;
 };
 

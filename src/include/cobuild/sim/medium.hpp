@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "cobuild/coord/inbox.hpp"
 #include "cobuild/coord/message.hpp"
 #include "cobuild/coord/random.hpp"
 #include "cobuild/sim/neighbour_grid.hpp"
@@ -61,10 +62,12 @@ class Medium {
   void deliver(int step, std::span<const bool> alive, std::span<const coord::Pose2> poses = {});
 
   // Results of the last deliver(): the messages, one reception per loss decision or late copy,
-  // inbox per robot.
+  // inbox per robot (a view of the messages, valid until the next deliver()).
   std::span<const coord::Message> delivered_messages() const { return due_; }
   std::span<const Reception> receptions() const { return receptions_; }
-  std::span<const coord::Message> inbox(coord::RobotId robot) const { return inboxes_[robot]; }
+  coord::Inbox inbox(coord::RobotId robot) const {
+    return {due_, inboxes_[static_cast<std::size_t>(robot)]};
+  }
   const MediumCounters& totals() const { return totals_; }
   const MediumCounters& last_step() const { return last_; }
   // Copies held for a later step.
@@ -97,7 +100,10 @@ class Medium {
   std::vector<Held> held_;  // in the order they were held
   std::vector<coord::Message> due_;
   std::vector<Reception> receptions_;
-  std::vector<std::vector<coord::Message>> inboxes_;
+  // Per robot, the positions in due_ of the messages delivered to it, in delivery order: a
+  // broadcast is stored once however many robots hear it.
+  std::vector<std::vector<std::uint32_t>> inboxes_;
+  std::vector<std::uint32_t> shuffled_;  // reordering: one inbox's new order
   MediumCounters totals_;
   MediumCounters last_;
   NeighbourGrid grid_;                   // range-limited: the robots by cell, this step
