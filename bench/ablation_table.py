@@ -33,8 +33,10 @@ def main():
     ap.add_argument("--command", required=True)
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
+    # A setting still being swept (ablation.sh's <setting>.partial) is not in the table yet.
     names = sorted(n for n in os.listdir(args.dir)
-                   if os.path.isfile(os.path.join(args.dir, n, "runs.csv")))
+                   if not n.endswith(".partial")
+                   and os.path.isfile(os.path.join(args.dir, n, "runs.csv")))
     base_cells, base_steps = load(os.path.join(args.dir, "robust", "runs.csv"))
     keys = sorted(base_cells)
     losses = sorted({k[0] for k in keys})
