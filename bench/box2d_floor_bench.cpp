@@ -13,11 +13,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_env.hpp"
 #include "box2d/box2d_world.hpp"
 #include "box2d/drive.hpp"
 #include "box2d/sensors.hpp"
@@ -36,17 +35,9 @@ constexpr int kVelocityIterations = 6;  // as the backend's
 constexpr int kPositionIterations = 2;
 
 std::vector<std::string> scene_paths() {
-  std::vector<std::string> paths;
-  const char* env = std::getenv("COBUILD_FLOOR_SCENES");
-  std::stringstream list(env != nullptr ? env : "");
-  for (std::string path; std::getline(list, path, ':');) {
-    if (!path.empty()) paths.push_back(path);
-  }
-  if (paths.empty()) {
-    paths = {COBUILD_SOURCE_DIR "/scenes/construction.toml",
-             COBUILD_SOURCE_DIR "/scenes/suite/large_team.toml"};
-  }
-  return paths;
+  return cobuild::bench::env_paths("COBUILD_FLOOR_SCENES",
+                                   {COBUILD_SOURCE_DIR "/scenes/construction.toml",
+                                    COBUILD_SOURCE_DIR "/scenes/suite/large_team.toml"});
 }
 
 Vec2 random_waypoint(const cobuild::physics::WorldModel& model, cobuild::coord::Rng& rng) {
@@ -120,9 +111,7 @@ void CobuildOverFloor(benchmark::State& state, const std::string& path) {
   config.backend = cobuild::sim::BackendKind::box2d;
   config.loss = 0.0;
   config.failures = 0;
-  if (const char* cap = std::getenv("COBUILD_FLOOR_MAX_STEPS")) {
-    config.max_steps = std::min(config.max_steps, std::max(1, std::atoi(cap)));
-  }
+  config.max_steps = cobuild::bench::env_step_cap("COBUILD_FLOOR_MAX_STEPS", config.max_steps);
   double cobuild_s = 0.0;
   double floor_s = 0.0;
   long steps = 0;
@@ -147,7 +136,7 @@ void CobuildOverFloor(benchmark::State& state, const std::string& path) {
 
 const bool registered = [] {
   for (const std::string& path : scene_paths()) {
-    const std::string name = "CobuildOverFloor/" + path.substr(path.find_last_of('/') + 1);
+    const std::string name = "CobuildOverFloor/" + cobuild::bench::file_name(path);
     benchmark::RegisterBenchmark(name.c_str(), CobuildOverFloor, path)
         ->Iterations(5)
         ->UseManualTime()

@@ -142,6 +142,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   const int robots = static_cast<int>(scene.team.size());
   const int tasks = static_cast<int>(scene.mission.tasks.size());
   auto world = make_backend(scene, config);
+  physics::StepProfile* const profile = config.profile;
+  world->set_profile(profile);
 
   coord::AgentParams params = scene.agent;
   if (config.variant) params.variant = *config.variant;
@@ -196,6 +198,8 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   };
 
   for (int step = 1; step <= config.max_steps && !all_done(); ++step) {
+    const physics::ProfileTimer step_timer(profile, &physics::StepProfile::total);
+    if (profile != nullptr) ++profile->steps;
     // 1. Faults.
     const std::vector<coord::RobotId> doomed = faults.crashes_at(step, agents, alive.view());
     if (!doomed.empty()) {
@@ -221,7 +225,10 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
     poses.clear();
     for (const physics::RobotSnapshot& robot : snapshot.robots)
       poses.push_back(robot.pose);
-    medium.deliver(step, alive.view(), poses);
+    {
+      const physics::ProfileTimer radio(profile, &physics::StepProfile::medium);
+      medium.deliver(step, alive.view(), poses);
+    }
     const MediumCounters& delivery = medium.last_step();
     hasher.add_int(step);
     for (const Reception& reception : medium.receptions()) {
@@ -245,10 +252,17 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       coord::StepInput input;
       input.step = step;
       input.inbox = medium.inbox(robot);
-      input.body = world->sense(robot, step);
+      {
+        const physics::ProfileTimer sensing(profile, &physics::StepProfile::sensing);
+        input.body = world->sense(robot, step);
+      }
       coord::AgentState before;
       if (trace) before = agents[robot];
-      coord::StepOutput output = coord::agent_step(models[robot], agents[robot], input);
+      coord::StepOutput output;
+      {
+        const physics::ProfileTimer decide(profile, &physics::StepProfile::agents);
+        output = coord::agent_step(models[robot], agents[robot], input);
+      }
       if (trace) trace_state_changes(step, robot, before, agents[robot], *trace);
       for (coord::Message& message : output.outbox) {
         // The radio knows who transmitted and when, whatever the agent wrote.
@@ -258,7 +272,10 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       }
       commands[robot] = std::move(output.command);
     }
-    medium.send(step, sent);
+    {
+      const physics::ProfileTimer radio(profile, &physics::StepProfile::medium);
+      medium.send(step, sent);
+    }
     for (const coord::Message& message : sent) {
       hasher.add_message(message);
       if (trace) trace->push_back(std::to_string(step) + " send " + describe_message(message));

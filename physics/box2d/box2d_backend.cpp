@@ -140,14 +140,17 @@ class Box2dBackend final : public WorldBackend {
 
   void act(std::span<const coord::Command> commands, SubstepSink* sink) override {
     BehaviourContext ctx = context();
-    for (RobotRuntime& robot : robots_) {
-      if (!robot.alive || static_cast<std::size_t>(robot.id) >= commands.size()) continue;
-      const coord::Command& command = commands[robot.id];
-      const bool new_task = command.task != robot.task;
-      robot.command = command;
-      note_known_built(ctx, robot);
-      if (new_task) start_task(ctx, robot);
-      absorb_formation(robot, time_);
+    {
+      const ProfileTimer controllers(profile_, &StepProfile::behaviours);
+      for (RobotRuntime& robot : robots_) {
+        if (!robot.alive || static_cast<std::size_t>(robot.id) >= commands.size()) continue;
+        const coord::Command& command = commands[robot.id];
+        const bool new_task = command.task != robot.task;
+        robot.command = command;
+        note_known_built(ctx, robot);
+        if (new_task) start_task(ctx, robot);
+        absorb_formation(robot, time_);
+      }
     }
     std::vector<Vec2> blocks_before;
     std::vector<double> speeds_before;  // m/s
@@ -161,21 +164,27 @@ class Box2dBackend final : public WorldBackend {
     const double sample = sink != nullptr ? sink->sample_period() : 0.0;
     for (int sub = 0; sub < substeps_; ++sub) {
       ctx.time = time_;
-      for (RobotRuntime& robot : robots_) {
-        if (!robot.alive) continue;
-        const DriveCommand drive = step_behaviour(ctx, robot);
-        const double force = apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
-        if (robot.task != coord::kNone && plans_[robot.task].block >= 0) {
-          // The part of the wheels' force that drives it towards its task's block (a robot
-          // braking, or backing away, does not push it).
-          const b2Vec2 to_block =
-              physics_.blocks[plans_[robot.task].block]->GetPosition() - robot.body->GetPosition();
-          const double towards = b2Dot(robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f)), to_block) /
-                                 std::max(1e-6f, to_block.Length());
-          robot.drive_impulse += std::max(0.0, force * towards) * dt_;
+      {
+        const ProfileTimer controllers(profile_, &StepProfile::behaviours);
+        for (RobotRuntime& robot : robots_) {
+          if (!robot.alive) continue;
+          const DriveCommand drive = step_behaviour(ctx, robot);
+          const double force = apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
+          if (robot.task != coord::kNone && plans_[robot.task].block >= 0) {
+            // The part of the wheels' force that drives it towards its task's block (a robot
+            // braking, or backing away, does not push it).
+            const b2Vec2 to_block = physics_.blocks[plans_[robot.task].block]->GetPosition() -
+                                    robot.body->GetPosition();
+            const double towards = b2Dot(robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f)), to_block) /
+                                   std::max(1e-6f, to_block.Length());
+            robot.drive_impulse += std::max(0.0, force * towards) * dt_;
+          }
         }
       }
-      physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
+      {
+        const ProfileTimer motion(profile_, &StepProfile::physics);
+        physics_.world->Step(static_cast<float>(dt_), kVelocityIterations, kPositionIterations);
+      }
       ++substep_count_;
       time_ = static_cast<double>(substep_count_) * dt_;
       for (RobotRuntime& robot : robots_) {
@@ -189,12 +198,15 @@ class Box2dBackend final : public WorldBackend {
       }
     }
     ctx.time = time_;
-    for (RobotRuntime& robot : robots_) {
-      if (!robot.alive) continue;
-      sense_all(ctx, robot);
-      if (robot.task != coord::kNone && robot.has_estimate &&
-          mission_.tasks[robot.task].kind == coord::TaskKind::find) {
-        found_[mission_.tasks[robot.task].object] = true;
+    {
+      const ProfileTimer sensors(profile_, &StepProfile::sensing);
+      for (RobotRuntime& robot : robots_) {
+        if (!robot.alive) continue;
+        sense_all(ctx, robot);
+        if (robot.task != coord::kNone && robot.has_estimate &&
+            mission_.tasks[robot.task].kind == coord::TaskKind::find) {
+          found_[mission_.tasks[robot.task].object] = true;
+        }
       }
     }
     update_truth();

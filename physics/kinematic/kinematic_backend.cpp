@@ -139,18 +139,24 @@ class KinematicBackend final : public WorldBackend {
 
   void act(std::span<const Command> commands, SubstepSink* sink) override {
     progress_.clear();
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      Body& body = bodies_[i];
-      if (!body.alive) continue;
-      const Command none;
-      const Command& command = i < commands.size() ? commands[i] : none;
-      if (command.task != body.task) start_task(body, command.task);
-      body.push_enabled = command.push_enabled;
-      body.soft_deps_completed = command.soft_deps_completed;
-      body.coalition_size = std::max(1, command.coalition_size);
-      body.coalition_rank = command.coalition_rank;
-      body.known = command.known_objects;
+    {
+      // Starting tasks (routes, sweeps) is the controllers' part of the profile; advance_robot
+      // below is controller and motion in one, all counted as physics.
+      const ProfileTimer controllers(profile_, &StepProfile::behaviours);
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        Body& body = bodies_[i];
+        if (!body.alive) continue;
+        const Command none;
+        const Command& command = i < commands.size() ? commands[i] : none;
+        if (command.task != body.task) start_task(body, command.task);
+        body.push_enabled = command.push_enabled;
+        body.soft_deps_completed = command.soft_deps_completed;
+        body.coalition_size = std::max(1, command.coalition_size);
+        body.coalition_rank = command.coalition_rank;
+        body.known = command.known_objects;
+      }
     }
+    const ProfileTimer motion(profile_, &StepProfile::physics);
     const double step_duration = world_.params.step_duration;
     const int substeps =
         std::max(1, static_cast<int>(std::ceil(step_duration / kInternalDt - 1e-9)));

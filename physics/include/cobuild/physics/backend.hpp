@@ -9,6 +9,7 @@
 
 #include "cobuild/coord/body.hpp"
 #include "cobuild/coord/mission.hpp"
+#include "cobuild/physics/step_profile.hpp"
 #include "cobuild/physics/world_model.hpp"
 
 namespace cobuild::physics {
@@ -84,6 +85,12 @@ class WorldBackend {
   // m, travelled by all robots so far; negative when the backend does not count it (the run loop
   // then sums the step-to-step displacement of the snapshots).
   virtual double distance_travelled() const { return -1.0; }
+  // From now on sense-inside-act, controllers and physics add their time to `profile` (the
+  // scaling benchmark's); null, the default: no clock is read.
+  void set_profile(StepProfile* profile) { profile_ = profile; }
+
+ protected:
+  StepProfile* profile_ = nullptr;
 };
 
 std::unique_ptr<WorldBackend> make_kinematic_backend(const WorldModel& world,

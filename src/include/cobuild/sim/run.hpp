@@ -30,6 +30,9 @@ struct RunConfig {
   // Set: the run ends after the step in which it turns true (Ctrl-C), its observers ended as after
   // a whole run (a video gets its index).
   const std::atomic<bool>* stop = nullptr;
+  // Set: each step's time is added to it, part by part (bench/scaling_bench.cpp); the run is
+  // the same with or without it.
+  physics::StepProfile* profile = nullptr;
 };
 
 // Scene defaults (radio, faults, limits) as a RunConfig.
