@@ -392,6 +392,9 @@ CostFields::CostFields(const WorldModel& model, double resolution)
   robot_fields_.resize(model.robot_kinds.size());
   for (const BlockKindSpec& kind : model.block_kinds)
     block_maps_.push_back(block_map(model, kind));
+  const double field_bytes =
+      std::ceil(model.width / resolution) * std::ceil(model.height / resolution) * sizeof(float);
+  max_fields_ = std::max(kMinFields, static_cast<std::size_t>(kFieldMemory / field_bytes));
 }
 
 double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
@@ -403,7 +406,7 @@ double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
   auto& fields = robot_fields_[kind];
   auto it = fields.find(key);
   if (it == fields.end()) {
-    if (fields.size() >= kMaxFields) fields.clear();  // bounded memory, deterministic
+    if (fields.size() >= max_fields_) fields.clear();  // bounded memory, deterministic
     const Vec2 centre{(static_cast<double>(cx) + 0.5) * kTargetCell,
                       (static_cast<double>(cy) + 0.5) * kTargetCell};
     it = fields.emplace(key, robot_maps_[kind].distance_field(centre)).first;

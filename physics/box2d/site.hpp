@@ -98,9 +98,13 @@ class CostFields {
 
  private:
   static constexpr double kTargetCell = 0.5;  // m
-  static constexpr std::size_t kMaxFields = 256;
+  // Fields kept per robot kind: as many as kFieldMemory holds, at least kMinFields. A mission
+  // with more targets than the cache holds recomputes a field at nearly every lookup.
+  static constexpr std::size_t kMinFields = 256;
+  static constexpr double kFieldMemory = 512.0 * 1024 * 1024;  // bytes per robot kind
   const WorldModel& model_;
   double resolution_;
+  std::size_t max_fields_ = kMinFields;
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
   std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
