@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <utility>
 
@@ -67,7 +69,26 @@ Vec2 GridMap::cell_centre(int i) const {
   return Vec2{(i % nx_ + 0.5) * resolution_, (i / nx_ + 0.5) * resolution_};
 }
 
+const std::vector<std::uint8_t>& GridMap::steps() const {
+  if (!steps_.empty()) return steps_;
+  steps_.assign(blocked_.size(), 0);
+  for (int c = 0; c < static_cast<int>(blocked_.size()); ++c) {
+    const int x = c % nx_;
+    const int y = c / nx_;
+    for (int k = 0; k < 8; ++k) {
+      const int ax = x + kDx[k];
+      const int ay = y + kDy[k];
+      if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
+      if (blocked_[index(ax, ay)]) continue;
+      if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
+      steps_[c] = static_cast<std::uint8_t>(steps_[c] | (1u << k));
+    }
+  }
+  return steps_;
+}
+
 void GridMap::block_rect(const Rect& rect, double inflation) {
+  steps_.clear();
   const int x0 = cell_x(rect.center.x - rect.half_extent.x - inflation);
   const int x1 = cell_x(rect.center.x + rect.half_extent.x + inflation);
   const int y0 = cell_y(rect.center.y - rect.half_extent.y - inflation);
@@ -355,15 +376,30 @@ std::optional<std::vector<Vec2>> GridMap::plan_legs(Vec2 from, Vec2 to,
 }
 
 std::vector<float> GridMap::distance_field(Vec2 target) const {
-  std::vector<float> dist(blocked_.size(), -1.0f);
+  constexpr float kUnreached = std::numeric_limits<float>::infinity();
+  std::vector<float> dist(blocked_.size(), kUnreached);
   const int goal = nearest_free(index(cell_x(target.x), cell_y(target.y)));
-  if (goal < 0) return dist;
+  if (goal < 0) {
+    std::fill(dist.begin(), dist.end(), -1.0f);
+    return dist;
+  }
   // Dijkstra with Dial's buckets, one straight step wide: a step to a neighbour lands in a later
   // bucket, so the cells of one bucket cannot shorten each other's paths and are settled in any
   // order, with the same distances a heap gives. No step is longer than two buckets' width, so
   // four buckets go round. (A rounding that lands a step in the bucket being settled just puts
-  // the cell back in it, to be settled again.)
+  // the cell back in it, to be settled again.) Every cell is settled again whenever its distance
+  // falls, so the distances are the one fixed point of dist[n] = min(dist[c] + step) over the
+  // steps in, whatever the order (float sums included): the steps come from a per-cell table
+  // (steps()) instead of bounds and corner tests, and the bucket from a multiplication.
+  const std::vector<std::uint8_t>& allowed = steps();
   const float straight = static_cast<float>(resolution_);
+  const float diagonal = static_cast<float>(resolution_ * kDiagonal);
+  const float lengths[8] = {straight, straight, straight, straight,
+                            diagonal, diagonal, diagonal, diagonal};
+  int offsets[8];
+  for (int k = 0; k < 8; ++k)
+    offsets[k] = kDy[k] * nx_ + kDx[k];
+  const float per_bucket = 1.0f / straight;
   constexpr std::size_t kRing = 4;
   std::array<std::vector<std::pair<float, int>>, kRing> ring;
   dist[goal] = 0.0f;
@@ -372,30 +408,36 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
   for (std::size_t bucket = 0; pending > 0; ++bucket) {
     std::vector<std::pair<float, int>>& settling = ring[bucket % kRing];
     for (std::size_t i = 0; i < settling.size(); ++i) {
-      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
       const float d = settling[i].first;
       const int c = settling[i].second;
       --pending;
       if (d > dist[c]) continue;
-      for_each_step(c, [&](int n, float step) {
-        const float nd = d + step;
-        if (dist[n] < 0.0f || nd < dist[n]) {
+      for (unsigned mask = allowed[c]; mask != 0; mask &= mask - 1) {
+        const int k = std::countr_zero(mask);
+        const int n = c + offsets[k];
+        const float nd = d + lengths[k];
+        if (nd < dist[n]) {
           dist[n] = nd;
-          const std::size_t later = std::max(bucket, static_cast<std::size_t>(nd / straight));
+          const std::size_t later = std::max(bucket, static_cast<std::size_t>(nd * per_bucket));
           ring[later % kRing].push_back({nd, n});
           ++pending;
         }
-      });
+      }
     }
     settling.clear();
+  }
+  for (float& d : dist) {
+    if (d == kUnreached) d = -1.0f;
   }
   return dist;
 }
 
 double GridMap::field_length(const std::vector<float>& field, Vec2 from) const {
-  const int c = nearest_free(index(cell_x(from.x), cell_y(from.y)));
-  if (c < 0) return -1.0;
-  return field[c];
+  return field_at(field, free_cell(from));
+}
+
+int GridMap::free_cell(Vec2 from) const {
+  return nearest_free(index(cell_x(from.x), cell_y(from.y)));
 }
 
 }  // namespace cobuild::physics::box2d

@@ -4,6 +4,7 @@
 // paths that keep clear of blocked cells where there is room (the middle of a door, wide of a
 // wall's end), paying for the detour, and paths of legs along the grid's axes that pay for each
 // turn (a pushed box goes where its face points: each turn is a re-grip).
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -52,6 +53,12 @@ class GridMap {
   std::vector<float> distance_field(Vec2 target) const;
   // Path length from `from` looked up in a field made by distance_field (negative: unreachable).
   double field_length(const std::vector<float>& field, Vec2 from) const;
+  // The cell field_length reads for `from`: its own, or the free cell nearest it (-1: none). For
+  // many fields read from one place: field_length(field, from) is field_at(field, free_cell(from)).
+  int free_cell(Vec2 from) const;
+  static double field_at(const std::vector<float>& field, int cell) {
+    return cell < 0 ? -1.0 : field[static_cast<std::size_t>(cell)];
+  }
   // True when the straight segment crosses only free cells.
   bool line_free(Vec2 a, Vec2 b) const;
 
@@ -76,12 +83,17 @@ class GridMap {
   // last leg to it if blocked).
   void attach_ends(std::vector<Vec2>& cells, std::vector<int>& cell_of, Vec2 from, Vec2 to) const;
 
+  // Per cell, bit k set when for_each_step takes the step along kDx[k], kDy[k] from it: made on
+  // the first distance field and dropped when a cell is blocked.
+  const std::vector<std::uint8_t>& steps() const;
+
   double resolution_;
   double inflation_;
   PathStyle style_;
   int nx_;
   int ny_;
   std::vector<char> blocked_;
+  mutable std::vector<std::uint8_t> steps_;  // see steps(); empty until needed
 };
 
 }  // namespace cobuild::physics::box2d
