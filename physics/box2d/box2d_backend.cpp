@@ -65,7 +65,8 @@ class Box2dBackend final : public WorldBackend {
         physics_(build_world(model_, draw_block_starts(model_, seed))),
         costs_(model_, kCostResolution),
         plans_(mission_.tasks.size()),
-        found_(model_.objects.size(), false) {
+        found_(model_.objects.size(), false),
+        sweep_lengths_(model_.robot_kinds.size() * mission_.tasks.size() * 4, std::nan("")) {
     for (const RobotKind& kind : model_.robot_kinds) {
       robot_maps_.emplace_back(model_, 0.1, kind.radius + 0.05);
     }
@@ -412,11 +413,19 @@ class Box2dBackend final : public WorldBackend {
     }
   }
 
+  // The body's estimate of every mission task: path lengths from where it stands, read from
+  // cached fields once its start cell is found, and the work of the task's share.
   std::vector<coord::TaskEstimate> estimates(RobotRuntime& robot) {
     std::vector<coord::TaskEstimate> out(mission_.tasks.size());
     const Vec2 p = from_b2(robot.body->GetPosition());
     const CapabilitySet& caps = model_.robots[robot.id].caps;
-    const BehaviourContext ctx = context();
+    const int from_cell = costs_.robot_cell(robot.kind_index, p);
+    // Where the robot believes each object is (believed_object_position): the first of its
+    // command's known objects naming it, else its region's centre.
+    believed_.assign(model_.objects.size(), -1);
+    const std::vector<coord::ObjectSighting>& known = robot.command.known_objects;
+    for (std::size_t i = known.size(); i-- > 0;)
+      believed_[static_cast<std::size_t>(known[i].object)] = static_cast<int>(i);
     for (const coord::Task& task : mission_.tasks) {
       coord::TaskEstimate& e = out[task.id];
       const ObjectSpec& object = model_.objects[task.object];
@@ -425,15 +434,16 @@ class Box2dBackend final : public WorldBackend {
         const Rect& r = object.region;
         const bool inside = std::abs(p.x - r.center.x) <= r.half_extent.x &&
                             std::abs(p.y - r.center.y) <= r.half_extent.y;
-        e.reach = inside ? 0.0 : costs_.robot_path(robot.kind_index, p, r.center);
+        e.reach = inside ? 0.0 : costs_.robot_path_from(robot.kind_index, from_cell, r.center);
         // Work: the sweep of the region (m driven).
-        const double spacing = std::max(1.5, robot.kind->camera.max_range * 0.8);
-        e.work = polyline_length(sweep_waypoints(r, spacing, 0.5, p));
+        e.work = sweep_length(robot, task, p);
         e.feasible = e.reach >= 0.0;
       } else {
-        const Vec2 at = believed_object_position(ctx, robot, task.object);
+        const int seen = believed_[static_cast<std::size_t>(task.object)];
+        const Vec2 at =
+            seen >= 0 ? known[static_cast<std::size_t>(seen)].position : object.region.center;
         const BlockKindSpec& spec = kind_of(model_, object);
-        e.reach = costs_.robot_path(robot.kind_index, p, at);
+        e.reach = costs_.robot_path_from(robot.kind_index, from_cell, at);
         const double haul = costs_.block_path(object, at);
         // Work in m-equivalent: the friction work of the robot's share of the haul
         // (mu m g * haul / robots, in J) over the robot's full drive force (2 wheels, in N),
@@ -445,6 +455,22 @@ class Box2dBackend final : public WorldBackend {
       }
     }
     return out;
+  }
+
+  // The length of the robot's sweep of a find task's region from `p`: it depends on `p` only
+  // through the corner the sweep starts from, so each kind's four are computed once.
+  double sweep_length(const RobotRuntime& robot, const coord::Task& task, Vec2 p) {
+    constexpr double kMargin = 0.5;  // m, the sweep's margin inside the region
+    const Rect& r = model_.objects[task.object].region;
+    const std::size_t at = (static_cast<std::size_t>(robot.kind_index) * mission_.tasks.size() +
+                            static_cast<std::size_t>(task.id)) *
+                               4 +
+                           static_cast<std::size_t>(sweep_corner(r, kMargin, p));
+    if (std::isnan(sweep_lengths_[at])) {
+      const double spacing = std::max(1.5, robot.kind->camera.max_range * 0.8);
+      sweep_lengths_[at] = polyline_length(sweep_waypoints(r, spacing, kMargin, p));
+    }
+    return sweep_lengths_[at];
   }
 
   std::vector<coord::ObjectSighting> sightings(RobotRuntime& robot) const {
@@ -491,6 +517,8 @@ class Box2dBackend final : public WorldBackend {
   std::vector<bool> found_block_;  // per block, for the renderer
   std::vector<bool> done_;
   std::vector<PushProgress> push_progress_;
+  std::vector<int> believed_;  // per object, scratch of estimates(): its known sighting, -1 none
+  std::vector<double> sweep_lengths_;  // m, per robot kind, find task and corner (NaN: not yet)
   double dt_ = 1.0 / 60.0;
   int substeps_ = 60;
   long substep_count_ = 0;

@@ -395,9 +395,14 @@ CostFields::CostFields(const WorldModel& model, double resolution)
   const double field_bytes =
       std::ceil(model.width / resolution) * std::ceil(model.height / resolution) * sizeof(float);
   max_fields_ = std::max(kMinFields, static_cast<std::size_t>(kFieldMemory / field_bytes));
+  last_block_path_.resize(model.objects.size());
 }
 
-double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
+int CostFields::robot_cell(int kind, Vec2 from) const {
+  return robot_maps_[static_cast<std::size_t>(kind)].free_cell(from);
+}
+
+double CostFields::robot_path_from(int kind, int from_cell, Vec2 to) {
   // Targets are camera estimates that jitter from step to step: one field per target cell of
   // kTargetCell serves them all (the error is under a cell, small beside the path lengths).
   const long cx = static_cast<long>(std::floor(to.x / kTargetCell));
@@ -411,28 +416,49 @@ double CostFields::robot_path(int kind, Vec2 from, Vec2 to) {
                       (static_cast<double>(cy) + 0.5) * kTargetCell};
     it = fields.emplace(key, robot_maps_[kind].distance_field(centre)).first;
   }
-  return robot_maps_[kind].field_length(it->second, from);
+  return GridMap::field_at(it->second, from_cell);
 }
 
 double CostFields::block_path(const ObjectSpec& object, Vec2 from) {
+  LastBlockPath& last = last_block_path_[static_cast<std::size_t>(object.id)];
+  if (from.x == last.from.x && from.y == last.from.y) return last.length;
+  last.from = from;
   const long key = (static_cast<long>(object.kind) * 1000L + object.site) * 10000L + object.slot;
   const GridMap& map = block_maps_[static_cast<std::size_t>(object.kind)];
   auto it = block_fields_.find(key);
   if (it == block_fields_.end()) {
     it = block_fields_.emplace(key, map.distance_field(slot_of(model_, object).position)).first;
   }
-  return map.field_length(it->second, from);
+  last.length = map.field_length(it->second, from);
+  return last.length;
+}
+
+namespace {
+struct SweepBounds {
+  double x0, x1, y0, y1;  // m, the area less its margin
+};
+SweepBounds sweep_bounds(const Rect& area, double margin) {
+  return SweepBounds{
+      area.center.x - area.half_extent.x + margin, area.center.x + area.half_extent.x - margin,
+      area.center.y - area.half_extent.y + margin, area.center.y + area.half_extent.y - margin};
+}
+}  // namespace
+
+int sweep_corner(const Rect& area, double margin, Vec2 start) {
+  const auto [x0, x1, y0, y1] = sweep_bounds(area, margin);
+  if (x1 < x0 || y1 < y0) return 0;
+  const bool from_top = std::abs(start.y - y1) < std::abs(start.y - y0);
+  const bool from_right = std::abs(start.x - x1) < std::abs(start.x - x0);
+  return (from_top ? 2 : 0) + (from_right ? 1 : 0);
 }
 
 std::vector<Vec2> sweep_waypoints(const Rect& area, double spacing, double margin, Vec2 start) {
-  const double x0 = area.center.x - area.half_extent.x + margin;
-  const double x1 = area.center.x + area.half_extent.x - margin;
-  const double y0 = area.center.y - area.half_extent.y + margin;
-  const double y1 = area.center.y + area.half_extent.y - margin;
+  const auto [x0, x1, y0, y1] = sweep_bounds(area, margin);
   if (x1 < x0 || y1 < y0) return {area.center};
   const int lanes = std::max(1, static_cast<int>(std::ceil((y1 - y0) / spacing)) + 1);
-  const bool from_top = std::abs(start.y - y1) < std::abs(start.y - y0);
-  const bool from_right = std::abs(start.x - x1) < std::abs(start.x - x0);
+  const int corner = sweep_corner(area, margin, start);
+  const bool from_top = corner >= 2;
+  const bool from_right = corner % 2 == 1;
   std::vector<Vec2> points;
   for (int lane = 0; lane < lanes; ++lane) {
     const double f = lanes == 1 ? 0.5 : static_cast<double>(lane) / (lanes - 1);

@@ -3,6 +3,7 @@
 // its slot, and the task cost estimates the body reports.
 #include <box2d/box2d.h>
 
+#include <cmath>
 #include <map>
 #include <vector>
 
@@ -92,7 +93,13 @@ class CostFields {
  public:
   CostFields(const WorldModel& model, double resolution);
   // Path length on the robot map of `kind` from `from` to `to` (negative: unreachable).
-  double robot_path(int kind, Vec2 from, Vec2 to);
+  double robot_path(int kind, Vec2 from, Vec2 to) {
+    return robot_path_from(kind, robot_cell(kind, from), to);
+  }
+  // The same from a cell of the robot map found once by robot_cell(kind, from), for the path
+  // lengths from one place to many targets.
+  int robot_cell(int kind, Vec2 from) const;
+  double robot_path_from(int kind, int from_cell, Vec2 to);
   // Path length the block of `object` travels from `from` to its slot (negative: none).
   double block_path(const ObjectSpec& object, Vec2 from);
 
@@ -109,11 +116,21 @@ class CostFields {
   std::vector<GridMap> block_maps_;
   std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
   std::map<long, std::vector<float>> block_fields_;               // by kind, site and slot
+  // Per object, the last block path asked for: robots mostly believe a block where the same
+  // message told them, so most asks repeat the last one.
+  struct LastBlockPath {
+    Vec2 from{std::nan(""), std::nan("")};  // m (never equal to a position at first)
+    double length = 0.0;                    // m
+  };
+  std::vector<LastBlockPath> last_block_path_;
 };
 
 // Lawnmower sweep of a rectangle with the given lane spacing (serpentine, starting at the corner
 // nearest `start`).
 std::vector<Vec2> sweep_waypoints(const Rect& area, double spacing, double margin, Vec2 start);
+// The corner of the area (less its margin) a sweep from `start` begins at, 0..3: the sweep's
+// waypoints depend on `start` through this alone.
+int sweep_corner(const Rect& area, double margin, Vec2 start);
 double polyline_length(const std::vector<Vec2>& points);
 
 }  // namespace cobuild::physics::box2d
