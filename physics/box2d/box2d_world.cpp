@@ -246,6 +246,74 @@ RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* igno
   return hit;
 }
 
+namespace {
+class GatherShapes final : public b2QueryCallback {
+ public:
+  GatherShapes(const b2Body* ignore, std::vector<b2Fixture*>& out) : ignore_(ignore), out_(out) {}
+  bool ReportFixture(b2Fixture* fixture) override {
+    if (fixture->GetBody() != ignore_) out_.push_back(fixture);
+    return true;
+  }
+
+ private:
+  const b2Body* ignore_;
+  std::vector<b2Fixture*>& out_;
+};
+}  // namespace
+
+void NearbyShapes::gather(const b2World& world, b2Vec2 centre, float reach, const b2Body* ignore) {
+  found_.clear();
+  GatherShapes callback(ignore, found_);
+  b2AABB box;
+  box.lowerBound = centre - b2Vec2(reach, reach);
+  box.upperBound = centre + b2Vec2(reach, reach);
+  world.QueryAABB(&callback, box);
+  shapes_.clear();
+  // (A fixture of several children, a chain, comes once per child overlapping: its children are
+  // then tested more than once, which costs time, not correctness. The world has none.)
+  for (b2Fixture* fixture : found_) {
+    const b2Shape& shape = *fixture->GetShape();
+    const b2Transform& xf = fixture->GetBody()->GetTransform();
+    for (int child = 0; child < shape.GetChildCount(); ++child) {
+      b2AABB bounds;
+      shape.ComputeAABB(&bounds, xf, child);
+      shapes_.push_back(Shape{fixture, child, bounds.GetCenter(), bounds.GetExtents().Length()});
+    }
+  }
+}
+
+RayHit NearbyShapes::nearest(b2Vec2 from, b2Vec2 to) const {
+  // Shapes farther than this from the ray's line, or beyond its ends, cannot be hit: far more
+  // than the shapes' ray casts' rounding, so no shape the world's ray cast would hit is skipped.
+  constexpr float kMargin = 0.01f;  // m
+  const b2Vec2 d = to - from;
+  const float length = d.Length();
+  const b2Vec2 u = length > 0.0f ? (1.0f / length) * d : b2Vec2(1.0f, 0.0f);
+  b2RayCastInput input;
+  input.p1 = from;
+  input.p2 = to;
+  input.maxFraction = 1.0f;
+  b2Fixture* best = nullptr;
+  for (const Shape& shape : shapes_) {
+    const b2Vec2 w = shape.centre - from;
+    const float along = b2Dot(w, u);
+    const float reach = shape.radius + kMargin;
+    if (along < -reach || along > length + reach || std::abs(b2Cross(u, w)) > reach) continue;
+    b2RayCastOutput output;
+    if (!shape.fixture->RayCast(&output, input, shape.child)) continue;
+    if (best == nullptr || output.fraction < input.maxFraction) {
+      best = shape.fixture;
+      input.maxFraction = output.fraction;  // as the world's ray cast clips to its closest hit
+    }
+  }
+  RayHit hit;
+  if (best == nullptr) return hit;
+  hit.hit = true;
+  hit.distance = static_cast<double>(input.maxFraction) * static_cast<double>(length);
+  hit.what = body_ref(best->GetBody());
+  return hit;
+}
+
 }  // namespace cobuild::physics::box2d
 
 // Box2D 2.4.1 times every step, island and solver phase with gettimeofday for its b2Profile,

@@ -75,6 +75,30 @@ struct RayHit {
 };
 RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore);
 
+// The shapes near one place, gathered by one query of the world's tree, for casting many short
+// rays from there (a sonar ring): nearest() gives the distance cast_ray gives for any ray within
+// the gathered square, testing only the shapes the ray's line passes near. Which body is hit may
+// differ from cast_ray's when two shapes are hit at exactly the same distance, so it is for
+// range sensors, not for telling bodies apart. Keeps its buffer from one gather to the next.
+class NearbyShapes {
+ public:
+  // Every fixture whose box overlaps the square of half side `reach` (m) around `centre`, but
+  // those of `ignore`.
+  void gather(const b2World& world, b2Vec2 centre, float reach, const b2Body* ignore);
+  // Nearest hit of the ray from `from` to `to` (both inside the gathered square).
+  RayHit nearest(b2Vec2 from, b2Vec2 to) const;
+
+ private:
+  struct Shape {
+    b2Fixture* fixture = nullptr;
+    int child = 0;
+    b2Vec2 centre;        // m, of its bounding box
+    float radius = 0.0f;  // m, the box's half diagonal
+  };
+  std::vector<b2Fixture*> found_;
+  std::vector<Shape> shapes_;
+};
+
 inline b2Vec2 to_b2(Vec2 v) {
   return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y));
 }

@@ -35,8 +35,13 @@ std::vector<double> sonar_bearings(int transducers) {
   return bearings;
 }
 
-SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
-                             double bearing, coord::Rng& rng) {
+namespace {
+
+// One transducer's cone from the body's rim, each ray's first hit through `cast`, nearest echo
+// with the noise and dropout drawn from `rng`.
+template <typename Cast>
+SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, double bearing,
+                                coord::Rng& rng, const Cast& cast) {
   const SonarSpec& spec = kind.sonar;
   const double heading = body.GetAngle() + bearing;
   const b2Vec2 centre = body.GetPosition();
@@ -50,7 +55,7 @@ SonarReading read_transducer(const b2World& world, const b2Body& body, const Rob
     const double a = heading + offset;
     const b2Vec2 end = mount + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
                                       static_cast<float>(spec.max_range * std::sin(a)));
-    const RayHit hit = cast_ray(world, mount, end, &body);
+    const RayHit hit = cast(mount, end);
     if (hit.hit && hit.distance < nearest) {
       nearest = hit.distance;
       echo = true;
@@ -71,11 +76,28 @@ SonarReading read_transducer(const b2World& world, const b2Body& body, const Rob
   return reading;
 }
 
+}  // namespace
+
+SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
+                             double bearing, coord::Rng& rng) {
+  return transducer_reading(body, kind, bearing, rng, [&](b2Vec2 from, b2Vec2 to) {
+    return cast_ray(world, from, to, &body);
+  });
+}
+
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
                                      const RobotKind& kind, coord::Rng& rng) {
+  // The ring's rays all start on the body's rim and reach max_range beyond it: one query of the
+  // world's tree gathers every shape they can hit, instead of one tree walk per ray.
+  static thread_local NearbyShapes nearby;
+  constexpr double kGatherMargin = 0.05;  // m beyond the rays' farthest reach
+  nearby.gather(world, body.GetPosition(),
+                static_cast<float>(kind.radius + kind.sonar.max_range + kGatherMargin), &body);
   std::vector<SonarReading> ring;
   for (double bearing : sonar_bearings(kind.sonar.transducers)) {
-    ring.push_back(read_transducer(world, body, kind, bearing, rng));
+    ring.push_back(transducer_reading(body, kind, bearing, rng, [&](b2Vec2 from, b2Vec2 to) {
+      return nearby.nearest(from, to);
+    }));
   }
   return ring;
 }

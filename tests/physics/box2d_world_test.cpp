@@ -1,6 +1,10 @@
 // The Box2D world cobuild builds: a step makes no clock calls (Box2D's own profile timers are
-// replaced, box2d_world.cpp), so stepping costs only the simulation.
+// replaced, box2d_world.cpp), so stepping costs only the simulation; the shapes gathered around a
+// robot give its rays the world's own nearest hits.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 #include "box2d/box2d_world.hpp"
 #include "box2d_test_world.hpp"
@@ -37,6 +41,52 @@ TEST(Box2dWorld, AStepMakesNoClockCallsSoItsProfileReadsZero) {
   EXPECT_EQ(profile.step, 0.0f);
   EXPECT_EQ(profile.solve, 0.0f);
   EXPECT_EQ(profile.collide, 0.0f);
+}
+
+// The sonar ring's rays are cast against the shapes gathered once around the robot: for any ray
+// from inside that square, the first hit lies at exactly the distance the world's own ray cast
+// finds, through a crowd of robots and blocks of every kind, turned and touching, and the walls.
+TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
+  WorldModel model = open_world();
+  for (int i = 0; i < 40; ++i) {
+    add_robot(model, Pose2{1.0 + 0.6 * (i % 20), 2.0 + 0.6 * (i / 20), 0.3 * i});
+  }
+  for (int i = 0; i < 12; ++i) {
+    add_block(model, i % 3, Vec2{1.5 + 1.2 * i, 6.0}, Vec2{1.5 + 1.2 * i, 9.0});
+  }
+  std::vector<Vec2> starts;
+  for (const ObjectSpec& object : model.objects)
+    starts.push_back(object.region.center);
+  box2d::PhysicsWorld physics = box2d::build_world(model, starts);
+  for (int i = 0; i < 20; ++i) {  // the bodies jostle, turn and come to touch
+    for (const box2d::RobotBody& robot : physics.robots) {
+      robot.body->ApplyForceToCenter(b2Vec2(30.0f, 60.0f), true);
+    }
+    physics.world->Step(1.0f / 60.0f, 8, 3);
+  }
+  box2d::NearbyShapes nearby;
+  int hits = 0;
+  int rays = 0;
+  for (const box2d::RobotBody& robot : physics.robots) {
+    const b2Vec2 centre = robot.body->GetPosition();
+    nearby.gather(*physics.world, centre, 5.4f, robot.body);
+    for (int k = 0; k < 96; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 96.0 + 0.01;
+      const b2Vec2 from = centre + b2Vec2(static_cast<float>(0.25 * std::cos(a)),
+                                          static_cast<float>(0.25 * std::sin(a)));
+      const b2Vec2 to = from + b2Vec2(static_cast<float>(5.0 * std::cos(a)),
+                                      static_cast<float>(5.0 * std::sin(a)));
+      const box2d::RayHit expected = box2d::cast_ray(*physics.world, from, to, robot.body);
+      const box2d::RayHit got = nearby.nearest(from, to);
+      ++rays;
+      ASSERT_EQ(got.hit, expected.hit) << "ray " << k;
+      if (!expected.hit) continue;
+      ++hits;
+      EXPECT_EQ(got.distance, expected.distance) << "ray " << k;
+    }
+  }
+  EXPECT_GT(hits, rays / 2);  // a crowd: most rays meet something
+  EXPECT_LT(hits, rays);      // and some reach out of it
 }
 
 }  // namespace
