@@ -427,9 +427,9 @@ double CostFields::block_path(const ObjectSpec& object, Vec2 from) {
   const GridMap& map = block_maps_[static_cast<std::size_t>(object.kind)];
   auto it = block_fields_.find(key);
   if (it == block_fields_.end()) {
-    it = block_fields_.emplace(key, map.distance_field(slot_of(model_, object).position)).first;
+    it = block_fields_.try_emplace(key, map, slot_of(model_, object).position).first;
   }
-  last.length = map.field_length(it->second, from);
+  last.length = it->second.length(from);
   return last.length;
 }
 

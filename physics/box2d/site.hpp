@@ -115,7 +115,9 @@ class CostFields {
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
   std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
-  std::map<long, std::vector<float>> block_fields_;               // by kind, site and slot
+  // By kind, site and slot. A block's haul is read where robots believe it is, so its field grows
+  // only as far out as that.
+  std::map<long, GrowingField> block_fields_;
   // Per object, the last block path asked for: robots mostly believe a block where the same
   // message told them, so most asks repeat the last one.
   struct LastBlockPath {

@@ -104,6 +104,36 @@ TEST(GridPlanner, DistanceFieldIsTheExactShortestPathLengthAroundObstacles) {
   EXPECT_GT(around, length(target, Vec2{12.0, 6.0}) + 1.0) << "through the wall";
 }
 
+TEST(GridPlanner, AGrowingFieldReadsTheDistanceFieldBitForBitWhereverAndInWhateverOrderAsked) {
+  // It searches only as far as it is read: near cells first, then far, then near again, the
+  // walled-in box and blocked cells included, each read as the whole field has it.
+  WorldModel world = open_world();
+  world.obstacles.push_back(Rect{{8.0, 6.0}, {0.2, 4.0}});
+  world.obstacles.push_back(Rect{{13.0, 3.0}, {1.5, 0.1}});
+  world.obstacles.push_back(Rect{{13.0, 1.0}, {1.5, 0.1}});
+  world.obstacles.push_back(Rect{{11.6, 2.0}, {0.1, 1.1}});
+  world.obstacles.push_back(Rect{{14.4, 2.0}, {0.1, 1.1}});
+  const GridMap map(world, 0.1, 0.3);
+  const Vec2 target{3.0, 6.0};
+  const std::vector<float> field = map.distance_field(target);
+  box2d::GrowingField growing(map, target);
+  int reads = 0;
+  for (const Vec2 from : {Vec2{3.2, 6.1}, Vec2{2.0, 5.0}, Vec2{15.0, 11.0}, Vec2{4.0, 6.0},
+                          Vec2{13.0, 2.0}, Vec2{8.0, 6.0}, Vec2{9.0, 6.0}, Vec2{3.0, 6.0}}) {
+    EXPECT_EQ(growing.length(from), map.field_length(field, from)) << from.x << ", " << from.y;
+    ++reads;
+  }
+  for (double x = 0.05; x < world.width; x += 0.7) {
+    for (double y = 0.05; y < world.height; y += 0.9) {
+      ASSERT_EQ(growing.length(Vec2{x, y}), map.field_length(field, Vec2{x, y})) << x << ", " << y;
+      ++reads;
+    }
+  }
+  EXPECT_GT(reads, 300);
+  EXPECT_LT(map.field_length(field, Vec2{13.0, 2.0}), 0.0) << "the box stays walled in";
+  EXPECT_EQ(growing.finish(), field);
+}
+
 struct RouteCase {
   WorldModel world = open_world();
   Vec2 slot{2.5, 6.0};

@@ -4,7 +4,8 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <limits>
+#include <cstdlib>
+#include <new>
 #include <queue>
 #include <utility>
 
@@ -376,60 +377,97 @@ std::optional<std::vector<Vec2>> GridMap::plan_legs(Vec2 from, Vec2 to,
 }
 
 std::vector<float> GridMap::distance_field(Vec2 target) const {
-  constexpr float kUnreached = std::numeric_limits<float>::infinity();
-  std::vector<float> dist(blocked_.size(), kUnreached);
-  const int goal = nearest_free(index(cell_x(target.x), cell_y(target.y)));
-  if (goal < 0) {
-    std::fill(dist.begin(), dist.end(), -1.0f);
-    return dist;
-  }
-  // Dijkstra with Dial's buckets, one straight step wide: a step to a neighbour lands in a later
-  // bucket, so the cells of one bucket cannot shorten each other's paths and are settled in any
-  // order, with the same distances a heap gives. No step is longer than two buckets' width, so
-  // four buckets go round. (A rounding that lands a step in the bucket being settled just puts
-  // the cell back in it, to be settled again.) Every cell is settled again whenever its distance
-  // falls, so the distances are the one fixed point of dist[n] = min(dist[c] + step) over the
-  // steps in, whatever the order (float sums included): the steps come from a per-cell table
-  // (steps()) instead of bounds and corner tests, and the bucket from a multiplication.
-  const std::vector<std::uint8_t>& allowed = steps();
-  const float straight = static_cast<float>(resolution_);
-  const float diagonal = static_cast<float>(resolution_ * kDiagonal);
+  return GrowingField(*this, target).finish();
+}
+
+// Dijkstra with Dial's buckets, one straight step wide: a step to a neighbour lands in a later
+// bucket, so the cells of one bucket cannot shorten each other's paths and are settled in any
+// order, with the same distances a heap gives. No step is longer than two buckets' width, so four
+// buckets go round. (A rounding that lands a step in the bucket being settled just puts the cell
+// back in it, to be settled again.) Every cell is settled again whenever its distance falls, so
+// the distances are the one fixed point of dist[n] = min(dist[c] + step) over the steps in,
+// whatever the order (float sums included). A cell's final distance is set while the bucket of
+// its predecessor's is settled, no later than its own bucket: once the buckets up to that of a
+// cell's distance so far are settled, its distance is final.
+GrowingField::GrowingField(const GridMap& map, Vec2 target)
+    : map_(&map),
+      cells_(map.blocked_.size()),
+      dist_(static_cast<std::uint32_t*>(std::calloc(cells_, sizeof(std::uint32_t)))),
+      per_bucket_(1.0f / static_cast<float>(map.resolution_)) {
+  if (!dist_) throw std::bad_alloc();
+  const int goal = map.nearest_free(map.index(map.cell_x(target.x), map.cell_y(target.y)));
+  if (goal < 0) return;
+  dist_[static_cast<std::size_t>(goal)] = encode(0.0f);
+  ring_[0].push_back({0.0f, goal});
+  pending_ = 1;
+}
+
+void GrowingField::Free::operator()(std::uint32_t* p) const {
+  std::free(p);
+}
+
+std::uint32_t GrowingField::encode(float d) {
+  return ~std::bit_cast<std::uint32_t>(d);
+}
+
+float GrowingField::decode(std::uint32_t e) {
+  return e == 0 ? -1.0f : std::bit_cast<float>(~e);
+}
+
+bool GrowingField::final_at(int cell) const {
+  if (pending_ == 0) return true;
+  const std::uint32_t e = dist_[static_cast<std::size_t>(cell)];
+  return e != 0 && bucket_ > static_cast<std::size_t>(decode(e) * per_bucket_);
+}
+
+void GrowingField::settle_bucket() {
+  const std::vector<std::uint8_t>& allowed = map_->steps();
+  const float straight = static_cast<float>(map_->resolution_);
+  const float diagonal = static_cast<float>(map_->resolution_ * kDiagonal);
   const float lengths[8] = {straight, straight, straight, straight,
                             diagonal, diagonal, diagonal, diagonal};
   int offsets[8];
   for (int k = 0; k < 8; ++k)
-    offsets[k] = kDy[k] * nx_ + kDx[k];
-  const float per_bucket = 1.0f / straight;
-  constexpr std::size_t kRing = 4;
-  std::array<std::vector<std::pair<float, int>>, kRing> ring;
-  dist[goal] = 0.0f;
-  ring[0].push_back({0.0f, goal});
-  std::size_t pending = 1;
-  for (std::size_t bucket = 0; pending > 0; ++bucket) {
-    std::vector<std::pair<float, int>>& settling = ring[bucket % kRing];
-    for (std::size_t i = 0; i < settling.size(); ++i) {
-      const float d = settling[i].first;
-      const int c = settling[i].second;
-      --pending;
-      if (d > dist[c]) continue;
-      for (unsigned mask = allowed[c]; mask != 0; mask &= mask - 1) {
-        const int k = std::countr_zero(mask);
-        const int n = c + offsets[k];
-        const float nd = d + lengths[k];
-        if (nd < dist[n]) {
-          dist[n] = nd;
-          const std::size_t later = std::max(bucket, static_cast<std::size_t>(nd * per_bucket));
-          ring[later % kRing].push_back({nd, n});
-          ++pending;
-        }
+    offsets[k] = kDy[k] * map_->nx_ + kDx[k];
+  std::uint32_t* dist = dist_.get();
+  std::vector<std::pair<float, int>>& settling = ring_[bucket_ % kRing];
+  for (std::size_t i = 0; i < settling.size(); ++i) {
+    const float d = settling[i].first;
+    const int c = settling[i].second;
+    --pending_;
+    if (encode(d) < dist[c]) continue;  // since reached by a shorter path
+    for (unsigned mask = allowed[static_cast<std::size_t>(c)]; mask != 0; mask &= mask - 1) {
+      const int k = std::countr_zero(mask);
+      const int n = c + offsets[k];
+      const float nd = d + lengths[k];
+      const std::uint32_t e = encode(nd);
+      if (e > dist[n]) {
+        dist[n] = e;
+        const std::size_t later = std::max(bucket_, static_cast<std::size_t>(nd * per_bucket_));
+        ring_[later % kRing].push_back({nd, n});
+        ++pending_;
       }
     }
-    settling.clear();
   }
-  for (float& d : dist) {
-    if (d == kUnreached) d = -1.0f;
-  }
-  return dist;
+  settling.clear();
+  ++bucket_;
+}
+
+double GrowingField::length(Vec2 from) {
+  const int cell = map_->free_cell(from);
+  if (cell < 0) return -1.0;
+  while (!final_at(cell))
+    settle_bucket();
+  return decode(dist_[static_cast<std::size_t>(cell)]);
+}
+
+std::vector<float> GrowingField::finish() {
+  while (pending_ > 0)
+    settle_bucket();
+  std::vector<float> field(cells_);
+  for (std::size_t i = 0; i < cells_; ++i)
+    field[i] = decode(dist_[i]);
+  return field;
 }
 
 double GridMap::field_length(const std::vector<float>& field, Vec2 from) const {

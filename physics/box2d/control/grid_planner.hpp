@@ -4,9 +4,12 @@
 // paths that keep clear of blocked cells where there is room (the middle of a door, wide of a
 // wall's end), paying for the detour, and paths of legs along the grid's axes that pay for each
 // turn (a pushed box goes where its face points: each turn is a re-grip).
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "cobuild/physics/world_model.hpp"
@@ -18,6 +21,8 @@ struct PathStyle {
   double clearance_weight = 0.0;  // extra cost per metre of a step with no clearance at all
   double turn_cost = 0.0;         // m-equivalent of a turn: > 0 plans axis-aligned legs
 };
+
+class GrowingField;
 
 class GridMap {
  public:
@@ -49,7 +54,8 @@ class GridMap {
   // cell of a leg one where `can_drive` (if given) allows the leg's heading.
   std::optional<std::vector<Vec2>> plan_legs(Vec2 from, Vec2 to,
                                              const CanDrive& can_drive = nullptr) const;
-  // Path lengths to `target` from every cell (negative: unreachable).
+  // Path lengths to `target` from every cell (negative: unreachable): a GrowingField grown to
+  // the whole map.
   std::vector<float> distance_field(Vec2 target) const;
   // Path length from `from` looked up in a field made by distance_field (negative: unreachable).
   double field_length(const std::vector<float>& field, Vec2 from) const;
@@ -83,6 +89,7 @@ class GridMap {
   // last leg to it if blocked).
   void attach_ends(std::vector<Vec2>& cells, std::vector<int>& cell_of, Vec2 from, Vec2 to) const;
 
+  friend class GrowingField;
   // Per cell, bit k set when for_each_step takes the step along kDx[k], kDy[k] from it: made on
   // the first distance field and dropped when a cell is blocked.
   const std::vector<std::uint8_t>& steps() const;
@@ -94,6 +101,39 @@ class GridMap {
   int ny_;
   std::vector<char> blocked_;
   mutable std::vector<std::uint8_t> steps_;  // see steps(); empty until needed
+};
+
+// The distance field of a map to one target, searched outwards only as far as it is read: length
+// gives what distance_field(target) holds for `from`, settling cells (Dijkstra, in distance order)
+// until that one's is final. Cells beyond the farthest read are neither searched nor touched in
+// memory, so fields read near their targets cost only the neighbourhood. The map must outlive it
+// and stay as it is.
+class GrowingField {
+ public:
+  GrowingField(const GridMap& map, Vec2 target);
+  double length(Vec2 from);  // m, negative: unreachable
+  // Searches the whole map: the field as distance_field returns it.
+  std::vector<float> finish();
+
+ private:
+  struct Free {
+    void operator()(std::uint32_t* p) const;
+  };
+  // Distances are kept as the complement of their float's bits, so that 0 (the zeroed memory of
+  // a cell never reached) ranks below every distance, and nearer ranks higher.
+  static std::uint32_t encode(float d);
+  static float decode(std::uint32_t e);
+  bool final_at(int cell) const;
+  void settle_bucket();
+
+  const GridMap* map_;
+  std::size_t cells_ = 0;
+  std::unique_ptr<std::uint32_t[], Free> dist_;  // zeroed memory, touched as the search grows
+  static constexpr std::size_t kRing = 4;
+  std::array<std::vector<std::pair<float, int>>, kRing> ring_;
+  std::size_t bucket_ = 0;   // the next bucket to settle
+  std::size_t pending_ = 0;  // entries in the ring
+  float per_bucket_ = 1.0f;  // buckets per metre
 };
 
 }  // namespace cobuild::physics::box2d
