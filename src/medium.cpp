@@ -74,8 +74,12 @@ void Medium::decide_receivers(int step, const coord::Message& message, int index
     return;
   }
   if (placed && impairments_.search == ReachSearch::grid) {
-    // The grid's robots within reach, ascending: the same as testing every robot below.
-    grid_.within(sender, hearers_);
+    // The grid's robots within reach, ascending: the same as testing every robot below. A
+    // sender's messages are consecutive, so its hearers are looked up once for all of them.
+    if (hearers_of_ != sender) {
+      grid_.within(sender, hearers_);
+      hearers_of_ = sender;
+    }
     for (const coord::RobotId receiver : hearers_) {
       if (receiver != sender && alive[static_cast<std::size_t>(receiver)])
         decide(step, message, index, receiver);
@@ -147,6 +151,7 @@ void Medium::deliver(int step, std::span<const bool> alive, std::span<const coor
   pending_.resize(kept);
   const bool limited = impairments_.reach > 0.0 && poses.size() == inboxes_.size();
   if (limited && impairments_.search == ReachSearch::grid) grid_.build(poses, impairments_.reach);
+  hearers_of_ = coord::kNone;
   const std::size_t on_time = due_.size();
   for (std::size_t index = 0; index < on_time; ++index) {
     decide_receivers(step, due_[index], static_cast<int>(index), alive,

@@ -43,14 +43,15 @@ void Agent::on_auction(const Message& m) {
   robot(m.sender).executing = kNone;
   // Precaution (auction validity): warn an auctioneer whose model is behind.
   const TaskBelief& b = belief(id);
-  Message warning = make(MessageType::warning, id, m.sender);
   if (b.status == TaskStatus::completed) {
+    Message warning = make(MessageType::warning, id, m.sender);
     warning.status = TaskStatus::completed;
     attach_object(warning, id);
     send(std::move(warning));
     return;
   }
   if (executing_role() && st_.role_task == id) {
+    Message warning = make(MessageType::warning, id, m.sender);
     warning.status = TaskStatus::under_execution;
     warning.leader = st_.leader;
     warning.evidence_step = step_;
@@ -63,6 +64,7 @@ void Agent::on_auction(const Message& m) {
       !robust(ro().stale_evidence_filter) || step_ - b.since_step <= to_.execution_timeout;
   if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != m.sender &&
       fresh) {
+    Message warning = make(MessageType::warning, id, m.sender);
     warning.status = TaskStatus::under_execution;
     warning.leader = b.holder;
     warning.evidence_step = b.since_step;

@@ -259,19 +259,25 @@ void Agent::on_completed(const Message& m) {
 // "Send query messages for the tasks which are free": the robots that know better answer.
 void Agent::on_query(const Message& m) {
   const TaskId id = m.task;
+  // Most queries are about tasks this robot knows nothing better of: decided before a reply is
+  // made.
+  const bool auctioning =
+      st_.role == Role::auctioneer && st_.auction.task == id && !st_.auction.offering;
+  const bool executing = !auctioning && executing_role() && st_.role_task == id;
+  const bool knows_completed =
+      !auctioning && !executing && completed(id) &&
+      (belief(id).own_completion || robust(ro().answer_queries_with_completions));
+  if (!auctioning && !executing && !knows_completed) return;
   Message reply = make(MessageType::status_reply, id, m.sender);
-  if (st_.role == Role::auctioneer && st_.auction.task == id && !st_.auction.offering) {
+  if (auctioning) {
     reply.status = TaskStatus::under_auction;
     reply.leader = self();
-  } else if (executing_role() && st_.role_task == id) {
+  } else if (executing) {
     reply.status = TaskStatus::under_execution;
     reply.leader = st_.leader;
     reply.evidence_step = step_;
-  } else if (completed(id) &&
-             (belief(id).own_completion || robust(ro().answer_queries_with_completions))) {
-    reply.status = TaskStatus::completed;
   } else {
-    return;
+    reply.status = TaskStatus::completed;
   }
   attach_object(reply, id);
   send(std::move(reply));

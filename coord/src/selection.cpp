@@ -166,6 +166,22 @@ bool Agent::soft_dependency_of_own_task(TaskId id) const {
 
 void Agent::send_queries() {
   const int period = std::max(1, model_.params.query_period);
+  // The objects of uncompleted pushes this robot could do, found once the first time they count.
+  std::vector<bool> pushable;
+  const auto could_push = [&](ObjectId object) {
+    if (pushable.empty()) {
+      pushable.assign(st_.objects.size() + 1, false);
+      for (const Task& push : model_.mission.tasks) {
+        if (push.kind == TaskKind::push && push.object >= 0 && !completed(push.id) &&
+            static_cast<std::size_t>(push.object) < st_.objects.size() &&
+            model_.self.caps.covers(push.required_caps)) {
+          pushable[static_cast<std::size_t>(push.object)] = true;
+        }
+      }
+    }
+    return object >= 0 && static_cast<std::size_t>(object) < st_.objects.size() &&
+           pushable[static_cast<std::size_t>(object)];
+  };
   for (const Task& t : model_.mission.tasks) {
     TaskBelief& b = belief(t.id);
     if (step_ - b.last_query_step < period) continue;
@@ -182,12 +198,7 @@ void Agent::send_queries() {
     // robot could push that object.
     if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
         t.kind == TaskKind::find && !object_known(t.object)) {
-      for (const Task& push : model_.mission.tasks) {
-        if (push.object == t.object && push.kind == TaskKind::push && !completed(push.id) &&
-            model_.self.caps.covers(push.required_caps)) {
-          ask = true;
-        }
-      }
+      ask = could_push(t.object);
     }
     if (!ask) continue;
     b.last_query_step = step_;

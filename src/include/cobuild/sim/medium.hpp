@@ -106,8 +106,9 @@ class Medium {
   std::vector<std::uint32_t> shuffled_;  // reordering: one inbox's new order
   MediumCounters totals_;
   MediumCounters last_;
-  NeighbourGrid grid_;                   // range-limited: the robots by cell, this step
-  std::vector<coord::RobotId> hearers_;  // range-limited: those within reach of one sender
+  NeighbourGrid grid_;                        // range-limited: the robots by cell, this step
+  std::vector<coord::RobotId> hearers_;       // range-limited: those within reach of one sender
+  coord::RobotId hearers_of_ = coord::kNone;  // the sender hearers_ holds, this step
 };
 
 }  // namespace cobuild::sim

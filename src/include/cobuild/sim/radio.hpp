@@ -60,7 +60,10 @@ class LossModel {
 class IndependentLoss final : public LossModel {
  public:
   explicit IndependentLoss(double loss) : loss_(loss) {}
+  // No draw when the answer is certain: the loss stream has no other use, so a run whose loss is
+  // 0 or 1 throughout decides the same without it.
   bool lose(const coord::Message&, coord::RobotId, int, coord::Rng& rng) override {
+    if (loss_ <= 0.0 || loss_ >= 1.0) return loss_ >= 1.0;
     return rng.chance(loss_);
   }
 
