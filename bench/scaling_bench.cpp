@@ -62,7 +62,7 @@ void Scaling(benchmark::State& state, std::shared_ptr<const cobuild::sim::Scene>
           : 0.0;
 }
 
-const bool registered = [] {
+void register_scenes() {
   for (const std::string& path : cobuild::bench::env_paths(
            "COBUILD_SCALING_SCENES", {COBUILD_SOURCE_DIR "/scenes/construction.toml"})) {
     std::shared_ptr<const cobuild::sim::Scene> scene;
@@ -82,9 +82,17 @@ const bool registered = [] {
           ->Unit(benchmark::kMillisecond);
     }
   }
-  return true;
-}();
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Scenes are loaded once every translation unit's statics exist (the scene loader's field tables
+// among them), so the benchmarks are registered in main, not during static initialisation.
+int main(int argc, char** argv) {
+  register_scenes();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -84,7 +84,7 @@ void Traffic(benchmark::State& state, std::shared_ptr<const cobuild::sim::Scene>
   state.counters["busiest_sent"] = static_cast<double>(counter.busiest_sent);
 }
 
-const bool registered = [] {
+void register_scenes() {
   for (const std::string& path : cobuild::bench::env_paths(
            "COBUILD_TRAFFIC_SCENES", {COBUILD_SOURCE_DIR "/scenes/construction.toml"})) {
     std::shared_ptr<const cobuild::sim::Scene> scene;
@@ -100,9 +100,17 @@ const bool registered = [] {
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
   }
-  return true;
-}();
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Scenes are loaded once every translation unit's statics exist (the scene loader's field tables
+// among them), so the benchmarks are registered in main, not during static initialisation.
+int main(int argc, char** argv) {
+  register_scenes();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

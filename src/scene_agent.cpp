@@ -78,6 +78,7 @@ const RobustField kRobustFields[] = {
     {"focused_queries", &RobustOptions::focused_queries},
     {"relay_dependency_completions", &RobustOptions::relay_dependency_completions},
     {"observe_completions", &RobustOptions::relay_dependency_completions},
+    {"batch_queries", &RobustOptions::batch_queries},
     {"max_adaptive_steps", &RobustOptions::max_adaptive_steps, kSteps},
 };
 

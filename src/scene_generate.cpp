@@ -355,6 +355,9 @@ GeneratedScene generate_scene(const GenerateParams& p) {
   if (p.range) {
     s += "[radio]\nrange = " + scene_text::exact(*p.range) + "\nrange_limited = true\n\n";
   }
+  // One query message per robot and step instead of one per task (robust batch_queries): a big
+  // team's traffic grows with the team, not with the team times the tasks.
+  s += "[agent.robust]\nbatch_queries = true\n\n";
   s += "[run]\nmax_steps = " + std::to_string(steps) + "\n";
   return GeneratedScene{s, width, height, team};
 }

@@ -39,6 +39,26 @@ void TraceHasher::add_message(const coord::Message& m) {
   // Of the body's status, what coordination counts (the rest, and the pose, it only carries).
   if (m.body.in_place || m.body.pressing)
     add((m.body.in_place ? 2u : 0u) + (m.body.pressing ? 4u : 0u));
+  // Batched queries and replies (robust batch_queries) only where they are sent, so traces
+  // without them hash as before.
+  if (!m.queried.empty()) {
+    add(m.queried.size());
+    for (coord::TaskId id : m.queried)
+      add_int(id);
+  }
+  if (!m.answers.empty()) {
+    add(m.answers.size());
+    for (const coord::StatusAnswer& a : m.answers) {
+      add_int(a.task);
+      add(static_cast<std::uint64_t>(a.status));
+      add_int(a.leader);
+      add(a.has_object ? 1u : 0u);
+      if (a.has_object) {
+        add_length(a.object.x);
+        add_length(a.object.y);
+      }
+    }
+  }
 }
 
 void TraceHasher::add_command(const coord::Command& c) {
@@ -90,6 +110,17 @@ std::string describe_message(const coord::Message& m) {
   if (m.has_object) {
     std::snprintf(buffer, sizeof buffer, " object (%.2f, %.2f)", m.object.x, m.object.y);
     out += buffer;
+  }
+  if (!m.queried.empty()) {
+    out += " tasks";
+    for (coord::TaskId id : m.queried)
+      out += ' ' + std::to_string(id);
+  }
+  for (std::size_t i = 0; i < m.answers.size(); ++i) {
+    const coord::StatusAnswer& a = m.answers[i];
+    out += (i == 0 ? " answers " : ", ") + std::to_string(a.task) + ' ';
+    out += coord::task_status_name(a.status);
+    if (a.leader != coord::kNone) out += " leader " + std::to_string(a.leader);
   }
   return out;
 }

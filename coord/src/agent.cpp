@@ -30,7 +30,7 @@ RobustOptions RobustOptions::paper_equivalent() {
         &o.answer_queries_with_completions, &o.leader_liveness, &o.open_slots, &o.busy_no_bid,
         &o.resolve_contention, &o.release_failed_always, &o.release_for_blocking_dependency,
         &o.situation_costs, &o.rejoin_guard, &o.stale_evidence_filter, &o.focused_queries,
-        &o.relay_dependency_completions}) {
+        &o.relay_dependency_completions, &o.batch_queries}) {
     *option = false;
   }
   o.auction_extensions = 0;
@@ -202,7 +202,7 @@ void Agent::distrust_object(ObjectId object) {
   for (const Task& t : model_.mission.tasks) {
     if (t.kind == TaskKind::find && t.object == object) {
       belief(t.id).last_query_step = step_;
-      send(make(MessageType::query, t.id));
+      query(t.id);
     }
   }
 }

@@ -4,7 +4,8 @@
 //   knowledge.cpp  world knowledge: task FSM of Fig. 2, robot models, message handling, precautions
 //   auction.cpp    auction negotiation of III.E (announce, bid, deadline, rank, offer, conflicts)
 //   coalition.cpp  coalition roles, synchronisation and coalition maintenance of III.F
-//   selection.cpp  action selection of Fig. 4, queries, completion announcements, the command
+//   selection.cpp  action selection of Fig. 4, completion announcements, the command
+//   queries.cpp    the query duty of Fig. 3 and the answers to queries
 #include <vector>
 
 #include "cobuild/coord/agent.hpp"
@@ -83,11 +84,9 @@ class Agent {
   bool completed(TaskId id) const { return belief(id).status == TaskStatus::completed; }
   int robot_models() const;
   void on_execution_news(const Message& m);
-  void on_query(const Message& m);
-  void on_status_reply(const Message& m);
   void on_warning(const Message& m);
   void on_completed(const Message& m);
-  void second_hand_execution(const Message& m);
+  void second_hand_execution(TaskId id, RobotId leader, int evidence_step);
   void resolve_parallel_execution(RobotId other_leader);
 
   // auction.cpp
@@ -133,6 +132,16 @@ class Agent {
   bool coalition_can_do(TaskId id) const;
   bool merge_into_understaffed();
 
+  // queries.cpp
+  void send_queries();
+  void query(TaskId id);
+  bool soft_dependency_of_own_task(TaskId id) const;
+  bool answer(TaskId id, StatusAnswer& out) const;
+  void on_query(const Message& m);
+  void on_query_batch(const Message& m);
+  void on_status_reply(const Message& m);
+  void on_status_answer(const StatusAnswer& answer);
+
   // formation.cpp
   void formation_for(TaskId id);
   void absorb_body_formation();
@@ -156,8 +165,6 @@ class Agent {
   bool join_request_out_elsewhere(RobotId leader) const;
   bool can_do(TaskId id) const;
   double cost_for(TaskId id) const;
-  void send_queries();
-  bool soft_dependency_of_own_task(TaskId id) const;
   void send_announcements();
   void build_command();
   const Message* valid_offer(TaskId id) const;
@@ -171,6 +178,7 @@ class Agent {
   double timeouts_loss_ = -1.0;    // the loss estimate `to_` was adapted to (-1: not yet)
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
+  std::vector<TaskId> query_batch_;  // robust batch_queries: this step's queries, sent as one
 };
 
 // Depth-first over the uncompleted tasks `id` waits on: its soft dependencies (and its hard ones

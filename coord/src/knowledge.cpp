@@ -22,6 +22,16 @@ void Agent::handle(const Message& m) {
   if (!valid_robot(m.sender) || m.sender == self()) return;
   if (m.receiver != kBroadcast && m.receiver != self()) return;
   note_sender(m);
+  // Batches (robust batch_queries) carry their tasks in their lists.
+  if (m.type == MessageType::query && !m.queried.empty()) {
+    on_query_batch(m);
+    return;
+  }
+  if (m.type == MessageType::status_reply && !m.answers.empty()) {
+    for (const StatusAnswer& answer : m.answers)
+      on_status_answer(answer);
+    return;
+  }
   if (m.task == kNone || !valid_task(m.task)) return;
   learn_object(m);
   switch (m.type) {
@@ -144,7 +154,11 @@ void Agent::mark_completed(TaskId id) {
   const bool was_completed = b.status == TaskStatus::completed;
   b.status = TaskStatus::completed;
   b.holder = kNone;
-  if (!was_completed) b.since_step = step_;
+  if (!was_completed) {
+    b.since_step = step_;
+    const auto at = std::lower_bound(st_.completed_tasks.begin(), st_.completed_tasks.end(), id);
+    st_.completed_tasks.insert(at, id);
+  }
   if (st_.role == Role::auctioneer && st_.auction.task == id) cancel_auction(false);
   if (executing_role() && st_.role_task == id) drop_role();
   std::erase_if(st_.open_bids, [id](const OpenBid& o) { return o.task == id; });
@@ -233,66 +247,27 @@ void Agent::on_warning(const Message& m) {
     if (st_.role == Role::auctioneer && st_.auction.task == m.task && !st_.auction.offering) {
       cancel_auction(true);
     }
-    second_hand_execution(m);
+    second_hand_execution(m.task, m.leader, m.evidence_step);
   }
 }
 
 // A belief reported by another robot ages from its evidence step, so that gossip does not keep
 // a stale execution alive forever.
-void Agent::second_hand_execution(const Message& m) {
-  TaskBelief& b = belief(m.task);
+void Agent::second_hand_execution(TaskId id, RobotId leader, int evidence_step) {
+  TaskBelief& b = belief(id);
   if (b.status == TaskStatus::completed) return;
   if (!robust(ro().stale_evidence_filter)) {
-    set_status(m.task, TaskStatus::under_execution, m.leader);  // paper: news is news
+    set_status(id, TaskStatus::under_execution, leader);  // paper: news is news
     return;
   }
-  if (b.status == TaskStatus::under_execution && b.since_step >= m.evidence_step) return;
+  if (b.status == TaskStatus::under_execution && b.since_step >= evidence_step) return;
   b.status = TaskStatus::under_execution;
-  b.holder = m.leader;
-  b.since_step = std::min(step_, m.evidence_step);
+  b.holder = leader;
+  b.since_step = std::min(step_, evidence_step);
 }
 
 void Agent::on_completed(const Message& m) {
   mark_completed(m.task);
-}
-
-// "Send query messages for the tasks which are free": the robots that know better answer.
-void Agent::on_query(const Message& m) {
-  const TaskId id = m.task;
-  // Most queries are about tasks this robot knows nothing better of: decided before a reply is
-  // made.
-  const bool auctioning =
-      st_.role == Role::auctioneer && st_.auction.task == id && !st_.auction.offering;
-  const bool executing = !auctioning && executing_role() && st_.role_task == id;
-  const bool knows_completed =
-      !auctioning && !executing && completed(id) &&
-      (belief(id).own_completion || robust(ro().answer_queries_with_completions));
-  if (!auctioning && !executing && !knows_completed) return;
-  Message reply = make(MessageType::status_reply, id, m.sender);
-  if (auctioning) {
-    reply.status = TaskStatus::under_auction;
-    reply.leader = self();
-  } else if (executing) {
-    reply.status = TaskStatus::under_execution;
-    reply.leader = st_.leader;
-    reply.evidence_step = step_;
-  } else {
-    reply.status = TaskStatus::completed;
-  }
-  attach_object(reply, id);
-  send(std::move(reply));
-}
-
-void Agent::on_status_reply(const Message& m) {
-  if (m.status == TaskStatus::free) return;
-  infer_hard_deps(m.task);
-  if (m.status == TaskStatus::completed) {
-    mark_completed(m.task);
-  } else if (m.status == TaskStatus::under_execution) {
-    second_hand_execution(m);
-  } else if (belief(m.task).status == TaskStatus::free) {
-    set_status(m.task, TaskStatus::under_auction, m.leader);
-  }
 }
 
 // Precaution (execution conflicts): two coalitions execute one task. Paper: every executor

@@ -158,54 +158,6 @@ bool Agent::switch_from_current_task(bool unblocks, double best_cost) {
   return true;
 }
 
-bool Agent::soft_dependency_of_own_task(TaskId id) const {
-  if (st_.executing == kNone) return false;
-  const std::vector<TaskId>& deps = task(st_.executing).soft_deps;
-  return std::find(deps.begin(), deps.end(), id) != deps.end();
-}
-
-void Agent::send_queries() {
-  const int period = std::max(1, model_.params.query_period);
-  // The objects of uncompleted pushes this robot could do, found once the first time they count.
-  std::vector<bool> pushable;
-  const auto could_push = [&](ObjectId object) {
-    if (pushable.empty()) {
-      pushable.assign(st_.objects.size() + 1, false);
-      for (const Task& push : model_.mission.tasks) {
-        if (push.kind == TaskKind::push && push.object >= 0 && !completed(push.id) &&
-            static_cast<std::size_t>(push.object) < st_.objects.size() &&
-            model_.self.caps.covers(push.required_caps)) {
-          pushable[static_cast<std::size_t>(push.object)] = true;
-        }
-      }
-    }
-    return object >= 0 && static_cast<std::size_t>(object) < st_.objects.size() &&
-           pushable[static_cast<std::size_t>(object)];
-  };
-  for (const Task& t : model_.mission.tasks) {
-    TaskBelief& b = belief(t.id);
-    if (step_ - b.last_query_step < period) continue;
-    bool ask = b.status == TaskStatus::free &&
-               (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
-                soft_dependency_of_own_task(t.id));
-    // Robust focused_queries: its own task waits on its soft dependencies' completion, so it asks
-    // about them until it knows them completed, whatever it believes of them meanwhile.
-    if (!ask && robust(ro().focused_queries) && !completed(t.id) &&
-        soft_dependency_of_own_task(t.id)) {
-      ask = true;
-    }
-    // Robust: a find inferred completed without its object estimate is asked for it when the
-    // robot could push that object.
-    if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
-        t.kind == TaskKind::find && !object_known(t.object)) {
-      ask = could_push(t.object);
-    }
-    if (!ask) continue;
-    b.last_query_step = step_;
-    send(make(MessageType::query, t.id));
-  }
-}
-
 void Agent::send_announcements() {
   for (const Task& t : model_.mission.tasks) {
     TaskBelief& b = belief(t.id);

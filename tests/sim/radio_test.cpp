@@ -103,6 +103,20 @@ TEST(GilbertElliott, NoLossAndFullLossAreExact) {
   EXPECT_EQ(runs_of(gilbert_link(1.0, 5.0, 5000)).loss, 1.0);
 }
 
+TEST(IndependentLoss, NoLossAndFullLossAreExactAndDrawNothing) {
+  for (const double loss : {0.0, 1.0}) {
+    IndependentLoss model(loss);
+    coord::Rng rng(3);
+    const coord::Rng untouched = rng;
+    for (int k = 0; k < 100; ++k)
+      EXPECT_EQ(model.lose(message(0, 1), 1, 1, rng), loss == 1.0);
+    coord::Rng copy = untouched;
+    EXPECT_EQ(rng.next(), copy.next()) << "loss " << loss;  // no draw: certain answers
+  }
+  EXPECT_NEAR(runs_of(link_losses(std::make_unique<IndependentLoss>(0.3), 20000, 5)).loss, 0.3,
+              0.02);
+}
+
 TEST(GilbertElliott, PerReceiverScopeLosesEverySenderTogether) {
   auto model = std::make_unique<GilbertElliottLoss>(0.4, 5.0, BurstScope::receiver, 3, 11);
   Medium medium(3, std::move(model), 11);

@@ -110,7 +110,8 @@ coord::Message broadcast(coord::RobotId sender, int tag) {
 TEST(RangeRadio, GridDeliveryEqualsTestingEveryRobotStepByStep) {
   // Two media on the same seed and traffic, one searching through the grid and one testing
   // every robot: the same receptions, inboxes and counters every step, with loss, delay,
-  // duplicates, reordering, unicasts and dead robots drawing from their streams.
+  // duplicates, reordering, unicasts and dead robots drawing from their streams. Senders send
+  // runs of messages, a step's first run from the previous step's last sender, as agents do.
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     constexpr int kRobots = 120;
     MediumImpairments impairments;
@@ -125,10 +126,12 @@ TEST(RangeRadio, GridDeliveryEqualsTestingEveryRobotStepByStep) {
     coord::Rng rng(seed * 101);
     std::vector<coord::Pose2> poses = random_poses(rng, kRobots, 40.0, 30.0);
     bool alive[kRobots];
+    auto sender = static_cast<coord::RobotId>(rng.below(kRobots));
     for (int step = 1; step <= 20; ++step) {
       std::vector<coord::Message> sent;
       for (int k = 0; k < 60; ++k) {
-        coord::Message m = broadcast(static_cast<coord::RobotId>(rng.below(kRobots)), k);
+        if (k > 0 && k % 3 == 0) sender = static_cast<coord::RobotId>(rng.below(kRobots));
+        coord::Message m = broadcast(sender, k);
         if (k % 5 == 0) m.receiver = static_cast<coord::RobotId>(rng.below(kRobots));
         sent.push_back(m);
       }

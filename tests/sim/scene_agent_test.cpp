@@ -79,6 +79,7 @@ rejoin_guard = false
 stale_evidence_filter = false
 focused_queries = false
 relay_dependency_completions = false
+batch_queries = true
 max_adaptive_steps = 40
 )";
   const coord::RobustOptions robust = parse_scene(text, "robust.toml").agent.robust;
@@ -105,6 +106,7 @@ max_adaptive_steps = 40
   EXPECT_FALSE(robust.stale_evidence_filter);
   EXPECT_FALSE(robust.focused_queries);
   EXPECT_FALSE(robust.relay_dependency_completions);
+  EXPECT_TRUE(robust.batch_queries);  // off by default
   EXPECT_EQ(robust.max_adaptive_steps, 40);
 }
 

@@ -103,6 +103,11 @@ std::string_view protocol_variant_name(ProtocolVariant variant);
 // - focused_queries: a robot queries only the free tasks it can do and the soft dependencies of
 //   its own task, these whatever it believes of them until it knows them completed (paper: "send
 //   query messages for the tasks which are free", every one).
+// - batch_queries: a robot sends the queries of one step as one message listing their tasks,
+//   and answers such a query with one status reply listing what it knows of them, or not at all
+//   (paper: a query message per free task, a reply per query). A team's traffic then grows with
+//   the robots, not with robots times tasks; but one loss loses a whole batch, so it is off by
+//   default (scenes run as they always did) and on in the scenes `cobuild generate` writes.
 struct RobustOptions {
   bool adaptive_timeouts = true;
   double false_alarm = 0.01;   // accepted chance of giving up a live peer (adaptive timeouts)
@@ -127,6 +132,7 @@ struct RobustOptions {
   bool stale_evidence_filter = true;
   bool focused_queries = true;
   bool relay_dependency_completions = true;
+  bool batch_queries = false;
   int max_adaptive_steps = 30;  // cap of any adapted timeout
 
   // Every addition off and every repeat count at the paper's single try: the robust variant then
@@ -268,14 +274,15 @@ struct CoalitionMember {
 struct AgentState {
   // Summary.
   Role role = Role::idle;
-  TaskId role_task = kNone;         // the task of the auctioneer / leader / member role
-  TaskId executing = kNone;         // the task the body is told to execute (kNone: idle)
-  RobotId leader = kNone;           // as member or leader: the coalition's leader
-  std::vector<RobotId> coalition;   // as leader: members including itself, in id order
-  bool synchronised = false;        // push_enabled of the last command
-  std::vector<TaskBelief> tasks;    // indexed by task id
-  std::vector<RobotBelief> robots;  // indexed by robot id
-  std::vector<TaskId> bidding;      // tasks it has an open bid for, ascending
+  TaskId role_task = kNone;             // the task of the auctioneer / leader / member role
+  TaskId executing = kNone;             // the task the body is told to execute (kNone: idle)
+  RobotId leader = kNone;               // as member or leader: the coalition's leader
+  std::vector<RobotId> coalition;       // as leader: members including itself, in id order
+  bool synchronised = false;            // push_enabled of the last command
+  std::vector<TaskBelief> tasks;        // indexed by task id
+  std::vector<RobotBelief> robots;      // indexed by robot id
+  std::vector<TaskId> bidding;          // tasks it has an open bid for, ascending
+  std::vector<TaskId> completed_tasks;  // tasks it believes completed, ascending
 
   // Negotiation and coalition bookkeeping.
   int auction_counter = 0;

@@ -40,6 +40,19 @@ enum class TaskStatus : std::uint8_t { free, under_auction, under_execution, com
 inline constexpr int kTaskStatusCount = 4;
 std::string_view task_status_name(TaskStatus status);
 
+// One task's answer in a batched status reply (robust batch_queries): what a single status reply
+// about `task` would carry.
+struct StatusAnswer {
+  TaskId task = kNone;
+  TaskStatus status = TaskStatus::free;
+  RobotId leader = kNone;
+  int evidence_step = 0;    // under_execution: the step of the evidence
+  bool has_object = false;  // the task's object estimate, as attached to a single reply
+  Vec2 object;              // m
+  int object_step = 0;
+  friend bool operator==(const StatusAnswer&, const StatusAnswer&) = default;
+};
+
 struct Message {
   MessageType type = MessageType::query;
   RobotId sender = kNone;
@@ -73,6 +86,10 @@ struct Message {
   // (see BodyStatus).
   Pose2 pose;
   BodyStatus body;
+  // Added by coord, robust batch_queries: a query about several tasks (`task` is kNone) lists
+  // them here, in id order; a status reply to it lists its answers here, in id order.
+  std::vector<TaskId> queried;
+  std::vector<StatusAnswer> answers;
 };
 
 }  // namespace cobuild::coord

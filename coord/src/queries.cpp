@@ -1,0 +1,179 @@
+// The query duty of Fig. 3, "send query messages for the tasks which are free", and the answers:
+// the robots that know better than the querier reply with the task's status.
+//
+// Robust batch_queries: one query message per step lists every task asked about, and a receiver
+// answers it with one status reply listing only what it knows. It finds those answers from its
+// side (its auction, its coalition's task, the tasks it knows completed), so a query about
+// hundreds of tasks costs a receiver that knows little next to nothing.
+#include <algorithm>
+
+#include "agent_internal.hpp"
+
+namespace cobuild::coord::detail {
+
+bool Agent::soft_dependency_of_own_task(TaskId id) const {
+  if (st_.executing == kNone) return false;
+  const std::vector<TaskId>& deps = task(st_.executing).soft_deps;
+  return std::find(deps.begin(), deps.end(), id) != deps.end();
+}
+
+// Asks the team about `id`: a query of its own, or (batch_queries) an entry of this step's batch.
+void Agent::query(TaskId id) {
+  if (robust(ro().batch_queries)) {
+    query_batch_.push_back(id);
+  } else {
+    send(make(MessageType::query, id));
+  }
+}
+
+void Agent::send_queries() {
+  const int period = std::max(1, model_.params.query_period);
+  // The objects of uncompleted pushes this robot could do, found once the first time they count.
+  std::vector<bool> pushable;
+  const auto could_push = [&](ObjectId object) {
+    if (pushable.empty()) {
+      pushable.assign(st_.objects.size() + 1, false);
+      for (const Task& push : model_.mission.tasks) {
+        if (push.kind == TaskKind::push && push.object >= 0 && !completed(push.id) &&
+            static_cast<std::size_t>(push.object) < st_.objects.size() &&
+            model_.self.caps.covers(push.required_caps)) {
+          pushable[static_cast<std::size_t>(push.object)] = true;
+        }
+      }
+    }
+    return object >= 0 && static_cast<std::size_t>(object) < st_.objects.size() &&
+           pushable[static_cast<std::size_t>(object)];
+  };
+  for (const Task& t : model_.mission.tasks) {
+    TaskBelief& b = belief(t.id);
+    if (step_ - b.last_query_step < period) continue;
+    bool ask = b.status == TaskStatus::free &&
+               (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
+                soft_dependency_of_own_task(t.id));
+    // Robust focused_queries: its own task waits on its soft dependencies' completion, so it asks
+    // about them until it knows them completed, whatever it believes of them meanwhile.
+    if (!ask && robust(ro().focused_queries) && !completed(t.id) &&
+        soft_dependency_of_own_task(t.id)) {
+      ask = true;
+    }
+    // Robust: a find inferred completed without its object estimate is asked for it when the
+    // robot could push that object.
+    if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
+        t.kind == TaskKind::find && !object_known(t.object)) {
+      ask = could_push(t.object);
+    }
+    if (!ask) continue;
+    b.last_query_step = step_;
+    query(t.id);
+  }
+  if (query_batch_.empty()) return;
+  std::sort(query_batch_.begin(), query_batch_.end());
+  query_batch_.erase(std::unique(query_batch_.begin(), query_batch_.end()), query_batch_.end());
+  Message batch = make(MessageType::query, kNone);
+  batch.queried = std::move(query_batch_);
+  query_batch_.clear();
+  send(std::move(batch));
+}
+
+// What this robot answers about `id`: its own auction, its coalition's task, or a task it knows
+// completed (paper: only its executor knows; robust answer_queries_with_completions: anybody
+// who knows). False: it knows nothing the querier should hear.
+bool Agent::answer(TaskId id, StatusAnswer& out) const {
+  out = StatusAnswer{};
+  out.task = id;
+  if (st_.role == Role::auctioneer && st_.auction.task == id && !st_.auction.offering) {
+    out.status = TaskStatus::under_auction;
+    out.leader = self();
+  } else if (executing_role() && st_.role_task == id) {
+    out.status = TaskStatus::under_execution;
+    out.leader = st_.leader;
+    out.evidence_step = step_;
+  } else if (completed(id) &&
+             (belief(id).own_completion || robust(ro().answer_queries_with_completions))) {
+    out.status = TaskStatus::completed;
+  } else {
+    return false;
+  }
+  const ObjectId object = task(id).object;
+  if (object >= 0 && object < static_cast<ObjectId>(st_.objects.size()) &&
+      st_.objects[static_cast<std::size_t>(object)].known) {
+    const ObjectBelief& o = st_.objects[static_cast<std::size_t>(object)];
+    out.has_object = true;
+    out.object = o.position;
+    out.object_step = o.step;
+  }
+  return true;
+}
+
+void Agent::on_query(const Message& m) {
+  StatusAnswer a;
+  if (!answer(m.task, a)) return;
+  Message reply = make(MessageType::status_reply, m.task, m.sender);
+  reply.status = a.status;
+  reply.leader = a.leader;
+  reply.evidence_step = a.evidence_step;
+  reply.has_object = a.has_object;
+  reply.object = a.object;
+  reply.object_step = a.object_step;
+  send(std::move(reply));
+}
+
+// The answers to a batch, in id order, from whichever side is shorter: the batch's tasks, or
+// the ones this robot could answer about (those it knows completed, its auction, its
+// coalition's task), each looked up in the batch.
+void Agent::on_query_batch(const Message& m) {
+  const std::vector<TaskId>& asked = m.queried;
+  Message reply = make(MessageType::status_reply, kNone, m.sender);
+  StatusAnswer a;
+  const auto consider = [&](TaskId id) {
+    if (valid_task(id) && answer(id, a)) reply.answers.push_back(a);
+  };
+  const std::vector<TaskId>& known = st_.completed_tasks;
+  if (asked.size() <= known.size() + 2) {
+    for (const TaskId id : asked)
+      consider(id);
+  } else {
+    const auto in_batch = [&](TaskId id) {
+      return std::binary_search(asked.begin(), asked.end(), id);
+    };
+    for (const TaskId id : known) {
+      if (in_batch(id)) consider(id);
+    }
+    const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
+    const TaskId executed = executing_role() ? st_.role_task : kNone;
+    for (const TaskId own : {auctioned, executed}) {
+      if (own != kNone && valid_task(own) && !completed(own) && in_batch(own)) consider(own);
+    }
+  }
+  if (reply.answers.empty()) return;
+  const auto by_task = [](const StatusAnswer& x, const StatusAnswer& y) { return x.task < y.task; };
+  if (!std::is_sorted(reply.answers.begin(), reply.answers.end(), by_task)) {
+    std::sort(reply.answers.begin(), reply.answers.end(), by_task);
+  }
+  send(std::move(reply));
+}
+
+void Agent::on_status_reply(const Message& m) {
+  StatusAnswer a;
+  a.task = m.task;
+  a.status = m.status;
+  a.leader = m.leader;
+  a.evidence_step = m.evidence_step;
+  on_status_answer(a);  // its object estimate was learnt with the message
+}
+
+void Agent::on_status_answer(const StatusAnswer& a) {
+  if (!valid_task(a.task)) return;
+  if (a.has_object) learn_object_position(task(a.task).object, a.object, a.object_step);
+  if (a.status == TaskStatus::free) return;
+  infer_hard_deps(a.task);
+  if (a.status == TaskStatus::completed) {
+    mark_completed(a.task);
+  } else if (a.status == TaskStatus::under_execution) {
+    second_hand_execution(a.task, a.leader, a.evidence_step);
+  } else if (belief(a.task).status == TaskStatus::free) {
+    set_status(a.task, TaskStatus::under_auction, a.leader);
+  }
+}
+
+}  // namespace cobuild::coord::detail
