@@ -15,6 +15,7 @@ AgentState make_agent_state(const AgentModel& model) {
   for (const Task& task : model.mission.tasks)
     objects = std::max(objects, task.object + 1);
   state.objects.resize(static_cast<std::size_t>(objects));
+  detail::index_object_tasks(model, state);
   state.rng = Rng(derive_seed(model.seed, Stream::robot_agent,
                               static_cast<std::uint64_t>(std::max(model.self.id, 0))));
   if (model.self.id >= 0 && model.self.id < static_cast<RobotId>(state.robots.size())) {
@@ -47,6 +48,28 @@ StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInpu
 }
 
 namespace detail {
+
+void index_object_tasks(const AgentModel& model, AgentState& state) {
+  const std::size_t objects = state.objects.size();
+  std::vector<int>& start = state.object_task_start;
+  start.assign(objects + 2, 0);  // counts at b + 2, then each object's next slot at b + 1
+  const auto has_object = [&](const Task& t) {
+    return t.object >= 0 && static_cast<std::size_t>(t.object) < objects;
+  };
+  for (const Task& t : model.mission.tasks) {
+    if (has_object(t)) ++start[static_cast<std::size_t>(t.object) + 2];
+  }
+  for (std::size_t i = 2; i < start.size(); ++i)
+    start[i] += start[i - 1];
+  state.object_tasks.resize(static_cast<std::size_t>(start.back()));
+  for (const Task& t : model.mission.tasks) {
+    if (has_object(t))
+      state
+          .object_tasks[static_cast<std::size_t>(start[static_cast<std::size_t>(t.object) + 1]++)] =
+          t.id;
+  }
+  start.pop_back();
+}
 
 void Agent::run() {
   compute_timeouts();

@@ -27,6 +27,9 @@ struct Timeouts {
   int sync_hold = 2;
 };
 
+// Fills state.object_task_start and object_tasks from the mission.
+void index_object_tasks(const AgentModel& model, AgentState& state);
+
 // Cost a leader advertises when its coalition has open slots (robust open_slots).
 inline constexpr double kOpenSlotCost = 1e9;
 
@@ -178,6 +181,8 @@ class Agent {
   double timeouts_loss_ = -1.0;    // the loss estimate `to_` was adapted to (-1: not yet)
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
+  // robot_models() this step (-1: not counted yet).
+  mutable int robot_models_ = -1;
   std::vector<TaskId> query_batch_;  // robust batch_queries: this step's queries, sent as one
 };
 
@@ -187,6 +192,8 @@ class Agent {
 template <class Match>
 TaskId Agent::first_waited_on(TaskId id, bool hard_roots, Match&& match) const {
   if (!valid_task(id)) return kNone;
+  // Most tasks wait on nothing: no walk, and nothing allocated for one.
+  if (task(id).soft_deps.empty() && (!hard_roots || task(id).hard_deps.empty())) return kNone;
   std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
   if (hard_roots) stack.insert(stack.end(), task(id).hard_deps.begin(), task(id).hard_deps.end());
   std::vector<bool> seen(model_.mission.tasks.size(), false);

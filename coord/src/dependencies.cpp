@@ -20,21 +20,32 @@ std::vector<bool> Agent::tasks_waiting_on(TaskId dep) const {
   const std::size_t n = model_.mission.tasks.size();
   std::vector<bool> waiting(n, false);
   if (!valid_task(dep) || completed(dep)) return waiting;
-  std::vector<std::vector<TaskId>> dependents(n);
-  for (const Task& t : model_.mission.tasks) {
-    for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
-      for (TaskId d : *deps) {
-        if (valid_task(d)) dependents[static_cast<std::size_t>(d)].push_back(t.id);
+  // Each task's dependents, in task order, as one array: dependents of d at [start[d], start[d+1]).
+  std::vector<int> start(n + 1, 0);
+  const auto each_edge = [&](auto&& visit) {
+    for (const Task& t : model_.mission.tasks) {
+      for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
+        for (TaskId d : *deps) {
+          if (valid_task(d)) visit(static_cast<std::size_t>(d), t.id);
+        }
       }
     }
-  }
+  };
+  each_edge([&](std::size_t d, TaskId) { ++start[d + 1]; });
+  for (std::size_t i = 1; i <= n; ++i)
+    start[i] += start[i - 1];
+  std::vector<TaskId> dependents(static_cast<std::size_t>(start[n]));
+  std::vector<int> next(start.begin(), start.end() - 1);
+  each_edge([&](std::size_t d, TaskId t) { dependents[static_cast<std::size_t>(next[d]++)] = t; });
   std::vector<bool> expanded(n, false);
   std::vector<TaskId> frontier{dep};
   expanded[static_cast<std::size_t>(dep)] = true;
   while (!frontier.empty()) {
     const TaskId v = frontier.back();
     frontier.pop_back();
-    for (TaskId u : dependents[static_cast<std::size_t>(v)]) {
+    const auto at = static_cast<std::size_t>(v);
+    for (int k = start[at]; k < start[at + 1]; ++k) {
+      const TaskId u = dependents[static_cast<std::size_t>(k)];
       waiting[static_cast<std::size_t>(u)] = true;
       // A completed task waits on nothing: its own dependents do not wait on `dep` through it.
       if (completed(u) || expanded[static_cast<std::size_t>(u)]) continue;

@@ -78,6 +78,7 @@ void Agent::handle(const Message& m) {
 // Robot models: every robot heard of is a model; broadcast sequence gaps feed the loss estimate.
 void Agent::note_sender(const Message& m) {
   RobotBelief& r = robot(m.sender);
+  if (!r.known) robot_models_ = -1;  // one more model: counted afresh
   r.known = true;
   r.last_heard_step = step_;
   if (m.seq < 0) return;
@@ -93,9 +94,11 @@ void Agent::note_sender(const Message& m) {
 }
 
 int Agent::robot_models() const {
+  if (robot_models_ >= 0) return robot_models_;
   int n = 0;
   for (const RobotBelief& r : st_.robots)
     n += r.known ? 1 : 0;
+  robot_models_ = n;
   return n;
 }
 
@@ -110,10 +113,12 @@ void Agent::learn_object_position(ObjectId object, Vec2 position, int sensed_ste
   ObjectBelief& o = st_.objects[static_cast<std::size_t>(object)];
   if (o.known && o.step >= sensed_step) return;
   o = {true, position, sensed_step};
-  for (const Task& t : model_.mission.tasks) {
-    if (t.object != object) continue;
-    belief(t.id).has_object = true;
-    belief(t.id).object = position;
+  if (st_.object_task_start.size() != st_.objects.size() + 1) index_object_tasks(model_, st_);
+  const auto at = static_cast<std::size_t>(object);
+  for (int k = st_.object_task_start[at]; k < st_.object_task_start[at + 1]; ++k) {
+    TaskBelief& b = belief(st_.object_tasks[static_cast<std::size_t>(k)]);
+    b.has_object = true;
+    b.object = position;
   }
 }
 

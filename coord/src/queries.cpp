@@ -44,9 +44,10 @@ void Agent::send_queries() {
     return object >= 0 && static_cast<std::size_t>(object) < st_.objects.size() &&
            pushable[static_cast<std::size_t>(object)];
   };
-  for (const Task& t : model_.mission.tasks) {
-    TaskBelief& b = belief(t.id);
+  for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
+    TaskBelief& b = st_.tasks[i];
     if (step_ - b.last_query_step < period) continue;
+    const Task& t = model_.mission.tasks[i];
     bool ask = b.status == TaskStatus::free &&
                (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
                 soft_dependency_of_own_task(t.id));
@@ -123,10 +124,10 @@ void Agent::on_query(const Message& m) {
 // coalition's task), each looked up in the batch.
 void Agent::on_query_batch(const Message& m) {
   const std::vector<TaskId>& asked = m.queried;
-  Message reply = make(MessageType::status_reply, kNone, m.sender);
+  std::vector<StatusAnswer> answers;
   StatusAnswer a;
   const auto consider = [&](TaskId id) {
-    if (valid_task(id) && answer(id, a)) reply.answers.push_back(a);
+    if (valid_task(id) && answer(id, a)) answers.push_back(a);
   };
   const std::vector<TaskId>& known = st_.completed_tasks;
   if (asked.size() <= known.size() + 2) {
@@ -145,11 +146,13 @@ void Agent::on_query_batch(const Message& m) {
       if (own != kNone && valid_task(own) && !completed(own) && in_batch(own)) consider(own);
     }
   }
-  if (reply.answers.empty()) return;
+  if (answers.empty()) return;
   const auto by_task = [](const StatusAnswer& x, const StatusAnswer& y) { return x.task < y.task; };
-  if (!std::is_sorted(reply.answers.begin(), reply.answers.end(), by_task)) {
-    std::sort(reply.answers.begin(), reply.answers.end(), by_task);
+  if (!std::is_sorted(answers.begin(), answers.end(), by_task)) {
+    std::sort(answers.begin(), answers.end(), by_task);
   }
+  Message reply = make(MessageType::status_reply, kNone, m.sender);
+  reply.answers = std::move(answers);
   send(std::move(reply));
 }
 

@@ -159,13 +159,14 @@ bool Agent::switch_from_current_task(bool unblocks, double best_cost) {
 }
 
 void Agent::send_announcements() {
-  for (const Task& t : model_.mission.tasks) {
-    TaskBelief& b = belief(t.id);
+  for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
+    TaskBelief& b = st_.tasks[i];
     if (b.announce_left <= 0) continue;
     --b.announce_left;
-    Message done = make(MessageType::completed, t.id);
+    const auto id = static_cast<TaskId>(i);
+    Message done = make(MessageType::completed, id);
     done.status = TaskStatus::completed;
-    attach_object(done, t.id);
+    attach_object(done, id);
     send(std::move(done));
   }
 }
@@ -192,9 +193,7 @@ void Agent::build_command() {
     if (!st_.objects[i].known) continue;
     c.known_objects.push_back({static_cast<ObjectId>(i), st_.objects[i].position});
   }
-  for (const Task& t : model_.mission.tasks) {
-    if (completed(t.id)) c.completed.push_back(t.id);
-  }
+  c.completed = st_.completed_tasks;
   st_.bidding.clear();
   for (const OpenBid& o : st_.open_bids)
     st_.bidding.push_back(o.task);

@@ -311,6 +311,10 @@ struct AgentState {
   RobotId handed_from = kNone;          // leader: the leader that handed it the coalition
   int auction_ready_step = 0;           // no new auction before this step (retry jitter)
   Rng rng;                              // jitter of auction retries (Stream::robot_agent)
+  // Each object's tasks, in id order, those of object b at [object_task_start[b],
+  // object_task_start[b + 1]) of object_tasks: made from the mission by make_agent_state.
+  std::vector<int> object_task_start;
+  std::vector<TaskId> object_tasks;
   // The coalition's formation for formation_task (leader: its body's; member: its leader's last
   // heard), and, as leader, a re-grip asked for since the last command.
   Formation formation;
