@@ -277,28 +277,36 @@ void NearbyShapes::gather(const b2World& world, b2Vec2 centre, float reach, cons
     for (int child = 0; child < shape.GetChildCount(); ++child) {
       b2AABB bounds;
       shape.ComputeAABB(&bounds, xf, child);
-      shapes_.push_back(Shape{fixture, child, bounds.GetCenter(), bounds.GetExtents().Length()});
+      shapes_.push_back(Shape{fixture, child, bounds.GetCenter(), bounds.GetExtents()});
     }
   }
 }
 
 RayHit NearbyShapes::nearest(b2Vec2 from, b2Vec2 to) const {
-  // Shapes farther than this from the ray's line, or beyond its ends, cannot be hit: far more
-  // than the shapes' ray casts' rounding, so no shape the world's ray cast would hit is skipped.
+  // A shape whose bounding box (grown by the margin) the segment misses cannot be hit: the tests
+  // of the world's tree walk, on the shape's own box instead of the tree's fattened one, and the
+  // margin far more than the shapes' ray casts' rounding, so no shape the world's ray cast would
+  // hit is skipped.
   constexpr float kMargin = 0.01f;  // m
   const b2Vec2 d = to - from;
   const float length = d.Length();
   const b2Vec2 u = length > 0.0f ? (1.0f / length) * d : b2Vec2(1.0f, 0.0f);
+  const b2Vec2 normal = b2Cross(1.0f, u);
+  const b2Vec2 abs_normal = b2Abs(normal);
+  const b2Vec2 low = b2Min(from, to);
+  const b2Vec2 high = b2Max(from, to);
   b2RayCastInput input;
   input.p1 = from;
   input.p2 = to;
   input.maxFraction = 1.0f;
   b2Fixture* best = nullptr;
   for (const Shape& shape : shapes_) {
-    const b2Vec2 w = shape.centre - from;
-    const float along = b2Dot(w, u);
-    const float reach = shape.radius + kMargin;
-    if (along < -reach || along > length + reach || std::abs(b2Cross(u, w)) > reach) continue;
+    const b2Vec2 half = shape.half + b2Vec2(kMargin, kMargin);
+    if (low.x > shape.centre.x + half.x || high.x < shape.centre.x - half.x ||
+        low.y > shape.centre.y + half.y || high.y < shape.centre.y - half.y) {
+      continue;
+    }
+    if (std::abs(b2Dot(normal, from - shape.centre)) > b2Dot(abs_normal, half)) continue;
     b2RayCastOutput output;
     if (!shape.fixture->RayCast(&output, input, shape.child)) continue;
     if (best == nullptr || output.fraction < input.maxFraction) {

@@ -92,8 +92,8 @@ class NearbyShapes {
   struct Shape {
     b2Fixture* fixture = nullptr;
     int child = 0;
-    b2Vec2 centre;        // m, of its bounding box
-    float radius = 0.0f;  // m, the box's half diagonal
+    b2Vec2 centre;  // m, of its bounding box
+    b2Vec2 half;    // m, the box's half extents
   };
   std::vector<b2Fixture*> found_;
   std::vector<Shape> shapes_;
