@@ -1,6 +1,7 @@
 #include "cobuild/sim/medium.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <numeric>
 #include <utility>
 
@@ -26,9 +27,23 @@ Medium::Medium(int robots, std::unique_ptr<LossModel> loss, std::uint64_t seed,
       inboxes_(static_cast<std::size_t>(robots)) {}
 
 void Medium::send(int step, std::span<const coord::Message> messages) {
-  for (const coord::Message& message : messages)
-    pending_.push_back({step + 1, message});
+  last_sent_from_ = pending_.size();
+  pending_.insert(pending_.end(), messages.begin(), messages.end());
+  pending_steps_.resize(pending_.size(), step + 1);
   totals_.sent += static_cast<long>(messages.size());
+}
+
+void Medium::send(int step, std::vector<coord::Message>&& messages) {
+  last_sent_from_ = pending_.size();
+  totals_.sent += static_cast<long>(messages.size());
+  if (pending_.empty()) {
+    pending_.swap(messages);
+  } else {
+    pending_.insert(pending_.end(), std::make_move_iterator(messages.begin()),
+                    std::make_move_iterator(messages.end()));
+    messages.clear();
+  }
+  pending_steps_.resize(pending_.size(), step + 1);
 }
 
 void Medium::decide(int step, const coord::Message& message, int index, coord::RobotId receiver) {
@@ -138,17 +153,28 @@ void Medium::deliver(int step, std::span<const bool> alive, std::span<const coor
   for (auto& inbox : inboxes_)
     inbox.clear();
   last_ = {};
-  // Pending stays in send order; the due ones leave it in that order.
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < pending_.size(); ++i) {
-    if (pending_[i].deliver_step <= step) {
-      due_.push_back(std::move(pending_[i].message));
-    } else {
-      if (kept != i) pending_[kept] = std::move(pending_[i]);
-      ++kept;
+  // Pending stays in send order; the due ones leave it in that order (all of them at once, as in
+  // every step of a run, by taking the whole store over).
+  if (std::all_of(pending_steps_.begin(), pending_steps_.end(), [&](int s) { return s <= step; })) {
+    due_.swap(pending_);
+    pending_steps_.clear();
+  } else {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      if (pending_steps_[i] <= step) {
+        due_.push_back(std::move(pending_[i]));
+      } else {
+        if (kept != i) {
+          pending_[kept] = std::move(pending_[i]);
+          pending_steps_[kept] = pending_steps_[i];
+        }
+        ++kept;
+      }
     }
+    pending_.resize(kept);
+    pending_steps_.resize(kept);
   }
-  pending_.resize(kept);
+  last_sent_from_ = pending_.size();
   const bool limited = impairments_.reach > 0.0 && poses.size() == inboxes_.size();
   if (limited && impairments_.search == ReachSearch::grid) grid_.build(poses, impairments_.reach);
   hearers_of_ = coord::kNone;

@@ -272,14 +272,15 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       }
       commands[robot] = std::move(output.command);
     }
-    {
-      const physics::ProfileTimer radio(profile, &physics::StepProfile::medium);
-      medium.send(step, sent);
-    }
     for (const coord::Message& message : sent) {
       hasher.add_message(message);
       if (trace) trace->push_back(std::to_string(step) + " send " + describe_message(message));
     }
+    {
+      const physics::ProfileTimer radio(profile, &physics::StepProfile::medium);
+      medium.send(step, std::move(sent));  // taken over, not copied: `sent` comes back empty
+    }
+    const std::span<const coord::Message> sent_now = medium.last_sent();
 
     // 5. Act.
     for (int t = 0; t < tasks; ++t)
@@ -349,7 +350,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       view.world = &snapshot;
       view.agents = agents;
       view.alive = alive.view();
-      view.sent = sent;
+      view.sent = sent_now;
       view.receptions = medium.receptions();
       view.delivered_messages = medium.delivered_messages();
       view.truth_done = done_after.view();

@@ -31,6 +31,37 @@ TEST(Medium, MessagesSentInOneStepAreDeliveredInTheNext) {
   EXPECT_TRUE(medium.receptions().empty());
 }
 
+TEST(Medium, MessagesTakenOverArriveAsCopiedOnesDoAndComeBackEmpty) {
+  // Two media, one given copies and one the messages themselves, through steps whose sends come
+  // due together and one whose send is not yet due when the next delivery runs.
+  Medium copied(4, std::make_unique<IndependentLoss>(0.5), 9);
+  Medium taken(4, std::make_unique<IndependentLoss>(0.5), 9);
+  for (int step = 1; step <= 6; ++step) {
+    std::vector<coord::Message> sent = {message(step % 4), message((step + 1) % 4, step % 4)};
+    sent[0].auction_id = step;
+    copied.send(step, sent);
+    taken.send(step, std::move(sent));
+    EXPECT_TRUE(sent.empty());
+    ASSERT_EQ(taken.last_sent().size(), 2u);
+    EXPECT_EQ(taken.last_sent()[0].auction_id, step);
+    const int at = step == 3 ? step : step + 1;  // step 3's send is not due at step 3
+    copied.deliver(at, kAllAlive);
+    taken.deliver(at, kAllAlive);
+    ASSERT_EQ(copied.receptions().size(), taken.receptions().size()) << "step " << step;
+    for (std::size_t i = 0; i < copied.receptions().size(); ++i) {
+      EXPECT_EQ(copied.receptions()[i].receiver, taken.receptions()[i].receiver);
+      EXPECT_EQ(copied.receptions()[i].delivered, taken.receptions()[i].delivered);
+    }
+    for (coord::RobotId r = 0; r < 4; ++r) {
+      ASSERT_EQ(copied.inbox(r).size(), taken.inbox(r).size());
+      for (std::size_t k = 0; k < copied.inbox(r).size(); ++k)
+        EXPECT_EQ(copied.inbox(r)[k].auction_id, taken.inbox(r)[k].auction_id);
+    }
+  }
+  EXPECT_EQ(copied.totals().receptions, taken.totals().receptions);
+  EXPECT_EQ(copied.totals().sent, 12);
+}
+
 TEST(Medium, UnicastReachesOnlyItsReceiver) {
   Medium medium(4, std::make_unique<IndependentLoss>(0.0), 1);
   const coord::Message sent[] = {message(1, 2)};

@@ -54,6 +54,13 @@ class Medium {
 
   // Messages sent in `step` by live robots (sender must be set); due in step + 1.
   void send(int step, std::span<const coord::Message> messages);
+  // The same, taking the messages over instead of copying them: `messages` is left empty (with
+  // storage the medium no longer needs, for the caller's next step).
+  void send(int step, std::vector<coord::Message>&& messages);
+  // The messages of the last send, valid until the next deliver().
+  std::span<const coord::Message> last_sent() const {
+    return std::span<const coord::Message>(pending_).subspan(last_sent_from_);
+  }
 
   // Step 2: decides everything due in `step` for the robots alive now (a broadcast for every
   // live robot but its sender, a unicast for its live receiver only; with a reach and `poses`,
@@ -74,10 +81,6 @@ class Medium {
   std::size_t held() const { return held_.size(); }
 
  private:
-  struct Pending {
-    int deliver_step = 0;
-    coord::Message message;
-  };
   struct Held {
     int deliver_step = 0;
     coord::RobotId receiver = coord::kNone;
@@ -96,8 +99,11 @@ class Medium {
   coord::Rng delay_rng_;
   coord::Rng duplicate_rng_;
   coord::Rng reorder_rng_;
-  std::vector<Pending> pending_;
-  std::vector<Held> held_;  // in the order they were held
+  // Sent and not yet due, in send order, with the step each comes due in.
+  std::vector<coord::Message> pending_;
+  std::vector<int> pending_steps_;
+  std::size_t last_sent_from_ = 0;  // the last send's first message in pending_
+  std::vector<Held> held_;          // in the order they were held
   std::vector<coord::Message> due_;
   std::vector<Reception> receptions_;
   // Per robot, the positions in due_ of the messages delivered to it, in delivery order: a
