@@ -1,6 +1,7 @@
 #include "box2d/sensors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -121,28 +122,34 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
     const double dy = c.y - eye.y;
     const double extent = target.circle ? target.half_extent.x
                                         : std::hypot(target.half_extent.x, target.half_extent.y);
+    // Far beyond the range (with room for the rounding of both sides): skipped without the
+    // square root; the rest take the exact test.
+    const double reach = spec.max_range + extent;
+    if (dx * dx + dy * dy > reach * reach * 1.000001 + 1e-9) continue;
     if (std::hypot(dx, dy) - extent > spec.max_range) continue;
     // Angular extent from the outline (corners of a box, tangent points of a circle).
-    std::vector<b2Vec2> outline;
+    std::array<b2Vec2, 4> corners;  // the outline: 2 tangent points or 4 corners
+    std::size_t outline = 0;
     if (target.circle) {
       const double base = std::atan2(dy, dx) + std::numbers::pi / 2.0;
       for (double side : {1.0, -1.0}) {
         const double r = target.half_extent.x * 0.95;
-        outline.push_back(c + b2Vec2(static_cast<float>(side * r * std::cos(base)),
-                                     static_cast<float>(side * r * std::sin(base))));
+        corners[outline++] = (c + b2Vec2(static_cast<float>(side * r * std::cos(base)),
+                                         static_cast<float>(side * r * std::sin(base))));
       }
     } else {
       const float hx = static_cast<float>(target.half_extent.x * 0.95);
       const float hy = static_cast<float>(target.half_extent.y * 0.95);
       for (const b2Vec2 corner :
            {b2Vec2(hx, hy), b2Vec2(-hx, hy), b2Vec2(-hx, -hy), b2Vec2(hx, -hy)}) {
-        outline.push_back(target.body->GetWorldPoint(corner));
+        corners[outline++] = target.body->GetWorldPoint(corner);
       }
     }
     const double centre_bearing = wrap_angle(std::atan2(dy, dx) - heading);
     double lo = centre_bearing;
     double hi = centre_bearing;
-    for (const b2Vec2& p : outline) {
+    for (std::size_t i = 0; i < outline; ++i) {
+      const b2Vec2& p = corners[i];
       const double b = wrap_angle(std::atan2(p.y - eye.y, p.x - eye.x) - heading);
       // Bearings relative to the centre's, so an object behind the robot does not wrap.
       const double rel = wrap_angle(b - centre_bearing);
@@ -153,9 +160,9 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
       continue;
     // Occlusion: rays to the centre and the outline points (clipped to the view); visible when
     // any ray's first hit is the target itself.
-    std::vector<double> probes{std::clamp(centre_bearing, -half_fov, half_fov)};
-    probes.push_back(std::clamp(lo + 0.1 * (hi - lo), -half_fov, half_fov));
-    probes.push_back(std::clamp(hi - 0.1 * (hi - lo), -half_fov, half_fov));
+    const std::array<double, 3> probes{std::clamp(centre_bearing, -half_fov, half_fov),
+                                       std::clamp(lo + 0.1 * (hi - lo), -half_fov, half_fov),
+                                       std::clamp(hi - 0.1 * (hi - lo), -half_fov, half_fov)};
     double range = -1.0;
     for (double b : probes) {
       const double a = heading + b;
