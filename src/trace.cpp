@@ -34,6 +34,12 @@ void TraceHasher::add_message(const coord::Message& m) {
     for (int lane : m.formation.lanes)
       add_int(lane);
     add(m.formation.regrip);
+    add_int(m.formation.block);
+    add(m.formation.route.size());
+    for (const coord::Vec2& point : m.formation.route) {
+      add_length(point.x);
+      add_length(point.y);
+    }
   }
   if (m.regrip) add(1u);
   // Of the body's status, what coordination counts (the rest, and the pose, it only carries).

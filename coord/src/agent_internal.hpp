@@ -156,6 +156,8 @@ class Agent {
   void note_body_status(const Message& m);
   void command_partner_status(Command& c) const;
   void command_heard(Command& c) const;
+  void learn_claim(const Message& m);
+  void command_claims(Command& c) const;
   int coalition_rank_of(RobotId r) const;
   // dependencies.cpp: what a task waits on, through uncompleted tasks.
   template <class Match>

@@ -226,6 +226,7 @@ void Agent::leader_duties() {
     heartbeat.cost = st_.current_cost;
     attach_object(heartbeat, id);
     attach_completed_deps(heartbeat, id);
+    attach_formation(heartbeat);  // which block it moves, for the other coalitions
     attach_body_status(heartbeat);
     send(std::move(heartbeat));
     st_.synchronised = true;

@@ -1,10 +1,11 @@
 // What a coalition's bodies share by radio; coordination only carries it.
 // - The formation (body.hpp's Formation): the leader's body sets it, the leader's
-//   synchronisation and max-cost heartbeats (and a handover) carry it, a member's body gets the
-//   last one its agent heard. A member's body asks for a re-grip in its execution message; the
-//   leader's body gets the request in its command.
+//   synchronisation and max-cost heartbeats (a lone robot's execution heartbeat, and a handover)
+//   carry it, a member's body gets the last one its agent heard. A member's body asks for a
+//   re-grip in its execution message; the leader's body gets the request in its command.
 // - Each body's status (in place, pressing) rides on its execution / sync / max-cost messages,
 //   and every robot of the coalition counts its partners from the latest it heard.
+// - Which block each coalition moves, from any formation heard (other coalitions' too).
 // - How long ago each robot was heard at all, and which fell silent while they executed, so that
 //   a body can tell a crashed robot from a live one standing still.
 #include <algorithm>
@@ -99,6 +100,25 @@ void Agent::command_partner_status(Command& c) const {
   }
   std::sort(c.partners.begin(), c.partners.end(),
             [](const PartnerNews& a, const PartnerNews& b) { return a.robot < b.robot; });
+}
+
+void Agent::learn_claim(const Message& m) {
+  if (m.formation.revision == 0 || m.formation.block < 0) return;
+  TaskBelief& b = belief(m.task);
+  if (m.step < b.claimed_step) return;  // a late message does not roll it back
+  b.claimed_block = m.formation.block;
+  b.claimed_step = m.step;
+}
+
+// Claims older than the sync hold are dropped, as the partners' news is: a coalition gone quiet
+// may have let its block go.
+void Agent::command_claims(Command& c) const {
+  c.claims.clear();
+  for (const Task& t : model_.mission.tasks) {
+    const TaskBelief& b = st_.tasks[static_cast<std::size_t>(t.id)];
+    if (b.claimed_block < 0 || completed(t.id) || step_ - b.claimed_step >= to_.sync_hold) continue;
+    c.claims.push_back(BlockClaim{t.id, b.claimed_block, step_ - b.claimed_step});
+  }
 }
 
 // Any message counts: the body tells a crashed robot (silent) from a live one standing still.

@@ -34,6 +34,7 @@ void Agent::handle(const Message& m) {
   }
   if (m.task == kNone || !valid_task(m.task)) return;
   learn_object(m);
+  learn_claim(m);
   switch (m.type) {
     case MessageType::auction:
       on_auction(m);

@@ -188,6 +188,7 @@ void Agent::build_command() {
   command_formation(c);
   command_partner_status(c);
   command_heard(c);
+  command_claims(c);
   c.coalition_rank = st_.role == Role::member ? coalition_rank_of(self()) : 0;
   for (std::size_t i = 0; i < st_.objects.size(); ++i) {
     if (!st_.objects[i].known) continue;

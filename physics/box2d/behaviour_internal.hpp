@@ -5,6 +5,7 @@
 // another.
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "box2d/behaviours.hpp"
 
@@ -58,6 +59,12 @@ inline DriveCommand face(const RobotRuntime& robot, double direction) {
 }
 
 // ---- perception memory and navigation (behaviour_navigation.cpp) --------------------------------
+
+// The blocks `robot` knows of but `target_block`, as boxes: those its camera saw lately (where it
+// saw them), the objects its agent knows of outside the sites (where they were found), and the
+// blocks its agent knows built (in their slots, as placed).
+std::vector<Rect> known_blocks(const BehaviourContext& ctx, const RobotRuntime& robot,
+                               int target_block);
 
 // The robot's map for a new plan: known map, the target block, blocks the camera saw lately, the
 // blocks in the site, crashed robots, and the robots in `standing`.
@@ -126,26 +133,28 @@ struct PushGeometry {
   double half_width = 0.0;     // m, half the pushed face's width
   bool pushes_spacer = false;  // this pusher's bumper meets the crashed robot pushed through
   double row_depth = 0.0;      // m, this pusher's row behind the front one (it pushes that row)
+  int spacer = -1;             // the crashed robot the coalition pushes the block through, -1 none
 };
 
 // Where this robot pushes the plan's block from, and which way, as things lie now. The leader's
 // choice of face goes into its formation; a member takes its leader's.
 PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
-                           const coord::Task& task, PushPlan& plan);
+                           const coord::Task& task, PushPlan& plan, CoalitionPlan& coalition);
 
 // ---- the push plan and its route (push_plan.cpp) ------------------------------------------------
 
-// The block's route from where it is now, around the other blocks the robots can see.
-// `deps_known`: the planning robot's agent knows the task's soft dependencies completed.
-void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan,
-                  bool deps_known);
+// The robot's plan's block's route from where it is now, around the other blocks, and, as a
+// leader, into its formation.
+void replan_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task);
 
 // A robot crashed since the route was planned, or a body was moved onto the route (shoved there
 // by another coalition, say; not one this coalition shoves or pushes through or bulldozes).
-bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan);
+bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan,
+                            const CoalitionPlan& coalition);
 
 // Picks the physical block the task moves: of the object's kind, not built into the site, not
-// moved by another task, nearest to where the object is believed to be; and plans its route.
+// moved by another task, nearest to where the object is believed to be; and plans its route. A
+// member that heard its leader's formation takes the leader's block and route instead.
 void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task);
 
 // Two partners on their way to each other's waiting poses (the face changed under them, say)
@@ -153,7 +162,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
 // trades lanes with a partner on its way when that makes both ways clearly shorter. Returns
 // whether it traded.
 bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
-                 PushPlan& plan, const PushGeometry& g);
+                 CoalitionPlan& coalition, const PushGeometry& g);
 
 // ---- crashed robots in the way, and the shove (shove_target.cpp, shove.cpp) ---------------------
 
@@ -161,7 +170,7 @@ bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const c
 // lanes, out of every slot still to be built and off their straight runs in (a body shoved from
 // one block's lane onto another's is shoved again). kShoveMaxTravel if it is farther.
 double way_out(const BehaviourContext& ctx, const RobotRuntime& robot, const PushGeometry& g,
-               const PushPlan& plan, int body, Vec2 q, Vec2 way);
+               const PushPlan& plan, const CoalitionPlan& coalition, int body, Vec2 q, Vec2 way);
 
 // The first crashed robot on the lanes, or lying where a block will rest in a slot still to be
 // built (the earlier the better: once the slots beside it are built there may be no room left to
@@ -178,8 +187,8 @@ Vec2 shove_column_place(Vec2 body, Vec2 way, double pusher_radius, double body_r
 
 // This robot's part in shoving a crashed robot off the coalition's lanes (see shove.cpp): true
 // with `out` its drive command, false when there is nothing to shove or no way to shove it.
-bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
-                const PushGeometry& g, DriveCommand& out);
+bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
+                CoalitionPlan& coalition, const PushGeometry& g, DriveCommand& out);
 
 // ---- the push (push_behaviour.cpp, push_phases.cpp) ---------------------------------------------
 

@@ -79,27 +79,42 @@ Rect turned_box(Vec2 center, Vec2 half, double angle) {
 
 }  // namespace
 
-// The robot's map is what it knows: the static map (walls and obstacles, known a priori), the
-// blocks it saw lately, the objects its agent knows of, the slots its agent knows built, and after
-// a jam what its sonar and camera sense around it.
-GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots, const control::RobotSet& standing) {
-  GridMap map = ctx.robot_maps[robot.kind_index];
-  const double margin = robot.kind->radius + 0.08;
+std::vector<Rect> known_blocks(const BehaviourContext& ctx, const RobotRuntime& robot,
+                               int target_block) {
+  std::vector<Rect> blocks;
   for (const RobotRuntime::SeenBlock& seen : robot.seen_blocks) {
     if (seen.index == target_block ||
         ctx.time - seen.seen > robot.behaviour->perception.block_memory)
       continue;
-    map.block_rect(Rect{seen.at, block_spec(ctx, seen.index).half_extent}, margin);
+    blocks.push_back(Rect{seen.at, block_spec(ctx, seen.index).half_extent});
   }
   // Objects the team has found, where they were found (a block not yet moved is still there),
   // except the one this robot is going to push and those already built into the site.
   const Vec2 target = target_block >= 0 ? block_position(ctx, target_block) : Vec2{-1e9, -1e9};
   for (const coord::ObjectSighting& known : robot.command.known_objects) {
-    const BlockKindSpec& spec = block_spec(ctx, known.object);
     if (in_a_site(ctx, known.position) || dist(known.position, target) < kKnownMatch) continue;
-    map.block_rect(Rect{known.position, spec.half_extent}, margin);
+    blocks.push_back(Rect{known.position, block_spec(ctx, known.object).half_extent});
   }
+  // Built slots, with the block as placed.
+  for (coord::TaskId id : robot.command.completed) {
+    const coord::Task& task = ctx.mission.tasks[static_cast<std::size_t>(id)];
+    if (task.kind != coord::TaskKind::push) continue;
+    const ObjectSpec& object = ctx.model.objects[task.object];
+    const SlotSpec& slot = slot_of(ctx.model, object);
+    blocks.push_back(turned_box(slot.position, kind_of(ctx.model, object).half_extent, slot.angle));
+  }
+  return blocks;
+}
+
+// The robot's map is what it knows: the static map (walls and obstacles, known a priori), the
+// blocks it knows of (known_blocks: driving into a built block would knock it out of its slot),
+// and after a jam what its sonar and camera sense around it.
+GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
+                       bool with_robots, const control::RobotSet& standing) {
+  GridMap map = ctx.robot_maps[robot.kind_index];
+  const double margin = robot.kind->radius + 0.08;
+  for (const Rect& block : known_blocks(ctx, robot, target_block))
+    map.block_rect(block, margin);
   // The target where it lies: the push poses are still worked out from its true pose (issue 18),
   // and the map must agree with them.
   if (target_block >= 0) {
@@ -108,15 +123,6 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     const b2Vec2 c = box.GetCenter();
     const b2Vec2 e = box.GetExtents();
     map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
-  }
-  // Built slots (driving into a built block would knock it out of its slot).
-  for (coord::TaskId id : robot.command.completed) {
-    const coord::Task& task = ctx.mission.tasks[static_cast<std::size_t>(id)];
-    if (task.kind != coord::TaskKind::push) continue;
-    const ObjectSpec& object = ctx.model.objects[task.object];
-    const SlotSpec& slot = slot_of(ctx.model, object);
-    map.block_rect(turned_box(slot.position, kind_of(ctx.model, object).half_extent, slot.angle),
-                   margin);
   }
   // Crashed robots stand still where they died: the sonar has them, they are obstacles. (Still the
   // world's alive flags: the crash belief from silence and the camera is issue 18's next step.)

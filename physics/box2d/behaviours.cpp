@@ -66,6 +66,7 @@ void absorb_formation(RobotRuntime& robot, double time) {
 
 void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.task = robot.command.task;
+  robot.plan = PushPlan{};
   robot.formation = coord::Formation{};
   robot.face = -1;
   robot.regrip_at = -1.0;

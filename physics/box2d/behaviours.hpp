@@ -70,11 +70,26 @@ bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_si
 // are back (it does not push alone then), settling it in its slot or backing off does not.
 bool may_join_shove(PushPhase phase);
 
-// Where the coalition pushes its block: shared by every robot on the task.
+// What one robot plans for its push: which physical block the task moves and the block's route.
+// A leader plans it and puts the block and route into its formation; a member pushes along its
+// leader's, once heard, and plans its own only until then.
 struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
-  int segment = 0;                   // leg of the route the block is on
+  int segment = 0;  // leg of the route the block is on
+  // Where the crashed robots lay (by id) when the route was planned: it keeps clear of them.
+  std::vector<Vec2> crashed_at;
+  bool planned_with_deps = false;  // the route was planned once the earlier slots were built
+  std::size_t planned_around = 0;  // bodies the coalition routes around when it was planned
+  bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
+  bool around_bodies = true;    // the route keeps clear of the bodies asked (false: none was found)
+  double route_retry_at = 0.0;  // s, when a route is tried again after none was found
+  bool follows_leader = false;  // the block and route are the leader's formation's
+};
+
+// What a coalition still shares outside the radio (issue 18 moves it into messages): the shove
+// of a crashed robot off its lanes, and lane trades between partners.
+struct CoalitionPlan {
   int shove_robot = -1;              // crashed robot the coalition shoves off its lanes, -1 none
   std::vector<RobotId> shove_order;  // the shoving column, head first
   std::size_t shove_column = 0;      // how many of them it takes: the others go on at the block
@@ -86,15 +101,9 @@ struct PushPlan {
   // Crashed robot between a lone pusher and the block that the pusher is too weak to shove
   // aside but strong enough to push the block through: it pushes the block by pushing the body.
   int spacer = -1;
-  // Where the crashed robots lay (by id) when the route was planned: it keeps clear of them.
-  std::vector<Vec2> crashed_at;
-  bool planned_with_deps = false;  // the route was planned once the earlier slots were built
   // Crashed robots the coalition can neither shove nor push through: the route goes around them,
   // even near the site.
   control::RobotSet route_around;
-  bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
-  bool around_bodies = true;    // the route keeps clear of the bodies asked (false: none was found)
-  double route_retry_at = 0.0;  // s, when a route is tried again after none was found
   // The lane (counted along the face) of each coalition rank: in rank order, unless partners on
   // their way to each other's lanes traded them.
   std::vector<int> lanes;
@@ -111,6 +120,7 @@ struct RobotRuntime {
   coord::Command command;
   std::vector<bool> known_built;  // per object: its agent knows the push that builds it completed
   coord::TaskId task = coord::kNone;
+  PushPlan plan;  // push: its own plan for the task
   coord::BodyTaskState state = coord::BodyTaskState::idle;
   double task_start = 0.0;  // s
 
@@ -171,7 +181,7 @@ struct BehaviourContext {
   const std::vector<GridMap>& robot_maps;  // per robot kind
   const std::vector<GridMap>& block_maps;  // per block kind
   const std::vector<Vec2>& entry_axes;     // per object: its slot's entry direction (unit)
-  std::vector<PushPlan>& plans;            // per task
+  std::vector<CoalitionPlan>& coalitions;  // per task
   std::vector<RobotRuntime>& robots;
   std::vector<CameraTarget>& camera_targets;
   double time = 0.0;  // s

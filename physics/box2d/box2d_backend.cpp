@@ -64,7 +64,7 @@ class Box2dBackend final : public WorldBackend {
         mission_(mission),
         physics_(build_world(model_, draw_block_starts(model_, seed))),
         costs_(model_, kCostResolution),
-        plans_(mission_.tasks.size()),
+        coalitions_(mission_.tasks.size()),
         found_(model_.objects.size(), false),
         sweep_lengths_(model_.robot_kinds.size() * mission_.tasks.size() * 4, std::nan("")) {
     for (const RobotKind& kind : model_.robot_kinds) {
@@ -171,11 +171,11 @@ class Box2dBackend final : public WorldBackend {
           if (!robot.alive) continue;
           const DriveCommand drive = step_behaviour(ctx, robot);
           const double force = apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
-          if (robot.task != coord::kNone && plans_[robot.task].block >= 0) {
+          if (robot.task != coord::kNone && robot.plan.block >= 0) {
             // The part of the wheels' force that drives it towards its task's block (a robot
             // braking, or backing away, does not push it).
-            const b2Vec2 to_block = physics_.blocks[plans_[robot.task].block]->GetPosition() -
-                                    robot.body->GetPosition();
+            const b2Vec2 to_block =
+                physics_.blocks[robot.plan.block]->GetPosition() - robot.body->GetPosition();
             const double towards = b2Dot(robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f)), to_block) /
                                    std::max(1e-6f, to_block.Length());
             robot.drive_impulse += std::max(0.0, force * towards) * dt_;
@@ -270,9 +270,9 @@ class Box2dBackend final : public WorldBackend {
 
  private:
   BehaviourContext context() {
-    BehaviourContext ctx{model_,      mission_, physics_, robot_maps_,     block_maps_,
-                         entry_axes_, plans_,   robots_,  camera_targets_, time_,
-                         dt_,         {},       {}};
+    BehaviourContext ctx{model_,      mission_,    physics_, robot_maps_,     block_maps_,
+                         entry_axes_, coalitions_, robots_,  camera_targets_, time_,
+                         dt_,         {},          {}};
     ctx.block_placed_for = [this](coord::TaskId task, int block) {
       const ObjectSpec& object = model_.objects[mission_.tasks[task].object];
       return resting_in(block, object) && model_.objects[block].kind == object.kind;
@@ -300,13 +300,25 @@ class Box2dBackend final : public WorldBackend {
   // that pushed it: drove forwards and pressed on it, directly or through another body, with
   // an impulse of at least a fiftieth of one robot's full drive over the step. Bumps by robots of
   // other tasks add force but are not the task's push.
+  // The block a push task's robots move, for the books: its leader's, else the first live
+  // member's that has one.
+  int task_block(coord::TaskId task) const {
+    int block = -1;
+    for (const RobotRuntime& robot : robots_) {
+      if (!robot.alive || robot.task != task || robot.plan.block < 0) continue;
+      if (robot.command.role == coord::ExecutionRole::leader) return robot.plan.block;
+      if (block < 0) block = robot.plan.block;
+    }
+    return block;
+  }
+
   void record_push_progress(const std::vector<Vec2>& blocks_before,
                             const std::vector<double>& speeds_before) {
     constexpr double kNudge = 0.05;       // m, a robot bumping into it and the solver's slop
     const double step = substeps_ * dt_;  // s
     push_progress_.clear();
     for (const coord::Task& task : mission_.tasks) {
-      const int block = plans_[task.id].block;
+      const int block = task_block(task.id);
       if (task.kind != coord::TaskKind::push || block < 0) continue;
       const BlockKindSpec& spec = kind_of(model_, model_.objects[block]);
       PushProgress progress;
@@ -509,7 +521,7 @@ class Box2dBackend final : public WorldBackend {
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
   std::vector<Vec2> entry_axes_;  // per object, see BehaviourContext
-  std::vector<PushPlan> plans_;
+  std::vector<CoalitionPlan> coalitions_;
   std::vector<RobotRuntime> robots_;
   std::vector<CameraTarget> camera_targets_;
   std::vector<bool> found_;        // per object: some robot's find located it

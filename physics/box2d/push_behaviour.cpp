@@ -16,7 +16,7 @@ constexpr double kWellPlaced = 0.5;  // of the site's tolerance: a placed block 
 constexpr double kNudgeClear = 1.2;  // m from a placed block to a crashed robot: no nudge
 constexpr double kLaneSlip = 0.3;    // m off its lane before a pusher re-approaches
 
-PusherPose pusher_pose(const RobotRuntime& robot, const PushGeometry& g, const PushPlan& plan) {
+PusherPose pusher_pose(const RobotRuntime& robot, const PushGeometry& g) {
   PusherPose pose;
   const Vec2 p = position(robot);
   pose.p = p;
@@ -27,7 +27,7 @@ PusherPose pusher_pose(const RobotRuntime& robot, const PushGeometry& g, const P
       (g.contact.x - g.block.x) * g.face_normal.x + (g.contact.y - g.block.y) * g.face_normal.y;
   const double along = (p.x - g.block.x) * g.face_normal.x + (p.y - g.block.y) * g.face_normal.y;
   const bool off_face =
-      rides_the_corner(along, lane_along, g.half_width, robot.in_contact, plan.spacer >= 0);
+      rides_the_corner(along, lane_along, g.half_width, robot.in_contact, g.spacer >= 0);
   pose.off_lane = lateral_error > kLaneSlip || off_face;
   pose.behind = (p.x - g.block.x) * g.direction.x + (p.y - g.block.y) * g.direction.y;
   pose.push_heading = std::atan2(g.direction.y, g.direction.x);
@@ -35,12 +35,13 @@ PusherPose pusher_pose(const RobotRuntime& robot, const PushGeometry& g, const P
 }
 
 // A plan with a block and a route: one that has none (other blocks in the way, say) is tried
-// again now and then, as things move.
-bool has_route(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
+// again now and then, as things move (by a robot that plans its own).
+bool has_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
                PushPlan& plan) {
   const double retry = robot.behaviour->block_route.retry_period;
-  if (retry > 0.0 && plan.block >= 0 && !plan.route.valid && ctx.time >= plan.route_retry_at) {
-    replan_route(ctx, task, plan, robot.command.soft_deps_completed);
+  if (retry > 0.0 && plan.block >= 0 && !plan.route.valid && ctx.time >= plan.route_retry_at &&
+      !plan.follows_leader) {
+    replan_route(ctx, robot, task);
     plan.route_retry_at = ctx.time + retry;
   }
   return plan.block >= 0 && plan.route.valid;
@@ -79,12 +80,17 @@ void finish_if_placed(const BehaviourContext& ctx, RobotRuntime& robot, const co
 // Blocks moving near the slot: the route may have drifted; replan when far from it. A robot
 // that crashed, or a body moved, since the route was planned may lie on it. And a block that
 // waited for the earlier slots sets off along a route planned as things lie now: the earlier
-// blocks that stood in its way then are in their slots.
-void replan_if_stale(const BehaviourContext& ctx, const RobotRuntime& robot,
-                     const coord::Task& task, PushPlan& plan, const PushGeometry& g) {
+// blocks that stood in its way then are in their slots. A member following its leader's route
+// leaves that to the leader.
+void replan_if_stale(const BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
+                     const PushGeometry& g) {
+  const PushPlan& plan = robot.plan;
+  if (plan.follows_leader) return;
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
-      crashed_robots_changed(ctx, plan) || (!plan.planned_with_deps && !g.wait_for_deps)) {
-    replan_route(ctx, task, plan, robot.command.soft_deps_completed);
+      crashed_robots_changed(ctx, plan, ctx.coalitions[task.id]) ||
+      (!plan.planned_with_deps && !g.wait_for_deps) ||
+      plan.planned_around != ctx.coalitions[task.id].route_around.ids().size()) {
+    replan_route(ctx, robot, task);
   }
 }
 
@@ -93,23 +99,25 @@ void replan_if_stale(const BehaviourContext& ctx, const RobotRuntime& robot,
 // the block has run into: bulldozed along, it slows the block to a crawl and would not fit in
 // the site.
 bool shove_comes_first(const BehaviourContext& ctx, const RobotRuntime& robot,
-                       const coord::Task& task, const PushPlan& plan, const PushGeometry& g) {
+                       const coord::Task& task, const PushPlan& plan,
+                       const CoalitionPlan& coalition, const PushGeometry& g) {
   const auto bulldozing = [&] {
     const int blocker = crashed_robot_on_lanes(ctx, robot, task, g);
-    return blocker >= 0 && blocker != plan.spacer &&
+    return blocker >= 0 && blocker != coalition.spacer &&
            bumper_touches(*ctx.robots[blocker].body, ctx.physics.blocks[plan.block]);
   };
   return robot.phase == PushPhase::approach || robot.phase == PushPhase::align ||
          robot.phase == PushPhase::ready ||
          ((robot.phase == PushPhase::push || robot.phase == PushPhase::paused) &&
-          (plan.shove_robot >= 0 || bulldozing()));
+          (coalition.shove_robot >= 0 || bulldozing()));
 }
 
 }  // namespace
 
 DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
   ensure_plan(ctx, robot, task);
-  PushPlan& plan = ctx.plans[task.id];
+  PushPlan& plan = robot.plan;
+  CoalitionPlan& coalition = ctx.coalitions[task.id];
   if (!has_route(ctx, robot, task, plan)) {
     robot.state = BodyTaskState::stuck;
     return DriveCommand{};
@@ -119,12 +127,12 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     robot.state = BodyTaskState::done;
     return ctx.time < robot.phase_until ? back_off(robot) : keep_clear(ctx, robot);
   }
-  const PushGeometry g = push_geometry(ctx, robot, task, plan);
-  const PusherPose pose = pusher_pose(robot, g, plan);
-  replan_if_stale(ctx, robot, task, plan, g);
-  if (shove_comes_first(ctx, robot, task, plan, g)) {
+  const PushGeometry g = push_geometry(ctx, robot, task, plan, coalition);
+  const PusherPose pose = pusher_pose(robot, g);
+  replan_if_stale(ctx, robot, task, g);
+  if (shove_comes_first(ctx, robot, task, plan, coalition, g)) {
     DriveCommand out;
-    if (step_shove(ctx, robot, task, plan, g, out)) {
+    if (step_shove(ctx, robot, task, coalition, g, out)) {
       robot.phase = PushPhase::approach;
       return out;
     }
@@ -135,7 +143,7 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
   }
   switch (robot.phase) {
     case PushPhase::approach:
-      return step_approach(ctx, robot, task, plan, g);
+      return step_approach(ctx, robot, task, coalition, g);
     case PushPhase::align:
       return step_align(ctx, robot, g, pose);
     case PushPhase::ready:

@@ -14,8 +14,8 @@ constexpr double kPushCone = 0.2;   // rad off the face normal a pusher may push
 constexpr double kTurnShift = 0.6;  // m of formation shift per radian the block must turn
 constexpr double kCarrot = 0.8;     // m, how far ahead on its route a block is steered to
 
-int lane_of(const PushPlan& plan, int rank, int size) {
-  return static_cast<int>(plan.lanes.size()) == size ? plan.lanes[rank] : rank;
+int lane_of(const CoalitionPlan& coalition, int rank, int size) {
+  return static_cast<int>(coalition.lanes.size()) == size ? coalition.lanes[rank] : rank;
 }
 
 // Whether another coalition's shoving column stands, or lines up, in the slot of `task`'s block:
@@ -27,7 +27,7 @@ bool slot_kept_for_a_shove(const BehaviourContext& ctx, const coord::Task& task)
   // The other coalitions at work, through their live members (as for a shove's claim).
   for (const RobotRuntime& member : ctx.robots) {
     if (!member.alive || member.task == coord::kNone || member.task == task.id) continue;
-    const PushPlan& other = ctx.plans[member.task];
+    const CoalitionPlan& other = ctx.coalitions[member.task];
     if (other.shove_robot < 0) continue;
     const RobotRuntime& dead = ctx.robots[other.shove_robot];
     for (std::size_t j = 0; j < other.shove_column; ++j) {
@@ -132,7 +132,7 @@ int choose_face(const BehaviourContext& ctx, RobotRuntime& robot, const BlockFac
 // formation shifts to put a lane on it), and that pusher's contact is behind the body. `rank` is
 // this robot's lane, `offset` its place along the face without the body. A body that no longer
 // lies so is no spacer any more.
-void place_at_spacer(const BehaviourContext& ctx, const RobotRuntime& robot, PushPlan& plan,
+void place_at_spacer(const BehaviourContext& ctx, const RobotRuntime& robot, CoalitionPlan& plan,
                      int size, int rank, double offset, PushGeometry& g) {
   const Vec2 out = g.face_out;
   const Vec2 normal = g.face_normal;
@@ -163,6 +163,7 @@ void place_at_spacer(const BehaviourContext& ctx, const RobotRuntime& robot, Pus
       g.contact = Vec2{q.x + out.x * behind_body, q.y + out.y * behind_body};
       g.pushes_spacer = true;
     }
+    g.spacer = plan.spacer;
   } else {
     plan.spacer = -1;
   }
@@ -171,7 +172,7 @@ void place_at_spacer(const BehaviourContext& ctx, const RobotRuntime& robot, Pus
 }  // namespace
 
 PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
-                           const coord::Task& task, PushPlan& plan) {
+                           const coord::Task& task, PushPlan& plan, CoalitionPlan& coalition) {
   PushGeometry g;
   const b2Body& block = *ctx.physics.blocks[plan.block];
   g.block = from_b2(block.GetPosition());
@@ -195,7 +196,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
       wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
   // The lane this robot takes, counted along the face (its rank's, unless partners traded).
   // The formation: side by side, or staggered rows on a face too narrow (control/formation.hpp).
-  const int rank = lane_of(plan, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
+  const int rank = lane_of(coalition, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
   const std::vector<control::FormationPlace> formation_places =
       control::formation_places(size, faces.half_width[face], robot.kind->radius, formation);
   const int front = control::abreast_on_face(faces.half_width[face], robot.kind->radius, formation);
@@ -216,7 +217,7 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
   g.lanes = abreast;
   g.reach = back;
   g.half_width = faces.half_width[face];
-  if (plan.spacer >= 0) place_at_spacer(ctx, robot, plan, size, rank, offset, g);
+  if (coalition.spacer >= 0) place_at_spacer(ctx, robot, coalition, size, rank, offset, g);
   // Within the contact's friction cone the pushers may push at an angle to the face: the block
   // then moves that way too, which corrects a lateral drift without turning the block first.
   const double slant = std::clamp(turn, -kPushCone, kPushCone);

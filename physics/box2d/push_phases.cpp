@@ -106,7 +106,7 @@ void call_regrip(RobotRuntime& robot, double time) {
 // To its waiting pose. Partners already at the block stand on the far side's waiting line: the
 // way to this robot's own pose goes around them, not through the gap between one and the block.
 DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
-                           PushPlan& plan, const PushGeometry& g) {
+                           CoalitionPlan& coalition, const PushGeometry& g) {
   set_push_state(robot, BodyTaskState::travelling);
   control::RobotSet partners_standing;
   for (const RobotRuntime& other : ctx.robots) {
@@ -116,12 +116,12 @@ DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coo
       partners_standing.insert(other.id);
     }
   }
-  if (trade_lanes(ctx, robot, task, plan, g)) {
+  if (trade_lanes(ctx, robot, task, coalition, g)) {
     reset_navigation(robot);
     return DriveCommand{};
   }
   DriveCommand out;
-  if (navigate(ctx, robot, g.ready, 0.25, plan.block, out, partners_standing)) {
+  if (navigate(ctx, robot, g.ready, 0.25, robot.plan.block, out, partners_standing)) {
     robot.phase = PushPhase::align;
     reset_navigation(robot);
   }
@@ -295,7 +295,7 @@ DriveCommand drive_into_block(BehaviourContext& ctx, RobotRuntime& robot, const 
   // Pushing through a crashed robot, that body is what the bumper meets; in a row behind, the
   // partners ahead are.
   const b2Body* pushed =
-      g.pushes_spacer ? ctx.robots[plan.spacer].body : ctx.physics.blocks[plan.block];
+      g.pushes_spacer ? ctx.robots[g.spacer].body : ctx.physics.blocks[plan.block];
   const bool touching = bumper_touches(*robot.body, g.row_depth > 0.0 ? nullptr : pushed);
   // Aim a little ahead of the contact point so lateral drift from the lane is corrected.
   const double lead = robot.in_contact ? kContactLead : 0.6;  // m

@@ -17,7 +17,7 @@ DriveCommand back_off(const RobotRuntime& robot);
 
 // approach: to its waiting pose.
 DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
-                           PushPlan& plan, const PushGeometry& g);
+                           CoalitionPlan& coalition, const PushGeometry& g);
 // align: at its waiting pose, turns to the push direction.
 DriveCommand step_align(const BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g,
                         const PusherPose& pose);

@@ -1,5 +1,6 @@
 // The push plan: which physical block a push task moves, the route its coalition pushes it along
-// (replanned as crashed robots and blocks move), and the lanes its pushers take on the face.
+// (replanned as crashed robots and blocks move), and the lanes its pushers take on the face. The
+// leader plans; its formation carries the block and the route to the members.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -15,11 +16,67 @@ constexpr double kLaneWeight = 3.0;  // m of distance one metre off a slot's lan
 constexpr double kLaneTrade = 0.3;   // m both ways must shrink by for partners to trade lanes
 constexpr double kBodyMoved = 0.3;   // m a crashed robot moves before the routes are planned anew
 
+// A leader's block and route go into its formation (its agent carries them in its syncs).
+void publish_plan(RobotRuntime& robot) {
+  if (robot.command.role != coord::ExecutionRole::leader) return;
+  const PushPlan& plan = robot.plan;
+  const std::vector<Vec2> route = plan.route.valid ? plan.route.points : std::vector<Vec2>{};
+  if (robot.formation.block == plan.block && robot.formation.route == route) return;
+  robot.formation.block = plan.block;
+  robot.formation.route = route;
+  ++robot.formation.revision;
+}
+
+// A member pushes the block along the route of its leader's formation, once it has heard one
+// (until then it plans its own). Returns whether it follows one.
+bool follow_leader(const BehaviourContext& ctx, RobotRuntime& robot) {
+  PushPlan& plan = robot.plan;
+  const coord::Formation& f = robot.formation;
+  const bool heard = robot.command.role == coord::ExecutionRole::member && f.revision != 0 &&
+                     f.block >= 0 && f.block < static_cast<int>(ctx.physics.blocks.size()) &&
+                     !f.route.empty();
+  if (!heard) {
+    plan.follows_leader = false;
+    return false;
+  }
+  if (!plan.follows_leader || plan.block != f.block || plan.route.points != f.route) {
+    plan = PushPlan{};
+    plan.block = f.block;
+    plan.route.points = f.route;
+    plan.route.valid = true;
+    plan.follows_leader = true;
+  }
+  return true;
+}
+
+// Whether the robot heard that the coalition of another task moves `block` (of an earlier task
+// only, with `earlier`: two that chose the same block before they heard of each other leave it
+// to the lower task id).
+bool block_taken(const RobotRuntime& robot, const coord::Task& task, int block,
+                 bool earlier = false) {
+  for (const coord::BlockClaim& claim : robot.command.claims) {
+    if (claim.task != task.id && claim.block == block && (!earlier || claim.task < task.id))
+      return true;
+  }
+  return false;
+}
+
+// The plan has no block, its block was built into the site for another task, or another
+// coalition claims it first.
+bool needs_block(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task) {
+  const int block = robot.plan.block;
+  return block < 0 || (ctx.block_in_site(block) && !ctx.block_placed_for(task.id, block)) ||
+         block_taken(robot, task, block, true);
+}
+
 }  // namespace
 
-void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan& plan,
-                  bool deps_known) {
+void replan_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
+  PushPlan& plan = robot.plan;
+  const CoalitionPlan& coalition = ctx.coalitions[task.id];
   const ObjectSpec& object = ctx.model.objects[task.object];
+  // Around the other blocks where they lie: still world truth (issue 18). Routes around the blocks
+  // the robot knows of (known_blocks) lost completions and added push_without_sync violations.
   std::vector<Rect> others;
   for (std::size_t b = 0; b < ctx.model.objects.size(); ++b) {
     if (static_cast<int>(b) == plan.block) continue;
@@ -30,14 +87,15 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   // (the last run is straight in), so that one is shoved.
   std::vector<Rect> bodies;
   std::vector<Rect> unshovable;
-  plan.planned_with_deps = deps_known;
+  plan.planned_with_deps = robot.command.soft_deps_completed;
+  plan.planned_around = coalition.route_around.ids().size();
   plan.crashed_at.clear();
-  for (const RobotRuntime& robot : ctx.robots) {
-    if (robot.alive) continue;
-    const Vec2 q = position(robot);
+  for (const RobotRuntime& other : ctx.robots) {
+    if (other.alive) continue;
+    const Vec2 q = position(other);
     plan.crashed_at.push_back(q);
-    const Rect body{q, {robot.kind->radius, robot.kind->radius}};
-    if (plan.route_around.contains(robot.id)) {
+    const Rect body{q, {other.kind->radius, other.kind->radius}};
+    if (coalition.route_around.contains(other.id)) {
       unshovable.push_back(body);
     } else if (in_a_site(ctx, q, kEntryRunUp)) {
       continue;
@@ -56,9 +114,11 @@ void replan_route(const BehaviourContext& ctx, const coord::Task& task, PushPlan
   plan.around_bodies = plan.route.valid;
   if (!plan.route.valid && !bodies.empty()) plan.route = route({});
   plan.segment = 0;
+  publish_plan(robot);
 }
 
-bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan) {
+bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan,
+                            const CoalitionPlan& coalition) {
   const Vec2 half = block_spec(ctx, plan.block).half_extent;
   const Vec2 block = block_position(ctx, plan.block);
   std::size_t k = 0;
@@ -70,7 +130,7 @@ bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan) {
     const double r = robot.kind->radius;
     const bool at_block = std::abs(now.x - block.x) < r + half.x + kBodyMoved &&
                           std::abs(now.y - block.y) < r + half.y + kBodyMoved;
-    if (robot.id == plan.shove_robot || robot.id == plan.spacer || at_block ||
+    if (robot.id == coalition.shove_robot || robot.id == coalition.spacer || at_block ||
         dist(now, then) < kBodyMoved) {
       continue;
     }
@@ -80,12 +140,13 @@ bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan) {
 }
 
 void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {
-  PushPlan& plan = ctx.plans[task.id];
-  const ObjectSpec& object = ctx.model.objects[task.object];
-  if (plan.block >= 0 &&
-      !(ctx.block_in_site(plan.block) && !ctx.block_placed_for(task.id, plan.block))) {
+  if (follow_leader(ctx, robot)) return;
+  PushPlan& plan = robot.plan;
+  if (!needs_block(ctx, robot, task)) {
+    publish_plan(robot);
     return;
   }
+  const ObjectSpec& object = ctx.model.objects[task.object];
   const Vec2 believed = believed_object_position(ctx, robot, task.object);
   const Vec2 slot = slot_of(ctx.model, object).position;
   const Vec2 lane = ctx.entry_axes[static_cast<std::size_t>(task.object)];
@@ -95,11 +156,7 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     if (ctx.model.objects[b].kind != object.kind) continue;
     const int block = static_cast<int>(b);
     if (ctx.block_in_site(block) && !ctx.block_placed_for(task.id, block)) continue;
-    bool taken = false;
-    for (std::size_t t = 0; t < ctx.plans.size(); ++t) {
-      if (static_cast<int>(t) != task.id && ctx.plans[t].block == block) taken = true;
-    }
-    if (taken) continue;
+    if (block_taken(robot, task, block)) continue;
     // Blocks of a kind are interchangeable: prefer the one already in line with this slot's
     // entry lane (a straight push that crosses no other block's lane), then the nearest.
     const Vec2 at = block_position(ctx, block);
@@ -111,17 +168,18 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
     }
   }
   if (plan.block < 0) return;
-  replan_route(ctx, task, plan, robot.command.soft_deps_completed);
+  replan_route(ctx, robot, task);
 }
 
 bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
-                 PushPlan& plan, const PushGeometry& g) {
-  if (g.lanes < 2 || g.lanes < robot.command.coalition_size || plan.spacer >= 0 ||
+                 CoalitionPlan& coalition, const PushGeometry& g) {
+  std::vector<int>& lanes = coalition.lanes;
+  if (g.lanes < 2 || g.lanes < robot.command.coalition_size || coalition.spacer >= 0 ||
       robot.nav.jams == 0)
     return false;
-  if (static_cast<int>(plan.lanes.size()) != g.lanes) {
-    plan.lanes.resize(static_cast<std::size_t>(g.lanes));
-    std::iota(plan.lanes.begin(), plan.lanes.end(), 0);
+  if (static_cast<int>(lanes.size()) != g.lanes) {
+    lanes.resize(static_cast<std::size_t>(g.lanes));
+    std::iota(lanes.begin(), lanes.end(), 0);
   }
   const auto ready_of = [&](int lane) {
     return along_line(along_line(g.lane_origin, g.face_normal, g.first_lane + lane * g.lane),
@@ -136,11 +194,11 @@ bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const c
     const int theirs = std::clamp(other.command.coalition_rank, 0, g.lanes - 1);
     if (theirs == mine) continue;
     const Vec2 q = position(other);
-    const Vec2 my_pose = ready_of(plan.lanes[mine]);
-    const Vec2 their_pose = ready_of(plan.lanes[theirs]);
+    const Vec2 my_pose = ready_of(lanes[mine]);
+    const Vec2 their_pose = ready_of(lanes[theirs]);
     if (dist(p, their_pose) + dist(q, my_pose) + kLaneTrade <
         dist(p, my_pose) + dist(q, their_pose)) {
-      std::swap(plan.lanes[mine], plan.lanes[theirs]);
+      std::swap(lanes[mine], lanes[theirs]);
       return true;
     }
   }

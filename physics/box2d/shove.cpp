@@ -65,36 +65,37 @@ struct Shove {
   std::vector<const RobotRuntime*> column;  // the members who come, in the column's order
 };
 
-void stop_shoving(PushPlan& plan, RobotRuntime& robot) {
-  plan.shove_robot = -1;
+void stop_shoving(CoalitionPlan& coalition, RobotRuntime& robot) {
+  coalition.shove_robot = -1;
   robot.shoving = false;
 }
 
 // Nothing to shove (no body in the way, the one pushed through, or one given up on until its
 // retry), or the shove under way gets nowhere and is given up now: the coalition pushes on.
 bool shove_called_off(const BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
-                      PushPlan& plan, const PushGeometry& g, int blocker) {
+                      CoalitionPlan& coalition, const PushGeometry& g, int blocker) {
   const bool given_up =
-      blocker >= 0 && blocker == plan.shove_given_up && ctx.time < plan.shove_retry_at;
-  if (blocker < 0 || blocker == plan.spacer || given_up) {
-    stop_shoving(plan, robot);
+      blocker >= 0 && blocker == coalition.shove_given_up && ctx.time < coalition.shove_retry_at;
+  if (blocker < 0 || blocker == coalition.spacer || given_up) {
+    stop_shoving(coalition, robot);
     return true;
   }
   bool engaged = false;
   for (const RobotRuntime& other : ctx.robots)
     engaged = engaged || (other.alive && other.task == task.id && other.shoving);
-  if (plan.shove_robot != blocker) {
-    tend_without_shove(plan.shove_clock, ctx.time);
-  } else if (plan.shove_clock.tended_at != ctx.time &&  // once a step, for the whole column
+  if (coalition.shove_robot != blocker) {
+    tend_without_shove(coalition.shove_clock, ctx.time);
+  } else if (coalition.shove_clock.tended_at != ctx.time &&  // once a step, for the whole column
              shove_gets_nowhere(
-                 plan.shove_clock, ctx.time,
-                 way_out(ctx, robot, g, plan, blocker, position(ctx.robots[blocker]),
-                         plan.shove_direction),
-                 engaged, pinned_against_block(*ctx.robots[blocker].body, plan.shove_direction))) {
+                 coalition.shove_clock, ctx.time,
+                 way_out(ctx, robot, g, robot.plan, coalition, blocker,
+                         position(ctx.robots[blocker]), coalition.shove_direction),
+                 engaged,
+                 pinned_against_block(*ctx.robots[blocker].body, coalition.shove_direction))) {
     // It does not come off (pinned against a block or a wall): push as well as it goes.
-    plan.shove_given_up = blocker;
-    plan.shove_retry_at = ctx.time + kShoveRetry;
-    stop_shoving(plan, robot);
+    coalition.shove_given_up = blocker;
+    coalition.shove_retry_at = ctx.time + kShoveRetry;
+    stop_shoving(coalition, robot);
     return true;
   }
   return false;
@@ -103,18 +104,18 @@ bool shove_called_off(const BehaviourContext& ctx, RobotRuntime& robot, const co
 // The live members who come to the shove, in the order the shove fixed when it began (nearest to
 // the head of the column first), then rank order for robots that joined later.
 std::vector<const RobotRuntime*> members_for_column(const BehaviourContext& ctx,
-                                                    const coord::Task& task, const PushPlan& plan,
-                                                    int blocker) {
+                                                    const coord::Task& task,
+                                                    const CoalitionPlan& coalition, int blocker) {
   std::vector<const RobotRuntime*> column;
   for (const RobotRuntime& other : ctx.robots) {
     if (other.alive && other.task == task.id && may_join_shove(other.phase))
       column.push_back(&other);
   }
   const auto order_of = [&](const RobotRuntime* r) {
-    const auto it = std::find(plan.shove_order.begin(), plan.shove_order.end(), r->id);
-    return plan.shove_robot == blocker && it != plan.shove_order.end()
-               ? static_cast<int>(it - plan.shove_order.begin())
-               : static_cast<int>(plan.shove_order.size()) + r->command.coalition_rank;
+    const auto it = std::find(coalition.shove_order.begin(), coalition.shove_order.end(), r->id);
+    return coalition.shove_robot == blocker && it != coalition.shove_order.end()
+               ? static_cast<int>(it - coalition.shove_order.begin())
+               : static_cast<int>(coalition.shove_order.size()) + r->command.coalition_rank;
   };
   std::sort(column.begin(), column.end(), [&](const RobotRuntime* a, const RobotRuntime* b) {
     return order_of(a) != order_of(b) ? order_of(a) < order_of(b) : a->id < b->id;
@@ -144,12 +145,12 @@ bool behind_the_block(const PushGeometry& g, const Shove& shove) {
 // The whole coalition behind the body, strong enough for it and the block together, pushes the
 // block with one pusher's bumper on the body: no line-up, and the body rolls along its heading
 // when it died pushing this way.
-bool can_push_through(const BehaviourContext& ctx, const RobotRuntime& robot, const PushPlan& plan,
-                      const PushGeometry& g, const Shove& shove, bool whole) {
+bool can_push_through(const BehaviourContext& ctx, const RobotRuntime& robot, const PushGeometry& g,
+                      const Shove& shove, bool whole) {
   double drive_force = 0.0;
   for (const RobotRuntime* member : shove.column)
     drive_force += 2.0 * member->kind->max_wheel_force;
-  const BlockKindSpec& spec = block_spec(ctx, plan.block);
+  const BlockKindSpec& spec = block_spec(ctx, robot.plan.block);
   // Its wheels roll (it faces the block), the block slides, the pushers' own wheels roll.
   const double load =
       shove_resistance(shove.dead, Vec2{-g.face_out.x, -g.face_out.y}) +
@@ -163,26 +164,26 @@ bool can_push_through(const BehaviourContext& ctx, const RobotRuntime& robot, co
 // A block built since the way was chosen may stand where the column's tail lines up: the column
 // leaves those places, as long as it stays strong enough. (A place the body's drift takes a few
 // centimetres into a block is no reason to.)
-void recheck_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPlan& plan,
+void recheck_way(const BehaviourContext& ctx, const RobotRuntime& robot, CoalitionPlan& coalition,
                  const Shove& shove) {
-  if (plan.shove_robot != shove.blocker) return;
+  if (coalition.shove_robot != shove.blocker) return;
   for (double t = 0.05; t <= kShoveLookAhead + 1e-9; t += 0.05) {
-    if (!clear_of_blocks(ctx, along_line(shove.q, plan.shove_direction, t),
+    if (!clear_of_blocks(ctx, along_line(shove.q, coalition.shove_direction, t),
                          0.9 * shove.dead.kind->radius, true)) {
-      plan.shove_robot = -1;
+      coalition.shove_robot = -1;
       return;
     }
   }
   std::size_t fits = 0;
-  while (fits < plan.shove_column &&
-         clear_of_blocks(ctx, column_place(robot, shove, plan.shove_direction, fits),
+  while (fits < coalition.shove_column &&
+         clear_of_blocks(ctx, column_place(robot, shove, coalition.shove_direction, fits),
                          robot.kind->radius - kPlaceSlack, true)) {
     ++fits;
   }
-  if (fits < plan.shove_needed) {
-    plan.shove_robot = -1;
+  if (fits < coalition.shove_needed) {
+    coalition.shove_robot = -1;
   } else {
-    plan.shove_column = fits;
+    coalition.shove_column = fits;
   }
 }
 
@@ -234,7 +235,7 @@ std::optional<std::size_t> column_room(const BehaviourContext& ctx, const RobotR
 
 // Chooses the shortest way out the column is strong enough for and has room for: the plan's
 // shove direction, column and members needed. Returns its length, kNoShove if there is none.
-double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPlan& plan,
+double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, CoalitionPlan& coalition,
                   const PushGeometry& g, const Shove& shove) {
   const double h = heading(shove.dead);
   const Vec2 own{std::cos(h), std::sin(h)};
@@ -253,7 +254,8 @@ double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPl
   std::sort(forces.begin(), forces.end());
   double best_travel = kNoShove;
   for (const Vec2 way : ways) {
-    const double travel = way_out(ctx, robot, g, plan, shove.blocker, shove.q, way);
+    const double travel =
+        way_out(ctx, robot, g, robot.plan, coalition, shove.blocker, shove.q, way);
     if (travel >= kShoveMaxTravel || travel >= best_travel) continue;
     const bool can_roll = rolls_clear(ctx, shove, own, way, travel);
     const std::optional<std::size_t> needed = members_to_beat(shove, way, can_roll, forces);
@@ -261,9 +263,9 @@ double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPl
     const std::optional<std::size_t> fits = column_room(ctx, robot, shove, way, travel);
     if (!fits || *fits < *needed) continue;
     best_travel = travel;
-    plan.shove_direction = way;
-    plan.shove_column = *fits;
-    plan.shove_needed = *needed;
+    coalition.shove_direction = way;
+    coalition.shove_column = *fits;
+    coalition.shove_needed = *needed;
   }
   return best_travel;
 }
@@ -271,27 +273,28 @@ double choose_way(const BehaviourContext& ctx, const RobotRuntime& robot, PushPl
 // No way out the coalition can shove the body along: it pushes its block through the body if it
 // is strong enough, else routes the block around it, else (no way around either) pushes through
 // it as well as it can (the stall check tells when it cannot).
-void without_a_way_out(BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
-                       PushPlan& plan, const PushGeometry& g, const Shove& shove, bool whole) {
-  const bool routed_around = plan.route_around.contains(shove.dead.id);
-  if (can_push_through(ctx, robot, plan, g, shove, whole)) {
-    plan.spacer = shove.blocker;
+void without_a_way_out(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
+                       CoalitionPlan& coalition, const PushGeometry& g, const Shove& shove,
+                       bool whole) {
+  const bool routed_around = coalition.route_around.contains(shove.dead.id);
+  if (can_push_through(ctx, robot, g, shove, whole)) {
+    coalition.spacer = shove.blocker;
   } else if (!routed_around && whole) {
-    plan.route_around.insert(shove.dead.id);
-    replan_route(ctx, task, plan, robot.command.soft_deps_completed);
-  } else if (routed_around && !plan.around_bodies && whole && behind_the_block(g, shove)) {
-    plan.spacer = shove.blocker;
+    coalition.route_around.insert(shove.dead.id);
+    replan_route(ctx, robot, task);
+  } else if (routed_around && !robot.plan.around_bodies && whole && behind_the_block(g, shove)) {
+    coalition.spacer = shove.blocker;
   }
 }
 
 // The robot nearest (by its way there) to the head of the column leads it, and so on: in plain
 // rank order, a leader on the far side of the block would have to squeeze past its partners.
 // Fixes the plan's shove order and the column's.
-void order_column(const BehaviourContext& ctx, const RobotRuntime& robot, PushPlan& plan,
+void order_column(const BehaviourContext& ctx, const RobotRuntime& robot, CoalitionPlan& coalition,
                   Shove& shove) {
-  const GridMap around = navigation_map(ctx, robot, plan.block, false, {});
+  const GridMap around = navigation_map(ctx, robot, robot.plan.block, false, {});
   const std::vector<float> field =
-      around.distance_field(column_place(robot, shove, plan.shove_direction, 0));
+      around.distance_field(column_place(robot, shove, coalition.shove_direction, 0));
   std::vector<std::pair<double, const RobotRuntime*>> by_way;
   for (const RobotRuntime* member : shove.column) {
     const double way = around.field_length(field, position(*member));
@@ -301,10 +304,10 @@ void order_column(const BehaviourContext& ctx, const RobotRuntime& robot, PushPl
   }
   std::stable_sort(by_way.begin(), by_way.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  plan.shove_order.clear();
+  coalition.shove_order.clear();
   shove.column.clear();
   for (const auto& [way, member] : by_way) {
-    plan.shove_order.push_back(member->id);
+    coalition.shove_order.push_back(member->id);
     shove.column.push_back(member);
   }
 }
@@ -321,8 +324,8 @@ bool drive_in_column(RobotRuntime& robot, const Shove& shove, std::size_t place,
 
 // To its place in the column, facing the way out, and waits there until the partners ahead of it
 // drive: then it drives too.
-void line_up(BehaviourContext& ctx, RobotRuntime& robot, const PushPlan& plan, const Shove& shove,
-             std::size_t place, Vec2 s, DriveCommand& out) {
+void line_up(BehaviourContext& ctx, RobotRuntime& robot, const Shove& shove, std::size_t place,
+             Vec2 s, DriveCommand& out) {
   const Vec2 start = column_place(robot, shove, s, place);
   // An idle robot stands in this place (one just released, say): it keeps clear of robots that
   // come close, so go up to it and wait for it to go, rather than drive it into whatever lies
@@ -336,7 +339,7 @@ void line_up(BehaviourContext& ctx, RobotRuntime& robot, const PushPlan& plan, c
       return;
     }
   }
-  if (!navigate(ctx, robot, start, 0.15, plan.block, out)) return;
+  if (!navigate(ctx, robot, start, 0.15, robot.plan.block, out)) return;
   const double shove_heading = std::atan2(s.y, s.x);
   if (std::abs(wrap(shove_heading - heading(robot))) > 0.15) {
     out = face(robot, shove_heading);
@@ -355,13 +358,13 @@ void line_up(BehaviourContext& ctx, RobotRuntime& robot, const PushPlan& plan, c
 
 // This robot's part in the column: false when the column has no room for it (or no need of it),
 // so it goes on at the block (alone it is too weak to move it).
-bool take_place_in_column(BehaviourContext& ctx, RobotRuntime& robot, const PushPlan& plan,
-                          Shove& shove, DriveCommand& out) {
-  if (shove.column.size() > plan.shove_column) shove.column.resize(plan.shove_column);
+bool take_place_in_column(BehaviourContext& ctx, RobotRuntime& robot,
+                          const CoalitionPlan& coalition, Shove& shove, DriveCommand& out) {
+  if (shove.column.size() > coalition.shove_column) shove.column.resize(coalition.shove_column);
   const std::size_t place = static_cast<std::size_t>(
       std::find(shove.column.begin(), shove.column.end(), &robot) - shove.column.begin());
   if (place == shove.column.size()) return false;
-  const Vec2 s = plan.shove_direction;
+  const Vec2 s = coalition.shove_direction;
   const Vec2 p = position(robot);
   const Vec2 q = shove.q;
   const Vec2 line_normal{-s.y, s.x};
@@ -374,7 +377,7 @@ bool take_place_in_column(BehaviourContext& ctx, RobotRuntime& robot, const Push
     robot.shoving = false;  // slipped off: line up again
     reset_navigation(robot);
   }
-  line_up(ctx, robot, plan, shove, place, s, out);
+  line_up(ctx, robot, shove, place, s, out);
   return true;
 }
 
@@ -404,36 +407,36 @@ bool may_join_shove(PushPhase phase) {
          phase == PushPhase::push || phase == PushPhase::paused;
 }
 
-bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task, PushPlan& plan,
-                const PushGeometry& g, DriveCommand& out) {
+bool step_shove(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
+                CoalitionPlan& coalition, const PushGeometry& g, DriveCommand& out) {
   const int blocker = crashed_robot_on_lanes(ctx, robot, task, g);
-  if (shove_called_off(ctx, robot, task, plan, g, blocker)) return false;
+  if (shove_called_off(ctx, robot, task, coalition, g, blocker)) return false;
   const RobotRuntime& dead = ctx.robots[blocker];
   Shove shove{blocker, dead, position(dead), in_a_site(ctx, position(dead)),
-              members_for_column(ctx, task, plan, blocker)};
+              members_for_column(ctx, task, coalition, blocker)};
   // Every member the coalition needs is here (a missing one may yet come and make it strong
   // enough, so nothing is given up for good without it).
   const bool whole =
       shove.column.size() >=
       static_cast<std::size_t>(std::max(task.required_robots, robot.command.coalition_size));
-  const bool shove_was_on = plan.shove_robot == blocker;
-  const Vec2 shove_was = plan.shove_direction;
-  recheck_way(ctx, robot, plan, shove);
-  if (plan.shove_robot != blocker) {
-    const double travel = choose_way(ctx, robot, plan, g, shove);
+  const bool shove_was_on = coalition.shove_robot == blocker;
+  const Vec2 shove_was = coalition.shove_direction;
+  recheck_way(ctx, robot, coalition, shove);
+  if (coalition.shove_robot != blocker) {
+    const double travel = choose_way(ctx, robot, coalition, g, shove);
     if (travel >= kNoShove) {
       robot.shoving = false;
-      without_a_way_out(ctx, robot, task, plan, g, shove, whole);
+      without_a_way_out(ctx, robot, task, coalition, g, shove, whole);
       return false;
     }
-    plan.shove_robot = blocker;
+    coalition.shove_robot = blocker;
     // The same way chosen again keeps its stall clock: a body it cannot move is still given up.
-    if (!shove_was_on || dist(shove_was, plan.shove_direction) > 1e-9) {
-      restart_shove_clock(plan.shove_clock, ctx.time, travel);
+    if (!shove_was_on || dist(shove_was, coalition.shove_direction) > 1e-9) {
+      restart_shove_clock(coalition.shove_clock, ctx.time, travel);
     }
-    order_column(ctx, robot, plan, shove);
+    order_column(ctx, robot, coalition, shove);
   }
-  return take_place_in_column(ctx, robot, plan, shove, out);
+  return take_place_in_column(ctx, robot, coalition, shove, out);
 }
 
 }  // namespace cobuild::physics::box2d

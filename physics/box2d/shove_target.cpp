@@ -30,16 +30,17 @@ bool on_lanes(const RobotRuntime& robot, const PushGeometry& g, Vec2 q, double o
          std::abs(along) < g.half_width + other_radius + kShoveClear;
 }
 
-// Whether a disc of `radius` at `q` lies where another coalition at work on its block (not `task`)
-// stands or will: within its lanes' reach of the block. Those bodies are that coalition's to clear.
-bool by_another_coalitions_block(const BehaviourContext& ctx, coord::TaskId task, Vec2 q,
-                                 double radius) {
+// Whether a disc of `radius` at `q` lies where another coalition at work on its block (not
+// `task`, as the robot heard) stands or will: within its lanes' reach of the block. Those bodies
+// are that coalition's to clear.
+bool by_another_coalitions_block(const BehaviourContext& ctx, const RobotRuntime& robot,
+                                 coord::TaskId task, Vec2 q, double radius) {
   const double pusher = ctx.model.robot_kinds[0].radius;
-  for (const RobotRuntime& other : ctx.robots) {
-    if (!other.alive || other.task == coord::kNone || other.task == task) continue;
-    const PushPlan& plan = ctx.plans[other.task];
-    if (plan.block < 0 || ctx.block_in_site(plan.block)) continue;
-    if (distance_to_block(ctx, plan.block, q) < radius + 2.0 * pusher + kReadyGap) return true;
+  for (const coord::BlockClaim& claim : robot.command.claims) {
+    const bool known_block =
+        claim.block >= 0 && claim.block < static_cast<int>(ctx.physics.blocks.size());
+    if (claim.task == task || !known_block || ctx.block_in_site(claim.block)) continue;
+    if (distance_to_block(ctx, claim.block, q) < radius + 2.0 * pusher + kReadyGap) return true;
   }
   return false;
 }
@@ -49,8 +50,8 @@ bool by_another_coalitions_block(const BehaviourContext& ctx, coord::TaskId task
 // only be pushed along its lane, as a C, would otherwise meet it mid-push. A shove begun while the
 // block waited goes on once it may set off.
 bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const PushPlan& plan,
-                      int body, Vec2 q, double radius) {
-  if (!(g.wait_for_deps || plan.shove_robot == body) || !plan.route.valid) return false;
+                      const CoalitionPlan& coalition, int body, Vec2 q, double radius) {
+  if (!(g.wait_for_deps || coalition.shove_robot == body) || !plan.route.valid) return false;
   if (in_a_site(ctx, q, radius)) return false;
   return route_passes_near(plan.route.points, block_spec(ctx, plan.block).half_extent, kShoveClear,
                            Rect{q, {radius, radius}});
@@ -59,12 +60,12 @@ bool on_waiting_route(const BehaviourContext& ctx, const PushGeometry& g, const 
 }  // namespace
 
 double way_out(const BehaviourContext& ctx, const RobotRuntime& robot, const PushGeometry& g,
-               const PushPlan& plan, int body, Vec2 q, Vec2 way) {
+               const PushPlan& plan, const CoalitionPlan& coalition, int body, Vec2 q, Vec2 way) {
   const double radius = ctx.robots[body].kind->radius;
   const auto in_the_way = [&](Vec2 at) {
     return on_lanes(robot, g, at, radius) || in_unbuilt_slot(ctx, robot, at, radius) ||
            on_unbuilt_entry_lane(ctx, robot, at, radius) ||
-           on_waiting_route(ctx, g, plan, body, at, radius);
+           on_waiting_route(ctx, g, plan, coalition, body, at, radius);
   };
   double travel = 0.0;
   while (travel < kShoveMaxTravel && in_the_way(along_line(q, way, travel)))
@@ -74,6 +75,7 @@ double way_out(const BehaviourContext& ctx, const RobotRuntime& robot, const Pus
 
 int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robot,
                            const coord::Task& task, const PushGeometry& g) {
+  const CoalitionPlan& coalition = ctx.coalitions[task.id];
   for (std::size_t i = 0; i < ctx.robots.size(); ++i) {
     const RobotRuntime& other = ctx.robots[i];
     if (other.alive) continue;
@@ -85,17 +87,17 @@ int crashed_robot_on_lanes(const BehaviourContext& ctx, const RobotRuntime& robo
     const bool in_slot_or_run_in = in_unbuilt_slot(ctx, robot, q, r) ||
                                    (in_a_site(ctx, q) && on_unbuilt_entry_lane(ctx, robot, q, r));
     if (!in_slot_or_run_in &&
-        (!on_waiting_route(ctx, g, ctx.plans[task.id], static_cast<int>(i), q, r) ||
-         by_another_coalitions_block(ctx, task.id, q, r))) {
+        (!on_waiting_route(ctx, g, robot.plan, coalition, static_cast<int>(i), q, r) ||
+         by_another_coalitions_block(ctx, robot, task.id, q, r))) {
       continue;
     }
     // Claimed by another coalition still at work on it. Two that claimed it in the same instant
     // leave it to the lower task id.
-    const bool mine = ctx.plans[task.id].shove_robot == static_cast<int>(i);
+    const bool mine = coalition.shove_robot == static_cast<int>(i);
     bool claimed = false;
     for (const RobotRuntime& shover : ctx.robots) {
       claimed = claimed || (shover.alive && shover.task != task.id && shover.task != coord::kNone &&
-                            ctx.plans[shover.task].shove_robot == static_cast<int>(i) &&
+                            ctx.coalitions[shover.task].shove_robot == static_cast<int>(i) &&
                             (!mine || shover.task < task.id));
     }
     if (!claimed) return static_cast<int>(i);

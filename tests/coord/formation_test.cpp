@@ -20,7 +20,12 @@ using testing::uniform_team;
 
 Formation formation(std::uint32_t revision, int face, std::vector<int> lanes = {},
                     std::uint32_t regrip = 0) {
-  return Formation{revision, face, std::move(lanes), regrip};
+  Formation f;
+  f.revision = revision;
+  f.face = face;
+  f.lanes = std::move(lanes);
+  f.regrip = regrip;
+  return f;
 }
 
 Message sync_from(RobotId leader, Formation f, std::vector<RobotId> members = {0, 1}) {
@@ -83,6 +88,48 @@ TEST(Formation, MemberBodyGetsOnlyTheFormationOfTheSynchronisationsItsAgentHeard
             formation(2, 3, {1, 0}));
   // A late copy of an older sync does not roll it back.
   EXPECT_EQ(d.step({sync_from(0, formation(1, 2))}).command.formation, formation(2, 3, {1, 0}));
+}
+
+Formation moving_block(std::uint32_t revision, int block) {
+  Formation f;
+  f.revision = revision;
+  f.block = block;
+  return f;
+}
+
+// The radio carries a coalition's syncs to every robot in range: one outside the coalition learns
+// which block it moves (its body keeps off that block), as long as it goes on hearing of it
+// within the sync hold (2 steps with fixed timeouts), and not once the task is completed.
+TEST(Formation, RobotsOutsideTheCoalitionHearWhichBlockItMovesWhileItIsHeardOf) {
+  Driver d(3, single_task(TaskKind::push, 2), uniform_team(5), fixed_robust());
+  EXPECT_TRUE(d.step().command.claims.empty());
+  const Command heard = d.step({sync_from(0, moving_block(1, 4))}).command;
+  ASSERT_EQ(heard.claims.size(), 1u);
+  EXPECT_EQ(heard.claims[0].task, 0);
+  EXPECT_EQ(heard.claims[0].block, 4);
+  EXPECT_EQ(heard.claims[0].age, 1);             // sent the step before
+  EXPECT_TRUE(d.step().command.claims.empty());  // not heard of again: dropped
+  // A late copy of an older message does not roll the block back.
+  d.step({sync_from(0, moving_block(3, 5))});
+  Message late = sync_from(0, moving_block(2, 4));
+  late.step = 1;  // sent before the one heard last step
+  const Command kept = d.step({late, sync_from(0, moving_block(3, 5))}).command;
+  ASSERT_EQ(kept.claims.size(), 1u);
+  EXPECT_EQ(kept.claims[0].block, 5);
+  Message done = msg(MessageType::completed, 0, 0);
+  done.status = TaskStatus::completed;
+  EXPECT_TRUE(d.step({done, sync_from(0, moving_block(3, 5))}).command.claims.empty());
+}
+
+// A task for one robot has no syncs: its execution heartbeat carries the block its body moves.
+TEST(Formation, LoneRobotsHeartbeatTellsOthersWhichBlockItMoves) {
+  Driver d(0, single_task(TaskKind::push, 1), uniform_team(5), fixed_robust());
+  d.step({offer(4, 0, {0})});
+  ASSERT_EQ(d.state().role, Role::leader);
+  d.set_body(pushing_body(moving_block(1, 2)));
+  const auto beats = of_type(d.step().outbox, MessageType::execution);
+  ASSERT_EQ(beats.size(), 1u);
+  EXPECT_EQ(beats[0].formation.block, 2);
 }
 
 TEST(Formation, MemberIgnoresTheFormationOfARobotThatIsNotItsLeader) {

@@ -1,8 +1,9 @@
 // What a coalition's bodies share goes by radio on the box2d backend (coord's Formation and the
-// partners' status): the leader's body decides the face and reports it, a member pushes on the
-// face its leader's formation names, a member re-grips when the formation's re-grip count rises,
-// not before, and a pusher does not start before it has heard its partners are in place, nor
-// push alone while fresh news says a partner is on its way.
+// partners' status): the leader's body decides the block, its route and the face and reports
+// them, a member pushes along the route and on the face its leader's formation names, a member
+// re-grips when the formation's re-grip count rises, not before, and a pusher does not start before
+// it has heard its partners are in place, nor push alone while fresh news says a partner is on its
+// way.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@ using testing::push_command;
 constexpr Vec2 kBlock{10.0, 6.0};  // a B, its slot 7.5 m to the left: pushed on its +x face
 constexpr int kPlusX = 0;          // face indices (block frame): +x, -x, +y, -y
 constexpr int kPlusY = 2;
+constexpr Vec2 kSlot{2.5, 6.0};
 
 // Two robots `start_gap` m behind the B's +x face, facing it; robot 0 leads, robot 1 is member.
 struct Pair {
@@ -36,7 +38,7 @@ struct Pair {
 Pair pair(double start_gap, bool synchronised) {
   Pair p;
   p.world = open_world();
-  add_block(p.world, kBlockB, kBlock, {2.5, 6.0});
+  add_block(p.world, kBlockB, kBlock, kSlot);
   for (const double y : {6.27, 5.73}) {
     add_robot(p.world, Pose2{kBlock.x + 0.4 + 0.25 + start_gap, y, std::numbers::pi});
   }
@@ -65,9 +67,93 @@ TEST(Box2dFormation, LeaderDecidesTheFaceAndReportsItMembersReportNone) {
   EXPECT_EQ(p.backend->sense(1, 2).formation.revision, 0u);
 }
 
+// A formation the member heard from its leader, newer than any the leader's body reports in the
+// test (the relay passes on only newer ones).
+coord::Formation heard_formation(int face) {
+  coord::Formation f;
+  f.revision = 1000;
+  f.face = face;
+  return f;
+}
+
+TEST(Box2dFormation, LeaderPutsItsBlockAndTheBlocksRouteIntoItsFormation) {
+  Pair p = pair(0.3, false);
+  act(p, 1);
+  const coord::Formation f = p.backend->sense(0, 1).formation;
+  EXPECT_EQ(f.block, 0);
+  ASSERT_GE(f.route.size(), 2u);
+  EXPECT_NEAR(f.route.front().x, kBlock.x, 0.05);  // from where the block lies
+  EXPECT_NEAR(f.route.back().x, kSlot.x, 1e-9);    // to its slot
+  EXPECT_NEAR(f.route.back().y, kSlot.y, 1e-9);
+  EXPECT_TRUE(p.backend->sense(1, 1).formation.route.empty());
+}
+
+// Blocks of a kind are interchangeable: a leader takes the nearest that no other coalition moves,
+// as far as it heard (their formations' blocks, in its command's claims).
+// Two B blocks 3 m apart, both slots on the left; one robot leads push task `task` (1 or 3) of an
+// object believed where block 0 lies.
+struct TwoBlocks {
+  WorldModel world;
+  coord::Mission mission;
+  std::unique_ptr<WorldBackend> backend;
+  std::vector<coord::Command> commands;
+};
+
+TwoBlocks two_blocks(coord::TaskId task) {
+  TwoBlocks t;
+  t.world = open_world();
+  add_block(t.world, kBlockB, kBlock, kSlot);
+  add_block(t.world, kBlockB, {kBlock.x, kBlock.y + 3.0}, {kSlot.x, kSlot.y + 1.0});
+  add_robot(t.world, Pose2{kBlock.x + 1.5, kBlock.y, std::numbers::pi});
+  t.mission = testing::find_and_push_mission(t.world);
+  t.backend = make_box2d_backend(t.world, t.mission, 3);
+  t.commands = {push_command(task, 2, 0, (task - 1) / 2, kBlock)};
+  return t;
+}
+
+int leaders_block(TwoBlocks& t, std::vector<coord::BlockClaim> claims, int step) {
+  t.commands[0].claims = std::move(claims);
+  t.backend->act(t.commands, nullptr);
+  return t.backend->sense(0, step).formation.block;
+}
+
+// Blocks of a kind are interchangeable: a leader takes the nearest that no other coalition moves,
+// as far as it heard (their formations' blocks, in its command's claims).
+TEST(Box2dFormation, LeaderTakesABlockNoOtherCoalitionIsHeardToMove) {
+  TwoBlocks unclaimed = two_blocks(1);
+  EXPECT_EQ(leaders_block(unclaimed, {}, 1), 0);
+  TwoBlocks claimed = two_blocks(1);
+  EXPECT_EQ(leaders_block(claimed, {coord::BlockClaim{3, 0, 1}}, 1), 1);
+}
+
+// Two leaders that took the same block before they heard of each other: the lower task id keeps
+// it, the other takes another.
+TEST(Box2dFormation, OfTwoCoalitionsOnOneBlockTheLowerTaskIdKeepsIt) {
+  TwoBlocks keeps = two_blocks(3);
+  EXPECT_EQ(leaders_block(keeps, {}, 1), 0);
+  EXPECT_EQ(leaders_block(keeps, {coord::BlockClaim{5, 0, 1}}, 2), 0);
+  TwoBlocks yields = two_blocks(3);
+  EXPECT_EQ(leaders_block(yields, {}, 1), 0);
+  EXPECT_EQ(leaders_block(yields, {coord::BlockClaim{1, 0, 1}}, 2), 1);
+}
+
+TEST(Box2dFormation, MemberWaitsWhereItsLeadersRouteLeadsNotWhereItsOwnWould) {
+  // The leader's route leaves northwards first (around something the member does not know of,
+  // say): the block is to go +y, so its rear face is -y. The member's own route goes west.
+  Pair told = pair(0.3, false);
+  coord::Formation f = heard_formation(-1);
+  f.block = 0;
+  f.route = {kBlock, {kBlock.x, kBlock.y + 3.0}, {kSlot.x, kBlock.y + 3.0}, kSlot};
+  told.commands[1].formation = f;
+  act(told, 25);
+  const Pose2 member = told.backend->snapshot().robots[1].pose;
+  EXPECT_LT(member.y, kBlock.y - 0.4);  // below the -y face
+  EXPECT_LT(std::abs(member.x - kBlock.x), 0.4);
+}
+
 TEST(Box2dFormation, MemberWaitsOnTheFaceItsLeadersFormationNames) {
   Pair told = pair(0.3, false);
-  told.commands[1].formation = coord::Formation{1, kPlusY, {}, 0};
+  told.commands[1].formation = heard_formation(kPlusY);
   Pair untold = pair(0.3, false);
   act(told, 25);
   act(untold, 25);

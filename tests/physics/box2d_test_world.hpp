@@ -1,6 +1,7 @@
 #pragma once
 // Small hand-built worlds for the box2d backend tests: an open arena, Pioneer-like robots and the
 // construction scene's block kinds (friction force about (k - 1/2) x one robot's drive force).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -116,7 +117,8 @@ inline coord::Command push_command(coord::TaskId task, int size, int rank, coord
 
 // What agents on a lossless radio would tell each body, from the bodies' own reports and one
 // step late as by radio: which soft dependencies completed, the leader's formation (the rank-0
-// robot of a task leads), re-grip requests to the leader, and each partner's pose and status.
+// robot of a task leads), re-grip requests to the leader, each partner's pose and status, and
+// which block every coalition's leader says it moves.
 // Call before each act of a test that drives commands by hand.
 inline void relay(WorldBackend& backend, const coord::Mission& mission,
                   std::vector<coord::Command>& commands, int step = 0) {
@@ -127,8 +129,20 @@ inline void relay(WorldBackend& backend, const coord::Mission& mission,
   std::vector<bool> alive;
   for (const RobotSnapshot& r : backend.snapshot().robots)
     alive.push_back(r.alive);
+  std::vector<coord::BlockClaim> claims;
+  for (std::size_t j = 0; j < commands.size(); ++j) {
+    const coord::Formation& f = reports[j].formation;
+    if (commands[j].task == coord::kNone || !alive[j] ||
+        commands[j].role != coord::ExecutionRole::leader || f.revision == 0 || f.block < 0 ||
+        done[commands[j].task])
+      continue;
+    claims.push_back(coord::BlockClaim{commands[j].task, f.block, 1});
+  }
+  std::sort(claims.begin(), claims.end(),
+            [](const coord::BlockClaim& a, const coord::BlockClaim& b) { return a.task < b.task; });
   for (std::size_t i = 0; i < commands.size(); ++i) {
     coord::Command& c = commands[i];
+    c.claims = claims;
     if (c.task == coord::kNone) continue;
     c.soft_deps_completed = true;
     for (coord::TaskId dep : mission.tasks[c.task].soft_deps)

@@ -200,6 +200,8 @@ struct TaskBelief {
   int left_step = -1000;          // step this robot last left or cancelled the task's coalition
   int silent_leave_step = -1001;  // step it last left it because its leader fell silent
   int holder_models = 0;          // under_auction: robot models its auctioneer announced
+  int claimed_block = -1;         // its block, as the latest formation heard for it named it
+  int claimed_step = -1000;       // step that formation's message was sent
 };
 
 // One robot's model of another robot.

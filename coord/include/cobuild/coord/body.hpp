@@ -32,15 +32,17 @@ struct ObjectSighting {
   Vec2 position;  // m, estimated
 };
 
-// What a coalition's bodies must agree on to push together (which face, which lane each rank
-// takes, when everyone re-grips). Coordination does not read it: the leader's body sets it, the
-// leader's synchronisation carries it, and a member's body gets the last one its agent heard, so
-// it is lost and late with the radio like any message.
+// What a coalition's bodies must agree on to push together (which block, along which route,
+// which face, which lane each rank takes, when everyone re-grips). Coordination does not read it:
+// the leader's body sets it, the leader's synchronisation carries it, and a member's body gets the
+// last one its agent heard, so it is lost and late with the radio like any message.
 struct Formation {
   std::uint32_t revision = 0;  // 0: none; the leader's body raises it with every change
   int face = -1;               // the body's face index, -1 none yet
   std::vector<int> lanes;      // lane of each coalition rank (empty: rank order)
   std::uint32_t regrip = 0;    // raised each time the whole coalition is to re-grip
+  int block = -1;              // the body's block (backend-defined index), -1 none yet
+  std::vector<Vec2> route;     // m, the block's route to its slot (empty: none yet)
   friend bool operator==(const Formation&, const Formation&) = default;
 };
 
@@ -93,6 +95,15 @@ struct SilentRobot {
   Pose2 pose;  // m, rad, from its last heartbeat
 };
 
+// A push task's block as the latest formation heard for it named it: the radio carries every
+// coalition's syncs and heartbeats to whoever is in range, so a body knows which blocks other
+// coalitions move.
+struct BlockClaim {
+  TaskId task = kNone;
+  int block = -1;  // the body's block index (backend-defined)
+  int age = 0;     // steps since the message that named it was sent
+};
+
 enum class ExecutionRole : std::uint8_t { none, leader, member };
 
 struct Command {
@@ -126,6 +137,9 @@ struct Command {
   // that fell silent may have crashed, one heard lately has not.
   std::vector<int> heard_ago;
   std::vector<SilentRobot> silent;  // id order
+  // Blocks that coalitions of tasks not known completed move, heard within the sync hold, in task
+  // id order (the robot's own task's among them).
+  std::vector<BlockClaim> claims;
 };
 
 }  // namespace cobuild::coord

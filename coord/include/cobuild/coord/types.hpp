@@ -24,6 +24,7 @@ inline constexpr RobotId kBroadcast = -1;
 struct Vec2 {
   double x = 0.0;  // m
   double y = 0.0;  // m
+  friend bool operator==(const Vec2&, const Vec2&) = default;
 };
 
 struct Pose2 {
