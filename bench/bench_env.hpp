@@ -1,6 +1,8 @@
 #pragma once
 // What the benchmarks read from the environment: the scenes to run and a cap on a mission's
 // steps, so large teams stay affordable.
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
@@ -29,6 +31,17 @@ inline int env_step_cap(const char* variable, int steps) {
 // The file name of `path`, without its folders.
 inline std::string file_name(const std::string& path) {
   return path.substr(path.find_last_of('/') + 1);
+}
+
+// Runs the benchmarks registered so far with Google Benchmark's own flags. Benches that load
+// scenes register them in main, once every translation unit's statics exist (the scene loader's
+// field tables among them), not during static initialisation.
+inline int run_registered_benchmarks(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
 }
 
 }  // namespace cobuild::bench

@@ -104,13 +104,7 @@ void register_scenes() {
 
 }  // namespace
 
-// Scenes are loaded once every translation unit's statics exist (the scene loader's field tables
-// among them), so the benchmarks are registered in main, not during static initialisation.
 int main(int argc, char** argv) {
   register_scenes();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return cobuild::bench::run_registered_benchmarks(argc, argv);
 }

@@ -300,16 +300,20 @@ class Box2dBackend final : public WorldBackend {
   // that pushed it: drove forwards and pressed on it, directly or through another body, with
   // an impulse of at least a fiftieth of one robot's full drive over the step. Bumps by robots of
   // other tasks add force but are not the task's push.
-  // The block a push task's robots move, for the books: its leader's, else the first live
-  // member's that has one.
-  int task_block(coord::TaskId task) const {
-    int block = -1;
+  // The block each push task's robots move, for the books, in one pass over the team: its
+  // leader's, else the first live member's (in id order) that has one; -1 none.
+  std::vector<int> task_blocks() const {
+    std::vector<int> blocks(mission_.tasks.size(), -1);
+    std::vector<bool> from_leader(mission_.tasks.size(), false);
     for (const RobotRuntime& robot : robots_) {
-      if (!robot.alive || robot.task != task || robot.plan.block < 0) continue;
-      if (robot.command.role == coord::ExecutionRole::leader) return robot.plan.block;
-      if (block < 0) block = robot.plan.block;
+      if (!robot.alive || robot.task == coord::kNone || robot.plan.block < 0) continue;
+      const auto t = static_cast<std::size_t>(robot.task);
+      if (from_leader[t]) continue;
+      const bool leads = robot.command.role == coord::ExecutionRole::leader;
+      if (leads || blocks[t] < 0) blocks[t] = robot.plan.block;
+      from_leader[t] = leads;
     }
-    return block;
+    return blocks;
   }
 
   void record_push_progress(const std::vector<Vec2>& blocks_before,
@@ -317,8 +321,9 @@ class Box2dBackend final : public WorldBackend {
     constexpr double kNudge = 0.05;       // m, a robot bumping into it and the solver's slop
     const double step = substeps_ * dt_;  // s
     push_progress_.clear();
+    const std::vector<int> blocks = task_blocks();
     for (const coord::Task& task : mission_.tasks) {
-      const int block = task_block(task.id);
+      const int block = blocks[static_cast<std::size_t>(task.id)];
       if (task.kind != coord::TaskKind::push || block < 0) continue;
       const BlockKindSpec& spec = kind_of(model_, model_.objects[block]);
       PushProgress progress;

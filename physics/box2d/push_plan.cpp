@@ -20,10 +20,16 @@ constexpr double kBodyMoved = 0.3;   // m a crashed robot moves before the route
 void publish_plan(RobotRuntime& robot) {
   if (robot.command.role != coord::ExecutionRole::leader) return;
   const PushPlan& plan = robot.plan;
-  const std::vector<Vec2> route = plan.route.valid ? plan.route.points : std::vector<Vec2>{};
-  if (robot.formation.block == plan.block && robot.formation.route == route) return;
+  // Called every sub-step: compared in place, copied only when it changed.
+  const bool same_route =
+      plan.route.valid ? robot.formation.route == plan.route.points : robot.formation.route.empty();
+  if (robot.formation.block == plan.block && same_route) return;
   robot.formation.block = plan.block;
-  robot.formation.route = route;
+  if (plan.route.valid) {
+    robot.formation.route = plan.route.points;
+  } else {
+    robot.formation.route.clear();
+  }
   ++robot.formation.revision;
 }
 
