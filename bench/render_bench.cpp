@@ -1,7 +1,7 @@
 // Cost of one video frame of the construction scene: drawing, and drawing plus encoding (H.264
 // by libx264 and MPEG-4 Part 2 by FFmpeg's mpeg4 encoder, both through FFmpeg's libraries; PNG
 // by libpng).
-// Target (issue 4): draw + encode one 1280x720 frame <= 5 ms.
+// Target (issue 21): draw + encode one 1280x720 frame <= 2.5 ms (issue 4: <= 5 ms).
 //   build-render/bench/render_bench --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only --benchmark_out=bench/results/render_bench.json
 //     --benchmark_out_format=json
@@ -130,8 +130,9 @@ void draw_and_encode(benchmark::State& state, const std::vector<std::string>& co
   const Fidelity quality = fidelity(path.string(), drawn);
   state.counters["psnr_bgr_db"] = quality.bgr_db;
   state.counters["psnr_luma_db"] = quality.luma_db;
-  std::string label = codec == "avc1" ? "avc1 (H.264, libx264 " + settings.preset + " crf " +
-                                            std::to_string(settings.crf) + ")"
+  const std::string rate = settings.qp >= 0 ? "qp " + std::to_string(settings.qp)
+                                            : "crf " + std::to_string(settings.crf);
+  std::string label = codec == "avc1" ? "avc1 (H.264, libx264 " + settings.preset + " " + rate + ")"
                                       : codec + " (MPEG-4 Part 2, FFmpeg mpeg4 q3)";
   label += settings.background ? ", background encoder" : ", same thread";
   state.SetLabel(label);
@@ -148,10 +149,19 @@ void BM_DrawAndEncodeH264SameThreadFrame1280x720(benchmark::State& state) {
   settings.background = false;
   draw_and_encode(state, {"avc1"}, settings);
 }
+// x264's constant rate factor instead of a constant quantizer (the default before issue 21).
+void BM_DrawAndEncodeH264Crf23Frame1280x720(benchmark::State& state) {
+  render::VideoSettings settings;
+  settings.qp = -1;
+  settings.crf = 23;
+  draw_and_encode(state, {"avc1"}, settings);
+}
 // A slower x264 preset (smaller files) for comparison.
 void BM_DrawAndEncodeH264VeryfastFrame1280x720(benchmark::State& state) {
   render::VideoSettings settings;
   settings.preset = "veryfast";
+  settings.qp = -1;
+  settings.crf = 23;
   draw_and_encode(state, {"avc1"}, settings);
 }
 // `cobuild run --video ... --codec mp4v`.
@@ -194,6 +204,10 @@ BENCHMARK(BM_DrawAndEncodeFrame1280x720)
     ->UseManualTime()
     ->MinTime(0.1);
 BENCHMARK(BM_DrawAndEncodeH264SameThreadFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
+BENCHMARK(BM_DrawAndEncodeH264Crf23Frame1280x720)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->MinTime(0.1);

@@ -5,7 +5,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(COBUILD_LIBAV REQUIRED IMPORTED_TARGET
-                  libavcodec libavformat libavutil libswscale)
+                  libavcodec libavformat libavutil)
 find_package(Threads REQUIRED)  # the background encoder thread
 
 file(GLOB cobuild_render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

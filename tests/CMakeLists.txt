@@ -29,6 +29,8 @@ cobuild_module_tests(sim cobuild::sim)
 # The render tests decode what cobuild wrote with OpenCV's own readers.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 cobuild_module_tests(render cobuild::sim cobuild::render opencv_imgcodecs opencv_videoio)
+# The BGR -> yuv420p conversion is tested through render's private header.
+target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 # Recording goes through the recorder module, which the tests load from the build tree.
 add_dependencies(test_render cobuild_recorder)
 add_dependencies(test_sim cobuild_recorder)

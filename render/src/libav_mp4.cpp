@@ -1,6 +1,6 @@
-// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p by libswscale, the
-// encoder (libx264 or FFmpeg's mpeg4) through libavcodec's send_frame/receive_packet API,
-// libavformat's MP4 muxer.
+// H.264 or MPEG-4 part 2 in MP4 through FFmpeg's libraries: BGR -> yuv420p (yuv420.hpp) into
+// reference-counted frames the encoder takes without a copy, the encoder (libx264 or FFmpeg's
+// mpeg4) through libavcodec's send_frame/receive_packet API, libavformat's MP4 muxer.
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -22,10 +22,10 @@ extern "C" {
 #include <libavutil/log.h>
 #include <libavutil/pixfmt.h>
 #include <libavutil/rational.h>
-#include <libswscale/swscale.h>
 }
 
 #include "frame_sink.hpp"
+#include "yuv420.hpp"
 
 namespace cobuild::render::detail {
 
@@ -53,9 +53,6 @@ struct FrameDeleter {
 };
 struct PacketDeleter {
   void operator()(AVPacket* packet) const { av_packet_free(&packet); }
-};
-struct SwsDeleter {
-  void operator()(SwsContext* sws) const { sws_freeContext(sws); }
 };
 
 // Options handed to libav: freed on every path; entries libav did not take are an error.
@@ -91,7 +88,12 @@ void quiet_libav_log() {
 // for the same frames.
 constexpr int kMpeg4Quantizer = 3;
 
-class LibavMp4 final : public FrameSink {
+// A yuv420p frame in libavcodec's reference-counted buffers.
+struct YuvFrame final : Encoder::Converted {
+  std::unique_ptr<AVFrame, FrameDeleter> frame;
+};
+
+class LibavMp4 final : public Encoder {
  public:
   LibavMp4(std::string path, cv::Size size, double fps, Mp4Codec codec,
            const VideoSettings& settings)
@@ -120,7 +122,7 @@ class LibavMp4 final : public FrameSink {
     codec_->width = size_.width;
     codec_->height = size_.height;
     codec_->pix_fmt = AV_PIX_FMT_YUV420P;
-    // libswscale's BGR -> YUV conversion: BT.601 matrix, limited range.
+    // bgr_to_yuv420p's conversion: BT.601 matrix, limited range.
     codec_->colorspace = AVCOL_SPC_SMPTE170M;
     codec_->color_range = AVCOL_RANGE_MPEG;
     codec_->framerate = frame_rate;
@@ -136,10 +138,13 @@ class LibavMp4 final : public FrameSink {
     if (codec == Mp4Codec::h264) {
       codec_options.set("preset", settings.preset);
       if (!settings.tune.empty()) codec_options.set("tune", settings.tune);
-      codec_options.set("crf", std::to_string(settings.crf));
+      const bool constant_qp = settings.qp >= 0;
+      const std::string rate = constant_qp ? "qp" : "crf";
+      const std::string value = std::to_string(constant_qp ? settings.qp : settings.crf);
+      codec_options.set(rate.c_str(), value);
       opened_with = " with preset '" + settings.preset + "'" +
-                    (settings.tune.empty() ? "" : " tune '" + settings.tune + "'") + " crf " +
-                    std::to_string(settings.crf);
+                    (settings.tune.empty() ? "" : " tune '" + settings.tune + "'") + " " + rate +
+                    " " + value;
     } else {
       codec_->flags |= AV_CODEC_FLAG_QSCALE;
       codec_->global_quality = kMpeg4Quantizer * FF_QP2LAMBDA;
@@ -156,17 +161,8 @@ class LibavMp4 final : public FrameSink {
     stream_->time_base = codec_->time_base;  // the muxer may pick a finer one in write_header
     stream_->avg_frame_rate = frame_rate;
 
-    frame_.reset(av_frame_alloc());
     packet_.reset(av_packet_alloc());
-    if (!frame_ || !packet_) throw std::bad_alloc();
-    frame_->format = AV_PIX_FMT_YUV420P;
-    frame_->width = size_.width;
-    frame_->height = size_.height;
-    open_check(av_frame_get_buffer(frame_.get(), 0), "cannot allocate a yuv420p frame");
-    sws_.reset(sws_getContext(size_.width, size_.height, AV_PIX_FMT_BGR24, size_.width,
-                              size_.height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr,
-                              nullptr));
-    if (!sws_) throw std::runtime_error("libswscale cannot convert BGR to yuv420p at this size");
+    if (!packet_) throw std::bad_alloc();
 
     open_check(avio_open(&format_->pb, path_.c_str(), AVIO_FLAG_WRITE), "cannot create the file");
     Options muxer_options;
@@ -179,30 +175,36 @@ class LibavMp4 final : public FrameSink {
     }
   }
 
-  // The conversion alone touches only sws_ and `out`: the background encoder's caller runs it
-  // while the worker encodes the frame before.
-  bool prepare(const cv::Mat& frame, cv::Mat& out) override {
-    const int w = size_.width;
-    const int h = size_.height;
-    out.create(h * 3 / 2, w, CV_8UC1);
-    std::uint8_t* const planes[] = {out.data, out.data + static_cast<std::ptrdiff_t>(w) * h,
-                                    out.data + static_cast<std::ptrdiff_t>(w) * h * 5 / 4};
-    const int strides[] = {w, w / 2, w / 2};
-    convert(frame, planes, strides);
-    return true;
+  // Touches only `recycled` (its buffers, when the encoder still holds them, are copied first).
+  std::unique_ptr<Converted> convert(const cv::Mat& frame,
+                                     std::unique_ptr<Converted> recycled) override {
+    if (frame.type() != CV_8UC3 || frame.cols != size_.width || frame.rows != size_.height) {
+      fail("a frame not 8-bit BGR of the video's size", AVERROR(EINVAL));
+    }
+    std::unique_ptr<YuvFrame> yuv(static_cast<YuvFrame*>(recycled.release()));
+    if (!yuv) {
+      yuv = std::make_unique<YuvFrame>();
+      yuv->frame.reset(av_frame_alloc());
+      if (!yuv->frame) throw std::bad_alloc();
+      yuv->frame->format = AV_PIX_FMT_YUV420P;
+      yuv->frame->width = size_.width;
+      yuv->frame->height = size_.height;
+      check(av_frame_get_buffer(yuv->frame.get(), 0), "cannot allocate a yuv420p frame");
+    } else {
+      check(av_frame_make_writable(yuv->frame.get()), "cannot reuse a yuv420p frame");
+    }
+    AVFrame& out = *yuv->frame;
+    bgr_to_yuv420p(frame, {out.data[0], out.data[1], out.data[2], out.linesize[0], out.linesize[1],
+                           out.linesize[2]});
+    return yuv;
   }
 
-  void write(const cv::Mat& frame) override {
-    check(av_frame_make_writable(frame_.get()), "cannot reuse the yuv420p frame");
-    if (frame.type() == CV_8UC3) {
-      convert(frame, frame_->data, frame_->linesize);  // straight into the encoder's frame
-    } else {
-      copy_planes(frame);
-    }
-    frame_->pts = next_pts_++;
-    frame_->quality = codec_->global_quality;  // the fixed quantizer, where one is set
-    check(avcodec_send_frame(codec_.get(), frame_.get()),
-          encoder_name_ + " does not take the frame");
+  void encode(Converted& converted) override {
+    AVFrame* const frame = static_cast<YuvFrame&>(converted).frame.get();
+    frame->pts = next_pts_++;
+    frame->quality = codec_->global_quality;  // the fixed quantizer, where one is set
+    // libavcodec takes a new reference to the frame's buffers, not a copy.
+    check(avcodec_send_frame(codec_.get(), frame), encoder_name_ + " does not take the frame");
     drain();
   }
 
@@ -226,38 +228,6 @@ class LibavMp4 final : public FrameSink {
     if (code < 0) throw std::runtime_error(what + " (" + av_error_text(code) + ")");
   }
 
-  // BGR `frame` to yuv420p planes (Y, U, V) of the given strides.
-  void convert(const cv::Mat& frame, std::uint8_t* const planes[], const int strides[]) {
-    if (frame.type() != CV_8UC3 || frame.cols != size_.width || frame.rows != size_.height) {
-      fail("a frame not 8-bit BGR of the video's size", AVERROR(EINVAL));
-    }
-    const std::uint8_t* const source[] = {frame.data};
-    const int source_stride[] = {static_cast<int>(frame.step[0])};
-    const int rows = sws_scale(sws_.get(), source, source_stride, 0, size_.height, planes, strides);
-    if (rows != size_.height) fail("BGR -> yuv420p conversion", rows < 0 ? rows : AVERROR_BUG);
-  }
-
-  // The I420 Mat's planes (Y, then U and V at half size, each packed) into the frame's, whose
-  // rows may be padded.
-  void copy_planes(const cv::Mat& i420) {
-    const int w = size_.width;
-    const int h = size_.height;
-    if (i420.type() != CV_8UC1 || i420.cols != w || i420.rows != h * 3 / 2 ||
-        !i420.isContinuous()) {
-      fail("a frame neither BGR nor I420 of the video's size", AVERROR(EINVAL));
-    }
-    const std::uint8_t* plane = i420.data;
-    for (int p = 0; p < 3; ++p) {
-      const int pw = p == 0 ? w : w / 2;
-      const int ph = p == 0 ? h : h / 2;
-      for (int r = 0; r < ph; ++r) {
-        std::copy_n(plane + static_cast<std::ptrdiff_t>(r) * pw, pw,
-                    frame_->data[p] + static_cast<std::ptrdiff_t>(r) * frame_->linesize[p]);
-      }
-      plane += static_cast<std::ptrdiff_t>(pw) * ph;
-    }
-  }
-
   // Hands every packet the encoder has ready to the muxer.
   void drain() {
     for (;;) {
@@ -276,17 +246,15 @@ class LibavMp4 final : public FrameSink {
   std::string encoder_name_;
   std::unique_ptr<AVFormatContext, FormatDeleter> format_;
   std::unique_ptr<AVCodecContext, CodecDeleter> codec_;
-  std::unique_ptr<AVFrame, FrameDeleter> frame_;
   std::unique_ptr<AVPacket, PacketDeleter> packet_;
-  std::unique_ptr<SwsContext, SwsDeleter> sws_;
   AVStream* stream_ = nullptr;  // owned by format_
   std::int64_t next_pts_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<FrameSink> open_libav_mp4(const std::string& path, cv::Size size, double fps,
-                                          Mp4Codec codec, const VideoSettings& settings) {
+std::unique_ptr<Encoder> open_libav_mp4(const std::string& path, cv::Size size, double fps,
+                                        Mp4Codec codec, const VideoSettings& settings) {
   return std::make_unique<LibavMp4>(path, size, fps, codec, settings);
 }
 

@@ -22,21 +22,38 @@ std::string size_text(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
-// The caller copies each frame into a recycled buffer (converting it to yuv420p when the inner sink
-// takes that: the worker, the slower side, then only encodes) and queues it; one worker thread
-// hands the frames to the inner sink in order. The queue is bounded, so a slow encoder slows the
-// caller down rather than piling up frames.
+// Converts and encodes one frame after the other, reusing one converted frame.
+class ThisThreadSink final : public detail::FrameSink {
+ public:
+  explicit ThisThreadSink(std::unique_ptr<detail::Encoder> encoder)
+      : encoder_(std::move(encoder)) {}
+  void write(const cv::Mat& frame) override {
+    converted_ = encoder_->convert(frame, std::move(converted_));
+    encoder_->encode(*converted_);
+  }
+  void finish() override { encoder_->finish(); }
+
+ private:
+  std::unique_ptr<detail::Encoder> encoder_;
+  std::unique_ptr<detail::Encoder::Converted> converted_;
+};
+
+// The caller converts each frame into a recycled buffer (the worker, the slower side, then only
+// encodes) and queues it; one worker thread encodes the frames in order. The queue is bounded,
+// so a slow encoder slows the caller down rather than piling up frames.
 class BackgroundSink final : public detail::FrameSink {
  public:
-  BackgroundSink(std::unique_ptr<detail::FrameSink> inner, int queue_frames)
-      : inner_(std::move(inner)),
+  using Converted = detail::Encoder::Converted;
+
+  BackgroundSink(std::unique_ptr<detail::Encoder> encoder, int queue_frames)
+      : encoder_(std::move(encoder)),
         capacity_(static_cast<std::size_t>(queue_frames)),
         worker_([this] { run(); }) {}
 
   ~BackgroundSink() override { stop(); }
 
   void write(const cv::Mat& frame) override {
-    cv::Mat buffer;
+    std::unique_ptr<Converted> buffer;
     {
       std::unique_lock lock(mutex_);
       changed_.wait(lock, [this] { return error_ || queued_.size() < capacity_; });
@@ -46,8 +63,7 @@ class BackgroundSink final : public detail::FrameSink {
         spare_.pop_back();
       }
     }
-    // Both reuse the recycled buffer; outside the lock.
-    if (!inner_->prepare(frame, buffer)) frame.copyTo(buffer);
+    buffer = encoder_->convert(frame, std::move(buffer));  // outside the lock
     {
       const std::lock_guard lock(mutex_);
       queued_.push_back(std::move(buffer));
@@ -58,13 +74,13 @@ class BackgroundSink final : public detail::FrameSink {
   void finish() override {
     stop();
     if (error_) std::rethrow_exception(error_);
-    inner_->finish();
+    encoder_->finish();
   }
 
  private:
   void run() {
     for (;;) {
-      cv::Mat frame;
+      std::unique_ptr<Converted> frame;
       {
         std::unique_lock lock(mutex_);
         changed_.wait(lock, [this] { return closing_ || !queued_.empty(); });
@@ -74,7 +90,7 @@ class BackgroundSink final : public detail::FrameSink {
       }
       changed_.notify_all();  // a place in the queue is free
       try {
-        inner_->write(frame);
+        encoder_->encode(*frame);
       } catch (...) {
         {
           const std::lock_guard lock(mutex_);
@@ -101,12 +117,12 @@ class BackgroundSink final : public detail::FrameSink {
     if (worker_.joinable()) worker_.join();
   }
 
-  std::unique_ptr<detail::FrameSink> inner_;
+  std::unique_ptr<detail::Encoder> encoder_;
   const std::size_t capacity_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<cv::Mat> queued_;
-  std::vector<cv::Mat> spare_;
+  std::deque<std::unique_ptr<Converted>> queued_;
+  std::vector<std::unique_ptr<Converted>> spare_;
   bool closing_ = false;
   std::exception_ptr error_;
   std::thread worker_;  // last: starts once everything above exists
@@ -116,8 +132,12 @@ class BackgroundSink final : public detail::FrameSink {
 
 namespace detail {
 
-std::unique_ptr<FrameSink> in_background(std::unique_ptr<FrameSink> sink, int queue_frames) {
-  return std::make_unique<BackgroundSink>(std::move(sink), queue_frames);
+std::unique_ptr<FrameSink> on_this_thread(std::unique_ptr<Encoder> encoder) {
+  return std::make_unique<ThisThreadSink>(std::move(encoder));
+}
+
+std::unique_ptr<FrameSink> in_background(std::unique_ptr<Encoder> encoder, int queue_frames) {
+  return std::make_unique<BackgroundSink>(std::move(encoder), queue_frames);
 }
 
 }  // namespace detail
@@ -133,10 +153,10 @@ VideoFile::VideoFile(std::string path, cv::Size size, double fps,
   if (!(fps > 0.0) || !std::isfinite(fps)) {
     throw std::runtime_error("video " + path_ + ": frame rate must be positive");
   }
-  if (settings.crf < 0 || settings.crf > 51 || settings.threads < 0 ||
+  if (settings.qp > 51 || settings.crf < 0 || settings.crf > 51 || settings.threads < 0 ||
       (settings.background && settings.queue_frames < 1)) {
-    throw std::runtime_error("video " + path_ + ": settings out of range (crf 0..51, threads " +
-                             ">= 0, queue_frames >= 1)");
+    throw std::runtime_error("video " + path_ + ": settings out of range (qp <= 51, crf 0..51, " +
+                             "threads >= 0, queue_frames >= 1)");
   }
   const std::filesystem::path parent = std::filesystem::path(path_).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent)) {
@@ -153,17 +173,17 @@ VideoFile::VideoFile(std::string path, cv::Size size, double fps,
       throw std::runtime_error("video " + path_ + ": codec '" + codec +
                                "' is not one cobuild writes (avc1 or mp4v)");
     }
-    std::unique_ptr<detail::FrameSink> sink;
+    std::unique_ptr<detail::Encoder> encoder;
     try {
-      sink = detail::open_libav_mp4(
+      encoder = detail::open_libav_mp4(
           path_, size_, fps, codec == "avc1" ? detail::Mp4Codec::h264 : detail::Mp4Codec::mpeg4,
           settings);
     } catch (const std::runtime_error& error) {
       tried += (tried.empty() ? "" : "; ") + codec + ": " + error.what();
       continue;
     }
-    sink_ = settings.background ? detail::in_background(std::move(sink), settings.queue_frames)
-                                : std::move(sink);
+    sink_ = settings.background ? detail::in_background(std::move(encoder), settings.queue_frames)
+                                : detail::on_this_thread(std::move(encoder));
     codec_ = codec;
     return;
   }

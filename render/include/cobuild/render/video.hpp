@@ -17,11 +17,14 @@ class FrameSink;
 // How a VideoFile encodes. The defaults are what `cobuild run --video` uses; bench/render_bench
 // measures them against the alternatives (bench/results/render_bench.txt).
 struct VideoSettings {
-  // H.264 ('avc1') only: x264's preset, tune (empty: none) and constant rate factor (0..51,
-  // lower is better). ultrafast at crf 23 keeps the drawn lines and text crisp: the decoded
-  // frames are within ~1 dB of the 4:2:0 chroma limit of these synthetic frames.
+  // H.264 ('avc1') only: x264's preset, tune (empty: none) and rate control: a constant
+  // quantizer `qp` (0..51, lower is better), or with qp < 0 the constant rate factor `crf`
+  // (0..51). A constant quantizer spares x264 the half-resolution copy and cost estimate of
+  // every frame that crf needs (a quarter of ultrafast's time on these frames); qp 19 gives files
+  // of the size crf 23 gave with ~1 dB more luma PSNR, and keeps the drawn lines and text crisp.
   std::string preset = "ultrafast";
   std::string tune;
+  int qp = 19;
   int crf = 23;
   // x264 threads: 1 gives the same bytes for the same frames on every run; 0 lets x264 pick.
   int threads = 1;
