@@ -66,17 +66,32 @@ bool on_unbuilt_entry_lane(const BehaviourContext& ctx, const RobotRuntime& robo
   return false;
 }
 
-double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
+namespace {
+
+// How far `at` lies beyond block `b`'s outline along each of the block's own axes (m, >= 0).
+Vec2 gaps_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
   const Vec2 half = block_spec(ctx, b).half_extent;
   const b2Vec2 local = ctx.physics.blocks[static_cast<std::size_t>(b)]->GetLocalPoint(to_b2(at));
-  return std::hypot(std::max(0.0, std::abs(local.x) - half.x),
-                    std::max(0.0, std::abs(local.y) - half.y));
+  return Vec2{std::max(0.0, std::abs(local.x) - half.x), std::max(0.0, std::abs(local.y) - half.y)};
+}
+
+}  // namespace
+
+double distance_to_block(const BehaviourContext& ctx, int b, Vec2 at) {
+  const Vec2 gap = gaps_to_block(ctx, b, at);
+  return std::hypot(gap.x, gap.y);
 }
 
 bool clear_of_blocks(const BehaviourContext& ctx, Vec2 at, double radius, bool built_only) {
+  // The distance is at least the larger gap, so a gap clearly beyond the radius (by far more than
+  // hypot's rounding) decides without the square root; the rest take the same hypot as
+  // distance_to_block.
+  const double beyond = radius + std::abs(radius) * 1e-9 + 1e-12;  // m
   for (std::size_t b = 0; b < ctx.physics.blocks.size(); ++b) {
     if (built_only && !ctx.block_in_site(static_cast<int>(b))) continue;
-    if (distance_to_block(ctx, static_cast<int>(b), at) < radius) return false;
+    const Vec2 gap = gaps_to_block(ctx, static_cast<int>(b), at);
+    if (gap.x > beyond || gap.y > beyond) continue;
+    if (std::hypot(gap.x, gap.y) < radius) return false;
   }
   return true;
 }
