@@ -414,9 +414,9 @@ double CostFields::robot_path_from(int kind, int from_cell, Vec2 to) {
     if (fields.size() >= max_fields_) fields.clear();  // bounded memory, deterministic
     const Vec2 centre{(static_cast<double>(cx) + 0.5) * kTargetCell,
                       (static_cast<double>(cy) + 0.5) * kTargetCell};
-    it = fields.emplace(key, robot_maps_[kind].distance_field(centre)).first;
+    it = fields.try_emplace(key, robot_maps_[kind], centre).first;
   }
-  return GridMap::field_at(it->second, from_cell);
+  return it->second.length_at(from_cell);
 }
 
 double CostFields::block_path(const ObjectSpec& object, Vec2 from) {

@@ -114,7 +114,9 @@ class CostFields {
   std::size_t max_fields_ = kMinFields;
   std::vector<GridMap> robot_maps_;
   std::vector<GridMap> block_maps_;
-  std::vector<std::map<long, std::vector<float>>> robot_fields_;  // per robot kind, by target cell
+  // Per robot kind, by target cell. Read where the robots are, so each grows only as far out as
+  // the farthest of them.
+  std::vector<std::map<long, GrowingField>> robot_fields_;
   // By kind, site and slot. A block's haul is read where robots believe it is, so its field grows
   // only as far out as that.
   std::map<long, GrowingField> block_fields_;

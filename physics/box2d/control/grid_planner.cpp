@@ -454,7 +454,10 @@ void GrowingField::settle_bucket() {
 }
 
 double GrowingField::length(Vec2 from) {
-  const int cell = map_->free_cell(from);
+  return length_at(map_->free_cell(from));
+}
+
+double GrowingField::length_at(int cell) {
   if (cell < 0) return -1.0;
   while (!final_at(cell))
     settle_bucket();

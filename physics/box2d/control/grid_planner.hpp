@@ -112,6 +112,9 @@ class GrowingField {
  public:
   GrowingField(const GridMap& map, Vec2 target);
   double length(Vec2 from);  // m, negative: unreachable
+  // The same from the cell GridMap::free_cell gave for `from` (-1: none), for one place read in
+  // many fields.
+  double length_at(int cell);  // m, negative: unreachable
   // Searches the whole map: the field as distance_field returns it.
   std::vector<float> finish();
 
