@@ -9,6 +9,9 @@
 #include <queue>
 #include <utility>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 namespace cobuild::physics::box2d {
 namespace {
 constexpr double kDiagonal = 1.4142135623730951;
@@ -24,6 +27,27 @@ struct Open {
   }
 };
 using OpenQueue = std::priority_queue<Open, std::vector<Open>, std::greater<Open>>;
+
+// A large field's cells zeroed in one call: its pages are then made together, not one fault at a
+// time as the search first touches each (a fifth of the time at 1000 robots was those faults).
+constexpr std::size_t kPopulatedField = std::size_t{1} << 20;  // bytes
+
+std::uint32_t* zeroed_cells(std::size_t cells) {
+  const std::size_t bytes = std::max<std::size_t>(1, cells) * sizeof(std::uint32_t);
+  auto* p = static_cast<std::uint32_t*>(std::calloc(1, bytes));
+  if (p == nullptr) throw std::bad_alloc();
+#ifdef MADV_POPULATE_WRITE
+  if (bytes >= kPopulatedField) {
+    const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+    const auto start = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t first = (start + page - 1) / page * page;
+    const std::uintptr_t last = (start + bytes) / page * page;
+    // A hint: where the kernel declines, the pages come one fault at a time, zeroed all the same.
+    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+  }
+#endif
+  return p;
+}
 }  // namespace
 
 template <typename Step>
@@ -392,9 +416,8 @@ std::vector<float> GridMap::distance_field(Vec2 target) const {
 GrowingField::GrowingField(const GridMap& map, Vec2 target)
     : map_(&map),
       cells_(map.blocked_.size()),
-      dist_(static_cast<std::uint32_t*>(std::calloc(cells_, sizeof(std::uint32_t)))),
+      dist_(zeroed_cells(cells_)),
       per_bucket_(1.0f / static_cast<float>(map.resolution_)) {
-  if (!dist_) throw std::bad_alloc();
   const int goal = map.nearest_free(map.index(map.cell_x(target.x), map.cell_y(target.y)));
   if (goal < 0) return;
   dist_[static_cast<std::size_t>(goal)] = encode(0.0f);
