@@ -13,51 +13,18 @@
 
 #include "cobuild/render/palette.hpp"
 #include "draw.hpp"
+#include "frame_parts.hpp"
 
 namespace cobuild::render {
 
 namespace {
 
+using namespace frame_parts;
 using coord::Role;
 using coord::TaskStatus;
 
 constexpr int kMinWidth = 320;   // px
 constexpr int kMinHeight = 200;  // px
-
-// Everything scales with the frame so 640x360 and 1920x1080 look alike.
-double ui_scale(cv::Size size) {
-  return std::min(size.width / 1280.0, size.height / 720.0);
-}
-
-draw::Font font(cv::Size size, double base) {
-  return {std::max(0.3, base * ui_scale(size)), 1};
-}
-
-int px(double v) {
-  return static_cast<int>(std::lround(v));
-}
-
-__attribute__((format(printf, 1, 2))) std::string format(const char* pattern, ...) {
-  char buffer[320];
-  va_list arguments;
-  va_start(arguments, pattern);
-  std::vsnprintf(buffer, sizeof buffer, pattern, arguments);
-  va_end(arguments);
-  return buffer;
-}
-
-cv::Point2d heading_point(cv::Point2d centre, double theta, double length_px) {
-  // Pixels have y down, the world y up.
-  return {centre.x + length_px * std::cos(theta), centre.y - length_px * std::sin(theta)};
-}
-
-const physics::RobotKind& robot_kind(const physics::WorldModel& world, std::size_t robot) {
-  static const physics::RobotKind fallback{};
-  if (robot >= world.robots.size()) return fallback;
-  const int kind = world.robots[robot].kind;
-  if (kind < 0 || static_cast<std::size_t>(kind) >= world.robot_kinds.size()) return fallback;
-  return world.robot_kinds[static_cast<std::size_t>(kind)];
-}
 
 // Robot labels name tasks by id; the task panel maps ids to names.
 std::string task_label(coord::TaskId task) {
@@ -225,87 +192,6 @@ bool valid_robot(const FrameInput& input, coord::RobotId id) {
   return id >= 0 && static_cast<std::size_t>(id) < input.snapshot.robots.size();
 }
 
-void draw_sonar(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
-  // Cones translucent over the floor: filled on a copy of the region they cover, blended back.
-  struct Cone {
-    cv::Point2d points[4];
-  };
-  std::vector<Cone> cones;
-  std::vector<cv::Point2d> hits;
-  cv::Rect2d bounds;
-  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
-    const auto& robot = input.snapshot.robots[i];
-    if (!robot.alive || robot.sonar.empty()) continue;
-    const double half_cone = robot_kind(*input.world, i).sonar.cone / 2.0;
-    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y);
-    for (const auto& reading : robot.sonar) {
-      const double range_px = reading.range * layout.scale;
-      const double angle = robot.pose.theta + reading.angle;
-      Cone cone{{centre, heading_point(centre, angle - half_cone, range_px),
-                 heading_point(centre, angle, range_px),
-                 heading_point(centre, angle + half_cone, range_px)}};
-      for (const auto& p : cone.points) {
-        bounds = bounds.area() > 0 ? bounds | cv::Rect2d(p, cv::Size2d(1, 1))
-                                   : cv::Rect2d(p, cv::Size2d(1, 1));
-      }
-      cones.push_back(cone);
-      if (reading.hit) hits.push_back(heading_point(centre, angle, range_px));
-    }
-  }
-  if (cones.empty()) return;
-  const cv::Rect region =
-      cv::Rect(static_cast<int>(std::floor(bounds.x)), static_cast<int>(std::floor(bounds.y)),
-               static_cast<int>(std::ceil(bounds.width)) + 2,
-               static_cast<int>(std::ceil(bounds.height)) + 2) &
-      layout.arena;
-  if (region.area() <= 0) return;
-  cv::Mat target = image(region);
-  cv::Mat overlay = target.clone();
-  const cv::Point2d offset(region.x, region.y);
-  std::vector<cv::Point> fixed_points(4);
-  for (const Cone& cone : cones) {
-    for (int k = 0; k < 4; ++k)
-      fixed_points[k] = draw::fixed(cone.points[k] - offset);
-    // Blended anyway: plain edges are enough and cheaper than anti-aliased ones.
-    cv::fillConvexPoly(overlay, fixed_points, palette::kSonarCone, cv::LINE_8, draw::kShift);
-  }
-  cv::addWeighted(overlay, 0.35, target, 0.65, 0.0, target);
-  const double r = std::max(1.5, 2.0 * ui_scale(layout.size));
-  for (const auto& hit : hits)
-    draw::circle(image, hit, r, palette::kSonarHit, cv::FILLED);
-}
-
-void draw_camera(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
-  constexpr int kArcPoints = 9;
-  const double marker = std::max(2.5, 4.0 * ui_scale(layout.size));
-  const auto blob_finder =
-      coord::find_capability(input.capability_names, physics::kBlobFinderCapability);
-  if (!blob_finder) return;
-  for (std::size_t i = 0; i < input.snapshot.robots.size(); ++i) {
-    const auto& robot = input.snapshot.robots[i];
-    if (!robot.alive || !input.robots[i].caps.has(*blob_finder)) continue;
-    const auto& camera = robot_kind(*input.world, i).camera;
-    const cv::Point2d centre = layout.to_pixel(robot.pose.x, robot.pose.y);
-    const double range_px = camera.max_range * layout.scale;
-    cv::Point2d wedge[kArcPoints + 1];
-    wedge[0] = centre;
-    for (int p = 0; p < kArcPoints; ++p) {
-      const double angle = robot.pose.theta - camera.field_of_view / 2.0 +
-                           camera.field_of_view * p / (kArcPoints - 1);
-      wedge[p + 1] = heading_point(centre, angle, range_px);
-    }
-    draw::polyline(image, wedge, kArcPoints + 1, true, palette::kCameraFovEdge, 1);
-    for (const auto& blob : robot.blobs) {
-      const cv::Point2d at =
-          heading_point(centre, robot.pose.theta + blob.bearing, blob.range * layout.scale);
-      draw::line(image, centre, at, palette::kCameraFov, 1);
-      draw::circle(image, at, marker, palette::detection_colour(*input.world, blob.channel),
-                   cv::FILLED);
-      draw::circle(image, at, marker, palette::kCameraFov, 1);
-    }
-  }
-}
-
 void draw_blocks(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
   const auto& world = *input.world;
   const draw::Font block_font = font(layout.size, 0.38);
@@ -415,18 +301,20 @@ void draw_robots(cv::Mat& image, const FrameInput& input, const FrameLayout& lay
   }
 }
 
-void draw_hud(cv::Mat& image, const FrameInput& input, const FrameLayout& layout) {
-  const HudView& hud = input.hud;
-  const std::string line = format(
+std::string hud_line(const HudView& hud) {
+  return format(
       "%s  |  step %d/%d  t %.1f s  |  loss %.0f%%  |  failures %d, crashed %d  |  messages %ld "
       "(delivered %ld, lost %ld)  |  tasks %d/%d",
       hud.title.c_str(), hud.step, hud.max_steps, hud.time, hud.loss * 100.0, hud.failures,
       hud.crashed, hud.messages, hud.delivered, hud.lost, hud.tasks_done, hud.task_count);
+}
+
+// `area` is the HUD bar's own pixels.
+void draw_hud(cv::Mat& area, const std::string& line, const FrameLayout& layout) {
   const draw::Font hud_font = font(layout.size, 0.48);
   const cv::Size size = draw::text_size(line, hud_font);
-  draw::text(image, line,
-             cv::Point(layout.hud.x + px(8 * ui_scale(layout.size)),
-                       layout.hud.y + (layout.hud.height + size.height) / 2),
+  draw::text(area, line,
+             cv::Point(px(8 * ui_scale(layout.size)), (layout.hud.height + size.height) / 2),
              hud_font, palette::kText);
 }
 
@@ -536,6 +424,30 @@ FrameLayout frame_layout(const physics::WorldModel& world, cv::Size size) {
   return layout;
 }
 
+void FrameRenderer::update_chrome(const FrameInput& input, const FrameLayout& layout) {
+  if (!chrome_valid_) {
+    static_layer_.copyTo(chrome_);
+    chrome_hud_.reset();
+    chrome_tasks_.reset();
+    chrome_valid_ = true;
+  }
+  std::string line = hud_line(input.hud);
+  if (chrome_hud_ != line) {
+    cv::Mat area = chrome_(layout.hud);
+    static_layer_(layout.hud).copyTo(area);
+    draw_hud(area, line, layout);
+    chrome_hud_ = std::move(line);
+  }
+  if (chrome_tasks_ != input.tasks) {
+    cv::Mat area = chrome_(layout.panel);
+    static_layer_(layout.panel).copyTo(area);
+    FrameLayout own = layout;  // the panel at its own pixels' origin
+    own.panel -= layout.panel.tl();
+    draw_task_panel(area, input, own);
+    chrome_tasks_ = input.tasks;
+  }
+}
+
 const cv::Mat& FrameRenderer::draw(const FrameInput& input) {
   check_input(input, options_);
   const FrameLayout layout = frame_layout(*input.world, options_.size);
@@ -543,19 +455,23 @@ const cv::Mat& FrameRenderer::draw(const FrameInput& input) {
     static_layer_.create(options_.size, CV_8UC3);
     draw_static_layer(static_layer_, *input.world, layout);
     static_world_ = input.world;
+    chrome_valid_ = false;
   }
-  static_layer_.copyTo(frame_);
-  if (options_.sonar) draw_sonar(frame_, input, layout);
+  // The world's layers go on a fresh copy of the arena; everything around it comes from the
+  // chrome (the static margins with the HUD and the task panel), redrawn only when they change.
+  const cv::Rect arena = layout.arena & cv::Rect(cv::Point(0, 0), options_.size);
+  frame_.create(options_.size, CV_8UC3);
+  static_layer_(arena).copyTo(frame_(arena));
+  if (options_.sonar) draw_sonar(frame_, input, layout, sonar_mask_);
   if (options_.camera) draw_camera(frame_, input, layout);
   draw_blocks(frame_, input, layout);
   if (options_.coalitions) draw_coalitions(frame_, input, layout);
   if (options_.messages) draw_messages(frame_, input, layout);
   draw_robots(frame_, input, layout);
   // The world stays inside its arena: whatever reached past it (long sensor wedges, labels at
-  // the edge) is covered again by the static margins, HUD and panel.
-  restore_outside(frame_, static_layer_, layout.arena);
-  draw_hud(frame_, input, layout);
-  draw_task_panel(frame_, input, layout);
+  // the edge) is covered again by the chrome.
+  update_chrome(input, layout);
+  restore_outside(frame_, chrome_, layout.arena);
   return frame_;
 }
 

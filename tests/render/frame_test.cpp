@@ -350,6 +350,37 @@ TEST_F(FrameTest, SameInputGivesByteIdenticalPng) {
   EXPECT_EQ(first, cached);
 }
 
+// A renderer keeps the HUD and task panel of the last frame: each must be redrawn when what it
+// shows changes, and only then, whatever came before.
+TEST_F(FrameTest, ARendererRedrawsTheHudAndPanelExactlyWhenTheyChange) {
+  Fixture f;
+  const FrameInput first = render_test::busy_frame(f.world, f.mission);
+  ASSERT_FALSE(first.tasks.empty());
+  FrameInput hud_changed = first;
+  hud_changed.hud.step += 1;
+  FrameInput task_changed = first;
+  task_changed.tasks[0].truth = coord::TaskStatus::completed;
+  task_changed.tasks[0].believers[3] += 1;
+  FrameInput moved = first;  // the world moves, the HUD and panel stay
+  moved.snapshot.robots[0].pose.x += 0.5;
+  const DrawOptions options;
+  const FrameLayout layout = frame_layout(f.world, options.size);
+  FrameRenderer renderer(options);
+  const cv::Mat first_frame = renderer.draw(first).clone();
+  for (const FrameInput* input :
+       std::vector<const FrameInput*>{&hud_changed, &task_changed, &moved, &first, &task_changed}) {
+    const cv::Mat expected = draw_frame(*input, options);
+    EXPECT_EQ(cv::norm(renderer.draw(*input), expected, cv::NORM_INF), 0.0);
+  }
+  // The changes show where they should.
+  EXPECT_GT(
+      cv::norm(draw_frame(hud_changed, options)(layout.hud), first_frame(layout.hud), cv::NORM_INF),
+      0.0);
+  EXPECT_GT(cv::norm(draw_frame(task_changed, options)(layout.panel), first_frame(layout.panel),
+                     cv::NORM_INF),
+            0.0);
+}
+
 TEST_F(FrameTest, FrameHasTheRequestedSizeAtOtherResolutions) {
   Fixture f;
   const FrameInput input = render_test::busy_frame(f.world, f.mission);

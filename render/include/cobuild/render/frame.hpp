@@ -20,6 +20,7 @@
 // - Task panel: per task its id, name, true state (chip colour) and how many live robots believe
 //   it free / under auction / under execution / completed; legend below.
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,6 +53,7 @@ struct TaskView {
   // (someone executes it, someone auctions it) or free.
   coord::TaskStatus truth = coord::TaskStatus::free;
   std::array<int, coord::kTaskStatusCount> believers{};  // live robots believing each status
+  friend bool operator==(const TaskView&, const TaskView&) = default;
 };
 
 // One delivery attempt of one message to one receiver.
@@ -124,7 +126,8 @@ std::string capability_letters(const coord::CapabilitySet& caps,
 cv::Mat draw_frame(const FrameInput& input, const DrawOptions& options);
 
 // Draws frame after frame of one world, keeping the static layer (arena, walls, obstacles, site)
-// so each frame only copies it. Produces exactly the pixels of draw_frame.
+// so each frame only copies it, and the HUD and task panel drawn over it until they change.
+// Produces exactly the pixels of draw_frame.
 class FrameRenderer {
  public:
   explicit FrameRenderer(DrawOptions options) : options_(options) {}
@@ -132,10 +135,18 @@ class FrameRenderer {
   const DrawOptions& options() const { return options_; }
 
  private:
+  void update_chrome(const FrameInput& input, const FrameLayout& layout);
+
   DrawOptions options_;
   const physics::WorldModel* static_world_ = nullptr;
   cv::Mat static_layer_;
+  // The static layer with the HUD and task panel of the last frame, and what they show.
+  cv::Mat chrome_;
+  bool chrome_valid_ = false;
+  std::optional<std::string> chrome_hud_;
+  std::optional<std::vector<TaskView>> chrome_tasks_;
   cv::Mat frame_;
+  cv::Mat sonar_mask_;  // scratch: where the sonar cones cover the frame
 };
 
 }  // namespace cobuild::render
