@@ -280,14 +280,32 @@ void NearbyShapes::gather(const b2World& world, b2Vec2 centre, float reach, cons
       shapes_.push_back(Shape{fixture, child, bounds.GetCenter(), bounds.GetExtents()});
     }
   }
+  narrowed_ = shapes_;
+}
+
+namespace {
+// A shape whose bounding box (grown by the margin) a segment's box misses cannot be hit: the
+// tests of the world's tree walk, on the shape's own box instead of the tree's fattened one, and
+// the margin far more than the shapes' ray casts' rounding, so no shape the world's ray cast
+// would hit is skipped.
+constexpr float kShapeMargin = 0.01f;  // m
+}  // namespace
+
+void NearbyShapes::narrow(b2Vec2 low, b2Vec2 high) {
+  narrowed_.clear();
+  for (const Shape& shape : shapes_) {
+    const b2Vec2 half = shape.half + b2Vec2(kShapeMargin, kShapeMargin);
+    if (low.x > shape.centre.x + half.x || high.x < shape.centre.x - half.x ||
+        low.y > shape.centre.y + half.y || high.y < shape.centre.y - half.y) {
+      continue;
+    }
+    narrowed_.push_back(shape);
+  }
 }
 
 RayHit NearbyShapes::nearest(b2Vec2 from, b2Vec2 to) const {
-  // A shape whose bounding box (grown by the margin) the segment misses cannot be hit: the tests
-  // of the world's tree walk, on the shape's own box instead of the tree's fattened one, and the
-  // margin far more than the shapes' ray casts' rounding, so no shape the world's ray cast would
-  // hit is skipped.
-  constexpr float kMargin = 0.01f;  // m
+  // (A shape narrow() left out has a box the segment's box misses: the first test below would
+  // skip it too.)
   const b2Vec2 d = to - from;
   const float length = d.Length();
   const b2Vec2 u = length > 0.0f ? (1.0f / length) * d : b2Vec2(1.0f, 0.0f);
@@ -300,8 +318,8 @@ RayHit NearbyShapes::nearest(b2Vec2 from, b2Vec2 to) const {
   input.p2 = to;
   input.maxFraction = 1.0f;
   b2Fixture* best = nullptr;
-  for (const Shape& shape : shapes_) {
-    const b2Vec2 half = shape.half + b2Vec2(kMargin, kMargin);
+  for (const Shape& shape : narrowed_) {
+    const b2Vec2 half = shape.half + b2Vec2(kShapeMargin, kShapeMargin);
     if (low.x > shape.centre.x + half.x || high.x < shape.centre.x - half.x ||
         low.y > shape.centre.y + half.y || high.y < shape.centre.y - half.y) {
       continue;

@@ -85,7 +85,12 @@ class NearbyShapes {
   // Every fixture whose box overlaps the square of half side `reach` (m) around `centre`, but
   // those of `ignore`.
   void gather(const b2World& world, b2Vec2 centre, float reach, const b2Body* ignore);
-  // Nearest hit of the ray from `from` to `to` (both inside the gathered square).
+  // Until the next gather or narrow, nearest() tests only the shapes whose box (grown by the
+  // margin nearest() tests boxes with) overlaps the box from `low` to `high`: for several rays
+  // inside that box (a sonar cone's), the same answers with fewer tests.
+  void narrow(b2Vec2 low, b2Vec2 high);
+  // Nearest hit of the ray from `from` to `to` (both inside the gathered square, and inside the
+  // box of the last narrow since the gather, if any).
   RayHit nearest(b2Vec2 from, b2Vec2 to) const;
 
  private:
@@ -97,6 +102,7 @@ class NearbyShapes {
   };
   std::vector<b2Fixture*> found_;
   std::vector<Shape> shapes_;
+  std::vector<Shape> narrowed_;  // the shapes nearest() tests, in gathering order
 };
 
 inline b2Vec2 to_b2(Vec2 v) {

@@ -38,11 +38,12 @@ std::vector<double> sonar_bearings(int transducers) {
 
 namespace {
 
-// One transducer's cone from the body's rim, each ray's first hit through `cast`, nearest echo
-// with the noise and dropout drawn from `rng`.
-template <typename Cast>
+// One transducer's cone from the body's rim: `cone(mount, ends)` is told the rays first, then
+// each ray's first hit comes through `cast`; nearest echo with the noise and dropout drawn from
+// `rng`.
+template <typename Cone, typename Cast>
 SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, double bearing,
-                                coord::Rng& rng, const Cast& cast) {
+                                coord::Rng& rng, const Cone& cone, const Cast& cast) {
   const SonarSpec& spec = kind.sonar;
   const double heading = body.GetAngle() + bearing;
   const b2Vec2 centre = body.GetPosition();
@@ -51,11 +52,16 @@ SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, doubl
   double nearest = spec.max_range;
   bool echo = false;
   const int rays = std::max(1, spec.rays_per_cone);
+  static thread_local std::vector<b2Vec2> ends;  // kept from one cone to the next
+  ends.clear();
   for (int i = 0; i < rays; ++i) {
     const double offset = rays == 1 ? 0.0 : spec.cone * (static_cast<double>(i) / (rays - 1) - 0.5);
     const double a = heading + offset;
-    const b2Vec2 end = mount + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
-                                      static_cast<float>(spec.max_range * std::sin(a)));
+    ends.push_back(mount + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
+                                  static_cast<float>(spec.max_range * std::sin(a))));
+  }
+  cone(mount, ends);
+  for (const b2Vec2& end : ends) {
     const RayHit hit = cast(mount, end);
     if (hit.hit && hit.distance < nearest) {
       nearest = hit.distance;
@@ -81,9 +87,9 @@ SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, doubl
 
 SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
                              double bearing, coord::Rng& rng) {
-  return transducer_reading(body, kind, bearing, rng, [&](b2Vec2 from, b2Vec2 to) {
-    return cast_ray(world, from, to, &body);
-  });
+  return transducer_reading(
+      body, kind, bearing, rng, [](b2Vec2, const std::vector<b2Vec2>&) {},
+      [&](b2Vec2 from, b2Vec2 to) { return cast_ray(world, from, to, &body); });
 }
 
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
@@ -94,9 +100,26 @@ std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
   constexpr double kGatherMargin = 0.05;  // m beyond the rays' farthest reach
   nearby.gather(world, body.GetPosition(),
                 static_cast<float>(kind.radius + kind.sonar.max_range + kGatherMargin), &body);
+  // Each cone's rays are tested against the shapes near the cone only.
+  const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
+    b2Vec2 low = mount;
+    b2Vec2 high = mount;
+    for (const b2Vec2& end : ends) {
+      low = b2Min(low, end);
+      high = b2Max(high, end);
+    }
+    nearby.narrow(low, high);
+  };
+  static thread_local std::vector<double> bearings;  // of the last ring asked for
+  static thread_local int bearings_of = -1;          // its number of transducers
+  if (bearings_of != kind.sonar.transducers) {
+    bearings = sonar_bearings(kind.sonar.transducers);
+    bearings_of = kind.sonar.transducers;
+  }
   std::vector<SonarReading> ring;
-  for (double bearing : sonar_bearings(kind.sonar.transducers)) {
-    ring.push_back(transducer_reading(body, kind, bearing, rng, [&](b2Vec2 from, b2Vec2 to) {
+  ring.reserve(bearings.size());
+  for (double bearing : bearings) {
+    ring.push_back(transducer_reading(body, kind, bearing, rng, cone, [&](b2Vec2 from, b2Vec2 to) {
       return nearby.nearest(from, to);
     }));
   }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "box2d/box2d_world.hpp"
 #include "box2d_test_world.hpp"
@@ -87,6 +88,62 @@ TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
   }
   EXPECT_GT(hits, rays / 2);  // a crowd: most rays meet something
   EXPECT_LT(hits, rays);      // and some reach out of it
+}
+
+// A sonar cone's rays after narrowing the gathered shapes to the cone's box: the same nearest
+// hits, bit for bit, as the world's ray cast (and so as without narrowing), in the same crowd.
+TEST(Box2dWorld, NarrowedToAConesBoxNearbyShapesStillFindTheWorldRayCastsNearestHit) {
+  WorldModel model = open_world();
+  for (int i = 0; i < 40; ++i) {
+    add_robot(model, Pose2{1.0 + 0.6 * (i % 20), 2.0 + 0.6 * (i / 20), 0.3 * i});
+  }
+  for (int i = 0; i < 12; ++i) {
+    add_block(model, i % 3, Vec2{1.5 + 1.2 * i, 6.0}, Vec2{1.5 + 1.2 * i, 9.0});
+  }
+  std::vector<Vec2> starts;
+  for (const ObjectSpec& object : model.objects)
+    starts.push_back(object.region.center);
+  box2d::PhysicsWorld physics = box2d::build_world(model, starts);
+  for (int i = 0; i < 20; ++i) {
+    for (const box2d::RobotBody& robot : physics.robots) {
+      robot.body->ApplyForceToCenter(b2Vec2(30.0f, 60.0f), true);
+    }
+    physics.world->Step(1.0f / 60.0f, 8, 3);
+  }
+  box2d::NearbyShapes nearby;
+  int hits = 0;
+  int rays = 0;
+  for (const box2d::RobotBody& robot : physics.robots) {
+    const b2Vec2 centre = robot.body->GetPosition();
+    nearby.gather(*physics.world, centre, 5.4f, robot.body);
+    for (int cone = 0; cone < 16; ++cone) {
+      const double heading = 2.0 * std::numbers::pi * cone / 16.0 + 0.01;
+      const b2Vec2 mount = centre + b2Vec2(static_cast<float>(0.25 * std::cos(heading)),
+                                           static_cast<float>(0.25 * std::sin(heading)));
+      std::vector<b2Vec2> ends;
+      b2Vec2 low = mount;
+      b2Vec2 high = mount;
+      for (double offset : {-0.13, 0.0, 0.13}) {
+        const double a = heading + offset;
+        ends.push_back(mount + b2Vec2(static_cast<float>(5.0 * std::cos(a)),
+                                      static_cast<float>(5.0 * std::sin(a))));
+        low = b2Min(low, ends.back());
+        high = b2Max(high, ends.back());
+      }
+      nearby.narrow(low, high);
+      for (const b2Vec2& end : ends) {
+        const box2d::RayHit expected = box2d::cast_ray(*physics.world, mount, end, robot.body);
+        const box2d::RayHit got = nearby.nearest(mount, end);
+        ++rays;
+        ASSERT_EQ(got.hit, expected.hit) << "cone " << cone;
+        if (!expected.hit) continue;
+        ++hits;
+        EXPECT_EQ(got.distance, expected.distance) << "cone " << cone;
+      }
+    }
+  }
+  EXPECT_GT(hits, rays / 2);
+  EXPECT_LT(hits, rays);
 }
 
 }  // namespace
