@@ -262,11 +262,15 @@ class GatherShapes final : public b2QueryCallback {
 }  // namespace
 
 void NearbyShapes::gather(const b2World& world, b2Vec2 centre, float reach, const b2Body* ignore) {
+  gather_box(world, centre - b2Vec2(reach, reach), centre + b2Vec2(reach, reach), ignore);
+}
+
+void NearbyShapes::gather_box(const b2World& world, b2Vec2 low, b2Vec2 high, const b2Body* ignore) {
   found_.clear();
   GatherShapes callback(ignore, found_);
   b2AABB box;
-  box.lowerBound = centre - b2Vec2(reach, reach);
-  box.upperBound = centre + b2Vec2(reach, reach);
+  box.lowerBound = low;
+  box.upperBound = high;
   world.QueryAABB(&callback, box);
   shapes_.clear();
   // (A fixture of several children, a chain, comes once per child overlapping: its children are

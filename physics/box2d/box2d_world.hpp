@@ -85,12 +85,14 @@ class NearbyShapes {
   // Every fixture whose box overlaps the square of half side `reach` (m) around `centre`, but
   // those of `ignore`.
   void gather(const b2World& world, b2Vec2 centre, float reach, const b2Body* ignore);
+  // Every fixture whose box overlaps the box from `low` to `high`, but those of `ignore`.
+  void gather_box(const b2World& world, b2Vec2 low, b2Vec2 high, const b2Body* ignore);
   // Until the next gather or narrow, nearest() tests only the shapes whose box (grown by the
   // margin nearest() tests boxes with) overlaps the box from `low` to `high`: for several rays
   // inside that box (a sonar cone's), the same answers with fewer tests.
   void narrow(b2Vec2 low, b2Vec2 high);
-  // Nearest hit of the ray from `from` to `to` (both inside the gathered square, and inside the
-  // box of the last narrow since the gather, if any).
+  // Nearest hit of the ray from `from` to `to` (both inside the gathered square or box, and inside
+  // the box of the last narrow since the gather, if any).
   RayHit nearest(b2Vec2 from, b2Vec2 to) const;
 
  private:

@@ -87,9 +87,22 @@ SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, doubl
 
 SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
                              double bearing, coord::Rng& rng) {
-  return transducer_reading(
-      body, kind, bearing, rng, [](b2Vec2, const std::vector<b2Vec2>&) {},
-      [&](b2Vec2 from, b2Vec2 to) { return cast_ray(world, from, to, &body); });
+  // The cone's rays against the shapes one query of the world's tree finds in the cone's box
+  // (grown a little), instead of one tree walk per ray: the same distances (NearbyShapes).
+  static thread_local NearbyShapes nearby;
+  constexpr float kGatherMargin = 0.05f;  // m around the cone's box
+  const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
+    b2Vec2 low = mount;
+    b2Vec2 high = mount;
+    for (const b2Vec2& end : ends) {
+      low = b2Min(low, end);
+      high = b2Max(high, end);
+    }
+    const b2Vec2 margin(kGatherMargin, kGatherMargin);
+    nearby.gather_box(world, low - margin, high + margin, &body);
+  };
+  return transducer_reading(body, kind, bearing, rng, cone,
+                            [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
 }
 
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
