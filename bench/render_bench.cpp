@@ -134,6 +134,10 @@ void draw_and_encode(benchmark::State& state, const std::vector<std::string>& co
                                             : "crf " + std::to_string(settings.crf);
   std::string label = codec == "avc1" ? "avc1 (H.264, libx264 " + settings.preset + " " + rate + ")"
                                       : codec + " (MPEG-4 Part 2, FFmpeg mpeg4 q3)";
+  if (settings.threads != 1) {
+    label += ", " + std::to_string(settings.threads) + (settings.sliced_threads ? " sliced" : "") +
+             " x264 threads";
+  }
   label += settings.background ? ", background encoder" : ", same thread";
   state.SetLabel(label);
   fs::remove(path);
@@ -147,6 +151,13 @@ void BM_DrawAndEncodeFrame1280x720(benchmark::State& state) {
 void BM_DrawAndEncodeH264SameThreadFrame1280x720(benchmark::State& state) {
   render::VideoSettings settings;
   settings.background = false;
+  draw_and_encode(state, {"avc1"}, settings);
+}
+// Two x264 threads sharing each frame's slices, beside the drawing thread.
+void BM_DrawAndEncodeH264SlicedFrame1280x720(benchmark::State& state) {
+  render::VideoSettings settings;
+  settings.threads = 2;
+  settings.sliced_threads = true;
   draw_and_encode(state, {"avc1"}, settings);
 }
 // x264's constant rate factor instead of a constant quantizer (the default before issue 21).
@@ -204,6 +215,10 @@ BENCHMARK(BM_DrawAndEncodeFrame1280x720)
     ->UseManualTime()
     ->MinTime(0.1);
 BENCHMARK(BM_DrawAndEncodeH264SameThreadFrame1280x720)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(0.1);
+BENCHMARK(BM_DrawAndEncodeH264SlicedFrame1280x720)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->MinTime(0.1);

@@ -130,6 +130,7 @@ class LibavMp4 final : public Encoder {
     // A keyframe every 10 s of video.
     codec_->gop_size = static_cast<int>(std::clamp(10.0 * fps, 1.0, 1000.0));
     codec_->thread_count = settings.threads;
+    if (settings.sliced_threads) codec_->thread_type = FF_THREAD_SLICE;
     if ((format_->oformat->flags & AVFMT_GLOBALHEADER) != 0) {
       codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     }

@@ -209,6 +209,31 @@ TEST_F(VideoTest, SameFramesGiveTheSameBytesInTheBackgroundOrNot) {
   EXPECT_TRUE(files[0] == files[2]) << "background and foreground differ";
 }
 
+TEST_F(VideoTest, SlicedX264ThreadsGiveTheSameBytesOnEveryRunAndTheFramesInOrder) {
+  const ScratchDir dir("render_video_sliced");
+  const cv::Size size(320, 240);
+  constexpr int kFrames = 6;
+  std::vector<std::string> files;
+  for (int run = 0; run < 2; ++run) {
+    VideoSettings settings;
+    settings.threads = 2;
+    settings.sliced_threads = true;
+    const std::string path = (dir / ("clip" + std::to_string(run) + ".mp4")).string();
+    {
+      VideoFile video(path, size, 10.0, {"avc1"}, settings);
+      for (int i = 0; i < kFrames; ++i)
+        video.write(numbered_frame(size, i));
+    }
+    files.push_back(file_bytes(path));
+    const std::vector<cv::Mat> frames = decode(path);
+    ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
+    for (int i = 0; i < kFrames; ++i)
+      EXPECT_EQ(square_index(frames[static_cast<std::size_t>(i)], kFrames), i);
+  }
+  ASSERT_GT(files[0].size(), 1000u);
+  EXPECT_TRUE(files[0] == files[1]) << "two runs with sliced threads differ";
+}
+
 TEST_F(VideoTest, OpenFailuresNameTheFileAndFallBackToMpeg4) {
   const ScratchDir dir("render_video_open");
   // The path is a directory: no codec can create the file.

@@ -28,6 +28,9 @@ struct VideoSettings {
   int crf = 23;
   // x264 threads: 1 gives the same bytes for the same frames on every run; 0 lets x264 pick.
   int threads = 1;
+  // With threads > 1: x264's threads share each frame's slices (one slice per thread, the same
+  // bytes on every run) instead of encoding frames side by side.
+  bool sliced_threads = false;
   // Encode on a worker thread, so drawing frame N+1 overlaps encoding frame N: write() copies
   // the frame into a queue of at most `queue_frames` and blocks while the queue is full. The
   // encoder sees the same frames in the same order either way: the file is the same.
