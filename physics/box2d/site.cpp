@@ -8,11 +8,21 @@ namespace {
 double dist(Vec2 a, Vec2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
+
+// pose_in_slot's distance is a hypot, at least the larger of the two offsets: a block farther
+// than the tolerance along either axis (by far more than hypot's rounding) is not in the slot,
+// decided without the hypot and the angle's fmod (most blocks, most slots, every sub-step).
+bool clearly_off_slot(const SiteSpec& site, const SlotSpec& slot, b2Vec2 p) {
+  const double beyond = site.tolerance + std::abs(site.tolerance) * 1e-9 + 1e-12;  // m
+  return std::abs(static_cast<double>(p.x) - slot.position.x) > beyond ||
+         std::abs(static_cast<double>(p.y) - slot.position.y) > beyond;
+}
 }  // namespace
 
 bool resting_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
                      const SlotSpec& slot) {
   const b2Vec2 p = block.GetPosition();
+  if (clearly_off_slot(site, slot, p)) return false;
   return pose_in_slot(site, slot, half_extent, Pose2{p.x, p.y, block.GetAngle()}) &&
          block.GetLinearVelocity().Length() < kRestingSpeed;
 }
@@ -21,6 +31,7 @@ bool placed_in_slot(const b2Body& block, Vec2 half_extent, const SiteSpec& site,
                     const SlotSpec& slot, bool was_placed) {
   if (!was_placed) return resting_in_slot(block, half_extent, site, slot);
   const b2Vec2 p = block.GetPosition();
+  if (clearly_off_slot(site, slot, p)) return false;
   return pose_in_slot(site, slot, half_extent, Pose2{p.x, p.y, block.GetAngle()});
 }
 
