@@ -190,6 +190,8 @@ class Box2dBackend final : public WorldBackend {
       time_ = static_cast<double>(substep_count_) * dt_;
       for (RobotRuntime& robot : robots_) {
         const Vec2 p = from_b2(robot.body->GetPosition());
+        // A robot standing still adds hypot(0, 0) = 0: skipped (most of the team waits).
+        if (p.x == robot.last_position.x && p.y == robot.last_position.y) continue;
         robot.distance += std::hypot(p.x - robot.last_position.x, p.y - robot.last_position.y);
         robot.last_position = p;
       }
