@@ -167,6 +167,56 @@ bool disc_clear_of(const std::vector<Rect>& bodies, Vec2 p, double radius) {
   }
   return true;
 }
+
+// The fallback path of plan_block_route from `from` to the start of the slot's entry lane, for
+// a block that cannot go straight: `pusher_fits(a, b, staggered)` says whether the coalition
+// fits behind the block to push it from a to b.
+template <typename PusherFits>
+std::optional<std::vector<Vec2>> fallback_path(const GridMap& map, const GridMap& pusher_map,
+                                               Vec2 from, Vec2 slot, Vec2 axis, double out,
+                                               const std::vector<Rect>& others,
+                                               const PusherFits& pusher_fits, Vec2 half_extent,
+                                               double pusher_radius) {
+  const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
+  const PathStyle& style = map.path_style();
+  GridMap around = map;
+  GridMap pushers_around = pusher_map;
+  for (const Rect& r : others) {
+    around.block_rect(r, map.inflation());
+    pushers_around.block_rect(r, pusher_map.inflation());
+  }
+  std::optional<std::vector<Vec2>> path;
+  if (style.turn_cost > 0.0) {
+    // A pusher's waiting pose behind the block (kPusherRoom behind its face) is free, and the
+    // coalition fits behind the face (in staggered rows on a narrow one).
+    const auto can_push = [&](Vec2 p, Vec2 u) {
+      const double depth = std::abs(u.x) * half_extent.x + std::abs(u.y) * half_extent.y;
+      const double back = depth + pusher_radius + kPusherRoom;
+      return pushers_around.free_at(Vec2{p.x - u.x * back, p.y - u.y * back}) &&
+             pusher_fits(p, Vec2{p.x + u.x, p.y + u.y}, true);
+    };
+    // The lane starts where the pushers fit behind the block for the run in (a wall across
+    // the full run-up: nearer the site, a metre of run-up at least).
+    Vec2 start = lane_start;
+    for (double run = out; run >= out - kEntryRunUp + 1.0; run -= map.resolution()) {
+      start = Vec2{slot.x + axis.x * run, slot.y + axis.y * run};
+      if (around.free_at(start) && can_push(start, Vec2{-axis.x, -axis.y})) break;
+    }
+    path = around.plan_legs(from, start, can_push);
+  }
+  // None such (the pushers' room is tight about the site, say): the shortest way.
+  const PathStyle shortest{style.clearance, style.clearance_weight, 0.0};
+  if (!path) {
+    around.set_path_style(shortest);
+    path = around.plan(from, lane_start);
+  }
+  if (!path) {
+    GridMap through = map;
+    through.set_path_style(shortest);
+    path = through.plan(from, lane_start);
+  }
+  return path;
+}
 }  // namespace
 
 BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
@@ -292,42 +342,19 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
     }
     if (best < 1e17) return route;
   }
-  // The A* fallback knows no bodies: a route around them is legs or nothing. With a path style
-  // (a turn cost) it goes around the other blocks as around walls: axis-aligned legs (the map's
-  // path style, if it has a turn cost) on which the pushers fit behind the block all along, clear
-  // of the other blocks too.
+  // The A* fallback knows no bodies: a route around them is legs or nothing. A block with a
+  // straight run to the lane, clear of walls, takes it (through other blocks, which move or are
+  // pushed aside, as the shortest way always did). One that must turn round a wall goes, with a
+  // path style (a turn cost), in axis-aligned legs on which the pushers fit behind it, around
+  // the other blocks as around walls; else, or when there are no such legs, the shortest way
+  // that keeps the map's clearance where there is room (the middle of a door), around the other
+  // blocks where it can and through them where it must.
   std::optional<std::vector<Vec2>> path;
-  if (bodies.empty()) {
-    GridMap around = map;
-    GridMap pushers_around = pusher_map;
-    // A map without a path style plans as it always has, through the other blocks.
-    for (const Rect& r : map.turn_cost() > 0.0 ? others : std::vector<Rect>{}) {
-      around.block_rect(r, map.inflation());
-      pushers_around.block_rect(r, pusher_map.inflation());
-    }
-    // A pusher's waiting pose behind the block (kPusherRoom behind its face) is free, and the
-    // coalition fits behind the face (in staggered rows on a narrow one).
-    const auto can_push = [&](Vec2 p, Vec2 u) {
-      const double depth = std::abs(u.x) * half_extent.x + std::abs(u.y) * half_extent.y;
-      const double back = depth + pusher_radius + kPusherRoom;
-      return pushers_around.free_at(Vec2{p.x - u.x * back, p.y - u.y * back}) &&
-             pusher_fits(p, Vec2{p.x + u.x, p.y + u.y}, true);
-    };
-    if (around.turn_cost() > 0.0) {
-      // The lane starts where the pushers fit behind the block for the run in (a wall across
-      // the full run-up: nearer the site, a metre of run-up at least).
-      Vec2 start = lane_start;
-      for (double run = out; run >= out - kEntryRunUp + 1.0; run -= map.resolution()) {
-        start = Vec2{slot.x + axis.x * run, slot.y + axis.y * run};
-        if (around.free_at(start) && can_push(start, Vec2{-axis.x, -axis.y})) break;
-      }
-      path = around.plan_legs(from, start, can_push);
-    }
-    // None such (the pushers' room is tight about the site, say): the shortest way.
-    if (!path) {
-      around.set_path_style(PathStyle{});
-      path = around.plan(from, lane_start);
-    }
+  if (bodies.empty() && map.line_free(from, lane_start)) {
+    path = std::vector<Vec2>{from, lane_start};
+  } else if (bodies.empty()) {
+    path = fallback_path(map, pusher_map, from, slot, axis, out, others, pusher_fits, half_extent,
+                         pusher_radius);
   }
   if (!path) {
     route.valid = false;

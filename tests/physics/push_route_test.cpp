@@ -140,6 +140,93 @@ TEST(BlockRoute, ThroughADoorThePushersFitBehindTheBlockOnEveryLegAndAtTheLaneSt
       pusher_map.free_at(Vec2{lane_start.x + 0.4 + 0.25 + box2d::kPusherRoom, lane_start.y}));
 }
 
+// The site's slot on the left with its lane along x, a wall with a 2.4 m door at x = 5.6 between
+// it and the blocks (as in the test above), and the block maps' path style the defaults give.
+struct DoorSite {
+  WorldModel world = open_world();
+  GridMap block_map{world, 0.1, 0.48};
+  GridMap pusher_map{world, 0.1, 0.3};
+  DoorSite() {
+    world.obstacles.push_back(Rect{{5.6, 2.9}, {0.15, 2.9}});   // y 0 .. 5.8
+    world.obstacles.push_back(Rect{{5.6, 10.1}, {0.15, 1.9}});  // y 8.2 .. 12
+    world.sites[0].slots.push_back(SlotSpec{{2.5, 6.0}, 0});
+    world.sites[0].slots[0].entry = Vec2{-1.0, 0.0};  // in along -x
+    block_map = GridMap(world, 0.1, 0.48);
+    pusher_map = GridMap(world, 0.1, 0.3);
+    const BlockRouteParams defaults;
+    block_map.set_path_style(
+        PathStyle{defaults.clearance, defaults.clearance_weight, defaults.turn_cost});
+  }
+  box2d::BlockRoute route(Vec2 from, const std::vector<Rect>& others = {}) const {
+    return box2d::plan_block_route(block_map, world.sites[0], from, world.sites[0].slots[0], others,
+                                   pusher_map, Vec2{0.4, 0.4}, 0.25, {}, 2);
+  }
+};
+
+// Along x or y, to within a grid cell (legs join at cell centres, the last ends on the exact point).
+bool axis_aligned(Vec2 a, Vec2 b) {
+  return std::abs(a.x - b.x) < 0.1 || std::abs(a.y - b.y) < 0.1;
+}
+
+TEST(BlockRoute, ByDefaultABlockThatMustTurnThroughADoorGoesInLegsThroughItsMiddle) {
+  const DoorSite door;
+  const box2d::BlockRoute route = door.route(Vec2{9.05, 3.05});
+  ASSERT_TRUE(route.valid);
+  ASSERT_GE(route.points.size(), 4u);
+  bool through_door = false;
+  for (std::size_t i = 0; i + 2 < route.points.size(); ++i) {
+    const Vec2 a = route.points[i];
+    const Vec2 b = route.points[i + 1];
+    EXPECT_TRUE(axis_aligned(a, b)) << "leg " << i;
+    if ((a.x - 5.6) * (b.x - 5.6) < 0.0) {
+      through_door = true;
+      // 0.6 m of clearance beyond the block map's margin where the 2.4 m door has room: its
+      // middle, not grazing a jamb.
+      EXPECT_NEAR(a.y, 7.0, 0.15) << "leg " << i << " crosses the wall";
+    }
+  }
+  EXPECT_TRUE(through_door);
+}
+
+TEST(BlockRoute, AStraightRunToTheLaneIsTakenWhereNoWallIsInTheWay) {
+  // The same site without the wall, and another block standing on the lane's run-up so that no
+  // axis-aligned legs onto the lane are clear: the block goes straight for the lane's start (the
+  // other block is pushed aside or moves), as in the open it always did, not in legs around it.
+  WorldModel world = open_world();
+  world.sites[0].slots.push_back(SlotSpec{{2.5, 6.0}, 0});
+  world.sites[0].slots[0].entry = Vec2{-1.0, 0.0};
+  GridMap block_map(world, 0.1, 0.48);
+  const BlockRouteParams defaults;
+  block_map.set_path_style(
+      PathStyle{defaults.clearance, defaults.clearance_weight, defaults.turn_cost});
+  const GridMap pusher_map(world, 0.1, 0.3);
+  const std::vector<Rect> others{Rect{{4.2, 6.0}, {0.4, 0.4}}};
+  const Vec2 from{9.0, 3.0};
+  const box2d::BlockRoute route =
+      box2d::plan_block_route(block_map, world.sites[0], from, world.sites[0].slots[0], others,
+                              pusher_map, Vec2{0.4, 0.4}, 0.25, {}, 2);
+  ASSERT_TRUE(route.valid);
+  ASSERT_EQ(route.points.size(), 3u);
+  EXPECT_FALSE(axis_aligned(route.points[0], route.points[1])) << "one diagonal run";
+  EXPECT_NEAR(route.points[1].y, 6.0, 1e-9) << "to the lane's start";
+}
+
+TEST(BlockRoute, ABlockInTheDoorLeavesARouteThroughItNotNone) {
+  // Legs around the other blocks find none (one stands in the door); the block still has the
+  // shortest way, through the other block, instead of no route at all.
+  const DoorSite door;
+  const std::vector<Rect> in_door{Rect{{5.6, 7.0}, {0.4, 0.4}}};
+  const box2d::BlockRoute route = door.route(Vec2{9.05, 3.05}, in_door);
+  ASSERT_TRUE(route.valid);
+  bool through_door = false;
+  for (std::size_t i = 0; i + 1 < route.points.size(); ++i) {
+    const Vec2 a = route.points[i];
+    const Vec2 b = route.points[i + 1];
+    through_door = through_door || (a.x - 5.6) * (b.x - 5.6) < 0.0;
+  }
+  EXPECT_TRUE(through_door);
+}
+
 TEST(PushPace, EasesOffTowardsACornerOfTheRouteOnlyWhenAsked) {
   PushPaceParams params;
   EXPECT_EQ(box2d::control::ease_at_corner(0.96, 0.2, params), 0.96)

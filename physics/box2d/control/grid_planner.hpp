@@ -41,6 +41,7 @@ class GridMap {
   // 8-connected paths however close they pass, shortened by line of sight.
   void set_path_style(const PathStyle& style) { style_ = style; }
   double turn_cost() const { return style_.turn_cost; }
+  const PathStyle& path_style() const { return style_; }
   // Per cell: the distance (m) from its centre to the nearest blocked cell's (0 in a blocked
   // cell), by an 8-neighbour chamfer.
   std::vector<float> clearance_field() const;

@@ -39,16 +39,16 @@ struct FormationParams {
   double staggered_leg_cost = 6.0;
 };
 
-// The route a block is pushed along where no straight legs reach its slot (through a door, round
-// a pillar): planned on the map grown by the block's size, as axis-aligned legs (a pushed box
-// goes where its face points; each turn is a re-grip), keeping `clearance` more from walls where
-// there is room, so that a pusher can pass between the block and a wall to re-grip at a turn.
+// The route a block is pushed along where no straight legs reach its slot and no straight run
+// reaches its lane (through a door, round a pillar): planned on the map grown by the block's
+// size, as axis-aligned legs (a pushed box goes where its face points; each turn is a re-grip),
+// keeping `clearance` more from walls where there is room, so that the block passes a door in
+// its middle and a pusher can pass between the block and a wall to re-grip at a turn.
 struct BlockRouteParams {
-  // Off by default (docs/behaviour.md): a scene turns them on.
-  double clearance = 0.0;          // m beyond the block's own margin (0.6 tried)
+  double clearance = 0.6;          // m beyond the block's own margin (0: none)
   double clearance_weight = 10.0;  // extra cost of a metre pushed with no clearance, per metre
-  double turn_cost = 0.0;          // m-equivalent of a turn; > 0: legs (2 tried)
-  double retry_period = 0.0;       // s between tries to plan a route when there was none (0: never)
+  double turn_cost = 2.0;          // m-equivalent of a turn; 0: the shortest way, not legs
+  double retry_period = 2.0;       // s between tries to plan a route when there was none (0: never)
 };
 
 // A pusher easing off as its block nears a corner of its route (control/push_pace.hpp).
