@@ -13,20 +13,6 @@
 
 namespace cobuild::coord::detail {
 
-// Timeouts in force this step: the parameters, widened by the loss estimate under the robust
-// variant's adaptive_timeouts.
-struct Timeouts {
-  int auction_duration = 2;
-  int auction_timeout = 6;
-  int execution_timeout = 10;
-  int coalition_countdown = 6;
-  int leader_countdown = 6;
-  int member_timeout = 6;
-  int understaffed_timeout = 8;
-  int sync_window = 1;
-  int sync_hold = 2;
-};
-
 // Fills state.object_task_start and object_tasks from the mission.
 void index_object_tasks(const AgentModel& model, AgentState& state);
 
@@ -179,8 +165,10 @@ class Agent {
   const StepInput& in_;
   StepOutput& out_;
   const int step_;
-  Timeouts to_;
-  double timeouts_loss_ = -1.0;    // the loss estimate `to_` was adapted to (-1: not yet)
+  // The timeouts in force, kept in the state from step to step: they change only with the loss
+  // estimate they were adapted to.
+  Timeouts& to_ = st_.timeouts;
+  double& timeouts_loss_ = st_.timeouts_loss;
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
   // robot_models() this step (-1: not counted yet).

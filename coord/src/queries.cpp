@@ -137,8 +137,21 @@ void Agent::on_query_batch(const Message& m) {
     const auto in_batch = [&](TaskId id) {
       return std::binary_search(asked.begin(), asked.end(), id);
     };
-    for (const TaskId id : known) {
-      if (in_batch(id)) consider(id);
+    // Both lists ascending: when the completed ones are many, one pass over both finds the
+    // same tasks as a search of the batch for each, without its unpredictable branches.
+    constexpr std::size_t kMergeRatio = 16;
+    if (known.size() * kMergeRatio >= asked.size() && std::is_sorted(asked.begin(), asked.end())) {
+      std::size_t at = 0;
+      for (const TaskId id : known) {
+        while (at < asked.size() && asked[at] < id)
+          ++at;
+        if (at == asked.size()) break;
+        if (asked[at] == id) consider(id);
+      }
+    } else {
+      for (const TaskId id : known) {
+        if (in_batch(id)) consider(id);
+      }
     }
     const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
     const TaskId executed = executing_role() ? st_.role_task : kNone;

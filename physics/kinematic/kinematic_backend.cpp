@@ -88,10 +88,12 @@ class KinematicBackend final : public WorldBackend {
     }
     find_done_.assign(mission_.tasks.size(), false);
     sweeps_.resize(mission_.tasks.size());
+    sweep_lengths_.assign(mission_.tasks.size(), 0.0);
     for (const coord::Task& task : mission_.tasks) {
-      if (task.kind == TaskKind::find)
-        sweeps_[task.id] = kinematic::coverage_sweep(world_.objects[task.object].region,
-                                                     world_.params.sensor_range);
+      if (task.kind != TaskKind::find) continue;
+      sweeps_[task.id] =
+          kinematic::coverage_sweep(world_.objects[task.object].region, world_.params.sensor_range);
+      sweep_lengths_[task.id] = sweep_length(task.id);
     }
   }
 
@@ -123,7 +125,9 @@ class KinematicBackend final : public WorldBackend {
     if (camera) {
       const Vec2 here{body.pose.x, body.pose.y};
       for (std::size_t i = 0; i < blocks_.size(); ++i) {
-        if (distance(here, blocks_[i].position) > world_.params.sensor_range) continue;
+        if (surely_beyond(here, blocks_[i].position, world_.params.sensor_range) ||
+            distance(here, blocks_[i].position) > world_.params.sensor_range)
+          continue;
         report.sightings.push_back(
             {static_cast<coord::ObjectId>(i), noisy(body, blocks_[i].position)});
       }
@@ -153,7 +157,7 @@ class KinematicBackend final : public WorldBackend {
         body.soft_deps_completed = command.soft_deps_completed;
         body.coalition_size = std::max(1, command.coalition_size);
         body.coalition_rank = command.coalition_rank;
-        body.known = command.known_objects;
+        take_known(body, command.known_objects);
       }
     }
     const ProfileTimer motion(profile_, &StepProfile::physics);
@@ -215,16 +219,40 @@ class KinematicBackend final : public WorldBackend {
     return length;
   }
 
+  // True when one coordinate alone puts `b` beyond `range` of `a`, with a margin far above the
+  // rounding of distance(), so that the exact test would say the same.
+  static bool surely_beyond(Vec2 a, Vec2 b, double range) {
+    constexpr double kMargin = 1e-6;  // m
+    return std::abs(a.x - b.x) > range + kMargin || std::abs(a.y - b.y) > range + kMargin;
+  }
+
   Vec2 noisy(Body& body, Vec2 truth) const {
     return {truth.x + body.sensors.normal(0.0, kEstimateNoise),
             truth.y + body.sensors.normal(0.0, kEstimateNoise)};
   }
 
+  // The first sighting of `object` in the body's known objects (body.known_first indexes them).
   const coord::ObjectSighting* known_object(const Body& body, ObjectId object) const {
-    for (const coord::ObjectSighting& sighting : body.known) {
-      if (sighting.object == object) return &sighting;
+    if (object < 0 || static_cast<std::size_t>(object) >= body.known_first.size()) return nullptr;
+    const int at = body.known_first[static_cast<std::size_t>(object)];
+    return at < 0 ? nullptr : &body.known[static_cast<std::size_t>(at)];
+  }
+
+  // Takes the command's known objects and indexes them by object, first sighting first, as a
+  // search of them in order would find (only the old entries are cleared).
+  void take_known(Body& body, const std::vector<coord::ObjectSighting>& known) const {
+    if (body.known_first.size() != blocks_.size()) body.known_first.assign(blocks_.size(), -1);
+    for (const coord::ObjectSighting& old : body.known) {
+      if (old.object >= 0 && static_cast<std::size_t>(old.object) < blocks_.size())
+        body.known_first[static_cast<std::size_t>(old.object)] = -1;
     }
-    return nullptr;
+    body.known = known;
+    for (std::size_t k = 0; k < body.known.size(); ++k) {
+      const ObjectId object = body.known[k].object;
+      if (object < 0 || static_cast<std::size_t>(object) >= blocks_.size()) continue;
+      int& first = body.known_first[static_cast<std::size_t>(object)];
+      if (first < 0) first = static_cast<int>(k);
+    }
   }
 
   coord::TaskEstimate estimate(const Body& body, const coord::Task& task) const {
@@ -234,7 +262,7 @@ class KinematicBackend final : public WorldBackend {
     if (task.kind == TaskKind::find) {
       out.feasible = true;
       out.reach = distance(here, world_.objects[task.object].region.center);
-      out.work = 0.5 * sweep_length(task.id);
+      out.work = 0.5 * sweep_lengths_[task.id];
       return out;
     }
     const coord::ObjectSighting* known = known_object(body, task.object);
@@ -410,23 +438,36 @@ class KinematicBackend final : public WorldBackend {
     return task.kind == TaskKind::find ? find_done_[id] : blocks_[task.object].placed;
   }
 
+  // Only a push task's own bodies take part in its step: they are gathered once, in id order.
+  void gather_bodies_on_tasks() {
+    bodies_on_task_.resize(mission_.tasks.size());
+    for (std::vector<RobotId>& on_task : bodies_on_task_)
+      on_task.clear();
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const Body& body = bodies_[i];
+      if (body.alive && body.task != coord::kNone &&
+          static_cast<std::size_t>(body.task) < bodies_on_task_.size()) {
+        bodies_on_task_[static_cast<std::size_t>(body.task)].push_back(static_cast<RobotId>(i));
+      }
+    }
+  }
+
   void advance_blocks(double dt) {
+    gather_bodies_on_tasks();
     for (const coord::Task& task : mission_.tasks) {
       if (task.kind != TaskKind::push) continue;
       Block& block = blocks_[task.object];
       if (block.placed) continue;
-      std::vector<RobotId> pushers;
-      for (std::size_t i = 0; i < bodies_.size(); ++i) {
-        const Body& body = bodies_[i];
-        if (body.alive && body.task == task.id && body.at_block && body.push_enabled) {
-          pushers.push_back(static_cast<RobotId>(i));
-        }
+      const std::vector<RobotId>& on_task = bodies_on_task_[static_cast<std::size_t>(task.id)];
+      std::vector<RobotId>& pushers = pushers_;
+      pushers.clear();
+      for (const RobotId id : on_task) {
+        const Body& body = bodies_[id];
+        if (body.at_block && body.push_enabled) pushers.push_back(id);
       }
-      for (std::size_t i = 0; i < bodies_.size(); ++i) {
-        Body& body = bodies_[i];
-        if (body.alive && body.task == task.id && body.at_block) {
-          body.state = BodyTaskState::ready;
-        }
+      for (const RobotId id : on_task) {
+        Body& body = bodies_[id];
+        if (body.at_block) body.state = BodyTaskState::ready;
       }
       if (static_cast<int>(pushers.size()) < task.required_robots) continue;
       int willing = 0;  // pushers whose agents know the soft dependencies completed
@@ -460,8 +501,9 @@ class KinematicBackend final : public WorldBackend {
                                       {block.position.x, block.position.y, block.angle})) {
         block.placed = true;
         // Done for the bodies that see it placed; the others learn it by sensing it later.
-        for (Body& body : bodies_) {
-          if (body.alive && body.task == task.id && sees(body, block)) {
+        for (const RobotId id : on_task) {
+          Body& body = bodies_[id];
+          if (sees(body, block)) {
             body.state = BodyTaskState::done;
             body.at_block = false;
           }
@@ -547,6 +589,11 @@ class KinematicBackend final : public WorldBackend {
   std::vector<Block> blocks_;
   std::vector<bool> find_done_;
   std::vector<std::vector<Vec2>> sweeps_;
+  std::vector<double> sweep_lengths_;  // m, of each find's sweep (0 for a push)
+  // Per push task, the live bodies on it (ascending), gathered once per sub-step for
+  // advance_blocks.
+  std::vector<std::vector<RobotId>> bodies_on_task_;
+  std::vector<RobotId> pushers_;
   std::vector<PushProgress> progress_;
   double distance_ = 0.0;  // m
   long steps_ = 0;

@@ -50,6 +50,7 @@ struct Body {
   int coalition_size = 0;
   int coalition_rank = 0;
   std::vector<coord::ObjectSighting> known;  // from the last command
+  std::vector<int> known_first;              // by object: its first sighting in `known`, -1 none
   // find progress
   std::size_t waypoint = 0;
   bool reversed = false;

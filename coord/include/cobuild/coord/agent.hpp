@@ -228,6 +228,20 @@ struct AgentModel {
   std::uint64_t seed = 0;  // added by coord: master seed of the run (jitter of auction retries)
 };
 
+// Timeouts in force (steps): the parameters, widened by the loss estimate under the robust
+// variant's adaptive_timeouts.
+struct Timeouts {
+  int auction_duration = 2;
+  int auction_timeout = 6;
+  int execution_timeout = 10;
+  int coalition_countdown = 6;
+  int leader_countdown = 6;
+  int member_timeout = 6;
+  int understaffed_timeout = 8;
+  int sync_window = 1;
+  int sync_hold = 2;
+};
+
 // Internal negotiation and coalition bookkeeping lives in AgentState too; its first fields are
 // the summary every other module reads (trace, metrics, render, invariants).
 struct Bid {
@@ -322,6 +336,9 @@ struct AgentState {
   Formation formation;
   TaskId formation_task = kNone;
   bool regrip_requested = false;
+  // The timeouts of the last step and the loss estimate they were adapted to (-1: none yet).
+  Timeouts timeouts;
+  double timeouts_loss = -1.0;
 };
 
 AgentState make_agent_state(const AgentModel& model);
