@@ -151,8 +151,11 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   std::vector<coord::AgentState> agents;
   models.reserve(robots);
   agents.reserve(robots);
+  // One mission and one team list, shared by every agent's model.
+  const coord::Shared<coord::Mission> mission(scene.mission);
+  const coord::Shared<std::vector<coord::RobotSpec>> team(scene.team);
   for (const coord::RobotSpec& self : scene.team) {
-    models.push_back({self, scene.mission, scene.team, params, config.seed});
+    models.push_back({self, mission, team, params, config.seed});
     agents.push_back(coord::make_agent_state(models.back()));
   }
 
@@ -174,6 +177,9 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
       coord::mission_feasible(scene.mission, scene.team, world->tasks_done());
   std::vector<coord::Command> commands(robots);
   std::vector<coord::Message> sent;
+  // One agent's input and outbox, their storage reused robot after robot.
+  coord::StepInput input;
+  std::vector<coord::Message> outbox;
   std::vector<coord::Pose2> poses;  // for range-aware loss models
   physics::WorldSnapshot snapshot = world->snapshot();
   double snapshot_distance = 0.0;  // m, used when the backend does not count distance
@@ -249,28 +255,25 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
         commands[robot] = coord::Command{};
         continue;
       }
-      coord::StepInput input;
       input.step = step;
       input.inbox = medium.inbox(robot);
       {
         const physics::ProfileTimer sensing(profile, &physics::StepProfile::sensing);
-        input.body = world->sense(robot, step);
+        world->sense_into(robot, step, input.body);
       }
       coord::AgentState before;
       if (trace) before = agents[robot];
-      coord::StepOutput output;
       {
         const physics::ProfileTimer decide(profile, &physics::StepProfile::agents);
-        output = coord::agent_step(models[robot], agents[robot], input);
+        coord::agent_step(models[robot], agents[robot], input, outbox, commands[robot]);
       }
       if (trace) trace_state_changes(step, robot, before, agents[robot], *trace);
-      for (coord::Message& message : output.outbox) {
+      for (coord::Message& message : outbox) {
         // The radio knows who transmitted and when, whatever the agent wrote.
         message.sender = robot;
         message.step = step;
         sent.push_back(std::move(message));
       }
-      commands[robot] = std::move(output.command);
     }
     for (const coord::Message& message : sent) {
       hasher.add_message(message);

@@ -9,10 +9,10 @@ namespace cobuild::coord {
 
 AgentState make_agent_state(const AgentModel& model) {
   AgentState state;
-  state.tasks.resize(model.mission.tasks.size());
-  state.robots.resize(model.team.size());
+  state.tasks.resize(model.mission->tasks.size());
+  state.robots.resize(model.team->size());
   int objects = 0;
-  for (const Task& task : model.mission.tasks)
+  for (const Task& task : model.mission->tasks)
     objects = std::max(objects, task.object + 1);
   state.objects.resize(static_cast<std::size_t>(objects));
   detail::index_object_tasks(model, state);
@@ -42,9 +42,43 @@ RobustOptions RobustOptions::paper_equivalent() {
 
 StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInput& input) {
   StepOutput output;
-  detail::Agent agent(model, state, input, output);
-  agent.run();
+  agent_step(model, state, input, output.outbox, output.command);
   return output;
+}
+
+namespace {
+
+// A default command that keeps the storage of `command`'s lists.
+void reset_keeping_storage(Command& command) {
+  auto known = std::move(command.known_objects);
+  auto completed = std::move(command.completed);
+  auto partners = std::move(command.partners);
+  auto heard = std::move(command.heard_ago);
+  auto silent = std::move(command.silent);
+  auto claims = std::move(command.claims);
+  command = Command{};
+  known.clear();
+  completed.clear();
+  partners.clear();
+  heard.clear();
+  silent.clear();
+  claims.clear();
+  command.known_objects = std::move(known);
+  command.completed = std::move(completed);
+  command.partners = std::move(partners);
+  command.heard_ago = std::move(heard);
+  command.silent = std::move(silent);
+  command.claims = std::move(claims);
+}
+
+}  // namespace
+
+void agent_step(const AgentModel& model, AgentState& state, const StepInput& input,
+                std::vector<Message>& outbox, Command& command) {
+  outbox.clear();
+  reset_keeping_storage(command);
+  detail::Agent agent(model, state, input, outbox, command);
+  agent.run();
 }
 
 namespace detail {
@@ -56,13 +90,13 @@ void index_object_tasks(const AgentModel& model, AgentState& state) {
   const auto has_object = [&](const Task& t) {
     return t.object >= 0 && static_cast<std::size_t>(t.object) < objects;
   };
-  for (const Task& t : model.mission.tasks) {
+  for (const Task& t : model.mission->tasks) {
     if (has_object(t)) ++start[static_cast<std::size_t>(t.object) + 2];
   }
   for (std::size_t i = 2; i < start.size(); ++i)
     start[i] += start[i - 1];
   state.object_tasks.resize(static_cast<std::size_t>(start.back()));
-  for (const Task& t : model.mission.tasks) {
+  for (const Task& t : model.mission->tasks) {
     if (has_object(t))
       state
           .object_tasks[static_cast<std::size_t>(start[static_cast<std::size_t>(t.object) + 1]++)] =
@@ -103,7 +137,7 @@ Message Agent::make(MessageType type, TaskId task_id, RobotId receiver) const {
 
 void Agent::send(Message message) {
   if (message.receiver == kBroadcast) message.seq = st_.broadcast_seq++;
-  out_.outbox.push_back(std::move(message));
+  outbox_.push_back(std::move(message));
 }
 
 // Share of peers' broadcasts this robot missed, from the gaps in their sequence numbers, with a
@@ -222,7 +256,7 @@ void Agent::absorb_own_task_event() {
 void Agent::distrust_object(ObjectId object) {
   if (object < 0 || object >= static_cast<ObjectId>(st_.objects.size())) return;
   st_.objects[static_cast<std::size_t>(object)].step = -1;
-  for (const Task& t : model_.mission.tasks) {
+  for (const Task& t : model_.mission->tasks) {
     if (t.kind == TaskKind::find && t.object == object) {
       belief(t.id).last_query_step = step_;
       query(t.id);

@@ -21,8 +21,14 @@ inline constexpr double kOpenSlotCost = 1e9;
 
 class Agent {
  public:
-  Agent(const AgentModel& model, AgentState& state, const StepInput& input, StepOutput& output)
-      : model_(model), st_(state), in_(input), out_(output), step_(input.step) {}
+  Agent(const AgentModel& model, AgentState& state, const StepInput& input,
+        std::vector<Message>& outbox, Command& command)
+      : model_(model),
+        st_(state),
+        in_(input),
+        outbox_(outbox),
+        command_(command),
+        step_(input.step) {}
   void run();
 
  private:
@@ -31,12 +37,12 @@ class Agent {
     return model_.params.variant == ProtocolVariant::robust && option;
   }
   const RobustOptions& ro() const { return model_.params.robust; }
-  const Task& task(TaskId id) const { return model_.mission.tasks[static_cast<std::size_t>(id)]; }
+  const Task& task(TaskId id) const { return model_.mission->tasks[static_cast<std::size_t>(id)]; }
   TaskBelief& belief(TaskId id) { return st_.tasks[static_cast<std::size_t>(id)]; }
   const TaskBelief& belief(TaskId id) const { return st_.tasks[static_cast<std::size_t>(id)]; }
   RobotBelief& robot(RobotId id) { return st_.robots[static_cast<std::size_t>(id)]; }
   bool valid_task(TaskId id) const {
-    return id >= 0 && id < static_cast<TaskId>(model_.mission.tasks.size());
+    return id >= 0 && id < static_cast<TaskId>(model_.mission->tasks.size());
   }
   bool valid_robot(RobotId id) const {
     return id >= 0 && id < static_cast<RobotId>(st_.robots.size());
@@ -163,7 +169,8 @@ class Agent {
   const AgentModel& model_;
   AgentState& st_;
   const StepInput& in_;
-  StepOutput& out_;
+  std::vector<Message>& outbox_;
+  Command& command_;
   const int step_;
   // The timeouts in force, kept in the state from step to step: they change only with the loss
   // estimate they were adapted to.
@@ -186,7 +193,7 @@ TaskId Agent::first_waited_on(TaskId id, bool hard_roots, Match&& match) const {
   if (task(id).soft_deps.empty() && (!hard_roots || task(id).hard_deps.empty())) return kNone;
   std::vector<TaskId> stack(task(id).soft_deps.begin(), task(id).soft_deps.end());
   if (hard_roots) stack.insert(stack.end(), task(id).hard_deps.begin(), task(id).hard_deps.end());
-  std::vector<bool> seen(model_.mission.tasks.size(), false);
+  std::vector<bool> seen(model_.mission->tasks.size(), false);
   while (!stack.empty()) {
     const TaskId dep = stack.back();
     stack.pop_back();

@@ -6,7 +6,7 @@ namespace cobuild::coord::detail {
 
 // For every task, whether `id` waits on it.
 std::vector<bool> Agent::tasks_waited_on_by(TaskId id) const {
-  std::vector<bool> waited(model_.mission.tasks.size(), false);
+  std::vector<bool> waited(model_.mission->tasks.size(), false);
   first_waited_on(id, true, [&](TaskId dep) {
     waited[static_cast<std::size_t>(dep)] = true;
     return false;
@@ -17,13 +17,13 @@ std::vector<bool> Agent::tasks_waited_on_by(TaskId id) const {
 // For every task, whether it waits on `dep`: walked backwards from `dep` over the dependents of
 // each uncompleted task, so once for all tasks rather than once per task.
 std::vector<bool> Agent::tasks_waiting_on(TaskId dep) const {
-  const std::size_t n = model_.mission.tasks.size();
+  const std::size_t n = model_.mission->tasks.size();
   std::vector<bool> waiting(n, false);
   if (!valid_task(dep) || completed(dep)) return waiting;
   // Each task's dependents, in task order, as one array: dependents of d at [start[d], start[d+1]).
   std::vector<int> start(n + 1, 0);
   const auto each_edge = [&](auto&& visit) {
-    for (const Task& t : model_.mission.tasks) {
+    for (const Task& t : model_.mission->tasks) {
       for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
         for (TaskId d : *deps) {
           if (valid_task(d)) visit(static_cast<std::size_t>(d), t.id);

@@ -114,7 +114,7 @@ void Agent::learn_claim(const Message& m) {
 // may have let its block go.
 void Agent::command_claims(Command& c) const {
   c.claims.clear();
-  for (const Task& t : model_.mission.tasks) {
+  for (const Task& t : model_.mission->tasks) {
     const TaskBelief& b = st_.tasks[static_cast<std::size_t>(t.id)];
     if (b.claimed_block < 0 || completed(t.id) || step_ - b.claimed_step >= to_.sync_hold) continue;
     c.claims.push_back(BlockClaim{t.id, b.claimed_block, step_ - b.claimed_step});

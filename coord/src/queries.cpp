@@ -33,7 +33,7 @@ void Agent::send_queries() {
   const auto could_push = [&](ObjectId object) {
     if (pushable.empty()) {
       pushable.assign(st_.objects.size() + 1, false);
-      for (const Task& push : model_.mission.tasks) {
+      for (const Task& push : model_.mission->tasks) {
         if (push.kind == TaskKind::push && push.object >= 0 && !completed(push.id) &&
             static_cast<std::size_t>(push.object) < st_.objects.size() &&
             model_.self.caps.covers(push.required_caps)) {
@@ -47,7 +47,7 @@ void Agent::send_queries() {
   for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
     TaskBelief& b = st_.tasks[i];
     if (step_ - b.last_query_step < period) continue;
-    const Task& t = model_.mission.tasks[i];
+    const Task& t = model_.mission->tasks[i];
     bool ask = b.status == TaskStatus::free &&
                (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
                 soft_dependency_of_own_task(t.id));

@@ -63,7 +63,7 @@ void Agent::select_action() {
       weigh_own_task ? tasks_waiting_on(st_.role_task) : std::vector<bool>{};
   bool found = false;
   Key best{};
-  for (const Task& t : model_.mission.tasks) {
+  for (const Task& t : model_.mission->tasks) {
     const TaskId id = t.id;
     if (completed(id) || !can_do(id) || !hard_deps_done(id)) continue;
     const TaskBelief& b = belief(id);
@@ -172,7 +172,7 @@ void Agent::send_announcements() {
 }
 
 void Agent::build_command() {
-  Command& c = out_.command;
+  Command& c = command_;
   c.task = st_.executing;
   c.role = st_.role == Role::leader   ? ExecutionRole::leader
            : st_.role == Role::member ? ExecutionRole::member

@@ -25,8 +25,8 @@ bool Agent::release_for_blocking_dependency() {
   std::vector<std::size_t> able;  // member indices, ascending
   for (std::size_t i = 0; i < st_.members.size(); ++i) {
     const RobotId r = st_.members[i].robot;
-    if (valid_robot(r) && static_cast<std::size_t>(r) < model_.team.size() &&
-        model_.team[static_cast<std::size_t>(r)].caps.covers(needed)) {
+    if (valid_robot(r) && static_cast<std::size_t>(r) < model_.team->size() &&
+        (*model_.team)[static_cast<std::size_t>(r)].caps.covers(needed)) {
       able.push_back(i);
     }
   }
@@ -51,7 +51,7 @@ bool Agent::release_for_blocking_dependency() {
 // not executing another task since: those that can take `blocking` without the coalition.
 int Agent::free_robots_outside(TaskId blocking, const CapabilitySet& needed) const {
   int free = 0;
-  for (const RobotSpec& spec : model_.team) {
+  for (const RobotSpec& spec : *model_.team) {
     const RobotId r = spec.id;
     if (r == self() || !valid_robot(r) || !spec.caps.covers(needed)) continue;
     if (std::any_of(st_.members.begin(), st_.members.end(),
@@ -81,7 +81,7 @@ TaskId Agent::open_blocking_dependency(TaskId id) const {
 // Robust resolve_contention: two understaffed coalitions wait for each other's robots; the one
 // with the larger leader id gives up and its robots join the other. Returns true when cancelled.
 bool Agent::merge_into_understaffed() {
-  for (const Task& t : model_.mission.tasks) {
+  for (const Task& t : model_.mission->tasks) {
     if (t.id == st_.role_task || t.required_robots < 2 || completed(t.id)) continue;
     const TaskBelief& b = belief(t.id);
     if (b.status != TaskStatus::under_execution || b.holder == kNone || b.holder >= self())
@@ -98,8 +98,8 @@ bool Agent::coalition_can_do(TaskId id) const {
   if (can_do(id)) return true;
   const CapabilitySet needed = task(id).required_caps;
   return std::any_of(st_.members.begin(), st_.members.end(), [&](const CoalitionMember& c) {
-    return static_cast<std::size_t>(c.robot) < model_.team.size() &&
-           model_.team[static_cast<std::size_t>(c.robot)].caps.covers(needed);
+    return static_cast<std::size_t>(c.robot) < model_.team->size() &&
+           (*model_.team)[static_cast<std::size_t>(c.robot)].caps.covers(needed);
   });
 }
 

@@ -100,8 +100,23 @@ class KinematicBackend final : public WorldBackend {
   std::string_view name() const override { return "kinematic"; }
 
   coord::BodyReport sense(RobotId robot, int step) override {
-    Body& body = bodies_.at(robot);
     coord::BodyReport report;
+    sense_into(robot, step, report);
+    return report;
+  }
+
+  void sense_into(RobotId robot, int step, coord::BodyReport& report) override {
+    Body& body = bodies_.at(robot);
+    auto estimates = std::move(report.estimates);
+    auto sightings = std::move(report.sightings);
+    auto observed_done = std::move(report.observed_done);
+    estimates.clear();
+    sightings.clear();
+    observed_done.clear();
+    report = coord::BodyReport{};
+    report.estimates = std::move(estimates);
+    report.sightings = std::move(sightings);
+    report.observed_done = std::move(observed_done);
     report.step = step;
     report.pose = body.pose;
     report.task = body.task;
@@ -138,7 +153,6 @@ class KinematicBackend final : public WorldBackend {
         }
       }
     }
-    return report;
   }
 
   void act(std::span<const Command> commands, SubstepSink* sink) override {

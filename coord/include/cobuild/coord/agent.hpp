@@ -2,7 +2,9 @@
 // One robot's coordination agent: world knowledge, roles, auctions, coalitions, precautions.
 // Immutable model (AgentModel) apart from mutable state (AgentState); agent_step takes both and
 // maps (inbox, body report) to (outbox, command), once per step. No clocks, files or threads.
+#include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "cobuild/coord/body.hpp"
@@ -220,10 +222,28 @@ struct RobotBelief {
   BodyStatus status;
 };
 
+// An immutable value that copies share instead of duplicating: a team's agents read one mission
+// and one team list, not a copy each (a thousand robots' copies of an 800-task mission were
+// about 100 MB, walked by every agent step). Made from a value (one copy) or a pointer to one
+// already shared.
+template <class T>
+class Shared {
+ public:
+  Shared() : value_(std::make_shared<const T>()) {}
+  Shared(T value) : value_(std::make_shared<const T>(std::move(value))) {}  // NOLINT: implicit
+  Shared(std::shared_ptr<const T> value)                                    // NOLINT: implicit
+      : value_(value ? std::move(value) : std::make_shared<const T>()) {}
+  const T& operator*() const { return *value_; }
+  const T* operator->() const { return value_.get(); }
+
+ private:
+  std::shared_ptr<const T> value_;  // never null
+};
+
 struct AgentModel {
   RobotSpec self;
-  Mission mission;
-  std::vector<RobotSpec> team;
+  Shared<Mission> mission;
+  Shared<std::vector<RobotSpec>> team;
   AgentParams params;
   std::uint64_t seed = 0;  // added by coord: master seed of the run (jitter of auction retries)
 };
@@ -355,5 +375,9 @@ struct StepOutput {
 };
 
 StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInput& input);
+// The same step, written into `outbox` (emptied first) and `command` (reset first), whose
+// storage is reused from step to step.
+void agent_step(const AgentModel& model, AgentState& state, const StepInput& input,
+                std::vector<Message>& outbox, Command& command);
 
 }  // namespace cobuild::coord

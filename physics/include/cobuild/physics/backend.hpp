@@ -73,6 +73,11 @@ class WorldBackend {
   virtual std::string_view name() const = 0;
   // Step 3: what robot `robot` can know now. Only called for live robots.
   virtual coord::BodyReport sense(RobotId robot, int step) = 0;
+  // The same report written into `report`, whose lists' storage a backend may reuse (the run
+  // loop passes one report robot after robot).
+  virtual void sense_into(RobotId robot, int step, coord::BodyReport& report) {
+    report = sense(robot, step);
+  }
   // Step 5: advance one coordination step. commands[i] is robot i's (ignored when crashed).
   virtual void act(std::span<const coord::Command> commands, SubstepSink* sink) = 0;
   // Step 1: crash-stop; the body stays in the world as an obstacle.

@@ -117,7 +117,7 @@ class Driver {
   Driver(RobotId id, Mission mission, std::vector<RobotSpec> team, AgentParams params = {})
       : model_{team[static_cast<std::size_t>(id)], std::move(mission), std::move(team), params, 7},
         state_(make_agent_state(model_)) {
-    reach_.assign(model_.mission.tasks.size(), 1.0);
+    reach_.assign(model_.mission->tasks.size(), 1.0);
   }
   // Reach the body reports per task (negative: infeasible).
   void set_reach(std::vector<double> reach) { reach_ = std::move(reach); }
