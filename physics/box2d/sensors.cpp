@@ -83,6 +83,19 @@ SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, doubl
   return reading;
 }
 
+// The axis-aligned box around a cone's mount and its rays' ends.
+struct ConeBox {
+  b2Vec2 low;
+  b2Vec2 high;
+};
+ConeBox cone_box(b2Vec2 mount, const std::vector<b2Vec2>& ends) {
+  ConeBox box{mount, mount};
+  for (const b2Vec2& end : ends) {
+    box.low = b2Min(box.low, end);
+    box.high = b2Max(box.high, end);
+  }
+  return box;
+}
 }  // namespace
 
 SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
@@ -92,14 +105,9 @@ SonarReading read_transducer(const b2World& world, const b2Body& body, const Rob
   static thread_local NearbyShapes nearby;
   constexpr float kGatherMargin = 0.05f;  // m around the cone's box
   const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
-    b2Vec2 low = mount;
-    b2Vec2 high = mount;
-    for (const b2Vec2& end : ends) {
-      low = b2Min(low, end);
-      high = b2Max(high, end);
-    }
+    const ConeBox box = cone_box(mount, ends);
     const b2Vec2 margin(kGatherMargin, kGatherMargin);
-    nearby.gather_box(world, low - margin, high + margin, &body);
+    nearby.gather_box(world, box.low - margin, box.high + margin, &body);
   };
   return transducer_reading(body, kind, bearing, rng, cone,
                             [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
@@ -115,13 +123,8 @@ std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
                 static_cast<float>(kind.radius + kind.sonar.max_range + kGatherMargin), &body);
   // Each cone's rays are tested against the shapes near the cone only.
   const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
-    b2Vec2 low = mount;
-    b2Vec2 high = mount;
-    for (const b2Vec2& end : ends) {
-      low = b2Min(low, end);
-      high = b2Max(high, end);
-    }
-    nearby.narrow(low, high);
+    const ConeBox box = cone_box(mount, ends);
+    nearby.narrow(box.low, box.high);
   };
   static thread_local std::vector<double> bearings;  // of the last ring asked for
   static thread_local int bearings_of = -1;          // its number of transducers

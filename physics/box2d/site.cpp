@@ -180,13 +180,13 @@ std::optional<std::vector<Vec2>> fallback_path(const GridMap& map, const GridMap
   const Vec2 lane_start{slot.x + axis.x * out, slot.y + axis.y * out};
   const PathStyle& style = map.path_style();
   GridMap around = map;
-  GridMap pushers_around = pusher_map;
-  for (const Rect& r : others) {
+  for (const Rect& r : others)
     around.block_rect(r, map.inflation());
-    pushers_around.block_rect(r, pusher_map.inflation());
-  }
   std::optional<std::vector<Vec2>> path;
   if (style.turn_cost > 0.0) {
+    GridMap pushers_around = pusher_map;
+    for (const Rect& r : others)
+      pushers_around.block_rect(r, pusher_map.inflation());
     // A pusher's waiting pose behind the block (kPusherRoom behind its face) is free, and the
     // coalition fits behind the face (in staggered rows on a narrow one).
     const auto can_push = [&](Vec2 p, Vec2 u) {

@@ -197,7 +197,8 @@ class KinematicBackend final : public WorldBackend {
       const WorldSnapshot after = snapshot_at(t1);
       while (static_cast<double>(next_sample) * period <= t1 + 1e-9) {
         const double t = static_cast<double>(next_sample) * period;
-        sink->on_substep(interpolate(before, after, std::clamp((t - t0) / dt, 0.0, 1.0), t));
+        sink->on_substep(
+            kinematic::interpolate(before, after, std::clamp((t - t0) / dt, 0.0, 1.0), t));
         ++next_sample;
       }
     }
@@ -552,48 +553,7 @@ class KinematicBackend final : public WorldBackend {
   }
 
   WorldSnapshot snapshot_at(double time) const {
-    WorldSnapshot snap;
-    snap.time = time;
-    snap.robots.reserve(bodies_.size());
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const Body& body = bodies_[i];
-      RobotSnapshot robot;
-      robot.id = static_cast<RobotId>(i);
-      robot.pose = body.pose;
-      robot.alive = body.alive;
-      robot.task = body.task;
-      robot.task_state = body.state;
-      snap.robots.push_back(std::move(robot));
-    }
-    std::vector<bool> found(blocks_.size(), false);
-    for (const coord::Task& task : mission_.tasks) {
-      if (task.kind == TaskKind::find && find_done_[task.id]) found[task.object] = true;
-    }
-    for (std::size_t i = 0; i < blocks_.size(); ++i) {
-      BlockSnapshot block;
-      block.id = static_cast<ObjectId>(i);
-      block.pose = {blocks_[i].position.x, blocks_[i].position.y, blocks_[i].angle};
-      block.placed = blocks_[i].placed;
-      block.found = found[i];
-      snap.blocks.push_back(block);
-    }
-    return snap;
-  }
-
-  static WorldSnapshot interpolate(const WorldSnapshot& a, const WorldSnapshot& b, double alpha,
-                                   double time) {
-    WorldSnapshot out = b;
-    out.time = time;
-    auto mix = [alpha](Pose2 p, Pose2 q) {
-      return Pose2{p.x + (q.x - p.x) * alpha, p.y + (q.y - p.y) * alpha, q.theta};
-    };
-    for (std::size_t i = 0; i < out.robots.size() && i < a.robots.size(); ++i) {
-      out.robots[i].pose = mix(a.robots[i].pose, b.robots[i].pose);
-    }
-    for (std::size_t i = 0; i < out.blocks.size() && i < a.blocks.size(); ++i) {
-      out.blocks[i].pose = mix(a.blocks[i].pose, b.blocks[i].pose);
-    }
-    return out;
+    return kinematic::snapshot_of(time, bodies_, blocks_, mission_, find_done_);
   }
 
   WorldModel world_;

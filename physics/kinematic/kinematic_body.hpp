@@ -7,6 +7,7 @@
 #include "cobuild/coord/body.hpp"
 #include "cobuild/coord/mission.hpp"
 #include "cobuild/coord/random.hpp"
+#include "cobuild/physics/backend.hpp"
 #include "cobuild/physics/world_model.hpp"
 
 namespace cobuild::physics::kinematic {
@@ -95,5 +96,15 @@ inline double move_toward(Body& body, Vec2 target, double budget) {
 
 // Throws std::invalid_argument naming what the kinematic backend cannot simulate.
 void validate_kinematic_world(const WorldModel& world, const coord::Mission& mission);
+
+// The world at `time` (kinematic_snapshot.cpp): each body and block as it is, a block found once
+// its find is done.
+WorldSnapshot snapshot_of(double time, const std::vector<Body>& bodies,
+                          const std::vector<Block>& blocks, const coord::Mission& mission,
+                          const std::vector<bool>& find_done);
+// Between two snapshots of the same world, `alpha` of the way from `a` to `b` (poses mixed
+// linearly, headings and everything else as in `b`), stamped `time`.
+WorldSnapshot interpolate(const WorldSnapshot& a, const WorldSnapshot& b, double alpha,
+                          double time);
 
 }  // namespace cobuild::physics::kinematic

@@ -44,10 +44,9 @@ TEST(Box2dWorld, AStepMakesNoClockCallsSoItsProfileReadsZero) {
   EXPECT_EQ(profile.collide, 0.0f);
 }
 
-// The sonar ring's rays are cast against the shapes gathered once around the robot: for any ray
-// from inside that square, the first hit lies at exactly the distance the world's own ray cast
-// finds, through a crowd of robots and blocks of every kind, turned and touching, and the walls.
-TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
+// 40 robots and 12 blocks of every kind, pushed for 20 sub-steps so that they jostle, turn and
+// come to touch, beside the arena's walls.
+box2d::PhysicsWorld jostled_crowd() {
   WorldModel model = open_world();
   for (int i = 0; i < 40; ++i) {
     add_robot(model, Pose2{1.0 + 0.6 * (i % 20), 2.0 + 0.6 * (i / 20), 0.3 * i});
@@ -59,12 +58,20 @@ TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
   for (const ObjectSpec& object : model.objects)
     starts.push_back(object.region.center);
   box2d::PhysicsWorld physics = box2d::build_world(model, starts);
-  for (int i = 0; i < 20; ++i) {  // the bodies jostle, turn and come to touch
+  for (int i = 0; i < 20; ++i) {
     for (const box2d::RobotBody& robot : physics.robots) {
       robot.body->ApplyForceToCenter(b2Vec2(30.0f, 60.0f), true);
     }
     physics.world->Step(1.0f / 60.0f, 8, 3);
   }
+  return physics;
+}
+
+// The sonar ring's rays are cast against the shapes gathered once around the robot: for any ray
+// from inside that square, the first hit lies at exactly the distance the world's own ray cast
+// finds, through a crowd of robots and blocks of every kind, turned and touching, and the walls.
+TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
+  box2d::PhysicsWorld physics = jostled_crowd();
   box2d::NearbyShapes nearby;
   int hits = 0;
   int rays = 0;
@@ -93,23 +100,7 @@ TEST(Box2dWorld, NearbyShapesFindTheWorldRayCastsNearestHitExactly) {
 // A sonar cone's rays after narrowing the gathered shapes to the cone's box: the same nearest
 // hits, bit for bit, as the world's ray cast (and so as without narrowing), in the same crowd.
 TEST(Box2dWorld, NarrowedToAConesBoxNearbyShapesStillFindTheWorldRayCastsNearestHit) {
-  WorldModel model = open_world();
-  for (int i = 0; i < 40; ++i) {
-    add_robot(model, Pose2{1.0 + 0.6 * (i % 20), 2.0 + 0.6 * (i / 20), 0.3 * i});
-  }
-  for (int i = 0; i < 12; ++i) {
-    add_block(model, i % 3, Vec2{1.5 + 1.2 * i, 6.0}, Vec2{1.5 + 1.2 * i, 9.0});
-  }
-  std::vector<Vec2> starts;
-  for (const ObjectSpec& object : model.objects)
-    starts.push_back(object.region.center);
-  box2d::PhysicsWorld physics = box2d::build_world(model, starts);
-  for (int i = 0; i < 20; ++i) {
-    for (const box2d::RobotBody& robot : physics.robots) {
-      robot.body->ApplyForceToCenter(b2Vec2(30.0f, 60.0f), true);
-    }
-    physics.world->Step(1.0f / 60.0f, 8, 3);
-  }
+  box2d::PhysicsWorld physics = jostled_crowd();
   box2d::NearbyShapes nearby;
   int hits = 0;
   int rays = 0;

@@ -163,7 +163,8 @@ struct DoorSite {
   }
 };
 
-// Along x or y, to within a grid cell (legs join at cell centres, the last ends on the exact point).
+// Along x or y, to within a grid cell (legs join at cell centres, the last ends on the exact
+// point).
 bool axis_aligned(Vec2 a, Vec2 b) {
   return std::abs(a.x - b.x) < 0.1 || std::abs(a.y - b.y) < 0.1;
 }
