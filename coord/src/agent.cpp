@@ -47,31 +47,14 @@ StepOutput agent_step(const AgentModel& model, AgentState& state, const StepInpu
 }
 
 namespace {
-
-// A default command that keeps the storage of `command`'s lists.
-void reset_keeping_storage(Command& command) {
-  auto known = std::move(command.known_objects);
-  auto completed = std::move(command.completed);
-  auto partners = std::move(command.partners);
-  auto heard = std::move(command.heard_ago);
-  auto silent = std::move(command.silent);
-  auto claims = std::move(command.claims);
-  command = Command{};
-  known.clear();
-  completed.clear();
-  partners.clear();
-  heard.clear();
-  silent.clear();
-  claims.clear();
-  command.known_objects = std::move(known);
-  command.completed = std::move(completed);
-  command.partners = std::move(partners);
-  command.heard_ago = std::move(heard);
-  command.silent = std::move(silent);
-  command.claims = std::move(claims);
-}
-
+const Command kFreshCommand{};
 }  // namespace
+
+// A copy of an empty list keeps the destination's storage; Command's own copy assignment cannot
+// miss a field.
+void reset_keeping_storage(Command& command) {
+  command = kFreshCommand;
+}
 
 void agent_step(const AgentModel& model, AgentState& state, const StepInput& input,
                 std::vector<Message>& outbox, Command& command) {

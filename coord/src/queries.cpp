@@ -6,6 +6,7 @@
 // side (its auction, its coalition's task, the tasks it knows completed), so a query about
 // hundreds of tasks costs a receiver that knows little next to nothing.
 #include <algorithm>
+#include <tuple>
 
 #include "agent_internal.hpp"
 
@@ -110,12 +111,9 @@ void Agent::on_query(const Message& m) {
   StatusAnswer a;
   if (!answer(m.task, a)) return;
   Message reply = make(MessageType::status_reply, m.task, m.sender);
-  reply.status = a.status;
-  reply.leader = a.leader;
-  reply.evidence_step = a.evidence_step;
-  reply.has_object = a.has_object;
-  reply.object = a.object;
-  reply.object_step = a.object_step;
+  std::tie(reply.status, reply.leader, reply.evidence_step, reply.has_object, reply.object,
+           reply.object_step) =
+      std::tie(a.status, a.leader, a.evidence_step, a.has_object, a.object, a.object_step);
   send(std::move(reply));
 }
 

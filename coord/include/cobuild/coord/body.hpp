@@ -30,6 +30,7 @@ struct TaskEstimate {
 struct ObjectSighting {
   ObjectId object = kNone;
   Vec2 position;  // m, estimated
+  friend bool operator==(const ObjectSighting&, const ObjectSighting&) = default;
 };
 
 // What a coalition's bodies must agree on to push together (which block, along which route,
@@ -63,6 +64,7 @@ struct PartnerNews {
   Pose2 pose;    // m, rad: where the partner's body believed it was when it sent the news
   BodyStatus status;
   int age = 0;  // steps since the news arrived
+  friend bool operator==(const PartnerNews&, const PartnerNews&) = default;
 };
 
 struct BodyReport {
@@ -93,6 +95,7 @@ struct SilentRobot {
   RobotId robot = kNone;
   int steps = 0;
   Pose2 pose;  // m, rad, from its last heartbeat
+  friend bool operator==(const SilentRobot&, const SilentRobot&) = default;
 };
 
 // A push task's block as the latest formation heard for it named it: the radio carries every
@@ -102,6 +105,7 @@ struct BlockClaim {
   TaskId task = kNone;
   int block = -1;  // the body's block index (backend-defined)
   int age = 0;     // steps since the message that named it was sent
+  friend bool operator==(const BlockClaim&, const BlockClaim&) = default;
 };
 
 enum class ExecutionRole : std::uint8_t { none, leader, member };
@@ -140,6 +144,11 @@ struct Command {
   // Blocks that coalitions of tasks not known completed move, heard within the sync hold, in task
   // id order (the robot's own task's among them).
   std::vector<BlockClaim> claims;
+  friend bool operator==(const Command&, const Command&) = default;
 };
+
+// Every field of `command` back to Command{}'s, whatever fields Command has, its lists emptied
+// but keeping their storage (the run loop reuses one command per robot step after step).
+void reset_keeping_storage(Command& command);
 
 }  // namespace cobuild::coord

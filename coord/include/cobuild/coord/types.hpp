@@ -31,6 +31,7 @@ struct Pose2 {
   double x = 0.0;      // m
   double y = 0.0;      // m
   double theta = 0.0;  // rad, counter-clockwise from +x
+  friend bool operator==(const Pose2&, const Pose2&) = default;
 };
 
 // Capabilities are names a mission declares (Mission::capability_names; a scene's top-level
