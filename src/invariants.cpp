@@ -109,13 +109,20 @@ std::vector<InvariantViolation> InvariantChecker::check(const StepFacts& facts) 
     return true;
   };
 
-  // Live leaders per task, id order.
-  std::vector<std::vector<coord::RobotId>> leaders(tasks);
+  // Live leaders and live executors (by their commands) per task, id order; their lists keep
+  // their storage from step to step.
+  std::vector<std::vector<coord::RobotId>>& leaders = scratch_.leaders;
+  std::vector<std::vector<coord::RobotId>>& executors_of = scratch_.executors;
+  for (auto* lists : {&leaders, &executors_of}) {
+    lists->resize(static_cast<std::size_t>(tasks));
+    for (std::vector<coord::RobotId>& list : *lists)
+      list.clear();
+  }
   for (coord::RobotId r = 0; r < robots; ++r) {
+    if (!live(r)) continue;
     const coord::AgentState& a = facts.agents[r];
-    if (live(r) && a.role == coord::Role::leader && valid_task(a.role_task)) {
-      leaders[a.role_task].push_back(r);
-    }
+    if (a.role == coord::Role::leader && valid_task(a.role_task)) leaders[a.role_task].push_back(r);
+    if (const coord::TaskId t = command_task(r); valid_task(t)) executors_of[t].push_back(r);
   }
 
   // two_leaders: a pair of live leaders of one task that has heard of each other.
@@ -149,10 +156,14 @@ std::vector<InvariantViolation> InvariantChecker::check(const StepFacts& facts) 
 
   // two_coalitions: a live robot listed by two live leaders' coalitions.
   {
-    std::vector<std::vector<coord::RobotId>> listed_by(robots);  // robot -> live leaders
+    std::vector<std::vector<coord::RobotId>>& listed_by = scratch_.listed_by;  // robot -> leaders
+    listed_by.resize(static_cast<std::size_t>(robots));
+    for (std::vector<coord::RobotId>& by : listed_by)
+      by.clear();
+    std::vector<coord::RobotId>& coalition = scratch_.coalition;
     for (coord::TaskId t = 0; t < tasks; ++t) {
       for (coord::RobotId leader : leaders[t]) {
-        std::vector<coord::RobotId> coalition = facts.agents[leader].coalition;
+        coalition = facts.agents[leader].coalition;
         coalition.push_back(leader);
         std::sort(coalition.begin(), coalition.end());
         coalition.erase(std::unique(coalition.begin(), coalition.end()), coalition.end());
@@ -250,10 +261,7 @@ std::vector<InvariantViolation> InvariantChecker::check(const StepFacts& facts) 
 
   // hard_dependency: nobody executes a task whose hard dependencies are not physically done.
   for (coord::TaskId t = 0; t < tasks; ++t) {
-    std::vector<coord::RobotId> executors;
-    for (coord::RobotId r = 0; r < robots; ++r) {
-      if (live(r) && command_task(r) == t) executors.push_back(r);
-    }
+    const std::vector<coord::RobotId>& executors = executors_of[t];
     if (executors.empty()) continue;
     std::string missing;
     for (coord::TaskId dep : mission.tasks[t].hard_deps) {

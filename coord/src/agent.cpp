@@ -1,6 +1,7 @@
 // The agent's step in the order of the paper's Fig. 3: update the world knowledge from the body
 // and the inbox, perform the routine duties of the robot's role, select an action, send queries.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "agent_internal.hpp"
@@ -134,13 +135,19 @@ double Agent::estimated_loss() const {
   return std::clamp(missed / expected, 0.0, 0.99);
 }
 
+namespace {
+// See steps_for_heartbeat.
+int heartbeat_steps(double loss, double miss, int cap) {
+  if (loss <= 1e-6) return 1;
+  const double steps = std::ceil(std::log(miss) / std::log(loss));
+  return std::clamp(static_cast<int>(steps), 1, cap);
+}
+}  // namespace
+
 // Steps of silence after which a peer that sends every step is given up, so that a live one is
 // given up with probability at most `miss`.
 int Agent::steps_for_heartbeat(double miss) const {
-  const double loss = estimated_loss();
-  if (loss <= 1e-6) return 1;
-  const double steps = std::ceil(std::log(miss) / std::log(loss));
-  return std::clamp(static_cast<int>(steps), 1, ro().max_adaptive_steps);
+  return heartbeat_steps(estimated_loss(), miss, ro().max_adaptive_steps);
 }
 
 namespace {
@@ -153,9 +160,17 @@ double auction_miss_chance(double q, int duration) {
 }
 
 // The shortest duration from `start` up to `cap` whose miss chance is at most `miss` (`cap` if
-// none is): found by bisection, since the chance falls with the duration.
-int shortest_auction(double q, int start, int cap, double miss) {
-  if (start >= cap || auction_miss_chance(q, start) <= miss) return start;
+// none is). The chance falls with the duration, so there is one such duration with the one before
+// it above `miss`: `guess` is tried first (the last answer: the robots of a run hear alike), then
+// a bisection finds it.
+int shortest_auction(double q, int start, int cap, double miss, int guess) {
+  if (start >= cap) return start;
+  // Above `miss` before `guess` means above it from `start` on: the search's answer is `guess`.
+  if (guess > start && guess <= cap && auction_miss_chance(q, guess - 1) > miss &&
+      (guess == cap || auction_miss_chance(q, guess) <= miss)) {
+    return guess;
+  }
+  if (auction_miss_chance(q, start) <= miss) return start;
   int missed = start;  // the chance is above `miss` here
   int enough = cap;
   while (enough - missed > 1) {
@@ -163,6 +178,22 @@ int shortest_auction(double q, int start, int cap, double miss) {
     (auction_miss_chance(q, mid) > miss ? missed : enough) = mid;
   }
   return enough;
+}
+
+// std::log(miss) of an accepted miss chance: a few constants, each taken once per thread.
+double log_of_miss(double miss) {
+  struct Known {
+    double miss = -1.0;
+    double log = 0.0;
+  };
+  thread_local std::array<Known, 4> known;
+  thread_local std::size_t next = 0;
+  for (const Known& k : known) {
+    if (k.miss == miss) return k.log;
+  }
+  Known& slot = known[next++ % known.size()];
+  slot = {miss, std::log(miss)};
+  return slot.log;
 }
 
 }  // namespace
@@ -183,9 +214,17 @@ void Agent::compute_timeouts() {
   to_.sync_window = robust(true) ? std::max(1, ro().sync_window) : 1;
   to_.sync_hold = std::max(1, p.sync_hold);
   if (!robust(ro().adaptive_timeouts)) return;
-  const int heartbeat = steps_for_heartbeat(ro().false_alarm);
-  const int duration = shortest_auction(loss, std::max(2, p.auction_duration),
-                                        ro().max_adaptive_steps, ro().auction_miss);
+  // steps_for_heartbeat's and shortest_auction's arithmetic, each logarithm taken once.
+  const int cap = ro().max_adaptive_steps;
+  const double log_loss = loss <= 1e-6 ? 0.0 : std::log(loss);
+  const auto heartbeat_for = [&](double miss) {
+    if (loss <= 1e-6) return 1;
+    return std::clamp(static_cast<int>(std::ceil(log_of_miss(miss) / log_loss)), 1, cap);
+  };
+  const int heartbeat = heartbeat_for(ro().false_alarm);
+  thread_local int last_duration = 0;
+  const int duration = last_duration = shortest_auction(loss, std::max(2, p.auction_duration), cap,
+                                                        ro().auction_miss, last_duration);
   to_.auction_duration = std::max(p.auction_duration, duration);
   to_.auction_timeout = std::max(p.auction_timeout, to_.auction_duration + heartbeat);
   to_.execution_timeout = std::max(p.execution_timeout, heartbeat + 1);
@@ -193,7 +232,7 @@ void Agent::compute_timeouts() {
   to_.leader_countdown = std::max(p.leader_countdown, heartbeat);
   to_.member_timeout = std::max(p.member_timeout, heartbeat);
   to_.understaffed_timeout = std::max(p.understaffed_timeout, 2 * heartbeat);
-  to_.sync_window = std::max(to_.sync_window, steps_for_heartbeat(ro().sync_miss));
+  to_.sync_window = std::max(to_.sync_window, heartbeat_for(ro().sync_miss));
   to_.sync_hold = std::max(to_.sync_hold, heartbeat);  // syncs of a live leader may miss so long
 }
 

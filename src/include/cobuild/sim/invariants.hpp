@@ -139,6 +139,14 @@ class InvariantChecker {
   InvariantBounds bounds_;
   std::vector<int> completions_;  // per task
   std::map<Key, Episode> episodes_;
+  // Lists check() fills every step, kept for their storage.
+  struct Scratch {
+    std::vector<std::vector<coord::RobotId>> leaders;    // per task
+    std::vector<std::vector<coord::RobotId>> executors;  // per task
+    std::vector<std::vector<coord::RobotId>> listed_by;  // per robot
+    std::vector<coord::RobotId> coalition;
+  };
+  Scratch scratch_;
 };
 
 struct LivenessFacts {

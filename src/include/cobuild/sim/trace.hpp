@@ -22,10 +22,21 @@ class TraceHasher {
   }
   void add_int(long long value) { add(static_cast<std::uint64_t>(value)); }
   // Quantised so the hash names the trajectory, not the last bits of its arithmetic.
-  void add_length(double metres) { add_int(std::llround(metres * 1e4)); }
+  void add_length(double metres) { add_int(round_half_away(metres * 1e4)); }
   void add_message(const coord::Message& message);
   void add_command(const coord::Command& command);
   std::uint64_t value() const { return hash_; }
+  // std::llround without its library call, where the rounding is exact (below 2^52); beyond,
+  // and for NaN, std::llround itself.
+  static long long round_half_away(double x) {
+    constexpr double kExact = 4503599627370496.0;  // 2^52
+    if (!(std::abs(x) < kExact)) return std::llround(x);
+    const auto whole = static_cast<long long>(x);            // toward zero
+    const double fraction = x - static_cast<double>(whole);  // exact below 2^52
+    if (fraction >= 0.5) return whole + 1;
+    if (fraction <= -0.5) return whole - 1;
+    return whole;
+  }
 
  private:
   std::uint64_t hash_ = 0xCBF29CE484222325ull;
