@@ -180,6 +180,7 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
   // One agent's input and outbox, their storage reused robot after robot.
   coord::StepInput input;
   std::vector<coord::Message> outbox;
+  coord::AgentState before;         // traced runs: a robot's state before its step
   std::vector<coord::Pose2> poses;  // for range-aware loss models
   physics::WorldSnapshot snapshot = world->snapshot();
   double snapshot_distance = 0.0;  // m, used when the backend does not count distance
@@ -261,7 +262,6 @@ RunMetrics run_mission(const Scene& scene, const RunConfig& config, RunObserver*
         const physics::ProfileTimer sensing(profile, &physics::StepProfile::sensing);
         world->sense_into(robot, step, input.body);
       }
-      coord::AgentState before;
       if (trace) before = agents[robot];
       {
         const physics::ProfileTimer decide(profile, &physics::StepProfile::agents);

@@ -10,6 +10,7 @@
 // Within a priority: lower cost, then fewer soft dependencies, then fewer required robots, then
 // the smaller task id (determinism).
 #include <algorithm>
+#include <optional>
 #include <tuple>
 
 #include "agent_internal.hpp"
@@ -67,16 +68,18 @@ void Agent::select_action() {
     const TaskId id = t.id;
     if (completed(id) || !can_do(id) || !hard_deps_done(id)) continue;
     const TaskBelief& b = belief(id);
-    const double cost = cost_for(id);
-    int priority = -1;
     if (executing_role() && id == st_.role_task) continue;  // its current task is the yardstick
+    // Costed only for a task that can be chosen (most tasks cannot, for most robots).
+    std::optional<double> costed;
+    const auto cost = [&] { return costed ? *costed : *(costed = cost_for(id)); };
+    int priority = -1;
     // A join request is a handshake only a live leader completes: after leaving a silent leader
     // (its own countdown) a robot may ask at once (robust rejoin_guard).
     const bool rejoin_ok = !robust(ro().rejoin_guard) ||
                            step_ - b.left_step > to_.coalition_countdown ||
                            b.left_step == b.silent_leave_step;
     if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != self() &&
-        step_ - b.max_cost_step <= to_.execution_timeout && cost < b.max_cost && rejoin_ok &&
+        step_ - b.max_cost_step <= to_.execution_timeout && cost() < b.max_cost && rejoin_ok &&
         !join_request_out_elsewhere(b.holder)) {
       priority = 0;
     } else if (valid_offer(id) != nullptr) {
@@ -98,7 +101,7 @@ void Agent::select_action() {
     const TaskId blocking = blocking_rule ? open_blocking_dependency(id) : kNone;
     if (blocking != kNone && belief(blocking).status == TaskStatus::under_auction) continue;
     const bool waits = blocking != kNone;
-    const Key key{unblocks ? 0 : 1,   waits ? 1 : 0,     priority, cost,
+    const Key key{unblocks ? 0 : 1,   waits ? 1 : 0,     priority, cost(),
                   t.soft_deps.size(), t.required_robots, id};
     if (!found || key < best) {
       best = key;
