@@ -1,6 +1,8 @@
 #include "box2d/box2d_world.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -247,6 +249,72 @@ RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* igno
 }
 
 namespace {
+// Looks for a shape other than `ignore`'s and `target`'s that the ray hits at or before the
+// fraction `limit`, the target's: blocked when one is strictly nearer; a tie at the limit leaves
+// the world's ray cast to decide, by its tree order, which body is hit first.
+class NearerThanTarget {
+ public:
+  NearerThanTarget(const b2BroadPhase& broad_phase, const b2Body* ignore, const b2Body& target,
+                   float limit)
+      : broad_phase_(broad_phase), ignore_(ignore), target_(target), limit_(limit) {}
+  float RayCastCallback(const b2RayCastInput& input, int32 proxy_id) {
+    const auto* proxy = static_cast<const b2FixtureProxy*>(broad_phase_.GetUserData(proxy_id));
+    const b2Body* body = proxy->fixture->GetBody();
+    if (body == ignore_ || body == &target_) return input.maxFraction;
+    b2RayCastOutput output;
+    if (!proxy->fixture->RayCast(&output, input, proxy->childIndex)) return input.maxFraction;
+    if (output.fraction < limit_) {
+      blocked = true;
+      return 0.0f;  // ends the search
+    }
+    tie = true;
+    return input.maxFraction;
+  }
+  bool blocked = false;
+  bool tie = false;
+
+ private:
+  const b2BroadPhase& broad_phase_;
+  const b2Body* ignore_;
+  const b2Body& target_;
+  float limit_;
+};
+}  // namespace
+
+RayHit cast_ray_at(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore,
+                   const b2Body& target) {
+  // The shapes' fractions do not depend on how far the ray is clipped, so the target's own is the
+  // one the world's ray cast would report for it.
+  b2RayCastInput input;
+  input.p1 = from;
+  input.p2 = to;
+  input.maxFraction = 1.0f;
+  bool reached = false;
+  float fraction = 1.0f;
+  for (const b2Fixture* fixture = target.GetFixtureList(); fixture != nullptr;
+       fixture = fixture->GetNext()) {
+    for (int child = 0; child < fixture->GetShape()->GetChildCount(); ++child) {
+      b2RayCastOutput output;
+      if (!fixture->RayCast(&output, input, child)) continue;
+      if (!reached || output.fraction < fraction) fraction = output.fraction;
+      reached = true;
+    }
+  }
+  if (!reached || &target == ignore) return RayHit{};
+  const b2BroadPhase& broad_phase = world.GetContactManager().m_broadPhase;
+  NearerThanTarget nearer(broad_phase, ignore, target, fraction);
+  input.maxFraction = fraction;
+  broad_phase.RayCast(&nearer, input);
+  if (nearer.blocked) return RayHit{};
+  if (nearer.tie) return cast_ray(world, from, to, ignore);
+  RayHit hit;
+  hit.hit = true;
+  hit.distance = static_cast<double>(fraction) * static_cast<double>((to - from).Length());
+  hit.what = body_ref(const_cast<b2Body*>(&target));
+  return hit;
+}
+
+namespace {
 class GatherShapes final : public b2QueryCallback {
  public:
   GatherShapes(const b2Body* ignore, std::vector<b2Fixture*>& out) : ignore_(ignore), out_(out) {}
@@ -342,6 +410,69 @@ RayHit NearbyShapes::nearest(b2Vec2 from, b2Vec2 to) const {
   hit.distance = static_cast<double>(input.maxFraction) * static_cast<double>(length);
   hit.what = body_ref(best->GetBody());
   return hit;
+}
+
+namespace {
+// The bits nearest() reads of one shape (its fixture, its body's transform, its geometry) into
+// `out`, of room for kMaxShapeBits: how many, or 0 for a shape neither a circle nor a polygon.
+constexpr std::size_t kMaxShapeBits = 12 + 4 * b2_maxPolygonVertices;
+std::size_t shape_bits(const b2Fixture& fixture, int child, std::uint32_t* out) {
+  std::size_t n = 0;
+  const auto put = [&](float value) { out[n++] = std::bit_cast<std::uint32_t>(value); };
+  const auto put_point = [&](b2Vec2 p) {
+    put(p.x);
+    put(p.y);
+  };
+  const auto address = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(&fixture));
+  out[n++] = static_cast<std::uint32_t>(address);
+  out[n++] = static_cast<std::uint32_t>(address >> 32);
+  out[n++] = static_cast<std::uint32_t>(child);
+  const b2Transform& xf = fixture.GetBody()->GetTransform();
+  put_point(xf.p);
+  put(xf.q.s);
+  put(xf.q.c);
+  const b2Shape& geometry = *fixture.GetShape();
+  out[n++] = static_cast<std::uint32_t>(geometry.GetType());
+  put(geometry.m_radius);
+  if (geometry.GetType() == b2Shape::e_circle) {
+    put_point(static_cast<const b2CircleShape&>(geometry).m_p);
+    return n;
+  }
+  if (geometry.GetType() != b2Shape::e_polygon) return 0;
+  const auto& polygon = static_cast<const b2PolygonShape&>(geometry);
+  out[n++] = static_cast<std::uint32_t>(polygon.m_count);
+  for (int i = 0; i < polygon.m_count; ++i) {
+    put_point(polygon.m_vertices[i]);
+    put_point(polygon.m_normals[i]);
+  }
+  return n;
+}
+}  // namespace
+
+bool NearbyShapes::state_of_narrowed(std::vector<std::uint32_t>& out) const {
+  for (const Shape& shape : narrowed_) {
+    const std::size_t at = out.size();
+    out.resize(at + kMaxShapeBits);
+    const std::size_t n = shape_bits(*shape.fixture, shape.child, out.data() + at);
+    out.resize(at + n);
+    if (n == 0) return false;
+  }
+  return true;
+}
+
+bool NearbyShapes::narrowed_state_is(const std::vector<std::uint32_t>& state) const {
+  std::array<std::uint32_t, kMaxShapeBits> bits;
+  std::size_t at = 0;
+  for (const Shape& shape : narrowed_) {
+    const std::size_t n = shape_bits(*shape.fixture, shape.child, bits.data());
+    if (n == 0 || state.size() - at < n) return false;
+    if (!std::equal(bits.begin(), bits.begin() + static_cast<std::ptrdiff_t>(n),
+                    state.begin() + static_cast<std::ptrdiff_t>(at))) {
+      return false;
+    }
+    at += n;
+  }
+  return at == state.size();
 }
 
 }  // namespace cobuild::physics::box2d

@@ -75,6 +75,12 @@ struct RayHit {
 };
 RayHit cast_ray(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore);
 
+// cast_ray's hit when that hit is on `target`; otherwise no hit, or cast_ray's own hit elsewhere.
+// Casts against `target` first, then searches the world's tree only along the ray up to it, for a
+// nearer shape: a probe that misses its target, or is blocked before it, costs no full cast.
+RayHit cast_ray_at(const b2World& world, b2Vec2 from, b2Vec2 to, const b2Body* ignore,
+                   const b2Body& target);
+
 // The shapes near one place, gathered by one query of the world's tree, for casting many short
 // rays from there (a sonar ring): nearest() gives the distance cast_ray gives for any ray within
 // the gathered square, testing only the shapes the ray's line passes near. Which body is hit may
@@ -94,6 +100,12 @@ class NearbyShapes {
   // Nearest hit of the ray from `from` to `to` (both inside the gathered square or box, and inside
   // the box of the last narrow since the gather, if any).
   RayHit nearest(b2Vec2 from, b2Vec2 to) const;
+  // Appends to `out` the bits of all nearest() reads of the shapes it tests (each fixture, its
+  // body's transform and its geometry): while that is unchanged, so are nearest()'s distances.
+  // False when a shape is neither a circle nor a polygon (such a state matches nothing).
+  bool state_of_narrowed(std::vector<std::uint32_t>& out) const;
+  // Whether state_of_narrowed() would give `state` now (without making it).
+  bool narrowed_state_is(const std::vector<std::uint32_t>& state) const;
 
  private:
   struct Shape {

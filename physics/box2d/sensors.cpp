@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <unordered_map>
 
 namespace cobuild::physics::box2d {
 namespace {
@@ -38,21 +41,15 @@ std::vector<double> sonar_bearings(int transducers) {
 
 namespace {
 
-// One transducer's cone from the body's rim: `cone(mount, ends)` is told the rays first, then
-// each ray's first hit comes through `cast`; nearest echo with the noise and dropout drawn from
-// `rng`.
-template <typename Cone, typename Cast>
-SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, double bearing,
-                                coord::Rng& rng, const Cone& cone, const Cast& cast) {
+// One transducer's cone: its mount on the body's rim and its rays' ends.
+void cone_rays(const b2Body& body, const RobotKind& kind, double bearing, b2Vec2& mount,
+               std::vector<b2Vec2>& ends) {
   const SonarSpec& spec = kind.sonar;
   const double heading = body.GetAngle() + bearing;
   const b2Vec2 centre = body.GetPosition();
-  const b2Vec2 mount = centre + b2Vec2(static_cast<float>(kind.radius * std::cos(heading)),
-                                       static_cast<float>(kind.radius * std::sin(heading)));
-  double nearest = spec.max_range;
-  bool echo = false;
+  mount = centre + b2Vec2(static_cast<float>(kind.radius * std::cos(heading)),
+                          static_cast<float>(kind.radius * std::sin(heading)));
   const int rays = std::max(1, spec.rays_per_cone);
-  static thread_local std::vector<b2Vec2> ends;  // kept from one cone to the next
   ends.clear();
   for (int i = 0; i < rays; ++i) {
     const double offset = rays == 1 ? 0.0 : spec.cone * (static_cast<double>(i) / (rays - 1) - 0.5);
@@ -60,25 +57,40 @@ SonarReading transducer_reading(const b2Body& body, const RobotKind& kind, doubl
     ends.push_back(mount + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
                                   static_cast<float>(spec.max_range * std::sin(a))));
   }
-  cone(mount, ends);
+}
+
+// The nearest first hit of a cone's rays, each ray's through `cast`.
+struct Echo {
+  double nearest = 0.0;  // m, max_range without an echo
+  bool echo = false;
+};
+template <typename Cast>
+Echo cone_echo(const SonarSpec& spec, b2Vec2 mount, const std::vector<b2Vec2>& ends,
+               const Cast& cast) {
+  Echo echo{spec.max_range, false};
   for (const b2Vec2& end : ends) {
     const RayHit hit = cast(mount, end);
-    if (hit.hit && hit.distance < nearest) {
-      nearest = hit.distance;
-      echo = true;
+    if (hit.hit && hit.distance < echo.nearest) {
+      echo.nearest = hit.distance;
+      echo.echo = true;
     }
   }
+  return echo;
+}
+
+// The reading of an echo, with the noise and dropout drawn from `rng`.
+SonarReading noisy_reading(const SonarSpec& spec, double bearing, Echo echo, coord::Rng& rng) {
   SonarReading reading;
   reading.angle = bearing;
   // Draw both numbers every time so the stream's position does not depend on the scene.
   const double noise = rng.normal(0.0, spec.noise_stddev);
   const bool dropout = rng.chance(spec.dropout);
-  if (!echo || dropout) {
+  if (!echo.echo || dropout) {
     reading.range = spec.max_range;
     reading.hit = false;
     return reading;
   }
-  reading.range = std::clamp(nearest + noise, spec.min_range, spec.max_range);
+  reading.range = std::clamp(echo.nearest + noise, spec.min_range, spec.max_range);
   reading.hit = reading.range < spec.max_range;
   return reading;
 }
@@ -96,6 +108,44 @@ ConeBox cone_box(b2Vec2 mount, const std::vector<b2Vec2>& ends) {
   }
   return box;
 }
+
+// What a body's last ring found, cone by cone. While the body stands in the same pose, a cone
+// whose nearby shapes are all as they were (same fixtures, transforms and geometry) has the same
+// echo: only its noise is drawn anew. Idle robots fire their ring standing still.
+struct ConeMemory {
+  b2Vec2 mount;
+  std::vector<b2Vec2> ends;
+  ConeBox box;
+  bool cast = false;                  // echo and shapes are those of this pose
+  std::vector<std::uint32_t> shapes;  // NearbyShapes::state_of_narrowed when it was cast
+  Echo echo;
+};
+struct RingMemory {
+  std::array<std::uint32_t, 3> pose{};  // the bits of the body's x, y and angle
+  double radius = -1.0;                 // m, the kind's
+  SonarSpec spec;                       // the kind's ring (the parts the cones depend on)
+  std::vector<ConeMemory> cones;        // in bearing order
+
+  bool of(const b2Body& body, const RobotKind& kind) const {
+    const SonarSpec& s = kind.sonar;
+    return pose == pose_bits(body) && radius == kind.radius && spec.cone == s.cone &&
+           spec.rays_per_cone == s.rays_per_cone && spec.max_range == s.max_range &&
+           spec.transducers == s.transducers;
+  }
+  static std::array<std::uint32_t, 3> pose_bits(const b2Body& body) {
+    return {std::bit_cast<std::uint32_t>(body.GetPosition().x),
+            std::bit_cast<std::uint32_t>(body.GetPosition().y),
+            std::bit_cast<std::uint32_t>(body.GetAngle())};
+  }
+};
+
+RingMemory& ring_memory(const b2Body& body) {
+  static thread_local std::unordered_map<const b2Body*, RingMemory> memories;
+  constexpr std::size_t kMaxMemories = 8192;  // bodies: the oldest worlds' are dropped at once
+  if (memories.size() >= kMaxMemories && !memories.contains(&body)) memories.clear();
+  return memories[&body];
+}
+
 }  // namespace
 
 SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
@@ -103,14 +153,16 @@ SonarReading read_transducer(const b2World& world, const b2Body& body, const Rob
   // The cone's rays against the shapes one query of the world's tree finds in the cone's box
   // (grown a little), instead of one tree walk per ray: the same distances (NearbyShapes).
   static thread_local NearbyShapes nearby;
-  constexpr float kGatherMargin = 0.05f;  // m around the cone's box
-  const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
-    const ConeBox box = cone_box(mount, ends);
-    const b2Vec2 margin(kGatherMargin, kGatherMargin);
-    nearby.gather_box(world, box.low - margin, box.high + margin, &body);
-  };
-  return transducer_reading(body, kind, bearing, rng, cone,
-                            [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
+  static thread_local std::vector<b2Vec2> ends;  // kept from one cone to the next
+  constexpr float kGatherMargin = 0.05f;         // m around the cone's box
+  b2Vec2 mount;
+  cone_rays(body, kind, bearing, mount, ends);
+  const ConeBox box = cone_box(mount, ends);
+  const b2Vec2 margin(kGatherMargin, kGatherMargin);
+  nearby.gather_box(world, box.low - margin, box.high + margin, &body);
+  const Echo echo = cone_echo(kind.sonar, mount, ends,
+                              [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
+  return noisy_reading(kind.sonar, bearing, echo, rng);
 }
 
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
@@ -121,23 +173,38 @@ std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
   constexpr double kGatherMargin = 0.05;  // m beyond the rays' farthest reach
   nearby.gather(world, body.GetPosition(),
                 static_cast<float>(kind.radius + kind.sonar.max_range + kGatherMargin), &body);
-  // Each cone's rays are tested against the shapes near the cone only.
-  const auto cone = [&](b2Vec2 mount, const std::vector<b2Vec2>& ends) {
-    const ConeBox box = cone_box(mount, ends);
-    nearby.narrow(box.low, box.high);
-  };
   static thread_local std::vector<double> bearings;  // of the last ring asked for
   static thread_local int bearings_of = -1;          // its number of transducers
   if (bearings_of != kind.sonar.transducers) {
     bearings = sonar_bearings(kind.sonar.transducers);
     bearings_of = kind.sonar.transducers;
   }
+  RingMemory& memory = ring_memory(body);
+  const bool same_pose = memory.of(body, kind);
+  if (!same_pose) {
+    memory.pose = RingMemory::pose_bits(body);
+    memory.radius = kind.radius;
+    memory.spec = kind.sonar;
+    memory.cones.resize(bearings.size());
+  }
   std::vector<SonarReading> ring;
   ring.reserve(bearings.size());
-  for (double bearing : bearings) {
-    ring.push_back(transducer_reading(body, kind, bearing, rng, cone, [&](b2Vec2 from, b2Vec2 to) {
-      return nearby.nearest(from, to);
-    }));
+  for (std::size_t i = 0; i < bearings.size(); ++i) {
+    ConeMemory& cone = memory.cones[i];
+    if (!same_pose) {
+      cone_rays(body, kind, bearings[i], cone.mount, cone.ends);
+      cone.box = cone_box(cone.mount, cone.ends);
+      cone.cast = false;
+    }
+    // Each cone's rays are tested against the shapes near the cone only.
+    nearby.narrow(cone.box.low, cone.box.high);
+    if (!cone.cast || !nearby.narrowed_state_is(cone.shapes)) {
+      cone.echo = cone_echo(kind.sonar, cone.mount, cone.ends,
+                            [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
+      cone.shapes.clear();
+      cone.cast = nearby.state_of_narrowed(cone.shapes);
+    }
+    ring.push_back(noisy_reading(kind.sonar, bearings[i], cone.echo, rng));
   }
   return ring;
 }
@@ -207,7 +274,7 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
       const double a = heading + b;
       const b2Vec2 end = eye + b2Vec2(static_cast<float>(spec.max_range * std::cos(a)),
                                       static_cast<float>(spec.max_range * std::sin(a)));
-      const RayHit hit = cast_ray(world, eye, end, &body);
+      const RayHit hit = cast_ray_at(world, eye, end, &body, *target.body);
       if (hit.hit && hit.what.tag == target.tag && hit.what.index == target.index) {
         if (range < 0.0 || hit.distance < range) range = hit.distance;
       }
