@@ -21,13 +21,7 @@ class BodyPort final : public control::ControlPort {
     return navigation_map(ctx_, robot_, target_block_, with_robots, standing).plan(from, goal);
   }
   std::vector<SonarReading> fire_front_sonar() override {
-    std::vector<SonarReading> readings;
-    for (double bearing : sonar_bearings(robot_.kind->sonar.transducers)) {
-      if (std::abs(bearing) > 1.0) continue;
-      readings.push_back(
-          read_transducer(*ctx_.physics.world, *robot_.body, *robot_.kind, bearing, robot_.rng));
-    }
-    return readings;
+    return read_front_sonar(*ctx_.physics.world, *robot_.body, *robot_.kind, 1.0, robot_.rng);
   }
   std::vector<SonarReading> fire_sonar_ring() override {
     return read_sonar(*ctx_.physics.world, *robot_.body, *robot_.kind, robot_.rng);

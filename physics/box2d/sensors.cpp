@@ -165,6 +165,47 @@ SonarReading read_transducer(const b2World& world, const b2Body& body, const Rob
   return noisy_reading(kind.sonar, bearing, echo, rng);
 }
 
+std::vector<SonarReading> read_front_sonar(const b2World& world, const b2Body& body,
+                                           const RobotKind& kind, double max_bearing,
+                                           coord::Rng& rng) {
+  // The cones' rays against the shapes one query of the world's tree finds in the box around all
+  // the cones, each cone's narrowed to its own box: the distances of one query per cone.
+  struct Cone {
+    double bearing = 0.0;  // rad
+    b2Vec2 mount;
+    std::vector<b2Vec2> ends;
+    ConeBox box;
+  };
+  static thread_local std::vector<Cone> cones;  // their rays' storage kept from one call on
+  static thread_local NearbyShapes nearby;
+  constexpr float kGatherMargin = 0.05f;  // m around the cones' box
+  std::size_t count = 0;
+  ConeBox all{body.GetPosition(), body.GetPosition()};
+  for (double bearing : sonar_bearings(kind.sonar.transducers)) {
+    if (std::abs(bearing) > max_bearing) continue;
+    if (cones.size() <= count) cones.emplace_back();
+    Cone& cone = cones[count++];
+    cone.bearing = bearing;
+    cone_rays(body, kind, bearing, cone.mount, cone.ends);
+    cone.box = cone_box(cone.mount, cone.ends);
+    all.low = b2Min(all.low, cone.box.low);
+    all.high = b2Max(all.high, cone.box.high);
+  }
+  std::vector<SonarReading> readings;
+  if (count == 0) return readings;
+  const b2Vec2 margin(kGatherMargin, kGatherMargin);
+  nearby.gather_box(world, all.low - margin, all.high + margin, &body);
+  readings.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Cone& cone = cones[i];
+    nearby.narrow(cone.box.low, cone.box.high);
+    const Echo echo = cone_echo(kind.sonar, cone.mount, cone.ends,
+                                [&](b2Vec2 from, b2Vec2 to) { return nearby.nearest(from, to); });
+    readings.push_back(noisy_reading(kind.sonar, cone.bearing, echo, rng));
+  }
+  return readings;
+}
+
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
                                      const RobotKind& kind, coord::Rng& rng) {
   // The ring's rays all start on the body's rim and reach max_range beyond it: one query of the
@@ -233,6 +274,9 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
     const double reach = spec.max_range + extent;
     if (dx * dx + dy * dy > reach * reach * 1.000001 + 1e-9) continue;
     if (std::hypot(dx, dy) - extent > spec.max_range) continue;
+    // Behind the camera: not seen, whatever its outline (decided before the outline's bearings).
+    const double centre_bearing = wrap_angle(std::atan2(dy, dx) - heading);
+    if (std::abs(centre_bearing) > std::numbers::pi / 2.0) continue;
     // Angular extent from the outline (corners of a box, tangent points of a circle).
     std::array<b2Vec2, 4> corners;  // the outline: 2 tangent points or 4 corners
     std::size_t outline = 0;
@@ -251,7 +295,6 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
         corners[outline++] = target.body->GetWorldPoint(corner);
       }
     }
-    const double centre_bearing = wrap_angle(std::atan2(dy, dx) - heading);
     double lo = centre_bearing;
     double hi = centre_bearing;
     for (std::size_t i = 0; i < outline; ++i) {
@@ -262,8 +305,7 @@ std::vector<Sighting> look(const b2World& world, const b2Body& body, const Robot
       lo = std::min(lo, centre_bearing + rel);
       hi = std::max(hi, centre_bearing + rel);
     }
-    if (hi < -half_fov || lo > half_fov || std::abs(centre_bearing) > std::numbers::pi / 2.0)
-      continue;
+    if (hi < -half_fov || lo > half_fov) continue;
     // Occlusion: rays to the centre and the outline points (clipped to the view); visible when
     // any ray's first hit is the target itself.
     const std::array<double, 3> probes{std::clamp(centre_bearing, -half_fov, half_fov),

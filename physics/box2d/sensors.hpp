@@ -19,6 +19,12 @@ std::vector<double> sonar_bearings(int transducers);  // rad
 SonarReading read_transducer(const b2World& world, const b2Body& body, const RobotKind& kind,
                              double bearing, coord::Rng& rng);
 
+// The transducers within `max_bearing` of straight ahead, in bearing order: each one's reading
+// as read_transducer gives it, the noise drawn in that order.
+std::vector<SonarReading> read_front_sonar(const b2World& world, const b2Body& body,
+                                           const RobotKind& kind, double max_bearing,
+                                           coord::Rng& rng);
+
 // The whole ring (transducers in bearing order).
 std::vector<SonarReading> read_sonar(const b2World& world, const b2Body& body,
                                      const RobotKind& kind, coord::Rng& rng);

@@ -97,17 +97,41 @@ Vec2 GridMap::cell_centre(int i) const {
 const std::vector<std::uint8_t>& GridMap::steps() const {
   if (!steps_.empty()) return steps_;
   steps_.assign(blocked_.size(), 0);
-  for (int c = 0; c < static_cast<int>(blocked_.size()); ++c) {
-    const int x = c % nx_;
-    const int y = c / nx_;
+  const auto on_border = [&](int x, int y) {
+    std::uint8_t bits = 0;
     for (int k = 0; k < 8; ++k) {
       const int ax = x + kDx[k];
       const int ay = y + kDy[k];
       if (ax < 0 || ay < 0 || ax >= nx_ || ay >= ny_) continue;
       if (blocked_[index(ax, ay)]) continue;
       if (k >= 4 && (blocked_[index(ax, y)] || blocked_[index(x, ay)])) continue;
-      steps_[c] = static_cast<std::uint8_t>(steps_[c] | (1u << k));
+      bits = static_cast<std::uint8_t>(bits | (1u << k));
     }
+    steps_[index(x, y)] = bits;
+  };
+  for (int y = 0; y < ny_; ++y) {
+    if (y == 0 || y + 1 == ny_ || nx_ < 3) {
+      for (int x = 0; x < nx_; ++x)
+        on_border(x, y);
+      continue;
+    }
+    // Inside the border every neighbour is on the map: the same rule without bounds checks.
+    const char* down = &blocked_[index(0, y - 1)];
+    const char* mid = &blocked_[index(0, y)];
+    const char* up = &blocked_[index(0, y + 1)];
+    std::uint8_t* out = &steps_[index(0, y)];
+    on_border(0, y);
+    for (int x = 1; x + 1 < nx_; ++x) {
+      const unsigned right = mid[x + 1] == 0;
+      const unsigned left = mid[x - 1] == 0;
+      const unsigned above = up[x] == 0;
+      const unsigned below = down[x] == 0;
+      out[x] = static_cast<std::uint8_t>(
+          right | left << 1 | above << 2 | below << 3 | (right & above & (up[x + 1] == 0)) << 4 |
+          (right & below & (down[x + 1] == 0)) << 5 | (left & above & (up[x - 1] == 0)) << 6 |
+          (left & below & (down[x - 1] == 0)) << 7);
+    }
+    on_border(nx_ - 1, y);
   }
   return steps_;
 }
