@@ -5,6 +5,7 @@
 
 #include "box2d/behaviours.hpp"
 #include "box2d/box2d_world.hpp"
+#include "box2d/contact_impulses.hpp"
 #include "box2d/site.hpp"
 #include "cobuild/physics/backend.hpp"
 
@@ -16,46 +17,6 @@ using namespace box2d;
 constexpr int kVelocityIterations = 6;
 constexpr int kPositionIterations = 2;
 constexpr double kCostResolution = 0.25;  // m, grid of the cost distance fields
-
-// Normal impulses through the contacts of robots with blocks and with each other during one act:
-// the pushes actually made, which the invariant check attributes.
-class ContactImpulses final : public b2ContactListener {
- public:
-  void reset(std::size_t robots, std::size_t blocks) {
-    robots_ = robots;
-    blocks_ = blocks;
-    on_block_.assign(robots * blocks, 0.0);
-    between_.assign(robots * robots, 0.0);
-  }
-  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
-    const BodyRef a = body_ref(contact->GetFixtureA()->GetBody());
-    const BodyRef b = body_ref(contact->GetFixtureB()->GetBody());
-    double total = 0.0;
-    for (int i = 0; i < impulse->count; ++i)
-      total += impulse->normalImpulses[i];
-    const auto index = [](const BodyRef& r) { return static_cast<std::size_t>(r.index); };
-    if (a.tag == BodyTag::robot && b.tag == BodyTag::robot) {
-      between_[index(a) * robots_ + index(b)] += total;
-      between_[index(b) * robots_ + index(a)] += total;
-    } else if (a.tag == BodyTag::robot && b.tag == BodyTag::block) {
-      on_block_[index(a) * blocks_ + index(b)] += total;
-    } else if (b.tag == BodyTag::robot && a.tag == BodyTag::block) {
-      on_block_[index(b) * blocks_ + index(a)] += total;
-    }
-  }
-  double on(RobotId robot, int block) const {  // N s
-    return on_block_[static_cast<std::size_t>(robot) * blocks_ + static_cast<std::size_t>(block)];
-  }
-  double between(RobotId a, RobotId b) const {  // N s
-    return between_[static_cast<std::size_t>(a) * robots_ + static_cast<std::size_t>(b)];
-  }
-
- private:
-  std::size_t robots_ = 0;
-  std::size_t blocks_ = 0;
-  std::vector<double> on_block_;
-  std::vector<double> between_;
-};
 
 class Box2dBackend final : public WorldBackend {
  public:
@@ -324,6 +285,9 @@ class Box2dBackend final : public WorldBackend {
     const double step = substeps_ * dt_;  // s
     push_progress_.clear();
     const std::vector<int> blocks = task_blocks();
+    impulses_.index_contacts();
+    std::vector<RobotId> candidates;  // the robots that may push a task's block
+    std::vector<bool> pushing;        // per candidate
     for (const coord::Task& task : mission_.tasks) {
       const int block = blocks[static_cast<std::size_t>(task.id)];
       if (task.kind != coord::TaskKind::push || block < 0) continue;
@@ -338,36 +302,49 @@ class Box2dBackend final : public WorldBackend {
       const auto driving = [&](const RobotRuntime& robot) {
         return robot.alive && pressing(robot, robot.drive_impulse);
       };
-      const auto touching = [&](RobotId robot) { return impulses_.on(robot, block) > 0.0; };
+      // A push needs a contact with the block: only the robots touching it, or touching a robot
+      // that does, can push it or be carried with it (in id order, as the sums go).
+      const std::vector<RobotId>& touching = impulses_.touching(block);
+      if (touching.empty()) continue;
+      candidates.assign(touching.begin(), touching.end());
+      for (RobotId robot : touching) {
+        const std::vector<RobotId>& behind = impulses_.pressed_by(robot);
+        candidates.insert(candidates.end(), behind.begin(), behind.end());
+      }
+      std::sort(candidates.begin(), candidates.end());
+      candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
       double drive = 0.0;    // N, the most the robots in contact driving forwards could give it
       double carried = 0.0;  // kg of the robots in contact, riding along with it
-      std::vector<bool> pushing(robots_.size(), false);
-      for (const RobotRuntime& robot : robots_) {
-        pushing[robot.id] = driving(robot) && robot.task == task.id &&
-                            pressing(robot, impulses_.on(robot.id, block));
+      pushing.assign(candidates.size(), false);
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        const RobotRuntime& robot = robots_[static_cast<std::size_t>(candidates[i])];
+        pushing[i] = driving(robot) && robot.task == task.id &&
+                     pressing(robot, impulses_.on(robot.id, block));
       }
-      for (const RobotRuntime& robot : robots_) {
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        const RobotRuntime& robot = robots_[static_cast<std::size_t>(candidates[i])];
         bool behind_a_body = false;  // pressing on a body that touches the block
-        for (const RobotRuntime& other : robots_) {
-          if (other.id == robot.id || !touching(other.id)) continue;
+        for (RobotId other_id : touching) {
+          if (other_id == robot.id) continue;
+          const RobotRuntime& other = robots_[static_cast<std::size_t>(other_id)];
           if (impulses_.between(robot.id, other.id) > 0.0) behind_a_body = true;
           // A member pushing the block through another body that presses on it (a partner on
           // crowded lanes, a crashed robot it pushes through) pushes too.
           if (driving(robot) && robot.task == task.id &&
               pressing(other, impulses_.on(other.id, block)) &&
               pressing(robot, impulses_.between(robot.id, other.id))) {
-            pushing[robot.id] = true;
+            pushing[i] = true;
           }
         }
-        if (!touching(robot.id) && !behind_a_body) continue;
+        if (!(impulses_.on(robot.id, block) > 0.0) && !behind_a_body) continue;
         carried += robot.kind->mass;
         // Its own pushers at their full drive; anyone else pressing on it at theirs.
         const bool others =
             robot.alive && robot.task != task.id && pressing(robot, impulses_.on(robot.id, block));
-        if (pushing[robot.id] || others) drive += 2.0 * robot.kind->max_wheel_force;
+        if (pushing[i] || others) drive += 2.0 * robot.kind->max_wheel_force;
       }
-      for (const RobotRuntime& robot : robots_) {
-        if (pushing[robot.id]) progress.pushers.push_back(robot.id);
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (pushing[i]) progress.pushers.push_back(candidates[i]);
       }
       const double coast = farthest_slide(spec, speeds_before[block], drive, carried, step);
       const Vec2 now = from_b2(physics_.blocks[block]->GetPosition());
