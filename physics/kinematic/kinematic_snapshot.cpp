@@ -11,28 +11,27 @@ WorldSnapshot snapshot_of(double time, const std::vector<Body>& bodies,
                           const std::vector<bool>& find_done) {
   WorldSnapshot snap;
   snap.time = time;
-  snap.robots.reserve(bodies.size());
+  snap.robots.resize(bodies.size());
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const Body& body = bodies[i];
-    RobotSnapshot robot;
+    RobotSnapshot& robot = snap.robots[i];
     robot.id = static_cast<RobotId>(i);
     robot.pose = body.pose;
     robot.alive = body.alive;
     robot.task = body.task;
     robot.task_state = body.state;
-    snap.robots.push_back(std::move(robot));
   }
-  std::vector<bool> found(blocks.size(), false);
-  for (const coord::Task& task : mission.tasks) {
-    if (task.kind == coord::TaskKind::find && find_done[task.id]) found[task.object] = true;
-  }
+  snap.blocks.resize(blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    BlockSnapshot block;
+    BlockSnapshot& block = snap.blocks[i];
     block.id = static_cast<ObjectId>(i);
     block.pose = {blocks[i].position.x, blocks[i].position.y, blocks[i].angle};
     block.placed = blocks[i].placed;
-    block.found = found[i];
-    snap.blocks.push_back(block);
+  }
+  // A block is found once a find task of it is done.
+  for (const coord::Task& task : mission.tasks) {
+    if (task.kind == coord::TaskKind::find && find_done[task.id])
+      snap.blocks[task.object].found = true;
   }
   return snap;
 }
