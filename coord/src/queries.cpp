@@ -45,23 +45,25 @@ void Agent::send_queries() {
     return object >= 0 && static_cast<std::size_t>(object) < st_.objects.size() &&
            pushable[static_cast<std::size_t>(object)];
   };
+  // The options, read once for the whole walk over the tasks.
+  const bool focused = robust(ro().focused_queries);
+  const bool completions_answered = robust(ro().answer_queries_with_completions);
   for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
     TaskBelief& b = st_.tasks[i];
     if (step_ - b.last_query_step < period) continue;
     const Task& t = model_.mission->tasks[i];
-    bool ask = b.status == TaskStatus::free &&
-               (!robust(ro().focused_queries) || model_.self.caps.covers(t.required_caps) ||
-                soft_dependency_of_own_task(t.id));
+    bool ask =
+        b.status == TaskStatus::free &&
+        (!focused || model_.self.caps.covers(t.required_caps) || soft_dependency_of_own_task(t.id));
     // Robust focused_queries: its own task waits on its soft dependencies' completion, so it asks
     // about them until it knows them completed, whatever it believes of them meanwhile.
-    if (!ask && robust(ro().focused_queries) && !completed(t.id) &&
-        soft_dependency_of_own_task(t.id)) {
+    if (!ask && focused && !completed(t.id) && soft_dependency_of_own_task(t.id)) {
       ask = true;
     }
     // Robust: a find inferred completed without its object estimate is asked for it when the
     // robot could push that object.
-    if (!ask && robust(ro().answer_queries_with_completions) && completed(t.id) &&
-        t.kind == TaskKind::find && !object_known(t.object)) {
+    if (!ask && completions_answered && completed(t.id) && t.kind == TaskKind::find &&
+        !object_known(t.object)) {
       ask = could_push(t.object);
     }
     if (!ask) continue;
