@@ -67,6 +67,7 @@ const Field<PushPaceParams> kPushPaceFields[] = {
 
 const Field<PerceptionParams> kPerceptionFields[] = {
     {"block_memory", &PerceptionParams::block_memory, kTime},
+    {"body_merge", &PerceptionParams::body_merge, kLength},
 };
 
 template <class Params>

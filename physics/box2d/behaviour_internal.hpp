@@ -33,6 +33,9 @@ inline double heading(const RobotRuntime& r) {
 inline Pose2 pose_of(const RobotRuntime& r) {
   return Pose2{r.body->GetPosition().x, r.body->GetPosition().y, r.body->GetAngle()};
 }
+inline double robot_radius(const BehaviourContext& ctx, RobotId id) {
+  return ctx.model.robot_kinds[ctx.model.robots[static_cast<std::size_t>(id)].kind].radius;
+}
 inline Vec2 block_position(const BehaviourContext& ctx, int block) {
   return from_b2(ctx.physics.blocks[block]->GetPosition());
 }
@@ -149,7 +152,7 @@ void replan_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord:
 
 // A robot crashed since the route was planned, or a body was moved onto the route (shoved there
 // by another coalition, say; not one this coalition shoves or pushes through or bulldozes).
-bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan,
+bool crashed_robots_changed(const BehaviourContext& ctx, const RobotRuntime& robot,
                             const CoalitionPlan& coalition);
 
 // Picks the physical block the task moves: of the object's kind, not built into the site, not

@@ -118,11 +118,9 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     const b2Vec2 e = box.GetExtents();
     map.block_rect(Rect{{c.x, c.y}, {e.x, e.y}}, margin);
   }
-  // Crashed robots stand still where they died: the sonar has them, they are obstacles. (Still the
-  // world's alive flags: the crash belief from silence and the camera is issue 18's next step.)
-  for (const RobotRuntime& other : ctx.robots) {
-    if (!other.alive) map.block_disc(position(other), other.kind->radius + margin);
-  }
+  // Crashed robots stand still where they died: obstacles, where the robot believes they lie.
+  for (RobotId id : robot.crashes.crashed_robots())
+    map.block_disc(robot.crashes.where(id), robot_radius(ctx, id) + margin);
   // Robots standing at their poses (partners waiting at the block): planned around, passing
   // close, since they will not give way.
   for (const RobotRuntime& other : ctx.robots) {

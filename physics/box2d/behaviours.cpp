@@ -64,6 +64,10 @@ void absorb_formation(RobotRuntime& robot, double time) {
   }
 }
 
+void hear_crashes(RobotRuntime& robot, double time) {
+  robot.crashes.hear(robot.command, time);
+}
+
 void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.task = robot.command.task;
   robot.plan = PushPlan{};
@@ -96,18 +100,89 @@ void start_task(BehaviourContext& ctx, RobotRuntime& robot) {
   }
 }
 
+// The bumper ring: a robot body it touches lies one radius beyond the point of contact, along the
+// line from its own centre (how a pusher keeps track of a body it shoves or pushes through, which
+// its camera no longer sees once they touch).
+void feel_robots(const BehaviourContext& ctx, RobotRuntime& robot) {
+  const b2Vec2 me = robot.body->GetPosition();
+  for (b2ContactEdge* edge = robot.body->GetContactList(); edge != nullptr; edge = edge->next) {
+    if (!edge->contact->IsTouching()) continue;
+    const BodyRef other = body_ref(edge->other);
+    if (other.tag != BodyTag::robot) continue;
+    b2WorldManifold manifold;
+    edge->contact->GetWorldManifold(&manifold);
+    const b2Vec2 d = manifold.points[0] - me;
+    const double length = d.Length();
+    if (length < 1e-6) continue;
+    const double reach =
+        robot.kind->radius + ctx.model.robot_kinds[ctx.model.robots[other.index].kind].radius;
+    const Vec2 at{me.x + d.x / length * reach, me.y + d.y / length * reach};
+    robot.crashes.touch(other.index, at, ctx.time);
+  }
+}
+
 DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot) {
   if (robot.task == coord::kNone) return keep_clear(ctx, robot);
+  feel_robots(ctx, robot);
   const coord::Task& task = ctx.mission.tasks[robot.task];
   return task.kind == coord::TaskKind::find ? step_find(ctx, robot, task)
                                             : step_push(ctx, robot, task);
 }
+
+namespace {
+
+constexpr double kOverlapSlack = 0.05;  // m a believed body overlaps the robot's before it counts
+
+// Where the camera looks, with nothing nearer on its line of sight, and sees no robot at a body's
+// believed place, or where the body would overlap the robot's own and its bumper feels nothing,
+// the body is not there any more (others shoved it): it is lost until sensed again.
+void look_for_bodies(const BehaviourContext& ctx, RobotRuntime& robot) {
+  const BlobFinderSpec& spec = robot.kind->camera;
+  const double h = heading(robot);
+  const Vec2 me = position(robot);
+  const Vec2 eye{me.x + robot.kind->radius * std::cos(h), me.y + robot.kind->radius * std::sin(h)};
+  std::vector<RobotId> lost;
+  for (RobotId id : robot.crashes.crashed_robots()) {
+    const Vec2 p = robot.crashes.where(id);
+    const double range = dist(eye, p);
+    const double radius = robot_radius(ctx, id);
+    const double bearing = wrap(std::atan2(p.y - eye.y, p.x - eye.x) - h);
+    const bool felt_lately = robot.crashes.seen_since(id, ctx.time - 2.0 * ctx.dt);
+    if (dist(me, p) < robot.kind->radius + radius - kOverlapSlack && !felt_lately) {
+      lost.push_back(id);
+      continue;
+    }
+    const bool in_view = range > 2.0 * radius && range < 0.8 * spec.max_range &&
+                         std::abs(bearing) < 0.8 * spec.field_of_view / 2.0;
+    if (!in_view || robot.crashes.seen_since(id, ctx.time)) continue;
+    const RayHit hit = cast_ray(*ctx.physics.world, to_b2(eye), to_b2(p), robot.body);
+    const bool there = hit.hit && hit.what.tag == BodyTag::robot && hit.what.index == id;
+    const bool hidden = hit.hit && hit.distance < range - radius - 0.05;
+    if (!there && !hidden) lost.push_back(id);
+  }
+  for (RobotId id : lost)
+    robot.crashes.lost(id);
+}
+
+}  // namespace
 
 void sense_all(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
   remember_blocks(ctx, robot);
+  // A robot's blob cut off by the image's edge (within the pixel noise of it) has its centre, and
+  // so its bearing, wrong.
+  const int edge = static_cast<int>(std::ceil(3.0 * robot.kind->camera.noise_px));
+  const int last_column = static_cast<int>(robot.kind->camera.image_width) - 1;
+  for (const Sighting& s : robot.sightings) {
+    if (s.tag != BodyTag::robot || s.blob.left <= edge || s.blob.right >= last_column - edge)
+      continue;
+    const RobotKind& kind = ctx.model.robot_kinds[ctx.model.robots[s.index].kind];
+    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob, kind.radius);
+    robot.crashes.see(s.index, at, ctx.time, robot.behaviour->perception);
+  }
+  look_for_bodies(ctx, robot);
 }
 
 }  // namespace cobuild::physics::box2d

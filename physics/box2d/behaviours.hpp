@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "box2d/box2d_world.hpp"
+#include "box2d/control/crash_belief.hpp"
 #include "box2d/control/grid_planner.hpp"
 #include "box2d/control/keep_clear.hpp"
 #include "box2d/control/navigator.hpp"
@@ -77,8 +78,13 @@ struct PushPlan {
   int block = -1;  // physical block (object index) the task moves
   BlockRoute route;
   int segment = 0;  // leg of the route the block is on
-  // Where the crashed robots lay (by id) when the route was planned: it keeps clear of them.
-  std::vector<Vec2> crashed_at;
+  // The robots believed crashed when the route was planned, and where they lay: it keeps clear
+  // of them.
+  struct CrashedBody {
+    RobotId robot = coord::kNone;
+    Vec2 at;  // m
+  };
+  std::vector<CrashedBody> crashed_at;
   bool planned_with_deps = false;  // the route was planned once the earlier slots were built
   std::size_t planned_around = 0;  // bodies the coalition routes around when it was planned
   bool nudging = false;  // the block is placed, but near the tolerance's edge: pushed on gently
@@ -169,6 +175,8 @@ struct RobotRuntime {
   std::vector<SeenBlock> seen_blocks;
   double next_front_sonar = 0.0;  // s
   double next_camera = 0.0;       // s
+  // Which robots it believes crashed, and where they lie (from its agent's news and its camera).
+  control::CrashBelief crashes;
   Vec2 last_position;
   double distance = 0.0;  // m travelled
 };
@@ -211,6 +219,9 @@ void start_task(BehaviourContext& ctx, RobotRuntime& robot);
 // when the leader's re-grip count rises; a leader re-grips when a member asked, and raises the
 // count so the others do too.
 void absorb_formation(RobotRuntime& robot, double time);
+
+// Takes in who the robot's agent heard and who fell silent (control/crash_belief.hpp).
+void hear_crashes(RobotRuntime& robot, double time);
 
 // One physics step of the robot's current task: the drive command to apply.
 DriveCommand step_behaviour(BehaviourContext& ctx, RobotRuntime& robot);

@@ -112,6 +112,7 @@ class Box2dBackend final : public WorldBackend {
         note_known_built(ctx, robot);
         if (new_task) start_task(ctx, robot);
         absorb_formation(robot, time_);
+        hear_crashes(robot, time_);
       }
     }
     std::vector<Vec2> blocks_before;

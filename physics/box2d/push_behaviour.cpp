@@ -64,9 +64,8 @@ void finish_if_placed(const BehaviourContext& ctx, RobotRuntime& robot, const co
   const double across = std::abs(off.x * lane.y - off.y * lane.x);
   // Nor with a crashed robot beside it: the nudge would push through or into the body.
   bool body_beside = false;
-  for (const RobotRuntime& other : ctx.robots) {
-    body_beside = body_beside || (!other.alive && dist(position(other), at) < kNudgeClear);
-  }
+  for (RobotId id : robot.crashes.crashed_robots())
+    body_beside = body_beside || dist(robot.crashes.where(id), at) < kNudgeClear;
   if (dist(at, slot_at) <
           kWellPlaced * site_of(ctx.model, ctx.model.objects[task.object]).tolerance ||
       robot.stalls > 0 || along <= across || body_beside) {
@@ -87,7 +86,7 @@ void replan_if_stale(const BehaviourContext& ctx, RobotRuntime& robot, const coo
   const PushPlan& plan = robot.plan;
   if (plan.follows_leader) return;
   if (dist(route_carrot(plan.route.points, g.block, 0.0), g.block) > 1.0 ||
-      crashed_robots_changed(ctx, plan, ctx.coalitions[task.id]) ||
+      crashed_robots_changed(ctx, robot, ctx.coalitions[task.id]) ||
       (!plan.planned_with_deps && !g.wait_for_deps) ||
       plan.planned_around != ctx.coalitions[task.id].route_around.ids().size()) {
     replan_route(ctx, robot, task);

@@ -96,12 +96,12 @@ void replan_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord:
   plan.planned_with_deps = robot.command.soft_deps_completed;
   plan.planned_around = coalition.route_around.ids().size();
   plan.crashed_at.clear();
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.alive) continue;
-    const Vec2 q = position(other);
-    plan.crashed_at.push_back(q);
-    const Rect body{q, {other.kind->radius, other.kind->radius}};
-    if (coalition.route_around.contains(other.id)) {
+  for (RobotId id : robot.crashes.crashed_robots()) {
+    const Vec2 q = robot.crashes.where(id);
+    plan.crashed_at.push_back(PushPlan::CrashedBody{id, q});
+    const double r = robot_radius(ctx, id);
+    const Rect body{q, {r, r}};
+    if (coalition.route_around.contains(id)) {
       unshovable.push_back(body);
     } else if (in_a_site(ctx, q, kEntryRunUp)) {
       continue;
@@ -123,26 +123,28 @@ void replan_route(const BehaviourContext& ctx, RobotRuntime& robot, const coord:
   publish_plan(robot);
 }
 
-bool crashed_robots_changed(const BehaviourContext& ctx, const PushPlan& plan,
+bool crashed_robots_changed(const BehaviourContext& ctx, const RobotRuntime& robot,
                             const CoalitionPlan& coalition) {
+  const PushPlan& plan = robot.plan;
   const Vec2 half = block_spec(ctx, plan.block).half_extent;
   const Vec2 block = block_position(ctx, plan.block);
-  std::size_t k = 0;
-  for (const RobotRuntime& robot : ctx.robots) {
-    if (robot.alive) continue;
-    if (k >= plan.crashed_at.size()) return true;
-    const Vec2 then = plan.crashed_at[k++];
-    const Vec2 now = position(robot);
-    const double r = robot.kind->radius;
+  const std::vector<RobotId>& crashed = robot.crashes.crashed_robots();
+  if (crashed.size() != plan.crashed_at.size()) return true;
+  for (std::size_t k = 0; k < crashed.size(); ++k) {
+    const RobotId id = crashed[k];
+    if (plan.crashed_at[k].robot != id) return true;
+    const Vec2 then = plan.crashed_at[k].at;
+    const Vec2 now = robot.crashes.where(id);
+    const double r = robot_radius(ctx, id);
     const bool at_block = std::abs(now.x - block.x) < r + half.x + kBodyMoved &&
                           std::abs(now.y - block.y) < r + half.y + kBodyMoved;
-    if (robot.id == coalition.shove_robot || robot.id == coalition.spacer || at_block ||
+    if (id == coalition.shove_robot || id == coalition.spacer || at_block ||
         dist(now, then) < kBodyMoved) {
       continue;
     }
     if (body_moved_onto_route(plan.route.points, half, then, now, r)) return true;
   }
-  return k != plan.crashed_at.size();
+  return false;
 }
 
 void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task) {

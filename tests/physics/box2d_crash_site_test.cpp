@@ -334,6 +334,7 @@ TEST(Box2dCrash, ShovingColumnLeavesAPlaceABlockWasBuiltIntoSinceTheShoveBegan) 
       {{10.0, 10.0}, b_slot, {5.0, 5.3}, a_slot, {{10.0, 6.3}, {10.0, 6.9}}}, commands);
   int a_built = -1;
   for (int step = 1; step <= 50; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
     if (a_built < 0 && backend->tasks_done()[3]) a_built = step;
   }
@@ -365,11 +366,13 @@ TEST(Box2dCrash, ShovingColumnWaitsForAnIdleRobotInItsPlaceInsteadOfDrivingItInt
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 12);
   backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
-                                                push_command(1, 2, 1, 0, b_at), coord::Command{}};
+  std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 2, 0, 0, b_at),
+                                          push_command(1, 2, 1, 0, b_at), coord::Command{}};
   ASSERT_TRUE(backend->tasks_done()[3]) << "the A is not in its slot to begin with";
-  for (int step = 1; step <= 40; ++step)
+  for (int step = 1; step <= 40; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   const WorldSnapshot end = backend->snapshot();
   EXPECT_TRUE(backend->tasks_done()[3]) << "the A was knocked out of its slot";
   EXPECT_LT(distance(a_slot, end.blocks[1].pose), 0.05);
@@ -388,8 +391,10 @@ TEST(Box2dCrash, BlockWhoseSlotAShovingColumnStandsInWaitsTillTheShoveIsDone) {
   std::vector<coord::Command> commands;
   auto backend = start_shove_beside_an_a(
       {{8.0, 6.6}, b_slot, {4.6, 7.45}, a_slot, {{9.0, 4.6}, {9.0, 4.0}}, 0.9}, commands);
-  for (int step = 1; step <= 60; ++step)
+  for (int step = 1; step <= 60; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   const WorldSnapshot end = backend->snapshot();
   EXPECT_LT(end.robots[0].pose.y, b_slot.y - 0.4 - radius) << "the body is still in the B's slot";
   EXPECT_TRUE(backend->tasks_done()[3]) << "the A was not placed";

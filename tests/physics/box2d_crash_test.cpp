@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "box2d_test_world.hpp"
@@ -67,14 +68,18 @@ TEST(Box2dCrash, CrashedRobotStopsDeadAndStaysWhereItDiedWhenNobodyTouchesIt) {
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 3);
   // Driving towards the block at speed, then the crash.
-  const std::vector<coord::Command> commands = {push_command(1, 1, 0, 0, Vec2{12.0, 9.0})};
-  for (int step = 0; step < 2; ++step)
+  std::vector<coord::Command> commands = {push_command(1, 1, 0, 0, Vec2{12.0, 9.0})};
+  for (int step = 0; step < 2; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   const Pose2 at_crash = backend->snapshot().robots[0].pose;
   ASSERT_GT(distance(Pose2{8.0, 6.0, 0.0}, at_crash), 0.3) << "the robot never drove";
   backend->crash(0);
-  for (int step = 0; step < 10; ++step)
+  for (int step = 0; step < 10; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   EXPECT_LT(distance(at_crash, backend->snapshot().robots[0].pose), 0.005);
   EXPECT_FALSE(backend->snapshot().robots[0].alive);
 }
@@ -175,17 +180,23 @@ TEST(Box2dCrash, CoalitionBackAtAShoveItLeftLongAgoDoesNotGiveItUpAtOnce) {
   const coord::Mission mission = testing::find_and_push_mission(t.world);
   auto backend = make_box2d_backend(t.world, mission, 14);
   backend->crash(0);
-  const std::vector<coord::Command> idle(3);
-  const std::vector<coord::Command> push = {coord::Command{}, push_command(1, 2, 0, 0, t.block),
-                                            push_command(1, 2, 1, 0, t.block)};
-  for (int step = 0; step < 2; ++step)
+  std::vector<coord::Command> idle(3);
+  std::vector<coord::Command> push = {coord::Command{}, push_command(1, 2, 0, 0, t.block),
+                                      push_command(1, 2, 1, 0, t.block)};
+  for (int step = 0; step < 2; ++step) {
+    testing::tell_crashed(*backend, push);
     backend->act(push, nullptr);
-  for (int step = 0; step < 30; ++step)
+  }
+  for (int step = 0; step < 30; ++step) {
+    testing::tell_crashed(*backend, idle);
     backend->act(idle, nullptr);
+  }
   const Pose2 body_then = backend->snapshot().robots[0].pose;
   ASSERT_LT(distance(t.dead, body_then), 0.1) << "the body was shoved before the break";
-  for (int step = 0; step < 20; ++step)
+  for (int step = 0; step < 20; ++step) {
+    testing::tell_crashed(*backend, push);
     backend->act(push, nullptr);
+  }
   const Pose2 body_end = backend->snapshot().robots[0].pose;
   EXPECT_GT(body_end.y - body_then.y, 0.4)
       << "the body was not shoved off the lane, up: (" << body_end.x << ", " << body_end.y << ")";
@@ -273,29 +284,50 @@ TEST(Box2dCrash, CrashedRobotWhoseWheelsWouldRollItIntoTheBlockIsShovedTheOtherW
   EXPECT_LT(end.blocks[0].pose.x, 9.0 - 3.0) << "the B did not get past the body";
 }
 
-TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
-  // A robot crashed on an A's straight run to its slot, far from the site: the block is pushed
-  // around the body (a detour leg), not into it, and the body stays where it died.
+// An A with its slot 8.5 m to the left, a robot crashed on its straight run at 7.5 m, out in the
+// open, and one live robot pushing it for 90 steps; its agent tells it of the crash from
+// `news_from` on (-1: never). Returns the least distance between the block's centre and the body
+// (m), and the snapshot at the end.
+std::pair<double, WorldSnapshot> push_towards_crashed_robot(const Pose2& dead, int news_from) {
   WorldModel world = open_world();
   const Vec2 block{11.0, 6.0};
   const Vec2 slot{2.5, 6.0};
   add_block(world, kBlockA, block, slot);
-  const Pose2 dead{7.5, 6.0, std::numbers::pi / 2};
   add_robot(world, dead);
   add_robot(world, Pose2{13.0, 6.0, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 9);
   backend->crash(0);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
-  double closest = 1e9;  // m between the block's centre and the body
+  std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
+  double closest = 1e9;
   for (int step = 0; step < 90; ++step) {
+    if (news_from >= 0 && step >= news_from) testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
     closest = std::min(closest, distance(dead, backend->snapshot().blocks[0].pose));
   }
-  const WorldSnapshot end = backend->snapshot();
+  return {closest, backend->snapshot()};
+}
+
+TEST(Box2dCrash, BlockRouteGoesAroundACrashedRobotOutInTheOpen) {
+  // Told of the crash at once: the block is pushed around the body (a detour leg), not into it,
+  // and the body stays where it died.
+  const Pose2 dead{7.5, 6.0, std::numbers::pi / 2};
+  const auto [closest, end] = push_towards_crashed_robot(dead, 0);
   EXPECT_LT(distance(dead, end.robots[0].pose), 0.05) << "the body was pushed along";
   EXPECT_GT(closest, 0.8) << "the block ran into the body";
   EXPECT_LT(end.blocks[0].pose.x, dead.x - 1.0) << "the block did not get past the body";
+}
+
+TEST(Box2dCrash, PusherDoesNotRouteAroundACrashItHasNotHeardOf) {
+  // Information hygiene: the same crash, but the pusher's agent never tells it (no silence heard).
+  // Its camera sees a robot standing there, which is no sign of a crash: the block's route goes
+  // straight, and the block meets the body. Told late (step 4, the block on its way), it plans
+  // around the body from then on.
+  const Pose2 dead{7.5, 6.0, std::numbers::pi / 2};
+  EXPECT_LT(push_towards_crashed_robot(dead, -1).first, 0.8)
+      << "the pusher avoided a crash nobody told it of";
+  EXPECT_GT(push_towards_crashed_robot(dead, 4).first, 0.8)
+      << "the pusher did not route around the crash once told of it";
 }
 }  // namespace
 }  // namespace cobuild::physics

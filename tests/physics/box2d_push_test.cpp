@@ -302,10 +302,11 @@ NearSlotPush push_from_near_slot(Vec2 offset, int steps) {
   testing::add_robot(world, Pose2{4.5, slot.y, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 4);
-  const std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
+  std::vector<coord::Command> commands = {testing::push_command(1, 1, 0, 0, block)};
   NearSlotPush out;
   bool was_placed = false;
   for (int step = 0; step < steps && out.state != coord::BodyTaskState::done; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
     out.state = backend->sense(0, step + 1).task_state;
     const bool placed = backend->tasks_done()[1];
@@ -347,9 +348,11 @@ TEST(Box2dPush, PlacedBlockWithACrashedRobotBesideItIsNotNudged) {
   add_robot(world, Pose2{4.8, slot.y, std::numbers::pi});
   auto backend = testing::push_past_crashed_robot(world, 1, block, 3, 3);
   EXPECT_EQ(backend->sense(1, 3).task_state, coord::BodyTaskState::done);
-  const std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
-  for (int step = 0; step < 10; ++step)
+  std::vector<coord::Command> commands = {coord::Command{}, push_command(1, 1, 0, 0, block)};
+  for (int step = 0; step < 10; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   EXPECT_LT(distance(block, backend->snapshot().blocks[0].pose), 0.02) << "the block was pushed";
   EXPECT_TRUE(backend->tasks_done()[1]);
 }
@@ -368,15 +371,18 @@ TEST(Box2dPush, BlockPlacedOffCentreAcrossItsLaneIsNotPushedOnFromTheSide) {
   testing::add_robot(world, Pose2{4.0, 6.2, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 8);
-  const std::vector<coord::Command> commands = {testing::push_command(1, 2, 0, 0, block),
-                                                testing::push_command(1, 2, 1, 0, block)};
+  std::vector<coord::Command> commands = {testing::push_command(1, 2, 0, 0, block),
+                                          testing::push_command(1, 2, 1, 0, block)};
   coord::BodyTaskState state = coord::BodyTaskState::idle;
   for (int step = 0; step < 20 && state != coord::BodyTaskState::done; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
     state = backend->sense(0, step + 1).task_state;
   }
-  for (int step = 0; step < 10; ++step)
+  for (int step = 0; step < 10; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   EXPECT_EQ(state, coord::BodyTaskState::done);
   EXPECT_LT(testing::distance(beside, backend->snapshot().blocks[1].pose), 0.02);
   EXPECT_LT(testing::distance(slot, backend->snapshot().blocks[0].pose), 0.25);
@@ -398,9 +404,10 @@ TEST(Box2dPush, FindSeesABlockAnotherObjectWasOnceSeenAtOnceThatObjectIsBuilt) {
   find.role = coord::ExecutionRole::leader;
   find.known_objects.push_back(coord::ObjectSighting{0, far_block});
   find.completed = {0, 1};  // A0's find and push
-  const std::vector<coord::Command> commands = {find};
+  std::vector<coord::Command> commands = {find};
   coord::BodyReport report;
   for (int step = 0; step < 5 && !report.has_object_estimate; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
     report = backend->sense(0, step + 1);
   }
@@ -423,10 +430,12 @@ WorldSnapshot push_b_beside_another(Vec2 other, Vec2 other_slot) {
   add_robot(world, Pose2{at.x + 0.9, at.y + 0.25, std::numbers::pi});
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 4);
-  const std::vector<coord::Command> commands = {push_command(3, 2, 0, 1, at),
-                                                push_command(3, 2, 1, 1, at)};
-  for (int step = 0; step < 30; ++step)
+  std::vector<coord::Command> commands = {push_command(3, 2, 0, 1, at),
+                                          push_command(3, 2, 1, 1, at)};
+  for (int step = 0; step < 30; ++step) {
+    testing::tell_crashed(*backend, commands);
     backend->act(commands, nullptr);
+  }
   return backend->snapshot();
 }
 

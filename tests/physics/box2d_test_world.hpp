@@ -118,7 +118,32 @@ inline coord::Command push_command(coord::TaskId task, int size, int rank, coord
 // What agents on a lossless radio would tell each body, from the bodies' own reports and one
 // step late as by radio: which soft dependencies completed, the leader's formation (the rank-0
 // robot of a task leads), re-grip requests to the leader, each partner's pose and status, and
-// which block every coalition's leader says it moves.
+// which block every coalition's leader says it moves, and who crashed (tell_crashed).
+// What agents would tell each body of the crashed robots (`alive` by id): heard lately from every
+// live robot, long silent from each crashed one where it lay (the test's radio tells at once what
+// a real one tells after the member timeout).
+inline void tell_crashed(std::vector<coord::Command>& commands, const std::vector<Pose2>& poses,
+                         const std::vector<bool>& alive) {
+  for (coord::Command& c : commands) {
+    c.heard_ago.assign(alive.size(), 0);
+    c.silent.clear();
+    for (std::size_t j = 0; j < alive.size(); ++j) {
+      if (alive[j]) continue;
+      c.heard_ago[j] = 1000;
+      c.silent.push_back(coord::SilentRobot{static_cast<RobotId>(j), 1000, poses[j]});
+    }
+  }
+}
+inline void tell_crashed(WorldBackend& backend, std::vector<coord::Command>& commands) {
+  std::vector<Pose2> poses;
+  std::vector<bool> alive;
+  for (const RobotSnapshot& r : backend.snapshot().robots) {
+    poses.push_back(r.pose);
+    alive.push_back(r.alive);
+  }
+  tell_crashed(commands, poses, alive);
+}
+
 // Call before each act of a test that drives commands by hand.
 inline void relay(WorldBackend& backend, const coord::Mission& mission,
                   std::vector<coord::Command>& commands, int step = 0) {
@@ -140,6 +165,7 @@ inline void relay(WorldBackend& backend, const coord::Mission& mission,
   }
   std::sort(claims.begin(), claims.end(),
             [](const coord::BlockClaim& a, const coord::BlockClaim& b) { return a.task < b.task; });
+  tell_crashed(backend, commands);
   for (std::size_t i = 0; i < commands.size(); ++i) {
     coord::Command& c = commands[i];
     c.claims = claims;

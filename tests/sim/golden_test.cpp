@@ -34,8 +34,8 @@ TEST(Golden, ConstructionMissionTraceHashesArePinned) {
       {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x324f2268ca69884fULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
       {BackendKind::box2d, ProtocolVariant::robust, 1, 0xb1a7d340e4aed5beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0xed3f1852edfc3962ULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x5e59a2d2866f2de9ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x96a832c9e25b2bbaULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0xeb586974fa16d65fULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const Golden& g : pinned) {

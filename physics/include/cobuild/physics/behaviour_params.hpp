@@ -60,6 +60,9 @@ struct PushPaceParams {
 // What a robot remembers of what its camera saw.
 struct PerceptionParams {
   double block_memory = 30.0;  // s a block seen stays in the robot's memory (out of view since)
+  // Camera sightings of a robot within this of where it was seen standing are averaged into one
+  // place (the camera's range noise averages out); one farther off starts a new place.
+  double body_merge = 0.15;  // m
 };
 
 struct BehaviourParams {
