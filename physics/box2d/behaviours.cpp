@@ -114,8 +114,7 @@ void feel_robots(const BehaviourContext& ctx, RobotRuntime& robot) {
     const b2Vec2 d = manifold.points[0] - me;
     const double length = d.Length();
     if (length < 1e-6) continue;
-    const double reach =
-        robot.kind->radius + ctx.model.robot_kinds[ctx.model.robots[other.index].kind].radius;
+    const double reach = robot.kind->radius + robot_radius(ctx, other.index);
     const Vec2 at{me.x + d.x / length * reach, me.y + d.y / length * reach};
     robot.crashes.touch(other.index, at, ctx.time);
   }
@@ -178,8 +177,7 @@ void sense_all(BehaviourContext& ctx, RobotRuntime& robot) {
   for (const Sighting& s : robot.sightings) {
     if (s.tag != BodyTag::robot || s.blob.left <= edge || s.blob.right >= last_column - edge)
       continue;
-    const RobotKind& kind = ctx.model.robot_kinds[ctx.model.robots[s.index].kind];
-    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob, kind.radius);
+    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob, robot_radius(ctx, s.index));
     robot.crashes.see(s.index, at, ctx.time, robot.behaviour->perception);
   }
   look_for_bodies(ctx, robot);

@@ -16,6 +16,13 @@ coord::Command news(int ago1, int ago2, std::vector<coord::SilentRobot> silent =
   return c;
 }
 
+// A belief whose agent told it at `time` that robot 2 fell silent 6 steps before, at (4, 3).
+CrashBelief told_robot_2_silent_at(double time) {
+  CrashBelief belief;
+  belief.hear(news(0, 6, {coord::SilentRobot{2, 6, coord::Pose2{4.0, 3.0, 0.0}}}), time);
+  return belief;
+}
+
 TEST(CrashBelief, ARobotIsNotBelievedCrashedBeforeItsAgentTellsItFellSilent) {
   CrashBelief belief;
   // Robot 2 crashed at 10 s; its agent has not heard it since, but the silence is short yet.
@@ -46,8 +53,7 @@ TEST(CrashBelief, ARobotHeardAgainIsAliveThoughItsTaskNoLongerCountsItSilent) {
 
 TEST(CrashBelief, ABodySeenSinceItFellSilentIsWhereTheCameraSawIt) {
   const PerceptionParams params;
-  CrashBelief belief;
-  belief.hear(news(0, 6, {coord::SilentRobot{2, 6, coord::Pose2{4.0, 3.0, 0.0}}}), 16.0);
+  CrashBelief belief = told_robot_2_silent_at(16.0);
   // Shoved half a metre since its last heartbeat; seen there (noisy range) three times.
   belief.see(2, Vec2{4.54, 3.0}, 17.0, params);
   belief.see(2, Vec2{4.46, 3.0}, 17.2, params);
@@ -70,8 +76,7 @@ TEST(CrashBelief, ARobotStandingStillUnheardIsNotBelievedCrashedWithoutNewsOfIts
 
 TEST(CrashBelief, ABodyLookedForAndNotSeenIsLostUntilSensedAgain) {
   const PerceptionParams params;
-  CrashBelief belief;
-  belief.hear(news(0, 6, {coord::SilentRobot{2, 6, coord::Pose2{4.0, 3.0, 0.0}}}), 16.0);
+  CrashBelief belief = told_robot_2_silent_at(16.0);
   belief.lost(2);  // the camera looked at (4, 3): nothing there, others shoved it away
   EXPECT_TRUE(belief.crashed(2));
   EXPECT_FALSE(belief.located(2));

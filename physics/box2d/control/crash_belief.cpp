@@ -1,4 +1,4 @@
-#include "box2d/control/crash_belief.hpp"
+#include "crash_belief.hpp"
 
 #include <algorithm>
 #include <cmath>
