@@ -37,6 +37,11 @@ double closing_speed(bool in_contact, double gap, double full) {
   return std::min(full, 0.06 + 0.8 * gap);
 }
 
+double impulse_towards(Vec2 impulse, Vec2 from, Vec2 to) {
+  const double d = std::max(1e-6, dist(from, to));
+  return (impulse.x * (to.x - from.x) + impulse.y * (to.y - from.y)) / d;
+}
+
 bool presses_for_stall_clock(PushPhase phase, bool in_contact, double pushing_since, double time) {
   return phase == PushPhase::push && (in_contact || time - pushing_since > kStallTime);
 }

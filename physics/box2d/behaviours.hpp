@@ -60,6 +60,9 @@ bool rides_the_corner(double along, double lane_along, double half_width, bool a
 inline constexpr double kRejoinGap = 0.15;                       // m
 double closing_speed(bool in_contact, double gap, double full);  // m/s
 
+// N s: the part of a robot's wheel `impulse` (world frame) at `from` that drives it towards `to`.
+double impulse_towards(Vec2 impulse, Vec2 from, Vec2 to);
+
 // Whether a pusher in `phase` counts as pressing on its block for the stall clock at `time`: it
 // is pushing and has met the block since this push began (at `pushing_since`), or has pushed for
 // the stall time without meeting it (pressing on a crashed robot between them, say). That one
@@ -161,6 +164,7 @@ struct RobotRuntime {
   Navigation nav;
   DriveState drive;
   double drive_impulse = 0.0;  // N s, wheel force towards its task's block in this act
+  Vec2 wheel_impulse;          // N s, its wheels' force along its heading in this act (world frame)
 
   // sensors (sonar ring and camera at their own rates; last readings kept for sense/snapshot)
   std::vector<SonarReading> sonar;

@@ -122,8 +122,10 @@ class Box2dBackend final : public WorldBackend {
       speeds_before.push_back(block->GetLinearVelocity().Length());
     }
     impulses_.reset(robots_.size(), physics_.blocks.size());
-    for (RobotRuntime& robot : robots_)
+    for (RobotRuntime& robot : robots_) {
       robot.drive_impulse = 0.0;
+      robot.wheel_impulse = Vec2{};
+    }
     const double sample = sink != nullptr ? sink->sample_period() : 0.0;
     for (int sub = 0; sub < substeps_; ++sub) {
       ctx.time = time_;
@@ -133,13 +135,15 @@ class Box2dBackend final : public WorldBackend {
           if (!robot.alive) continue;
           const DriveCommand drive = step_behaviour(ctx, robot);
           const double force = apply_drive(*robot.body, *robot.kind, drive, dt_, robot.drive);
+          const b2Vec2 forward = robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f));
+          robot.wheel_impulse.x += force * forward.x * dt_;
+          robot.wheel_impulse.y += force * forward.y * dt_;
           if (robot.task != coord::kNone && robot.plan.block >= 0) {
             // The part of the wheels' force that drives it towards its task's block (a robot
             // braking, or backing away, does not push it).
             const b2Vec2 to_block =
                 physics_.blocks[robot.plan.block]->GetPosition() - robot.body->GetPosition();
-            const double towards = b2Dot(robot.body->GetWorldVector(b2Vec2(1.0f, 0.0f)), to_block) /
-                                   std::max(1e-6f, to_block.Length());
+            const double towards = b2Dot(forward, to_block) / std::max(1e-6f, to_block.Length());
             robot.drive_impulse += std::max(0.0, force * towards) * dt_;
           }
         }
@@ -339,9 +343,13 @@ class Box2dBackend final : public WorldBackend {
         }
         if (!(impulses_.on(robot.id, block) > 0.0) && !behind_a_body) continue;
         carried += robot.kind->mass;
-        // Its own pushers at their full drive; anyone else pressing on it at theirs.
+        // Its own pushers at their full drive; anyone else driving into it at theirs (a block
+        // that runs into a robot standing in its way presses on it, but is not driven by it).
         const bool others =
-            robot.alive && robot.task != task.id && pressing(robot, impulses_.on(robot.id, block));
+            robot.alive && robot.task != task.id &&
+            pressing(robot, impulses_.on(robot.id, block)) &&
+            pressing(robot, impulse_towards(robot.wheel_impulse, from_b2(robot.body->GetPosition()),
+                                            from_b2(physics_.blocks[block]->GetPosition())));
         if (pushing[i] || others) drive += 2.0 * robot.kind->max_wheel_force;
       }
       for (std::size_t i = 0; i < candidates.size(); ++i) {

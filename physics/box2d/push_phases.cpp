@@ -59,9 +59,11 @@ bool coalition_pressing(const BehaviourContext& ctx, const RobotRuntime& robot,
 }
 
 // Into the push phase (from the waiting pose or paused at the block): the progress and askew
-// clocks count pushing time only.
+// clocks count pushing time only. Contact counts afresh: a pusher paused at the block may have
+// dropped back from it (or the block coasted on), and closes that gap gently, not at full speed.
 void begin_pushing(RobotRuntime& robot, double time, Vec2 block) {
   robot.phase = PushPhase::push;
+  robot.in_contact = false;
   robot.facing_at = time;
   robot.pushing_since = time;
   robot.progress_time = time;
@@ -193,7 +195,6 @@ DriveCommand step_waiting(const BehaviourContext& ctx, RobotRuntime& robot, cons
   if (!robot.command.push_enabled || robot.phase == PushPhase::hold) robot.ready_since = ctx.time;
   if (robot.command.push_enabled && !g.wait_for_deps && partners_in_place(ctx, robot, task)) {
     robot.push_started = ctx.time + ctx.dt * 0.5;
-    robot.in_contact = false;
     begin_pushing(robot, ctx.time, g.block);
     return DriveCommand{};
   }

@@ -198,9 +198,22 @@ TEST(Box2dPush, PushProgressNamesBothPushersAndCoastingAfterOneStopsIsNoProgress
   EXPECT_LT(distance(rest, backend->snapshot().blocks[0].pose), 0.01) << "one robot moved a B";
 }
 
-TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnAtOnce) {
+TEST(Box2dPush, ARobotPressedOnByABlockDrivesItOnlyWithItsWheelsTowardsIt) {
+  // The push books count a robot of another task at the block as driving it by the part of its
+  // wheels' impulse towards the block: a robot standing in the way of a block that slides into
+  // it presses on it (the contact's impulse) with no drive at all.
+  using box2d::impulse_towards;
+  const Vec2 robot{0.0, 0.0};
+  const Vec2 block{1.0, 0.0};
+  EXPECT_EQ(impulse_towards(Vec2{}, robot, block), 0.0) << "standing still";
+  EXPECT_DOUBLE_EQ(impulse_towards(Vec2{3.0, 4.0}, robot, block), 3.0) << "driving at it askew";
+  EXPECT_LT(impulse_towards(Vec2{-2.0, 0.0}, robot, block), 0.0) << "backing away from it";
+}
+
+TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnSoon) {
   // A lost sync pauses a pusher where it is, pressed against the block (its push pose), instead
-  // of sending it back to the waiting pose: once the sync is back the push goes on at once.
+  // of sending it back to the waiting pose (and closing in again from there): once the sync is
+  // back the push goes on within two steps.
   TwoPushersAtB t = two_pushers_at_b();
   auto& backend = t.backend;
   std::vector<coord::Command>& commands = t.commands;
@@ -224,9 +237,63 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnA
   }
   commands[1].push_enabled = true;
   const Pose2 resumed = backend->snapshot().blocks[0].pose;
+  // It closes the gap the block coasted gently (a pusher meeting a block at speed shoves it
+  // on), then pushes.
+  t.act();
   t.act();
   EXPECT_GT(distance(resumed, backend->snapshot().blocks[0].pose), 0.2)
-      << "the push did not go on in the first step the sync was back";
+      << "the push did not go on within two steps of the sync's return";
+}
+
+// Samples robot 0's speed along x (m/s) every sub-step window: the fastest it went.
+class TopSpeedSink final : public SubstepSink {
+ public:
+  double sample_period() const override { return 1.0 / 60.0; }
+  void on_substep(const WorldSnapshot& s) override {
+    const double x = s.robots[0].pose.x;
+    if (sampled_) top = std::max(top, std::abs(x - last_x_) / sample_period());
+    last_x_ = x;
+    sampled_ = true;
+  }
+  double top = 0.0;  // m/s
+
+ private:
+  double last_x_ = 0.0;
+  bool sampled_ = false;
+};
+
+TEST(Box2dPush, PusherResumingAfterAPauseClosesTheGapGentlyAndDoesNotRamItsBlock) {
+  // One pusher loses the sync mid-push and pauses; the other pushes on alone, which slides the
+  // block on further before it stalls, and then pauses too. The sync comes back to the first
+  // one only: it closes the gap at a creep (met at speed, even one robot nudges a B on, which
+  // needs two) and presses on it, which alone at its full force does not move it.
+  TwoPushersAtB t = two_pushers_at_b();
+  for (int step = 0; step < 5; ++step)
+    t.act();
+  t.commands[0].push_enabled = false;
+  for (int step = 0; step < 2; ++step)
+    t.act();
+  t.commands[1].push_enabled = false;
+  t.act();
+  const double radius = t.world.robot_kinds[0].radius;
+  const double half = t.world.block_kinds[kBlockB].half_extent.x;
+  const WorldSnapshot paused = t.backend->snapshot();
+  const double gap = paused.robots[0].pose.x - paused.blocks[0].pose.x - half - radius;
+  ASSERT_GT(gap, 0.05) << "the block did not slide away from the paused pusher";
+  t.commands[0].push_enabled = true;
+  TopSpeedSink sink;
+  for (int step = 0; step < 3; ++step) {
+    testing::relay(*t.backend, t.mission, t.commands);
+    t.backend->act(t.commands, &sink);
+    EXPECT_TRUE(t.backend->last_push_progress().empty())
+        << "step " << step + 1 << " after the resume: the B moved with one pusher";
+  }
+  // Gently: 0.06 m/s plus 0.8 per metre left of the gap (closing_speed).
+  EXPECT_LT(sink.top, 0.1 + 0.8 * gap) << "it closed a " << gap << " m gap at full speed";
+  const WorldSnapshot after = t.backend->snapshot();
+  EXPECT_LT(distance(paused.blocks[0].pose, after.blocks[0].pose), 0.01) << "it rammed the B on";
+  EXPECT_LT(after.robots[0].pose.x - after.blocks[0].pose.x - half - radius, 0.01)
+      << "it did not close the gap";
 }
 
 // The crashed robot 0 ended off the lanes of the coalition (rank lanes 2 r + 6 cm apart) pushing
