@@ -17,6 +17,8 @@ AgentState make_agent_state(const AgentModel& model) {
     objects = std::max(objects, task.object + 1);
   state.objects.resize(static_cast<std::size_t>(objects));
   detail::index_object_tasks(model, state);
+  detail::index_dependents(model, state);
+  detail::index_beliefs(state);
   state.rng = Rng(derive_seed(model.seed, Stream::robot_agent,
                               static_cast<std::uint64_t>(std::max(model.self.id, 0))));
   if (model.self.id >= 0 && model.self.id < static_cast<RobotId>(state.robots.size())) {
@@ -90,6 +92,7 @@ void index_object_tasks(const AgentModel& model, AgentState& state) {
 }
 
 void Agent::run() {
+  if (st_.completed_flags.size() != st_.tasks.size()) index_beliefs(st_);
   compute_timeouts();
   absorb_body();
   absorb_body_formation();
@@ -298,6 +301,8 @@ void Agent::finish_own_task(TaskId id) {
     repeats = std::max(repeats, steps_for_heartbeat(ro().false_alarm));
   }
   b.announce_left = repeats;
+  const auto at = std::lower_bound(st_.announcing.begin(), st_.announcing.end(), id);
+  if (at == st_.announcing.end() || *at != id) st_.announcing.insert(at, id);
 }
 
 }  // namespace detail

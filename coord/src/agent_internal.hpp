@@ -15,6 +15,10 @@ namespace cobuild::coord::detail {
 
 // Fills state.object_task_start and object_tasks from the mission.
 void index_object_tasks(const AgentModel& model, AgentState& state);
+// Fills state.dependent_start and dependents from the mission.
+void index_dependents(const AgentModel& model, AgentState& state);
+// Fills the lists kept with the task beliefs (completed_flags to claimed) from the beliefs.
+void index_beliefs(AgentState& state);
 
 // Cost a leader advertises when its coalition has open slots (robust open_slots).
 inline constexpr double kOpenSlotCost = 1e9;
@@ -71,12 +75,13 @@ class Agent {
            st_.objects[static_cast<std::size_t>(object)].known;
   }
   void set_status(TaskId id, TaskStatus status, RobotId holder);
+  void note_held(TaskId id);
   void mark_completed(TaskId id);
   void infer_hard_deps(TaskId id);
   void note_executor(RobotId robot_id, TaskId id);
   void expire_beliefs();
   bool hard_deps_done(TaskId id) const;
-  bool completed(TaskId id) const { return belief(id).status == TaskStatus::completed; }
+  bool completed(TaskId id) const { return st_.completed_flags[static_cast<std::size_t>(id)] != 0; }
   int robot_models() const;
   void on_execution_news(const Message& m);
   void on_warning(const Message& m);
@@ -178,8 +183,8 @@ class Agent {
   double& timeouts_loss_ = st_.timeouts_loss;
   bool synced_this_step_ = false;  // member: a sync from its leader arrived this step
   bool leader_heard_this_step_ = false;
-  // robot_models() this step (-1: not counted yet).
-  mutable int robot_models_ = -1;
+  // robot_models(), counted once and then kept up to date by note_sender.
+  int& robot_models_ = st_.known_robots;
   std::vector<TaskId> query_batch_;  // robust batch_queries: this step's queries, sent as one
 };
 

@@ -14,29 +14,38 @@ std::vector<bool> Agent::tasks_waited_on_by(TaskId id) const {
   return waited;
 }
 
+void index_dependents(const AgentModel& model, AgentState& state) {
+  const std::vector<Task>& tasks = model.mission->tasks;
+  const std::size_t n = tasks.size();
+  const auto each_edge = [&](auto&& visit) {
+    for (const Task& t : tasks) {
+      for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
+        for (TaskId d : *deps) {
+          if (d >= 0 && static_cast<std::size_t>(d) < n) visit(static_cast<std::size_t>(d), t.id);
+        }
+      }
+    }
+  };
+  std::vector<int>& start = state.dependent_start;
+  start.assign(n + 1, 0);
+  each_edge([&](std::size_t d, TaskId) { ++start[d + 1]; });
+  for (std::size_t i = 1; i <= n; ++i)
+    start[i] += start[i - 1];
+  state.dependents.resize(static_cast<std::size_t>(start[n]));
+  std::vector<int> next(start.begin(), start.end() - 1);
+  each_edge(
+      [&](std::size_t d, TaskId t) { state.dependents[static_cast<std::size_t>(next[d]++)] = t; });
+}
+
 // For every task, whether it waits on `dep`: walked backwards from `dep` over the dependents of
 // each uncompleted task, so once for all tasks rather than once per task.
 std::vector<bool> Agent::tasks_waiting_on(TaskId dep) const {
   const std::size_t n = model_.mission->tasks.size();
   std::vector<bool> waiting(n, false);
   if (!valid_task(dep) || completed(dep)) return waiting;
-  // Each task's dependents, in task order, as one array: dependents of d at [start[d], start[d+1]).
-  std::vector<int> start(n + 1, 0);
-  const auto each_edge = [&](auto&& visit) {
-    for (const Task& t : model_.mission->tasks) {
-      for (const std::vector<TaskId>* deps : {&t.soft_deps, &t.hard_deps}) {
-        for (TaskId d : *deps) {
-          if (valid_task(d)) visit(static_cast<std::size_t>(d), t.id);
-        }
-      }
-    }
-  };
-  each_edge([&](std::size_t d, TaskId) { ++start[d + 1]; });
-  for (std::size_t i = 1; i <= n; ++i)
-    start[i] += start[i - 1];
-  std::vector<TaskId> dependents(static_cast<std::size_t>(start[n]));
-  std::vector<int> next(start.begin(), start.end() - 1);
-  each_edge([&](std::size_t d, TaskId t) { dependents[static_cast<std::size_t>(next[d]++)] = t; });
+  if (st_.dependent_start.size() != n + 1) index_dependents(model_, st_);
+  const std::vector<int>& start = st_.dependent_start;
+  const std::vector<TaskId>& dependents = st_.dependents;
   std::vector<bool> expanded(n, false);
   std::vector<TaskId> frontier{dep};
   expanded[static_cast<std::size_t>(dep)] = true;

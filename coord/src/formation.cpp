@@ -106,6 +106,9 @@ void Agent::learn_claim(const Message& m) {
   if (m.formation.revision == 0 || m.formation.block < 0) return;
   TaskBelief& b = belief(m.task);
   if (m.step < b.claimed_step) return;  // a late message does not roll it back
+  if (b.claimed_block < 0) {
+    st_.claimed.insert(std::lower_bound(st_.claimed.begin(), st_.claimed.end(), m.task), m.task);
+  }
   b.claimed_block = m.formation.block;
   b.claimed_step = m.step;
 }
@@ -114,10 +117,10 @@ void Agent::learn_claim(const Message& m) {
 // may have let its block go.
 void Agent::command_claims(Command& c) const {
   c.claims.clear();
-  for (const Task& t : model_.mission->tasks) {
-    const TaskBelief& b = st_.tasks[static_cast<std::size_t>(t.id)];
-    if (b.claimed_block < 0 || completed(t.id) || step_ - b.claimed_step >= to_.sync_hold) continue;
-    c.claims.push_back(BlockClaim{t.id, b.claimed_block, step_ - b.claimed_step});
+  for (const TaskId id : st_.claimed) {  // ascending, as a walk over the tasks would be
+    const TaskBelief& b = belief(id);
+    if (completed(id) || step_ - b.claimed_step >= to_.sync_hold) continue;
+    c.claims.push_back(BlockClaim{id, b.claimed_block, step_ - b.claimed_step});
   }
 }
 

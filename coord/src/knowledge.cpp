@@ -79,7 +79,7 @@ void Agent::handle(const Message& m) {
 // Robot models: every robot heard of is a model; broadcast sequence gaps feed the loss estimate.
 void Agent::note_sender(const Message& m) {
   RobotBelief& r = robot(m.sender);
-  if (!r.known) robot_models_ = -1;  // one more model: counted afresh
+  if (!r.known && robot_models_ >= 0) ++robot_models_;  // one more model
   r.known = true;
   r.last_heard_step = step_;
   if (m.seq < 0) return;
@@ -153,6 +153,14 @@ void Agent::set_status(TaskId id, TaskStatus status, RobotId holder) {
   b.status = status;
   b.holder = holder;
   b.since_step = step_;
+  if (status == TaskStatus::under_auction || status == TaskStatus::under_execution) note_held(id);
+}
+
+void Agent::note_held(TaskId id) {
+  std::uint8_t& held = st_.held_flags[static_cast<std::size_t>(id)];
+  if (held != 0) return;
+  held = 1;
+  st_.held_tasks.push_back(id);
 }
 
 void Agent::mark_completed(TaskId id) {
@@ -162,6 +170,7 @@ void Agent::mark_completed(TaskId id) {
   b.holder = kNone;
   if (!was_completed) {
     b.since_step = step_;
+    st_.completed_flags[static_cast<std::size_t>(id)] = 1;
     const auto at = std::lower_bound(st_.completed_tasks.begin(), st_.completed_tasks.end(), id);
     st_.completed_tasks.insert(at, id);
   }
@@ -218,24 +227,32 @@ void Agent::on_execution_news(const Message& m) {
 // Timeouts of Fig. 2: stale auctions and executions turn free. Beliefs about the robot's own
 // auction or coalition are kept fresh by the robot itself.
 void Agent::expire_beliefs() {
-  for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
-    const auto id = static_cast<TaskId>(i);
-    TaskBelief& b = st_.tasks[i];
-    const bool own_auction = st_.role == Role::auctioneer && st_.auction.task == id;
-    const bool own_execution = executing_role() && st_.role_task == id;
-    if (own_auction || own_execution) {
-      b.since_step = step_;
-      continue;
-    }
-    if (b.status == TaskStatus::under_auction && step_ - b.since_step > to_.auction_timeout) {
+  const TaskId own_auction = st_.role == Role::auctioneer ? st_.auction.task : kNone;
+  const TaskId own_execution = executing_role() ? st_.role_task : kNone;
+  for (const TaskId own : {own_auction, own_execution}) {
+    if (valid_task(own)) belief(own).since_step = step_;
+  }
+  // Only the tasks under auction or execution can expire; the others leave the list.
+  std::size_t kept = 0;
+  for (const TaskId id : st_.held_tasks) {
+    TaskBelief& b = belief(id);
+    const bool own = id == own_auction || id == own_execution;
+    if (!own && b.status == TaskStatus::under_auction &&
+        step_ - b.since_step > to_.auction_timeout) {
       b.status = TaskStatus::free;
       b.holder = kNone;
-    } else if (b.status == TaskStatus::under_execution &&
+    } else if (!own && b.status == TaskStatus::under_execution &&
                step_ - b.since_step > to_.execution_timeout) {
       b.status = TaskStatus::free;
       b.holder = kNone;
     }
+    if (b.status == TaskStatus::under_auction || b.status == TaskStatus::under_execution) {
+      st_.held_tasks[kept++] = id;
+    } else {
+      st_.held_flags[static_cast<std::size_t>(id)] = 0;
+    }
   }
+  st_.held_tasks.resize(kept);
   const int validity = model_.params.offer_validity;
   std::erase_if(st_.pending_offers,
                 [&](const Message& o) { return step_ - o.step > validity + 1; });
@@ -270,6 +287,7 @@ void Agent::second_hand_execution(TaskId id, RobotId leader, int evidence_step) 
   b.status = TaskStatus::under_execution;
   b.holder = leader;
   b.since_step = std::min(step_, evidence_step);
+  note_held(id);
 }
 
 void Agent::on_completed(const Message& m) {

@@ -71,7 +71,10 @@ void Agent::send_queries() {
     query(t.id);
   }
   if (query_batch_.empty()) return;
-  std::sort(query_batch_.begin(), query_batch_.end());
+  // In id order already, unless a distrusted object's finds were asked first.
+  if (!std::is_sorted(query_batch_.begin(), query_batch_.end())) {
+    std::sort(query_batch_.begin(), query_batch_.end());
+  }
   query_batch_.erase(std::unique(query_batch_.begin(), query_batch_.end()), query_batch_.end());
   Message batch = make(MessageType::query, kNone);
   batch.queried = std::move(query_batch_);
@@ -130,9 +133,16 @@ void Agent::on_query_batch(const Message& m) {
     if (valid_task(id) && answer(id, a)) answers.push_back(a);
   };
   const std::vector<TaskId>& known = st_.completed_tasks;
+  const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
+  const TaskId executed = executing_role() ? st_.role_task : kNone;
+  // answer() says something only about these: the rest of the batch costs one flag each.
+  const auto answerable = [&](TaskId id) {
+    return valid_task(id) && (completed(id) || id == auctioned || id == executed);
+  };
   if (asked.size() <= known.size() + 2) {
-    for (const TaskId id : asked)
-      consider(id);
+    for (const TaskId id : asked) {
+      if (answerable(id)) consider(id);
+    }
   } else {
     const auto in_batch = [&](TaskId id) {
       return std::binary_search(asked.begin(), asked.end(), id);
@@ -153,8 +163,6 @@ void Agent::on_query_batch(const Message& m) {
         if (in_batch(id)) consider(id);
       }
     }
-    const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
-    const TaskId executed = executing_role() ? st_.role_task : kNone;
     for (const TaskId own : {auctioned, executed}) {
       if (own != kNone && valid_task(own) && !completed(own) && in_batch(own)) consider(own);
     }

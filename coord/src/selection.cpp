@@ -93,16 +93,22 @@ void Agent::select_action() {
     // the other, waiting on it, given up for it in turn.
     const auto index = static_cast<std::size_t>(id);
     if (weigh_own_task && waits_on_own_task[index]) continue;
-    const bool unblocks = weigh_own_task && own_task_waits_on[index];
+    const int unblock_rank = weigh_own_task && own_task_waits_on[index] ? 0 : 1;
+    // Its key is smallest without a blocking dependency: a task that cannot beat the best so far
+    // even then is neither costed (when its ranks alone lose) nor walked for one.
+    if (found && std::tuple(unblock_rank, 0, priority) >
+                     std::tuple(std::get<0>(best), std::get<1>(best), std::get<2>(best))) {
+      continue;
+    }
+    Key key{unblock_rank, 0, priority, cost(), t.soft_deps.size(), t.required_robots, id};
+    if (found && !(key < best)) continue;
     // A task waiting on a free dependency this robot can start comes after it: taken first,
     // release_for_blocking_dependency would give it up for the dependency (a lone executor at
     // once, a coalition when it needs the coalition's robots) and it would be taken again. While
     // the dependency is under auction it is not taken at all: the robot stays free to bid.
     const TaskId blocking = blocking_rule ? open_blocking_dependency(id) : kNone;
     if (blocking != kNone && belief(blocking).status == TaskStatus::under_auction) continue;
-    const bool waits = blocking != kNone;
-    const Key key{unblocks ? 0 : 1,   waits ? 1 : 0,     priority, cost(),
-                  t.soft_deps.size(), t.required_robots, id};
+    if (blocking != kNone) std::get<1>(key) = 1;
     if (!found || key < best) {
       best = key;
       found = true;
@@ -162,16 +168,18 @@ bool Agent::switch_from_current_task(bool unblocks, double best_cost) {
 }
 
 void Agent::send_announcements() {
-  for (std::size_t i = 0; i < st_.tasks.size(); ++i) {
-    TaskBelief& b = st_.tasks[i];
+  std::size_t kept = 0;
+  for (const TaskId id : st_.announcing) {  // ascending, as a walk over the tasks would be
+    TaskBelief& b = belief(id);
     if (b.announce_left <= 0) continue;
     --b.announce_left;
-    const auto id = static_cast<TaskId>(i);
     Message done = make(MessageType::completed, id);
     done.status = TaskStatus::completed;
     attach_object(done, id);
     send(std::move(done));
+    if (b.announce_left > 0) st_.announcing[kept++] = id;
   }
+  st_.announcing.resize(kept);
 }
 
 void Agent::build_command() {

@@ -351,6 +351,10 @@ struct AgentState {
   // object_task_start[b + 1]) of object_tasks: made from the mission by make_agent_state.
   std::vector<int> object_task_start;
   std::vector<TaskId> object_tasks;
+  // Each task's dependents (soft and hard, in task order), those of task d at
+  // [dependent_start[d], dependent_start[d + 1]) of dependents: made by make_agent_state.
+  std::vector<int> dependent_start;
+  std::vector<TaskId> dependents;
   // The coalition's formation for formation_task (leader: its body's; member: its leader's last
   // heard), and, as leader, a re-grip asked for since the last command.
   Formation formation;
@@ -359,6 +363,17 @@ struct AgentState {
   // The timeouts of the last step and the loss estimate they were adapted to (-1: none yet).
   Timeouts timeouts;
   double timeouts_loss = -1.0;
+  int known_robots = -1;  // robots it has a model of, kept from step to step (-1: not counted yet)
+  // Bookkeeping kept with the beliefs, so that a step visits only the tasks concerned:
+  // completed_flags[t] is 1 when task t is believed completed (final, set with completed_tasks);
+  // held_tasks lists at least the tasks under auction or under execution, each once (held_flags);
+  // announcing lists the tasks whose completion it still broadcasts, claimed those it heard a
+  // block claim for, both ascending. Made by make_agent_state.
+  std::vector<std::uint8_t> completed_flags;
+  std::vector<std::uint8_t> held_flags;
+  std::vector<TaskId> held_tasks;
+  std::vector<TaskId> announcing;
+  std::vector<TaskId> claimed;
 };
 
 AgentState make_agent_state(const AgentModel& model);
