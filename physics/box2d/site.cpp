@@ -344,13 +344,17 @@ BlockRoute plan_block_route(const GridMap& map, const SiteSpec& site, Vec2 from,
   }
   // The A* fallback knows no bodies: a route around them is legs or nothing. A block with a
   // straight run to the lane, clear of walls, takes it (through other blocks, which move or are
-  // pushed aside, as the shortest way always did). One that must turn round a wall goes, with a
-  // path style (a turn cost), in axis-aligned legs on which the pushers fit behind it, around
-  // the other blocks as around walls; else, or when there are no such legs, the shortest way
-  // that keeps the map's clearance where there is room (the middle of a door), around the other
-  // blocks where it can and through them where it must.
+  // pushed aside, as the shortest way always did), but not through a block in the site (built,
+  // or there for its slot): it would be knocked out of place. One that must turn round a wall
+  // goes, with a path style (a turn cost), in axis-aligned legs on which the pushers fit behind
+  // it, around the other blocks as around walls; else, or when there are no such legs, the
+  // shortest way that keeps the map's clearance where there is room (the middle of a door),
+  // around the other blocks where it can and through them where it must.
   std::optional<std::vector<Vec2>> path;
-  if (bodies.empty() && map.line_free(from, lane_start)) {
+  const bool through_the_site = std::any_of(others.begin(), others.end(), [&](const Rect& r) {
+    return site_contains(site, r.center) && leg_passes_near(from, lane_start, half_extent, 0.0, r);
+  });
+  if (bodies.empty() && map.line_free(from, lane_start) && !through_the_site) {
     path = std::vector<Vec2>{from, lane_start};
   } else if (bodies.empty()) {
     path = fallback_path(map, pusher_map, from, slot, axis, out, others, pusher_fits, half_extent,

@@ -57,7 +57,8 @@ double entry_run(const SiteSpec& site, Vec2 slot, Vec2 axis);
 // its entry lane, it may rejoin the lane nearer the site (a metre of run-up at least). A block
 // within its run in and up to kRunInSlack to one side of the lane goes straight in; a straight
 // run in keeps from the other blocks only what the slot itself leaves, less 5 cm. With bodies
-// there is no A* fallback (it knows no bodies): no legs, no route.
+// there is no A* fallback (it knows no bodies): no legs, no route. The fallback's straight run to
+// the lane may push through a loose block, never through one in the site.
 inline constexpr double kBlockClearance = 0.6;  // m between a routed block's sides and another's
 inline constexpr double kBodyClearance = 0.6;   // m between a routed block's sides and a body's
 inline constexpr double kRunInSlack = 0.3;      // m off its lane a block still goes straight in

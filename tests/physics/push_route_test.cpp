@@ -228,6 +228,48 @@ TEST(BlockRoute, ABlockInTheDoorLeavesARouteThroughItNotNone) {
   EXPECT_TRUE(through_door);
 }
 
+// Whether a block of `half` pushed along `route` overlaps the block `other` anywhere (sampled
+// every centimetre).
+bool route_overlaps(const std::vector<Vec2>& route, Vec2 half, const Rect& other) {
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    const Vec2 a = route[i];
+    const Vec2 b = route[i + 1];
+    const int samples = static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.01)) + 1;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+      if (std::abs(p.x - other.center.x) < half.x + other.half_extent.x - 1e-6 &&
+          std::abs(p.y - other.center.y) < half.y + other.half_extent.y - 1e-6)
+        return true;
+    }
+  }
+  return false;
+}
+
+TEST(BlockRoute, ABlockPushedUpAgainstABuiltOneIsRoutedAroundItNotThroughIt) {
+  // The block stands 5 cm from another built in the site beside the slot's lane (built there
+  // since the block's route was planned, say), and the straight run to the lane's start goes
+  // through it. No leg may start that close to a block by the usual clearance: the route leads
+  // the block along or away from the built one and around it, not on into it.
+  WorldModel world = open_world();  // the site: x 1 .. 3, y 4 .. 8
+  world.sites[0].slots.push_back(SlotSpec{{2.5, 6.0}, 0});
+  world.sites[0].slots[0].entry = Vec2{-1.0, 0.0};  // in along -x
+  GridMap block_map(world, 0.1, 0.48);
+  const BlockRouteParams defaults;
+  block_map.set_path_style(
+      PathStyle{defaults.clearance, defaults.clearance_weight, defaults.turn_cost});
+  const GridMap pusher_map(world, 0.1, 0.3);
+  const Vec2 half{0.4, 0.4};
+  const Rect built{{2.5, 4.6}, half};
+  const Vec2 from{1.65, 3.9};
+  const box2d::BlockRoute route =
+      box2d::plan_block_route(block_map, world.sites[0], from, world.sites[0].slots[0], {built},
+                              pusher_map, half, 0.25, {}, 2);
+  ASSERT_TRUE(route.valid);
+  EXPECT_FALSE(route_overlaps(route.points, half, built)) << "the route runs into the built block";
+  EXPECT_NEAR(route.points.back().x, 2.5, 1e-9);
+}
+
 TEST(PushPace, EasesOffTowardsACornerOfTheRouteOnlyWhenAsked) {
   PushPaceParams params;
   EXPECT_EQ(box2d::control::ease_at_corner(0.96, 0.2, params), 0.96)
