@@ -19,6 +19,7 @@ AgentState make_agent_state(const AgentModel& model) {
   detail::index_object_tasks(model, state);
   detail::index_dependents(model, state);
   detail::index_beliefs(state);
+  detail::index_capable_tasks(model, state);
   state.rng = Rng(derive_seed(model.seed, Stream::robot_agent,
                               static_cast<std::uint64_t>(std::max(model.self.id, 0))));
   if (model.self.id >= 0 && model.self.id < static_cast<RobotId>(state.robots.size())) {
@@ -92,7 +93,10 @@ void index_object_tasks(const AgentModel& model, AgentState& state) {
 }
 
 void Agent::run() {
-  if (st_.completed_flags.size() != st_.tasks.size()) index_beliefs(st_);
+  if (st_.completed_flags.size() != st_.tasks.size()) {
+    index_beliefs(st_);
+    index_capable_tasks(model_, st_);
+  }
   compute_timeouts();
   absorb_body();
   absorb_body_formation();

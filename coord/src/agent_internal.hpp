@@ -19,6 +19,8 @@ void index_object_tasks(const AgentModel& model, AgentState& state);
 void index_dependents(const AgentModel& model, AgentState& state);
 // Fills the lists kept with the task beliefs (completed_flags to claimed) from the beliefs.
 void index_beliefs(AgentState& state);
+// Fills state.open_capable_tasks from the mission and the robot's capabilities.
+void index_capable_tasks(const AgentModel& model, AgentState& state);
 
 // Cost a leader advertises when its coalition has open slots (robust open_slots).
 inline constexpr double kOpenSlotCost = 1e9;
@@ -166,6 +168,7 @@ class Agent {
   bool switch_from_current_task(bool unblocks, double best_cost);
   bool join_request_out_elsewhere(RobotId leader) const;
   bool can_do(TaskId id) const;
+  bool feasible(TaskId id) const;
   double cost_for(TaskId id) const;
   void send_announcements();
   void build_command();

@@ -24,4 +24,11 @@ void index_beliefs(AgentState& state) {
   }
 }
 
+void index_capable_tasks(const AgentModel& model, AgentState& state) {
+  state.open_capable_tasks.clear();
+  for (const Task& t : model.mission->tasks) {
+    if (model.self.caps.covers(t.required_caps)) state.open_capable_tasks.push_back(t.id);
+  }
+}
+
 }  // namespace cobuild::coord::detail

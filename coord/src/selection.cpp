@@ -18,7 +18,11 @@
 namespace cobuild::coord::detail {
 
 bool Agent::can_do(TaskId id) const {
-  if (!model_.self.caps.covers(task(id).required_caps)) return false;
+  return model_.self.caps.covers(task(id).required_caps) && feasible(id);
+}
+
+// The body's estimate says it can reach and do the task.
+bool Agent::feasible(TaskId id) const {
   const auto& estimates = in_.body.estimates;
   return static_cast<std::size_t>(id) < estimates.size() &&
          estimates[static_cast<std::size_t>(id)].feasible;
@@ -64,9 +68,14 @@ void Agent::select_action() {
       weigh_own_task ? tasks_waiting_on(st_.role_task) : std::vector<bool>{};
   bool found = false;
   Key best{};
-  for (const Task& t : model_.mission->tasks) {
-    const TaskId id = t.id;
-    if (completed(id) || !can_do(id) || !hard_deps_done(id)) continue;
+  // The tasks it has the capabilities for: a completed one leaves the list for good.
+  std::vector<TaskId>& open = st_.open_capable_tasks;
+  std::size_t kept = 0;
+  for (const TaskId id : open) {
+    if (completed(id)) continue;
+    open[kept++] = id;
+    const Task& t = task(id);
+    if (!feasible(id) || !hard_deps_done(id)) continue;
     const TaskBelief& b = belief(id);
     if (executing_role() && id == st_.role_task) continue;  // its current task is the yardstick
     // Costed only for a task that can be chosen (most tasks cannot, for most robots).
@@ -114,6 +123,7 @@ void Agent::select_action() {
       found = true;
     }
   }
+  open.resize(kept);
   if (!found) return;
   const bool unblocks = std::get<0>(best) == 0;
   const int priority = std::get<2>(best);

@@ -374,6 +374,9 @@ struct AgentState {
   std::vector<TaskId> held_tasks;
   std::vector<TaskId> announcing;
   std::vector<TaskId> claimed;
+  // The tasks its capabilities cover, in mission order, less those action selection found
+  // completed (made by make_agent_state).
+  std::vector<TaskId> open_capable_tasks;
 };
 
 AgentState make_agent_state(const AgentModel& model);
