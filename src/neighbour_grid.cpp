@@ -15,8 +15,19 @@ constexpr int kCellsPerRobot = 4;
 
 }  // namespace
 
+// hypot's answer, which the trace pins: the squared distance settles every pair clearly inside
+// or outside the reach (its rounding is some 1e-16 relative), hypot only the ones at its edge.
 bool in_reach(coord::Pose2 a, coord::Pose2 b, double reach) {
-  return std::hypot(a.x - b.x, a.y - b.y) <= reach;
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  constexpr double kSure = 1e-9;  // relative margin of the squared test
+  if (reach > 1e-100 && reach < 1e100) {
+    const double squared = dx * dx + dy * dy;
+    const double reach_squared = reach * reach;
+    if (squared <= reach_squared * (1.0 - kSure)) return true;
+    if (squared >= reach_squared * (1.0 + kSure)) return false;
+  }
+  return std::hypot(dx, dy) <= reach;
 }
 
 int NeighbourGrid::cell_x(double x) const {

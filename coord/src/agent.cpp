@@ -93,7 +93,8 @@ void index_object_tasks(const AgentModel& model, AgentState& state) {
 }
 
 void Agent::run() {
-  if (st_.completed_flags.size() != st_.tasks.size()) {
+  if (st_.completed_flags.size() != st_.tasks.size() ||
+      st_.completed_words.size() != task_words(st_.tasks.size())) {
     index_beliefs(st_);
     index_capable_tasks(model_, st_);
   }

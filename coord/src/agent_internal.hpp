@@ -22,6 +22,20 @@ void index_beliefs(AgentState& state);
 // Fills state.open_capable_tasks from the mission and the robot's capabilities.
 void index_capable_tasks(const AgentModel& model, AgentState& state);
 
+// Bit sets of tasks (AgentState::completed_words, Message::queried_words): task t is bit t % 64
+// of word t / 64.
+inline std::size_t task_words(std::size_t tasks) {
+  return (tasks + 63) / 64;
+}
+inline void set_task_bit(std::vector<std::uint64_t>& words, TaskId id) {
+  words[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1}
+                                              << (static_cast<std::size_t>(id) % 64);
+}
+inline bool task_bit(const std::vector<std::uint64_t>& words, TaskId id) {
+  const auto at = static_cast<std::size_t>(id);
+  return at / 64 < words.size() && ((words[at / 64] >> (at % 64)) & 1) != 0;
+}
+
 // Cost a leader advertises when its coalition has open slots (robust open_slots).
 inline constexpr double kOpenSlotCost = 1e9;
 
@@ -141,6 +155,9 @@ class Agent {
   bool answer(TaskId id, StatusAnswer& out) const;
   void on_query(const Message& m);
   void on_query_batch(const Message& m);
+  void answer_listed(const std::vector<TaskId>& asked, std::vector<StatusAnswer>& answers) const;
+  void answer_set(const std::vector<std::uint64_t>& asked,
+                  std::vector<StatusAnswer>& answers) const;
   void on_status_reply(const Message& m);
   void on_status_answer(const StatusAnswer& answer);
 

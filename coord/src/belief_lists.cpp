@@ -7,6 +7,7 @@ namespace cobuild::coord::detail {
 void index_beliefs(AgentState& state) {
   const std::size_t n = state.tasks.size();
   state.completed_flags.assign(n, 0);
+  state.completed_words.assign(task_words(n), 0);
   state.held_flags.assign(n, 0);
   state.held_tasks.clear();
   state.announcing.clear();
@@ -15,6 +16,7 @@ void index_beliefs(AgentState& state) {
     const TaskBelief& b = state.tasks[i];
     const auto id = static_cast<TaskId>(i);
     state.completed_flags[i] = b.status == TaskStatus::completed ? 1 : 0;
+    if (b.status == TaskStatus::completed) set_task_bit(state.completed_words, id);
     if (b.status == TaskStatus::under_auction || b.status == TaskStatus::under_execution) {
       state.held_flags[i] = 1;
       state.held_tasks.push_back(id);

@@ -128,15 +128,16 @@ void Agent::command_claims(Command& c) const {
 void Agent::command_heard(Command& c) const {
   c.heard_ago.assign(st_.robots.size(), -1);
   c.silent.clear();
-  for (std::size_t i = 0; i < st_.robots.size(); ++i) {
+  for (const RobotId id : st_.heard_robots) {
+    const auto i = static_cast<std::size_t>(id);
     const RobotBelief& r = st_.robots[i];
-    if (r.last_heard_step < 0 || static_cast<RobotId>(i) == self()) continue;
+    if (r.last_heard_step < 0 || id == self()) continue;
     const int ago = step_ - r.last_heard_step;
     c.heard_ago[i] = ago;
     const bool heartbeat_last = r.executing != kNone && r.status_step == r.last_heard_step &&
                                 valid_task(r.status_task) && !completed(r.status_task);
     if (heartbeat_last && ago >= to_.member_timeout)
-      c.silent.push_back(SilentRobot{static_cast<RobotId>(i), ago, r.pose});
+      c.silent.push_back(SilentRobot{id, ago, r.pose});
   }
 }
 

@@ -81,6 +81,10 @@ void Agent::note_sender(const Message& m) {
   RobotBelief& r = robot(m.sender);
   if (!r.known && robot_models_ >= 0) ++robot_models_;  // one more model
   r.known = true;
+  if (r.last_heard_step < 0) {
+    std::vector<RobotId>& heard = st_.heard_robots;
+    heard.insert(std::lower_bound(heard.begin(), heard.end(), m.sender), m.sender);
+  }
   r.last_heard_step = step_;
   if (m.seq < 0) return;
   if (r.last_seq < 0) {
@@ -171,6 +175,7 @@ void Agent::mark_completed(TaskId id) {
   if (!was_completed) {
     b.since_step = step_;
     st_.completed_flags[static_cast<std::size_t>(id)] = 1;
+    set_task_bit(st_.completed_words, id);
     const auto at = std::lower_bound(st_.completed_tasks.begin(), st_.completed_tasks.end(), id);
     st_.completed_tasks.insert(at, id);
   }

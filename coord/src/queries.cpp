@@ -3,9 +3,11 @@
 //
 // Robust batch_queries: one query message per step lists every task asked about, and a receiver
 // answers it with one status reply listing only what it knows. It finds those answers from its
-// side (its auction, its coalition's task, the tasks it knows completed), so a query about
-// hundreds of tasks costs a receiver that knows little next to nothing.
+// side (its auction, its coalition's task, the tasks it knows completed), intersecting the
+// query's bit set with its own a word at a time, so a query about hundreds of tasks costs a
+// receiver a dozen words and its answers.
 #include <algorithm>
+#include <bit>
 #include <tuple>
 
 #include "agent_internal.hpp"
@@ -77,6 +79,10 @@ void Agent::send_queries() {
   }
   query_batch_.erase(std::unique(query_batch_.begin(), query_batch_.end()), query_batch_.end());
   Message batch = make(MessageType::query, kNone);
+  batch.queried_words.assign(task_words(st_.tasks.size()), 0);
+  for (const TaskId id : query_batch_) {
+    if (valid_task(id)) set_task_bit(batch.queried_words, id);
+  }
   batch.queried = std::move(query_batch_);
   query_batch_.clear();
   send(std::move(batch));
@@ -122,50 +128,14 @@ void Agent::on_query(const Message& m) {
   send(std::move(reply));
 }
 
-// The answers to a batch, in id order, from whichever side is shorter: the batch's tasks, or
-// the ones this robot could answer about (those it knows completed, its auction, its
-// coalition's task), each looked up in the batch.
+// The answers to a batch, in id order: from its bit set when the sender made one, else from its
+// list.
 void Agent::on_query_batch(const Message& m) {
-  const std::vector<TaskId>& asked = m.queried;
   std::vector<StatusAnswer> answers;
-  StatusAnswer a;
-  const auto consider = [&](TaskId id) {
-    if (valid_task(id) && answer(id, a)) answers.push_back(a);
-  };
-  const std::vector<TaskId>& known = st_.completed_tasks;
-  const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
-  const TaskId executed = executing_role() ? st_.role_task : kNone;
-  // answer() says something only about these: the rest of the batch costs one flag each.
-  const auto answerable = [&](TaskId id) {
-    return valid_task(id) && (completed(id) || id == auctioned || id == executed);
-  };
-  if (asked.size() <= known.size() + 2) {
-    for (const TaskId id : asked) {
-      if (answerable(id)) consider(id);
-    }
+  if (m.queried_words.empty()) {
+    answer_listed(m.queried, answers);
   } else {
-    const auto in_batch = [&](TaskId id) {
-      return std::binary_search(asked.begin(), asked.end(), id);
-    };
-    // Both lists ascending: when the completed ones are many, one pass over both finds the
-    // same tasks as a search of the batch for each, without its unpredictable branches.
-    constexpr std::size_t kMergeRatio = 16;
-    if (known.size() * kMergeRatio >= asked.size() && std::is_sorted(asked.begin(), asked.end())) {
-      std::size_t at = 0;
-      for (const TaskId id : known) {
-        while (at < asked.size() && asked[at] < id)
-          ++at;
-        if (at == asked.size()) break;
-        if (asked[at] == id) consider(id);
-      }
-    } else {
-      for (const TaskId id : known) {
-        if (in_batch(id)) consider(id);
-      }
-    }
-    for (const TaskId own : {auctioned, executed}) {
-      if (own != kNone && valid_task(own) && !completed(own) && in_batch(own)) consider(own);
-    }
+    answer_set(m.queried_words, answers);
   }
   if (answers.empty()) return;
   const auto by_task = [](const StatusAnswer& x, const StatusAnswer& y) { return x.task < y.task; };
@@ -175,6 +145,72 @@ void Agent::on_query_batch(const Message& m) {
   Message reply = make(MessageType::status_reply, kNone, m.sender);
   reply.answers = std::move(answers);
   send(std::move(reply));
+}
+
+// answer() says something only about the tasks it knows completed, its auction and its
+// coalition's task: those asked, a word of the two sets at a time, and its own two.
+void Agent::answer_set(const std::vector<std::uint64_t>& asked,
+                       std::vector<StatusAnswer>& answers) const {
+  StatusAnswer a;
+  const auto consider = [&](TaskId id) {
+    if (answer(id, a)) answers.push_back(a);
+  };
+  const std::vector<std::uint64_t>& known = st_.completed_words;
+  const std::size_t words = std::min(asked.size(), known.size());
+  for (std::size_t w = 0; w < words; ++w) {
+    for (std::uint64_t both = asked[w] & known[w]; both != 0; both &= both - 1) {
+      consider(static_cast<TaskId>(w * 64 + static_cast<std::size_t>(std::countr_zero(both))));
+    }
+  }
+  const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
+  const TaskId executed = executing_role() ? st_.role_task : kNone;
+  for (const TaskId own : {auctioned, executed}) {
+    if (own != kNone && valid_task(own) && !completed(own) && task_bit(asked, own)) consider(own);
+  }
+}
+
+// The same from the list, from whichever side is shorter: the batch's tasks, or the ones this
+// robot could answer about, each looked up in the batch.
+void Agent::answer_listed(const std::vector<TaskId>& asked,
+                          std::vector<StatusAnswer>& answers) const {
+  StatusAnswer a;
+  const auto consider = [&](TaskId id) {
+    if (valid_task(id) && answer(id, a)) answers.push_back(a);
+  };
+  const std::vector<TaskId>& known = st_.completed_tasks;
+  const TaskId auctioned = st_.role == Role::auctioneer ? st_.auction.task : kNone;
+  const TaskId executed = executing_role() ? st_.role_task : kNone;
+  const auto answerable = [&](TaskId id) {
+    return valid_task(id) && (completed(id) || id == auctioned || id == executed);
+  };
+  if (asked.size() <= known.size() + 2) {
+    for (const TaskId id : asked) {
+      if (answerable(id)) consider(id);
+    }
+    return;
+  }
+  const auto in_batch = [&](TaskId id) {
+    return std::binary_search(asked.begin(), asked.end(), id);
+  };
+  // Both lists ascending: when the completed ones are many, one pass over both finds the same
+  // tasks as a search of the batch for each, without its unpredictable branches.
+  constexpr std::size_t kMergeRatio = 16;
+  if (known.size() * kMergeRatio >= asked.size() && std::is_sorted(asked.begin(), asked.end())) {
+    std::size_t at = 0;
+    for (const TaskId id : known) {
+      while (at < asked.size() && asked[at] < id)
+        ++at;
+      if (at == asked.size()) break;
+      if (asked[at] == id) consider(id);
+    }
+  } else {
+    for (const TaskId id : known) {
+      if (in_batch(id)) consider(id);
+    }
+  }
+  for (const TaskId own : {auctioned, executed}) {
+    if (own != kNone && valid_task(own) && !completed(own) && in_batch(own)) consider(own);
+  }
 }
 
 void Agent::on_status_reply(const Message& m) {

@@ -27,6 +27,15 @@ Message batch_query(RobotId sender, std::vector<TaskId> tasks) {
   return m;
 }
 
+// The same batch as its sender makes it: the list and its bit set of `tasks` words.
+Message batch_query_with_words(RobotId sender, std::vector<TaskId> tasks, int task_count) {
+  Message m = batch_query(sender, tasks);
+  m.queried_words.assign(static_cast<std::size_t>(task_count + 63) / 64, 0);
+  for (const TaskId t : tasks)
+    m.queried_words[static_cast<std::size_t>(t) / 64] |= std::uint64_t{1} << (t % 64);
+  return m;
+}
+
 StatusAnswer answer(TaskId task, TaskStatus status, RobotId leader = kNone) {
   StatusAnswer a;
   a.task = task;
@@ -50,6 +59,7 @@ TEST(BatchQueries, OneQueryPerStepListsEveryTaskAskedAboutInIdOrder) {
   EXPECT_EQ(queries[0].task, kNone);
   EXPECT_EQ(queries[0].receiver, kBroadcast);
   EXPECT_EQ(queries[0].queried, (std::vector<TaskId>{0, 1, 2, 3}));
+  EXPECT_EQ(queries[0].queried_words, (std::vector<std::uint64_t>{0b1111}));
   // The query period holds per task, as without batches: nothing to ask the next step.
   EXPECT_TRUE(of_type(d.step().outbox, MessageType::query).empty());
 
@@ -73,9 +83,16 @@ TEST(BatchQueries, AReceiverAnswersWhatItKnowsInOneReplyAndNothingElse) {
   Driver d(1, finds(5), uniform_team(3), batching());
   d.step({offer(2, 3, {1}), msg(MessageType::completed, 2, 1)});
   ASSERT_EQ(d.state().role_task, 3);
+  Driver from_words(1, finds(5), uniform_team(3), batching());
+  from_words.step({offer(2, 3, {1}), msg(MessageType::completed, 2, 1)});
   const auto replies =
       of_type(d.step({batch_query(0, {0, 1, 2, 3, 4})}).outbox, MessageType::status_reply);
+  const auto word_replies =
+      of_type(from_words.step({batch_query_with_words(0, {0, 1, 2, 3, 4}, 5)}).outbox,
+              MessageType::status_reply);
   ASSERT_EQ(replies.size(), 1u);
+  ASSERT_EQ(word_replies.size(), 1u);
+  EXPECT_EQ(word_replies[0].answers, replies[0].answers);
   const Message& r = replies[0];
   EXPECT_EQ(r.receiver, 0);
   EXPECT_EQ(answered(r), (std::vector<TaskId>{1, 3}));
@@ -93,28 +110,32 @@ TEST(BatchQueries, AReceiverAnswersWhatItKnowsInOneReplyAndNothingElse) {
 
 TEST(BatchQueries, TheAnswersAreTheSameFromEitherSide) {
   // A long batch against few known tasks is looked up from the known side, a short one
-  // against many from the batch's: both find exactly the known tasks asked about.
+  // against many from the batch's, and a batch with its bit set a word at a time: all find
+  // exactly the known tasks asked about.
   for (const std::vector<TaskId>& asked :
        {std::vector<TaskId>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, std::vector<TaskId>{3, 8, 9}}) {
     for (const int known : {1, 8}) {
-      Driver d(1, finds(10), uniform_team(3), batching());
-      d.set_reach(std::vector<double>(10, -1.0));  // no auction of its own to answer about
-      std::vector<Message> completions;
-      for (TaskId t = 0; t < known; ++t)
-        completions.push_back(msg(MessageType::completed, 2, t));
-      d.step(completions);
-      const auto replies =
-          of_type(d.step({batch_query(0, asked)}).outbox, MessageType::status_reply);
-      std::vector<TaskId> expected;
-      for (const TaskId t : asked) {
-        if (t < known) expected.push_back(t);
+      for (const bool words : {false, true}) {
+        Driver d(1, finds(10), uniform_team(3), batching());
+        d.set_reach(std::vector<double>(10, -1.0));  // no auction of its own to answer about
+        std::vector<Message> completions;
+        for (TaskId t = 0; t < known; ++t)
+          completions.push_back(msg(MessageType::completed, 2, t));
+        d.step(completions);
+        const Message query = words ? batch_query_with_words(0, asked, 10) : batch_query(0, asked);
+        const auto replies = of_type(d.step({query}).outbox, MessageType::status_reply);
+        std::vector<TaskId> expected;
+        for (const TaskId t : asked) {
+          if (t < known) expected.push_back(t);
+        }
+        if (expected.empty()) {
+          EXPECT_TRUE(replies.empty()) << asked.size() << " asked, " << known << " known";
+          continue;
+        }
+        ASSERT_EQ(replies.size(), 1u) << asked.size() << " asked, " << known << " known";
+        EXPECT_EQ(answered(replies[0]), expected)
+            << asked.size() << " asked, " << known << " known";
       }
-      if (expected.empty()) {
-        EXPECT_TRUE(replies.empty()) << asked.size() << " asked, " << known << " known";
-        continue;
-      }
-      ASSERT_EQ(replies.size(), 1u) << asked.size() << " asked, " << known << " known";
-      EXPECT_EQ(answered(replies[0]), expected) << asked.size() << " asked, " << known << " known";
     }
   }
 }

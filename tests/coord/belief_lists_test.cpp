@@ -35,12 +35,16 @@ void expect_lists_match_beliefs(const Team& team, const std::vector<RobotSpec>& 
     const std::size_t n = s.tasks.size();
     ASSERT_EQ(s.completed_flags.size(), n);
     ASSERT_EQ(s.held_flags.size(), n);
+    ASSERT_EQ(s.completed_words.size(), (n + 63) / 64);
     std::vector<TaskId> announcing;
     std::vector<TaskId> claimed;
     for (std::size_t i = 0; i < n; ++i) {
       const TaskBelief& b = s.tasks[i];
       const auto id = static_cast<TaskId>(i);
       EXPECT_EQ(s.completed_flags[i] != 0, b.status == TaskStatus::completed) << "robot " << r;
+      EXPECT_EQ(((s.completed_words[i / 64] >> (i % 64)) & 1) != 0,
+                b.status == TaskStatus::completed)
+          << "robot " << r;
       const bool listed = std::count(s.held_tasks.begin(), s.held_tasks.end(), id) == 1;
       EXPECT_EQ(s.held_flags[i] != 0, listed) << "robot " << r << " task " << i;
       if (b.status == TaskStatus::under_auction || b.status == TaskStatus::under_execution) {
@@ -59,6 +63,11 @@ void expect_lists_match_beliefs(const Team& team, const std::vector<RobotSpec>& 
       }
     }
     EXPECT_EQ(s.announcing, announcing) << "robot " << r;
+    std::vector<RobotId> heard;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      if (s.robots[i].last_heard_step >= 0) heard.push_back(static_cast<RobotId>(i));
+    }
+    EXPECT_EQ(s.heard_robots, heard) << "robot " << r;
     EXPECT_EQ(s.claimed, claimed) << "robot " << r;
   }
 }

@@ -44,6 +44,28 @@ std::vector<coord::Pose2> random_poses(coord::Rng& rng, int robots, double width
   return poses;
 }
 
+TEST(NeighbourGrid, InReachAgreesWithHypotAtTheEdgeOfTheReach) {
+  // Pairs around the reach, a few ulps either side of it included: the squared-distance test
+  // answers as hypot does.
+  coord::Rng rng(7);
+  for (int i = 0; i < 20000; ++i) {
+    const double reach = rng.uniform(0.01, 50.0);
+    const double angle = rng.uniform(0.0, 6.283185307179586);
+    double length = reach * rng.uniform(0.999999, 1.000001);
+    if (i % 4 == 0) length = reach;
+    for (int ulps = 0; ulps < i % 5; ++ulps)
+      length = std::nextafter(length, i % 2 == 0 ? 0.0 : 1e300);
+    const coord::Pose2 a{rng.uniform(-100.0, 100.0), rng.uniform(-100.0, 100.0), 0.0};
+    const coord::Pose2 b{a.x + length * std::cos(angle), a.y + length * std::sin(angle), 0.0};
+    ASSERT_EQ(in_reach(a, b, reach), std::hypot(a.x - b.x, a.y - b.y) <= reach)
+        << "pair " << i << ", reach " << reach;
+  }
+  EXPECT_TRUE(in_reach({0.0, 0.0, 0.0}, {3.0, 4.0, 0.0}, 5.0));
+  EXPECT_FALSE(in_reach({0.0, 0.0, 0.0}, {3.0, 4.0, 0.0}, std::nextafter(5.0, 0.0)));
+  EXPECT_FALSE(in_reach({0.0, 0.0, 0.0}, {1e200, 0.0, 0.0}, 5.0));
+  EXPECT_FALSE(in_reach({0.0, 0.0, 0.0}, {std::nan(""), 0.0, 0.0}, 5.0));
+}
+
 TEST(NeighbourGrid, FindsExactlyTheRobotsInReachOnRandomPositions) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     coord::Rng rng(seed);

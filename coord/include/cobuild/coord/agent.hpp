@@ -364,12 +364,16 @@ struct AgentState {
   Timeouts timeouts;
   double timeouts_loss = -1.0;
   int known_robots = -1;  // robots it has a model of, kept from step to step (-1: not counted yet)
+  std::vector<RobotId> heard_robots;  // the robots it heard at least once, ascending
   // Bookkeeping kept with the beliefs, so that a step visits only the tasks concerned:
   // completed_flags[t] is 1 when task t is believed completed (final, set with completed_tasks);
   // held_tasks lists at least the tasks under auction or under execution, each once (held_flags);
   // announcing lists the tasks whose completion it still broadcasts, claimed those it heard a
   // block claim for, both ascending. Made by make_agent_state.
   std::vector<std::uint8_t> completed_flags;
+  // The same flags as a bit set (task t is bit t % 64 of word t / 64), so that a batch query's
+  // bit set is intersected with them a word at a time.
+  std::vector<std::uint64_t> completed_words;
   std::vector<std::uint8_t> held_flags;
   std::vector<TaskId> held_tasks;
   std::vector<TaskId> announcing;

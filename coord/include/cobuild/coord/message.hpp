@@ -89,6 +89,9 @@ struct Message {
   // Added by coord, robust batch_queries: a query about several tasks (`task` is kNone) lists
   // them here, in id order; a status reply to it lists its answers here, in id order.
   std::vector<TaskId> queried;
+  // The same tasks as a bit set (task t is bit t % 64 of word t / 64), made once by the sender so
+  // that each receiver intersects it with what it knows a word at a time; empty: only the list.
+  std::vector<std::uint64_t> queried_words;
   std::vector<StatusAnswer> answers;
 };
 
