@@ -6,6 +6,7 @@
 //   coalition.cpp  coalition roles, synchronisation and coalition maintenance of III.F
 //   selection.cpp  action selection of Fig. 4, completion announcements, the command
 //   queries.cpp    the query duty of Fig. 3 and the answers to queries
+#include <algorithm>
 #include <vector>
 
 #include "cobuild/coord/agent.hpp"
@@ -151,7 +152,12 @@ class Agent {
   // queries.cpp
   void send_queries();
   void query(TaskId id);
-  bool soft_dependency_of_own_task(TaskId id) const;
+  // Inline: the query walk asks it of most tasks, and most robots execute nothing.
+  bool soft_dependency_of_own_task(TaskId id) const {
+    if (st_.executing == kNone) return false;
+    const std::vector<TaskId>& deps = task(st_.executing).soft_deps;
+    return std::find(deps.begin(), deps.end(), id) != deps.end();
+  }
   bool answer(TaskId id, StatusAnswer& out) const;
   void on_query(const Message& m);
   void on_query_batch(const Message& m);
@@ -205,7 +211,8 @@ class Agent {
   bool leader_heard_this_step_ = false;
   // robot_models(), counted once and then kept up to date by note_sender.
   int& robot_models_ = st_.known_robots;
-  std::vector<TaskId> query_batch_;  // robust batch_queries: this step's queries, sent as one
+  // Robust batch_queries: this step's queries, sent as one (its storage kept in the state).
+  std::vector<TaskId>& query_batch_ = st_.query_batch;
 };
 
 // Depth-first over the uncompleted tasks `id` waits on: its soft dependencies (and its hard ones

@@ -14,12 +14,6 @@
 
 namespace cobuild::coord::detail {
 
-bool Agent::soft_dependency_of_own_task(TaskId id) const {
-  if (st_.executing == kNone) return false;
-  const std::vector<TaskId>& deps = task(st_.executing).soft_deps;
-  return std::find(deps.begin(), deps.end(), id) != deps.end();
-}
-
 // Asks the team about `id`: a query of its own, or (batch_queries) an entry of this step's batch.
 void Agent::query(TaskId id) {
   if (robust(ro().batch_queries)) {
@@ -83,7 +77,7 @@ void Agent::send_queries() {
   for (const TaskId id : query_batch_) {
     if (valid_task(id)) set_task_bit(batch.queried_words, id);
   }
-  batch.queried = std::move(query_batch_);
+  batch.queried.assign(query_batch_.begin(), query_batch_.end());
   query_batch_.clear();
   send(std::move(batch));
 }

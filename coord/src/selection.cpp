@@ -84,11 +84,12 @@ void Agent::select_action() {
     int priority = -1;
     // A join request is a handshake only a live leader completes: after leaving a silent leader
     // (its own countdown) a robot may ask at once (robust rejoin_guard).
-    const bool rejoin_ok = !robust(ro().rejoin_guard) ||
-                           step_ - b.left_step > to_.coalition_countdown ||
-                           b.left_step == b.silent_leave_step;
+    const auto rejoin_ok = [&] {
+      return !robust(ro().rejoin_guard) || step_ - b.left_step > to_.coalition_countdown ||
+             b.left_step == b.silent_leave_step;
+    };
     if (b.status == TaskStatus::under_execution && b.holder != kNone && b.holder != self() &&
-        step_ - b.max_cost_step <= to_.execution_timeout && cost() < b.max_cost && rejoin_ok &&
+        step_ - b.max_cost_step <= to_.execution_timeout && cost() < b.max_cost && rejoin_ok() &&
         !join_request_out_elsewhere(b.holder)) {
       priority = 0;
     } else if (valid_offer(id) != nullptr) {

@@ -146,10 +146,11 @@ class KinematicBackend final : public WorldBackend {
         report.sightings.push_back(
             {static_cast<coord::ObjectId>(i), noisy(body, blocks_[i].position)});
       }
-      for (const coord::Task& task : mission_.tasks) {
-        if (task.kind == TaskKind::push && blocks_[task.object].placed &&
-            distance(here, blocks_[task.object].position) <= world_.params.sensor_range) {
-          report.observed_done.push_back(task.id);
+      for (const TaskId id : placed_pushes_) {
+        const Vec2 block = blocks_[mission_.tasks[id].object].position;
+        if (!surely_beyond(here, block, world_.params.sensor_range) &&
+            distance(here, block) <= world_.params.sensor_range) {
+          report.observed_done.push_back(id);
         }
       }
     }
@@ -453,6 +454,15 @@ class KinematicBackend final : public WorldBackend {
     return task.kind == TaskKind::find ? find_done_[id] : blocks_[task.object].placed;
   }
 
+  // Adds the push tasks of `object`, just placed, to placed_pushes_ (kept ascending).
+  void note_placed(ObjectId object) {
+    for (const coord::Task& task : mission_.tasks) {
+      if (task.kind != TaskKind::push || task.object != object) continue;
+      const auto at = std::lower_bound(placed_pushes_.begin(), placed_pushes_.end(), task.id);
+      if (at == placed_pushes_.end() || *at != task.id) placed_pushes_.insert(at, task.id);
+    }
+  }
+
   // Only a push task's own bodies take part in its step: they are gathered once, in id order.
   void gather_bodies_on_tasks() {
     bodies_on_task_.resize(mission_.tasks.size());
@@ -515,6 +525,7 @@ class KinematicBackend final : public WorldBackend {
       if (hold == 0.0 && pose_in_slot(site, slot_spec, block.half_extent,
                                       {block.position.x, block.position.y, block.angle})) {
         block.placed = true;
+        note_placed(task.object);
         // Done for the bodies that see it placed; the others learn it by sensing it later.
         for (const RobotId id : on_task) {
           Body& body = bodies_[id];
@@ -564,6 +575,7 @@ class KinematicBackend final : public WorldBackend {
   std::vector<bool> find_done_;
   std::vector<std::vector<Vec2>> sweeps_;
   std::vector<double> sweep_lengths_;  // m, of each find's sweep (0 for a push)
+  std::vector<TaskId> placed_pushes_;  // the push tasks whose block is placed, ascending
   // Per push task, the live bodies on it (ascending), gathered once per sub-step for
   // advance_blocks.
   std::vector<std::vector<RobotId>> bodies_on_task_;

@@ -71,6 +71,18 @@ TEST(BatchQueries, OneQueryPerStepListsEveryTaskAskedAboutInIdOrder) {
     EXPECT_TRUE(q.queried.empty());
 }
 
+TEST(BatchQueries, EachStepsBatchListsOnlyThatStepsQueries) {
+  AgentParams p = batching();
+  p.query_period = 1;
+  Driver d(0, finds(3), uniform_team(3), p);
+  d.set_reach({-1.0, -1.0, -1.0});
+  for (int step = 0; step < 3; ++step) {
+    const auto queries = of_type(d.step().outbox, MessageType::query);
+    ASSERT_EQ(queries.size(), 1u) << "step " << step;
+    EXPECT_EQ(queries[0].queried, (std::vector<TaskId>{0, 1, 2})) << "step " << step;
+  }
+}
+
 TEST(BatchQueries, ThePaperVariantIgnoresTheSwitch) {
   Driver d(0, finds(3), uniform_team(3), batching(paper_params()));
   d.set_reach({-1.0, -1.0, -1.0});

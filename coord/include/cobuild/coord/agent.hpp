@@ -365,6 +365,7 @@ struct AgentState {
   double timeouts_loss = -1.0;
   int known_robots = -1;  // robots it has a model of, kept from step to step (-1: not counted yet)
   std::vector<RobotId> heard_robots;  // the robots it heard at least once, ascending
+  std::vector<TaskId> query_batch;    // robust batch_queries: a step's queries (storage reused)
   // Bookkeeping kept with the beliefs, so that a step visits only the tasks concerned:
   // completed_flags[t] is 1 when task t is believed completed (final, set with completed_tasks);
   // held_tasks lists at least the tasks under auction or under execution, each once (held_flags);
