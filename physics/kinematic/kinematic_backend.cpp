@@ -84,16 +84,21 @@ class KinematicBackend final : public WorldBackend {
       }
       body.sensors = coord::Rng(coord::derive_seed(seed, coord::Stream::robot_sensors,
                                                    static_cast<std::uint64_t>(placement.id)));
+      for (const coord::Task& task : mission_.tasks) {
+        if (body.caps.covers(task.required_caps)) body.capable_tasks.push_back(task.id);
+      }
       bodies_.push_back(body);
     }
     find_done_.assign(mission_.tasks.size(), false);
     sweeps_.resize(mission_.tasks.size());
     sweep_lengths_.assign(mission_.tasks.size(), 0.0);
+    search_centres_.assign(mission_.tasks.size(), Vec2{});
     for (const coord::Task& task : mission_.tasks) {
       if (task.kind != TaskKind::find) continue;
       sweeps_[task.id] =
           kinematic::coverage_sweep(world_.objects[task.object].region, world_.params.sensor_range);
       sweep_lengths_[task.id] = sweep_length(task.id);
+      search_centres_[task.id] = world_.objects[task.object].region.center;
     }
   }
 
@@ -126,9 +131,10 @@ class KinematicBackend final : public WorldBackend {
       report.has_object_estimate = true;
       report.object_estimate = body.estimate;
     }
-    report.estimates.reserve(mission_.tasks.size());
-    for (const coord::Task& task : mission_.tasks)
-      report.estimates.push_back(estimate(body, task));
+    // Infeasible (the default) for the tasks its capabilities do not cover.
+    report.estimates.resize(mission_.tasks.size());
+    for (const TaskId id : body.capable_tasks)
+      report.estimates[static_cast<std::size_t>(id)] = capable_estimate(body, mission_.tasks[id]);
     const bool camera = blob_finder_ && body.caps.has(*blob_finder_);
     // A pusher at its block touches it: without a camera it still knows where the block is, so
     // the block it moved is not lost to the robots that take the push over from it.
@@ -271,13 +277,13 @@ class KinematicBackend final : public WorldBackend {
     }
   }
 
-  coord::TaskEstimate estimate(const Body& body, const coord::Task& task) const {
+  // The estimate of a task the body's capabilities cover.
+  coord::TaskEstimate capable_estimate(const Body& body, const coord::Task& task) const {
     coord::TaskEstimate out;
-    if (!body.caps.covers(task.required_caps)) return out;
     const Vec2 here{body.pose.x, body.pose.y};
     if (task.kind == TaskKind::find) {
       out.feasible = true;
-      out.reach = distance(here, world_.objects[task.object].region.center);
+      out.reach = distance(here, search_centres_[task.id]);
       out.work = 0.5 * sweep_lengths_[task.id];
       return out;
     }
@@ -575,6 +581,7 @@ class KinematicBackend final : public WorldBackend {
   std::vector<bool> find_done_;
   std::vector<std::vector<Vec2>> sweeps_;
   std::vector<double> sweep_lengths_;  // m, of each find's sweep (0 for a push)
+  std::vector<Vec2> search_centres_;   // m, of each find's search area (0 for a push)
   std::vector<TaskId> placed_pushes_;  // the push tasks whose block is placed, ascending
   // Per push task, the live bodies on it (ascending), gathered once per sub-step for
   // advance_blocks.

@@ -43,7 +43,8 @@ struct Body {
   Pose2 pose;
   bool alive = true;
   CapabilitySet caps;
-  double radius = 0.25;  // m
+  std::vector<coord::TaskId> capable_tasks;  // the tasks `caps` covers, ascending
+  double radius = 0.25;                      // m
   coord::TaskId task = coord::kNone;
   coord::BodyTaskState state = coord::BodyTaskState::idle;
   bool push_enabled = false;
