@@ -72,16 +72,22 @@ std::vector<Rect> known_blocks(const BehaviourContext& ctx, const RobotRuntime& 
 // The robot's map for a new plan: known map, the target block, blocks the camera saw lately, the
 // blocks in the site, crashed robots, and the robots in `standing`.
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots, const control::RobotSet& standing);
+                       bool with_robots, const std::vector<Vec2>& standing);
 
-// Keeps the latest sighting of every block the camera sees.
-void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot);
+// Keeps the latest sighting of every block the camera sees, and where it saw robots (estimated as
+// if of its own size: a robot's blob does not say which robot it is).
+void remember_sightings(const BehaviourContext& ctx, RobotRuntime& robot);
 
 // Navigates towards `goal` (see control/navigator.hpp), the block `target_block` left off the map.
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
-              int target_block, DriveCommand& out, const control::RobotSet& standing = {});
+              int target_block, DriveCommand& out, const std::vector<Vec2>& standing = {});
 
 void reset_navigation(RobotRuntime& robot);
+
+// Whether a robot sensed at `at` is, as far as the robot knows, one of its partners (near where
+// their latest news put them, allowing for how far they may have driven since) or a crashed body
+// it believes lies there.
+bool is_a_partner_or_a_body(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 at);
 
 // Idle robots keep clear (see control/keep_clear.hpp).
 DriveCommand keep_clear(BehaviourContext& ctx, RobotRuntime& robot);
@@ -160,12 +166,15 @@ bool crashed_robots_changed(const BehaviourContext& ctx, const RobotRuntime& rob
 // member that heard its leader's formation takes the leader's block and route instead.
 void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task);
 
+// The lane of coalition `rank` (of `size`) in a formation: its lanes, or rank order if it has none.
+int lane_of(const coord::Formation& formation, int rank, int size);
+
 // Two partners on their way to each other's waiting poses (the face changed under them, say)
-// meet head on along the waiting line and jam there for good: once this robot has jammed, it
-// trades lanes with a partner on its way when that makes both ways clearly shorter. Returns
-// whether it traded.
-bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
-                 CoalitionPlan& coalition, const PushGeometry& g);
+// meet head on along the waiting line and jam there for good: once one of them has jammed, the
+// leader trades their lanes in its formation when that makes both ways clearly shorter. It knows
+// its partners by their news (pose, phase, jammed), and they take the trade when its
+// synchronisation brings it. Returns whether the leader's own lane changed.
+bool trade_lanes(RobotRuntime& robot, const CoalitionPlan& coalition, const PushGeometry& g);
 
 // ---- crashed robots in the way, and the shove (shove_target.cpp, shove.cpp) ---------------------
 

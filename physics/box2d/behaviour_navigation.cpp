@@ -17,7 +17,7 @@ class BodyPort final : public control::ControlPort {
   BodyPort(const BehaviourContext& ctx, RobotRuntime& robot, int target_block)
       : ctx_(ctx), robot_(robot), target_block_(target_block) {}
   std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                             const control::RobotSet& standing) override {
+                                             const std::vector<Vec2>& standing) override {
     return navigation_map(ctx_, robot_, target_block_, with_robots, standing).plan(from, goal);
   }
   std::vector<SonarReading> fire_front_sonar() override {
@@ -48,9 +48,7 @@ void block_sensed_obstacles(const RobotRuntime& robot, GridMap& map, double marg
   }
   for (Vec2 at : echoes)
     map.block_disc(at, margin);
-  for (const Sighting& s : robot.sightings) {
-    if (s.blob.channel != kRobotBlobChannel) continue;
-    const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob, robot.kind->radius);
+  for (const Vec2 at : robot.robots_seen) {
     if (dist(at, {me.x, me.y}) < kReach) map.block_disc(at, robot.kind->radius + margin);
   }
 }
@@ -104,7 +102,7 @@ std::vector<Rect> known_blocks(const BehaviourContext& ctx, const RobotRuntime& 
 // blocks it knows of (known_blocks: driving into a built block would knock it out of its slot),
 // and after a jam what its sonar and camera sense around it.
 GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, int target_block,
-                       bool with_robots, const control::RobotSet& standing) {
+                       bool with_robots, const std::vector<Vec2>& standing) {
   GridMap map = ctx.robot_maps[robot.kind_index];
   const double margin = robot.kind->radius + 0.08;
   for (const Rect& block : known_blocks(ctx, robot, target_block))
@@ -123,19 +121,21 @@ GridMap navigation_map(const BehaviourContext& ctx, const RobotRuntime& robot, i
     map.block_disc(robot.crashes.where(id), robot_radius(ctx, id) + margin);
   // Robots standing at their poses (partners waiting at the block): planned around, passing
   // close, since they will not give way.
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.id != robot.id && standing.contains(other.id)) {
-      map.block_disc(position(other), other.kind->radius + robot.kind->radius + 0.02);
-    }
-  }
+  for (const Vec2 at : standing)
+    map.block_disc(at, 2.0 * robot.kind->radius + 0.02);
   if (with_robots) block_sensed_obstacles(robot, map, margin);
   return map;
 }
 
 // Keeps the latest sighting of every block the camera sees (the blob's range is to the near face:
 // the centre lies half the block's smaller size further on).
-void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
+void remember_sightings(const BehaviourContext& ctx, RobotRuntime& robot) {
+  robot.robots_seen.clear();
   for (const Sighting& s : robot.sightings) {
+    if (s.blob.channel == kRobotBlobChannel) {
+      robot.robots_seen.push_back(
+          estimate_position(*robot.body, *robot.kind, s.blob, robot.kind->radius));
+    }
     if (s.tag != BodyTag::block) continue;
     const BlockKindSpec& spec = block_spec(ctx, s.index);
     const Vec2 at = estimate_position(*robot.body, *robot.kind, s.blob,
@@ -150,8 +150,21 @@ void remember_blocks(const BehaviourContext& ctx, RobotRuntime& robot) {
   }
 }
 
+bool is_a_partner_or_a_body(const BehaviourContext& ctx, const RobotRuntime& robot, Vec2 at) {
+  constexpr double kSame = 0.4;  // m between a sighting and a believed place to be the same robot
+  // A partner may have driven on since its news was sent.
+  const double per_step = robot.kind->max_wheel_speed * ctx.model.params.step_duration;  // m
+  for (const coord::PartnerNews& news : robot.command.partners) {
+    if (dist(at, {news.pose.x, news.pose.y}) < kSame + (news.age + 1) * per_step) return true;
+  }
+  for (RobotId id : robot.crashes.crashed_robots()) {
+    if (dist(at, robot.crashes.where(id)) < kSame) return true;
+  }
+  return false;
+}
+
 bool navigate(BehaviourContext& ctx, RobotRuntime& robot, Vec2 goal, double tolerance,
-              int target_block, DriveCommand& out, const control::RobotSet& standing) {
+              int target_block, DriveCommand& out, const std::vector<Vec2>& standing) {
   BodyPort port(ctx, robot, target_block);
   control::NavigationSelf self = self_of(robot);
   return control::navigate(robot.nav, self, port, ctx.model.behaviour, ctx.time, goal, tolerance,

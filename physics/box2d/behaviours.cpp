@@ -24,6 +24,7 @@ coord::BodyStatus body_status(const RobotRuntime& robot, bool pushes, double tim
   status.pressing =
       presses_for_stall_clock(robot.phase, robot.in_contact, robot.pushing_since, time);
   status.shoving = robot.shoving;
+  status.jammed = robot.phase == PushPhase::approach && robot.nav.jams > 0;
   return status;
 }
 
@@ -65,6 +66,10 @@ void absorb_formation(RobotRuntime& robot, double time) {
     if (robot.formation.revision == 0) robot.regrip_seen = c.formation.regrip;
     if (c.formation.regrip > robot.regrip_seen) robot.regrip_at = time;
     robot.regrip_seen = std::max(robot.regrip_seen, c.formation.regrip);
+    // The leader traded this robot's lane: it sets out for its new one afresh.
+    if (lane_of(c.formation, c.coalition_rank, c.coalition_size) !=
+        lane_of(robot.formation, c.coalition_rank, c.coalition_size))
+      reset_navigation(robot);
     robot.formation = c.formation;
   }
 }
@@ -174,7 +179,7 @@ void sense_all(BehaviourContext& ctx, RobotRuntime& robot) {
   robot.sonar = read_sonar(*ctx.physics.world, *robot.body, *robot.kind, robot.rng);
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
-  remember_blocks(ctx, robot);
+  remember_sightings(ctx, robot);
   // A robot's blob cut off by the image's edge (within the pixel noise of it) has its centre, and
   // so its bearing, wrong.
   const int edge = static_cast<int>(std::ceil(3.0 * robot.kind->camera.noise_px));

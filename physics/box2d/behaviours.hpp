@@ -12,6 +12,7 @@
 #include "box2d/control/keep_clear.hpp"
 #include "box2d/control/navigator.hpp"
 #include "box2d/control/push_pace.hpp"
+#include "box2d/control/robot_set.hpp"
 #include "box2d/control/shove_clock.hpp"
 #include "box2d/drive.hpp"
 #include "box2d/sensors.hpp"
@@ -97,7 +98,7 @@ struct PushPlan {
 };
 
 // What a coalition still shares outside the radio (issue 18 moves it into messages): the shove
-// of a crashed robot off its lanes, and lane trades between partners.
+// of a crashed robot off its lanes.
 struct CoalitionPlan {
   int shove_robot = -1;              // crashed robot the coalition shoves off its lanes, -1 none
   std::vector<RobotId> shove_order;  // the shoving column, head first
@@ -113,9 +114,6 @@ struct CoalitionPlan {
   // Crashed robots the coalition can neither shove nor push through: the route goes around them,
   // even near the site.
   control::RobotSet route_around;
-  // The lane (counted along the face) of each coalition rank: in rank order, unless partners on
-  // their way to each other's lanes traded them.
-  std::vector<int> lanes;
 };
 
 struct RobotRuntime {
@@ -177,6 +175,7 @@ struct RobotRuntime {
     double seen = 0.0;  // s
   };
   std::vector<SeenBlock> seen_blocks;
+  std::vector<Vec2> robots_seen;  // m, where the camera's last look saw robots (by their blobs)
   double next_front_sonar = 0.0;  // s
   double next_camera = 0.0;       // s
   // Which robots it believes crashed, and where they lie (from its agent's news and its camera).

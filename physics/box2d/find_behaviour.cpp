@@ -31,7 +31,7 @@ void look_for_object(BehaviourContext& ctx, RobotRuntime& robot, const coord::Ta
   robot.next_camera = ctx.time + kCameraPeriod;
   robot.sightings =
       look(*ctx.physics.world, *robot.body, *robot.kind, ctx.camera_targets, robot.rng);
-  remember_blocks(ctx, robot);
+  remember_sightings(ctx, robot);
   const BlockKindSpec& spec = block_spec(ctx, task.object);
   for (const Sighting& s : robot.sightings) {
     if (s.tag != BodyTag::block || s.blob.channel != spec.channel) continue;

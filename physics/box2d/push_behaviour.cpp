@@ -140,9 +140,13 @@ DriveCommand step_push(BehaviourContext& ctx, RobotRuntime& robot, const coord::
     robot.shoving = false;
     reset_navigation(robot);
   }
+  if (trade_lanes(robot, coalition, g) && robot.phase == PushPhase::approach) {
+    reset_navigation(robot);
+    return DriveCommand{};
+  }
   switch (robot.phase) {
     case PushPhase::approach:
-      return step_approach(ctx, robot, task, coalition, g);
+      return step_approach(ctx, robot, g);
     case PushPhase::align:
       return step_align(ctx, robot, g, pose);
     case PushPhase::ready:

@@ -14,10 +14,6 @@ constexpr double kPushCone = 0.2;   // rad off the face normal a pusher may push
 constexpr double kTurnShift = 0.6;  // m of formation shift per radian the block must turn
 constexpr double kCarrot = 0.8;     // m, how far ahead on its route a block is steered to
 
-int lane_of(const CoalitionPlan& coalition, int rank, int size) {
-  return static_cast<int>(coalition.lanes.size()) == size ? coalition.lanes[rank] : rank;
-}
-
 // Whether another coalition's shoving column stands, or lines up, in the slot of `task`'s block:
 // built in now, the block would take the column's places, and the body it clears (out of a slot
 // beside, say) could not be cleared any more. The block waits as for an earlier slot.
@@ -171,6 +167,10 @@ void place_at_spacer(const BehaviourContext& ctx, const RobotRuntime& robot, Coa
 
 }  // namespace
 
+int lane_of(const coord::Formation& formation, int rank, int size) {
+  return static_cast<int>(formation.lanes.size()) == size ? formation.lanes[rank] : rank;
+}
+
 PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
                            const coord::Task& task, PushPlan& plan, CoalitionPlan& coalition) {
   PushGeometry g;
@@ -196,7 +196,8 @@ PushGeometry push_geometry(const BehaviourContext& ctx, RobotRuntime& robot,
       wrap(std::atan2(wanted.y, wanted.x) - std::atan2(g.direction.y, g.direction.x));
   // The lane this robot takes, counted along the face (its rank's, unless partners traded).
   // The formation: side by side, or staggered rows on a face too narrow (control/formation.hpp).
-  const int rank = lane_of(coalition, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
+  const int rank =
+      lane_of(robot.formation, std::clamp(robot.command.coalition_rank, 0, size - 1), size);
   const std::vector<control::FormationPlace> formation_places =
       control::formation_places(size, faces.half_width[face], robot.kind->radius, formation);
   const int front = control::abreast_on_face(faces.half_width[face], robot.kind->radius, formation);

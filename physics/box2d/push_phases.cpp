@@ -105,25 +105,34 @@ void call_regrip(RobotRuntime& robot, double time) {
   }
 }
 
-// To its waiting pose. Partners already at the block stand on the far side's waiting line: the
-// way to this robot's own pose goes around them, not through the gap between one and the block.
-DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
-                           CoalitionPlan& coalition, const PushGeometry& g) {
+// Robots standing at the block, to plan the way to the waiting pose around: the partners whose
+// news says they stand at their poses, where it put them, and the other robots the camera sees by
+// the block (a partner whose news the radio lost, another coalition's robot). A partner whose
+// news says it is on its way is not planned around: it moves.
+std::vector<Vec2> robots_at_the_block(const BehaviourContext& ctx, const RobotRuntime& robot,
+                                      int block) {
+  std::vector<Vec2> standing;
+  for (const coord::PartnerNews& news : robot.command.partners) {
+    const auto phase = static_cast<PushPhase>(news.status.phase);
+    if (phase != PushPhase::approach && phase != PushPhase::back_off && phase != PushPhase::done)
+      standing.push_back({news.pose.x, news.pose.y});
+  }
+  const double by_the_block = kReadyGap + 2.0 * robot.kind->radius;  // m from its faces
+  for (const Vec2 seen : robot.robots_seen) {
+    if (!is_a_partner_or_a_body(ctx, robot, seen) &&
+        distance_to_block(ctx, block, seen) < by_the_block)
+      standing.push_back(seen);
+  }
+  return standing;
+}
+
+// To its waiting pose. Robots already at the block stand on the far side's waiting line: the way
+// to this robot's own pose goes around them, not through the gap between one and the block.
+DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g) {
   set_push_state(robot, BodyTaskState::travelling);
-  control::RobotSet partners_standing;
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.id != robot.id && other.alive && other.task == task.id &&
-        other.phase != PushPhase::approach && other.phase != PushPhase::back_off &&
-        other.phase != PushPhase::done) {
-      partners_standing.insert(other.id);
-    }
-  }
-  if (trade_lanes(ctx, robot, task, coalition, g)) {
-    reset_navigation(robot);
-    return DriveCommand{};
-  }
   DriveCommand out;
-  if (navigate(ctx, robot, g.ready, 0.25, robot.plan.block, out, partners_standing)) {
+  if (navigate(ctx, robot, g.ready, 0.25, robot.plan.block, out,
+               robots_at_the_block(ctx, robot, robot.plan.block))) {
     robot.phase = PushPhase::align;
     reset_navigation(robot);
   }
@@ -152,20 +161,18 @@ DriveCommand step_align(const BehaviourContext& ctx, RobotRuntime& robot, const 
 // instead of being boxed in, but no nearer the block than the contact pose. A partner still on
 // its way to its lane close by: wait up against the block, so that the waiting line behind (which
 // may lie along a wall) is free for it to pass.
-Vec2 waiting_station(const BehaviourContext& ctx, const RobotRuntime& robot,
-                     const coord::Task& task, const PushGeometry& g, Vec2 p) {
+Vec2 waiting_station(const BehaviourContext& ctx, const RobotRuntime& robot, const PushGeometry& g,
+                     Vec2 p) {
   Vec2 station = g.ready;
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.id != robot.id && other.alive && other.task == task.id &&
-        other.phase == PushPhase::approach && dist(position(other), p) < kPartnerPass) {
+  for (const coord::PartnerNews& news : robot.command.partners) {
+    if (static_cast<PushPhase>(news.status.phase) == PushPhase::approach &&
+        dist({news.pose.x, news.pose.y}, p) < kPartnerPass) {
       station = Vec2{g.contact.x - g.direction.x * kCloseUpGap,
                      g.contact.y - g.direction.y * kCloseUpGap};
     }
   }
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.id == robot.id || other.task == task.id || !other.alive) continue;
-    const Vec2 o = position(other);
-    if (dist(o, p) < kGiveWayRange) {
+  for (const Vec2 o : robot.robots_seen) {
+    if (dist(o, p) < kGiveWayRange && !is_a_partner_or_a_body(ctx, robot, o)) {
       const double d = std::max(1e-6, dist(g.ready, o));
       Vec2 away{(g.ready.x - o.x) / d * kGiveWay, (g.ready.y - o.y) / d * kGiveWay};
       const double towards_block = away.x * g.direction.x + away.y * g.direction.y;
@@ -187,7 +194,7 @@ DriveCommand step_waiting(const BehaviourContext& ctx, RobotRuntime& robot, cons
   const bool waiting_for_sync = !robot.command.push_enabled;
   set_push_state(robot, waiting_for_sync ? BodyTaskState::ready : BodyTaskState::pushing);
   const Vec2 p = pose.p;
-  const Vec2 station = waiting_station(ctx, robot, task, g, p);
+  const Vec2 station = waiting_station(ctx, robot, g, p);
   if (dist(p, station) > 0.8 || pose.behind > 0.0) {
     robot.phase = PushPhase::approach;
     return DriveCommand{};
@@ -232,8 +239,9 @@ DriveCommand step_paused(const BehaviourContext& ctx, RobotRuntime& robot, const
 // wait for the earlier slots (it holds it), or the coalition re-gripping (it backs off).
 bool push_interrupted(const BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g,
                       const PusherPose& pose) {
-  if (!robot.command.push_enabled) {
-    // Lost synchronisation: stop where it is; still at the block, it waits there.
+  // Lost synchronisation, or pushing alone (after waiting long without news) when fresh news
+  // says a partner is on its way: stop where it is; still at the block, it waits there.
+  if (!robot.command.push_enabled || partner_on_its_way(robot.command)) {
     robot.phase = robot.in_contact ? PushPhase::paused : PushPhase::ready;
     robot.ready_since = ctx.time;
     // The wheel loops let go of the push at once: an integral wound up against the block

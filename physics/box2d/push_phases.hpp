@@ -16,8 +16,7 @@ struct PusherPose {
 DriveCommand back_off(const RobotRuntime& robot);
 
 // approach: to its waiting pose.
-DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& task,
-                           CoalitionPlan& coalition, const PushGeometry& g);
+DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g);
 // align: at its waiting pose, turns to the push direction.
 DriveCommand step_align(const BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g,
                         const PusherPose& pose);

@@ -179,35 +179,69 @@ void ensure_plan(BehaviourContext& ctx, RobotRuntime& robot, const coord::Task& 
   replan_route(ctx, robot, task);
 }
 
-bool trade_lanes(const BehaviourContext& ctx, const RobotRuntime& robot, const coord::Task& task,
-                 CoalitionPlan& coalition, const PushGeometry& g) {
-  std::vector<int>& lanes = coalition.lanes;
-  if (g.lanes < 2 || g.lanes < robot.command.coalition_size || coalition.spacer >= 0 ||
-      robot.nav.jams == 0)
+namespace {
+
+// A pusher of the coalition as the leader knows it: itself, or a partner by its latest news.
+struct LaneCandidate {
+  RobotId robot = coord::kNone;
+  int rank = 0;
+  Vec2 at;  // m
+  bool approaching = false;
+  bool jammed = false;
+};
+
+std::vector<LaneCandidate> lane_candidates(const RobotRuntime& leader) {
+  std::vector<LaneCandidate> all;
+  const bool approaching = leader.phase == PushPhase::approach;
+  all.push_back(LaneCandidate{leader.id, leader.command.coalition_rank, position(leader),
+                              approaching, approaching && leader.nav.jams > 0});
+  for (const coord::PartnerNews& news : leader.command.partners) {
+    const bool on_its_way = news.status.phase == static_cast<std::uint8_t>(PushPhase::approach);
+    all.push_back(LaneCandidate{news.robot,
+                                news.rank,
+                                {news.pose.x, news.pose.y},
+                                on_its_way,
+                                on_its_way && news.status.jammed});
+  }
+  std::sort(all.begin(), all.end(),
+            [](const LaneCandidate& a, const LaneCandidate& b) { return a.robot < b.robot; });
+  return all;
+}
+
+}  // namespace
+
+bool trade_lanes(RobotRuntime& robot, const CoalitionPlan& coalition, const PushGeometry& g) {
+  if (robot.command.role != coord::ExecutionRole::leader || g.lanes < 2 ||
+      g.lanes < robot.command.coalition_size || coalition.spacer >= 0)
     return false;
-  if (static_cast<int>(lanes.size()) != g.lanes) {
-    lanes.resize(static_cast<std::size_t>(g.lanes));
-    std::iota(lanes.begin(), lanes.end(), 0);
+  std::vector<int>& lanes = robot.formation.lanes;
+  std::vector<int> order(static_cast<std::size_t>(g.lanes));
+  if (lanes.size() == order.size()) {
+    order = lanes;
+  } else {
+    std::iota(order.begin(), order.end(), 0);
   }
   const auto ready_of = [&](int lane) {
     return along_line(along_line(g.lane_origin, g.face_normal, g.first_lane + lane * g.lane),
                       g.direction, -kReadyGap);
   };
-  const int mine = std::clamp(robot.command.coalition_rank, 0, g.lanes - 1);
-  const Vec2 p = position(robot);
-  for (const RobotRuntime& other : ctx.robots) {
-    if (other.id == robot.id || !other.alive || other.task != task.id ||
-        other.phase != PushPhase::approach)
-      continue;
-    const int theirs = std::clamp(other.command.coalition_rank, 0, g.lanes - 1);
-    if (theirs == mine) continue;
-    const Vec2 q = position(other);
-    const Vec2 my_pose = ready_of(lanes[mine]);
-    const Vec2 their_pose = ready_of(lanes[theirs]);
-    if (dist(p, their_pose) + dist(q, my_pose) + kLaneTrade <
-        dist(p, my_pose) + dist(q, their_pose)) {
-      std::swap(lanes[mine], lanes[theirs]);
-      return true;
+  const auto rank_of = [&](const LaneCandidate& c) { return std::clamp(c.rank, 0, g.lanes - 1); };
+  const std::vector<LaneCandidate> all = lane_candidates(robot);
+  for (const LaneCandidate& stuck : all) {
+    if (!stuck.jammed) continue;
+    for (const LaneCandidate& other : all) {
+      const int mine = rank_of(stuck);
+      const int theirs = rank_of(other);
+      if (!other.approaching || theirs == mine) continue;
+      const Vec2 my_pose = ready_of(order[mine]);
+      const Vec2 their_pose = ready_of(order[theirs]);
+      if (dist(stuck.at, their_pose) + dist(other.at, my_pose) + kLaneTrade <
+          dist(stuck.at, my_pose) + dist(other.at, their_pose)) {
+        std::swap(order[mine], order[theirs]);
+        lanes = order;
+        ++robot.formation.revision;
+        return stuck.robot == robot.id || other.robot == robot.id;
+      }
     }
   }
   return false;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -19,8 +20,11 @@ using testing::open_world;
 using testing::push_command;
 
 // Robots 0..n-1 of `world` a synchronised coalition (rank = id) on push task 1 (block 0). The
-// first step at whose end the block has moved `moved` m, or -1 within `steps` steps.
-int first_step_block_moved(const WorldModel& world, double moved, int steps) {
+// first step at whose end the block has moved `moved` m, or -1 within `steps` steps. `radio`
+// may take away from the commands what the radio lost.
+int first_step_block_moved(
+    const WorldModel& world, double moved, int steps,
+    const std::function<void(std::vector<coord::Command>&)>& radio = nullptr) {
   const coord::Mission mission = testing::find_and_push_mission(world);
   auto backend = make_box2d_backend(world, mission, 3);
   const Vec2 start = world.objects[0].region.center;
@@ -31,6 +35,7 @@ int first_step_block_moved(const WorldModel& world, double moved, int steps) {
   }
   for (int step = 1; step <= steps; ++step) {
     testing::relay(*backend, mission, commands);
+    if (radio) radio(commands);
     backend->act(commands, nullptr);
     if (distance(start, backend->snapshot().blocks[0].pose) >= moved) return step;
   }
@@ -92,6 +97,44 @@ TEST(Box2dApproach, PartnersOnTheirWayToEachOthersLanesTradeThemInsteadOfJamming
   const int moved = first_step_block_moved(world, 0.3, 60);
   ASSERT_GT(moved, 0) << "the push never began";
   EXPECT_LE(moved, 15);
+}
+
+TEST(Box2dApproach, LanesTradedByTheLeaderReachTheMemberOnlyByItsSynchronisation) {
+  // The same jam, but the radio loses every formation the leader sends: the leader trades the
+  // lanes in its own formation, the member never hears of it and keeps heading for its old lane,
+  // where the leader now stays. No body learns a trade but by message.
+  WorldModel world = open_world(11.45);
+  const Vec2 block{10.0, 6.0};
+  const double waiting_x = add_block_pushed_left(world, kBlockB, block);
+  add_robot(world, Pose2{waiting_x, block.y - 0.28, std::numbers::pi});
+  add_robot(world, Pose2{waiting_x, block.y + 0.28, std::numbers::pi});
+  const auto formations_lost = [](std::vector<coord::Command>& commands) {
+    commands[1].formation = coord::Formation{};
+  };
+  const int moved = first_step_block_moved(world, 0.3, 15, formations_lost);
+  EXPECT_EQ(moved, -1) << "the member took a trade it never heard of";
+}
+
+TEST(Box2dApproach, TheLeaderTradesTheLanesOfTwoMembersWhoseNewsSaysOneJammed) {
+  // A C's leader waits on its lane at the upper end, between the block and the arena's east
+  // wall; its two members stand on each other's lanes below it (the middle and the lower end),
+  // with no way past each other. The leader, waiting and never jammed itself, trades their lanes
+  // once a member's news says it jammed. When the radio loses that part of the news, no trade is
+  // made and they stay jammed.
+  WorldModel world = open_world(11.45);
+  const Vec2 block{10.0, 6.0};
+  const double waiting_x = add_block_pushed_left(world, kBlockC, block);
+  add_robot(world, Pose2{waiting_x, block.y + 0.56, std::numbers::pi});  // rank 0, its own lane
+  add_robot(world, Pose2{waiting_x, block.y - 0.56, std::numbers::pi});  // rank 1, on rank 2's
+  add_robot(world, Pose2{waiting_x, block.y, std::numbers::pi});         // rank 2, on rank 1's
+  const auto jams_lost = [](std::vector<coord::Command>& commands) {
+    for (coord::PartnerNews& news : commands[0].partners)
+      news.status.jammed = false;
+  };
+  const int heard = first_step_block_moved(world, 0.3, 30);
+  const int lost = first_step_block_moved(world, 0.3, 30, jams_lost);
+  ASSERT_GT(heard, 0) << "the push never began";
+  EXPECT_TRUE(lost == -1 || lost > heard + 5) << "heard " << heard << ", lost " << lost;
 }
 
 TEST(Box2dApproach, RobotOnItsWayToItsBlockDrivesAroundABlockBuiltIntoTheSite) {

@@ -245,6 +245,38 @@ TEST(Box2dPush, PusherThatLosesSynchronisationMidPushWaitsAtTheBlockAndPushesOnS
       << "the push did not go on within two steps of the sync's return";
 }
 
+TEST(Box2dPush, PusherPushingAloneStopsOnceFreshNewsSaysItsPartnerIsOnItsWay) {
+  // A B's leader waits at its pose, its partner far off; the radio loses all the partner's news,
+  // so after its wait the leader pushes alone (a partner long unheard may have crashed). Then the
+  // partner's news comes through, saying it is on its way: the leader stops against the block
+  // until it is there, instead of creeping the block on by itself.
+  WorldModel world = open_world();
+  const Vec2 block{10.0, 6.0};
+  add_block(world, kBlockB, block, Vec2{2.5, 6.0});
+  const double half = world.block_kinds[kBlockB].half_extent.x;
+  add_robot(world, Pose2{block.x + half + 0.55, block.y + 0.27, std::numbers::pi});
+  add_robot(world, Pose2{14.0, 11.0, std::numbers::pi});
+  const coord::Mission mission = testing::find_and_push_mission(world);
+  auto backend = make_box2d_backend(world, mission, 13);
+  std::vector<coord::Command> commands = {push_command(1, 2, 0, 0, block),
+                                          push_command(1, 2, 1, 0, block)};
+  int step = 0;
+  for (; step < 10; ++step) {
+    testing::relay(*backend, mission, commands, step);
+    commands[0].partners.clear();
+    commands[0].partners_in_place = 0;
+    commands[0].partners_pressing = 0;
+    backend->act(commands, nullptr);
+  }
+  ASSERT_TRUE(backend->sense(0, step).status.pressing) << "the leader never pushed alone";
+  testing::relay(*backend, mission, commands, step);
+  ASSERT_FALSE(commands[0].partners.empty());
+  ASSERT_FALSE(commands[0].partners[0].status.in_place);
+  backend->act(commands, nullptr);
+  EXPECT_FALSE(backend->sense(0, step + 1).status.pressing)
+      << "it pushed on alone with its partner known to be on its way";
+}
+
 // Samples robot 0's speed along x (m/s) every sub-step window: the fastest it went.
 class TopSpeedSink final : public SubstepSink {
  public:

@@ -7,6 +7,7 @@
 
 #include "box2d/control/keep_clear.hpp"
 #include "box2d/control/navigator.hpp"
+#include "box2d/control/robot_set.hpp"
 #include "box2d_test_world.hpp"
 #include "cobuild/physics/backend.hpp"
 
@@ -39,7 +40,7 @@ class FakePort final : public ControlPort {
   int front_firings = 0;
   int ring_firings = 0;
   std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                             const control::RobotSet&) override {
+                                             const std::vector<Vec2>&) override {
     ++plans;
     plans_with_robots += with_robots ? 1 : 0;
     if (!path) return std::nullopt;
@@ -222,23 +223,32 @@ TEST(RobotSet, HoldsAnyIdsOnceInAscendingOrder) {
   EXPECT_FALSE(six.contains(70));
 }
 
-TEST(Navigator, PlansAgainWhenTheRobotsStandingChangeAtAnyIds) {
+TEST(Navigator, PlansAgainWhenTheRobotsStandingChangeButNotForTheirNoise) {
   Robot robot;
   FakePort port;
   port.path = std::vector<Vec2>{{0.0, 2.0}};
   const BehaviourParams params;
   DriveCommand out;
-  RobotSet standing;
-  standing.insert(70);
+  const std::vector<Vec2> standing{{1.0, 1.0}, {2.0, 1.0}};
   NavigationSelf self = robot.self(Pose2{0.0, 0.0, 0.0});
   navigate(robot.nav, self, port, params, 0.0, {2.0, 2.0}, 0.2, standing, out);
-  navigate(robot.nav, self, port, params, 0.1, {2.0, 2.0}, 0.2, standing, out);
+  // The same robots sensed again, a few centimetres off and in the other order.
+  navigate(robot.nav, self, port, params, 0.1, {2.0, 2.0}, 0.2, {{2.05, 1.0}, {1.0, 0.97}}, out);
   EXPECT_EQ(port.plans, 1) << "the same robots standing: no new plan";
-  RobotSet other;
-  other.insert(6);
-  navigate(robot.nav, self, port, params, 0.2, {2.0, 2.0}, 0.2, other, out);
-  EXPECT_EQ(port.plans, 2) << "robot 6 standing instead of robot 70: a new plan";
-  EXPECT_EQ(robot.nav.standing, other);
+  const std::vector<Vec2> moved{{1.0, 1.0}, {2.0, 2.0}};
+  navigate(robot.nav, self, port, params, 0.2, {2.0, 2.0}, 0.2, moved, out);
+  EXPECT_EQ(port.plans, 2) << "one of them a metre on: a new plan";
+  navigate(robot.nav, self, port, params, 0.3, {2.0, 2.0}, 0.2, {{1.0, 1.0}}, out);
+  EXPECT_EQ(port.plans, 3) << "one fewer: a new plan";
+  EXPECT_EQ(robot.nav.standing.size(), 1u);
+}
+
+TEST(Navigator, StandingRobotsChangeByCountOrByOneOutOfReachOfTheOthers) {
+  using cobuild::physics::box2d::control::standing_changed;
+  EXPECT_FALSE(standing_changed({}, {}, 0.4));
+  EXPECT_TRUE(standing_changed({}, {{0.0, 0.0}}, 0.4));
+  EXPECT_FALSE(standing_changed({{0.0, 0.0}, {1.0, 0.0}}, {{1.1, 0.0}, {0.0, 0.1}}, 0.4));
+  EXPECT_TRUE(standing_changed({{0.0, 0.0}, {1.0, 0.0}}, {{0.0, 0.0}, {1.5, 0.0}}, 0.4));
 }
 
 TEST(DriveControl, WrapsAnyAngleIntoAHalfTurnEitherWay) {

@@ -33,9 +33,9 @@ TEST(Golden, ConstructionMissionTraceHashesArePinned) {
       {BackendKind::kinematic, ProtocolVariant::robust, 2, 0x0ec97f7debdd7c08ULL},
       {BackendKind::kinematic, ProtocolVariant::robust, 3, 0x324f2268ca69884fULL},
       {BackendKind::kinematic, ProtocolVariant::paper, 1, 0xf779f51ada8029beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 1, 0xb1a7d340e4aed5beULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x96a832c9e25b2bbaULL},
-      {BackendKind::box2d, ProtocolVariant::robust, 3, 0xeb586974fa16d65fULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 1, 0x7698c5ee48129d40ULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 2, 0x21f504155ae8cabcULL},
+      {BackendKind::box2d, ProtocolVariant::robust, 3, 0x24ecbad9afa5e4cfULL},
   };
   const Scene scene = load_scene(std::string(COBUILD_SOURCE_DIR) + "/scenes/construction.toml");
   for (const Golden& g : pinned) {

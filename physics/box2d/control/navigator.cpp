@@ -14,7 +14,7 @@ double dist(Vec2 a, Vec2 b) {
 }
 
 void plan(Navigation& nav, NavigationSelf& self, ControlPort& port, double time, Vec2 goal,
-          double to_goal, const RobotSet& standing) {
+          double to_goal, const std::vector<Vec2>& standing) {
   const Vec2 p{self.pose.x, self.pose.y};
   auto path = port.plan_path(p, goal, nav.jams > 0, standing);
   // Hemmed in by robots (a coalition waiting around it): the way out through them, since they
@@ -33,7 +33,7 @@ void plan(Navigation& nav, NavigationSelf& self, ControlPort& port, double time,
 
 bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
               const BehaviourParams& params, double time, Vec2 goal, double tolerance,
-              const RobotSet& standing, DriveCommand& out) {
+              const std::vector<Vec2>& standing, DriveCommand& out) {
   const NavigationParams& np = params.navigation;
   const Vec2 p{self.pose.x, self.pose.y};
   const double to_goal = dist(p, goal);
@@ -47,7 +47,7 @@ bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
   }
   const bool replan_after_jam = nav.active && nav.path.empty();
   if (!nav.active || dist(nav.goal, goal) > np.replan_goal_moved || replan_after_jam ||
-      standing != nav.standing) {
+      standing_changed(nav.standing, standing, np.replan_goal_moved)) {
     plan(nav, self, port, time, goal, to_goal, standing);
   }
   while (nav.next + 1 < nav.path.size() && dist(p, nav.path[nav.next]) < np.waypoint_reach) {
@@ -75,6 +75,16 @@ bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
     nav.path.clear();
     nav.best_distance = to_goal;
     nav.best_time = time + np.backoff_time;
+  }
+  return false;
+}
+
+bool standing_changed(const std::vector<Vec2>& then, const std::vector<Vec2>& now, double moved) {
+  if (then.size() != now.size()) return true;
+  for (const Vec2 a : now) {
+    const bool was_there =
+        std::any_of(then.begin(), then.end(), [&](Vec2 b) { return dist(a, b) <= moved; });
+    if (!was_there) return true;
   }
   return false;
 }

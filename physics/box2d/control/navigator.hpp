@@ -9,7 +9,6 @@
 
 #include "cobuild/coord/random.hpp"
 #include "drive_control.hpp"
-#include "robot_set.hpp"
 
 namespace cobuild::physics::box2d::control {
 
@@ -23,7 +22,7 @@ struct Navigation {
   double backoff_until = -1.0;  // s, reversing out of a jam until then
   double backoff_turn = 0.0;    // rad/s while reversing
   int jams = 0;
-  RobotSet standing;  // robots the path was planned around
+  std::vector<Vec2> standing;  // m, robots standing still the path was planned around
 };
 
 // What a controller may ask of its own robot and its map (the world side implements it).
@@ -31,10 +30,10 @@ class ControlPort {
  public:
   virtual ~ControlPort() = default;
   // A path from `from` to `goal` on the robot's map; with the robots close by as obstacles
-  // (`with_robots`, after a jam) and around the robots in `standing`; none if
+  // (`with_robots`, after a jam) and around the robots standing at `standing` (m); none if
   // the map has no way.
   virtual std::optional<std::vector<Vec2>> plan_path(Vec2 from, Vec2 goal, bool with_robots,
-                                                     const RobotSet& standing) = 0;
+                                                     const std::vector<Vec2>& standing) = 0;
   // Fires the forward transducers (within a radian of the heading) now.
   virtual std::vector<SonarReading> fire_front_sonar() = 0;
   // Fires the whole sonar ring now.
@@ -51,11 +50,15 @@ struct NavigationSelf {
 };
 
 // One physics step towards `goal`: the drive command in `out`. Replans when the goal moves, after
-// a jam, or when the set of `standing` robots to plan around changes. True once within
-// `tolerance` (m) of the goal.
+// a jam, or when the robots standing to plan around change (one more or fewer, or one moved by
+// as much as the goal must to be planned anew). True once within `tolerance` (m) of the goal.
 bool navigate(Navigation& nav, NavigationSelf& self, ControlPort& port,
               const BehaviourParams& params, double time, Vec2 goal, double tolerance,
-              const RobotSet& standing, DriveCommand& out);
+              const std::vector<Vec2>& standing, DriveCommand& out);
+
+// Whether the robots standing at `now` differ from those at `then` (in any order): one more or
+// fewer, or one not within `moved` (m) of any of the others.
+bool standing_changed(const std::vector<Vec2>& then, const std::vector<Vec2>& now, double moved);
 
 // Forgets the path (a new goal follows); a robot that jammed keeps planning around robots once.
 void reset_navigation(Navigation& nav);

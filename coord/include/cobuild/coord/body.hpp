@@ -54,6 +54,7 @@ struct BodyStatus {
   bool in_place = false;   // stands at its push pose or pushes (counts as in place for partners)
   bool pressing = false;   // presses on its block (for its partners' stall clocks)
   bool shoving = false;    // drives, in its coalition's column, into a crashed robot
+  bool jammed = false;     // on its way to its push pose, it got stuck (its leader may trade lanes)
   friend bool operator==(const BodyStatus&, const BodyStatus&) = default;
 };
 
