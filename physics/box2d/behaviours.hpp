@@ -175,9 +175,10 @@ struct RobotRuntime {
     double seen = 0.0;  // s
   };
   std::vector<SeenBlock> seen_blocks;
-  std::vector<Vec2> robots_seen;  // m, where the camera's last look saw robots (by their blobs)
-  double next_front_sonar = 0.0;  // s
-  double next_camera = 0.0;       // s
+  std::vector<Vec2> robots_seen;   // m, where the camera's last look saw robots (by their blobs)
+  std::vector<Vec2> at_the_block;  // m, robots standing at its block (approach's storage)
+  double next_front_sonar = 0.0;   // s
+  double next_camera = 0.0;        // s
   // Which robots it believes crashed, and where they lie (from its agent's news and its camera).
   control::CrashBelief crashes;
   Vec2 last_position;

@@ -105,13 +105,15 @@ void call_regrip(RobotRuntime& robot, double time) {
   }
 }
 
+namespace {
+
 // Robots standing at the block, to plan the way to the waiting pose around: the partners whose
 // news says they stand at their poses, where it put them, and the other robots the camera sees by
 // the block (a partner whose news the radio lost, another coalition's robot). A partner whose
 // news says it is on its way is not planned around: it moves.
-std::vector<Vec2> robots_at_the_block(const BehaviourContext& ctx, const RobotRuntime& robot,
-                                      int block) {
-  std::vector<Vec2> standing;
+void robots_at_the_block(const BehaviourContext& ctx, const RobotRuntime& robot, int block,
+                         std::vector<Vec2>& standing) {
+  standing.clear();
   for (const coord::PartnerNews& news : robot.command.partners) {
     const auto phase = static_cast<PushPhase>(news.status.phase);
     if (phase != PushPhase::approach && phase != PushPhase::back_off && phase != PushPhase::done)
@@ -123,16 +125,17 @@ std::vector<Vec2> robots_at_the_block(const BehaviourContext& ctx, const RobotRu
         distance_to_block(ctx, block, seen) < by_the_block)
       standing.push_back(seen);
   }
-  return standing;
 }
+
+}  // namespace
 
 // To its waiting pose. Robots already at the block stand on the far side's waiting line: the way
 // to this robot's own pose goes around them, not through the gap between one and the block.
 DriveCommand step_approach(BehaviourContext& ctx, RobotRuntime& robot, const PushGeometry& g) {
   set_push_state(robot, BodyTaskState::travelling);
+  robots_at_the_block(ctx, robot, robot.plan.block, robot.at_the_block);
   DriveCommand out;
-  if (navigate(ctx, robot, g.ready, 0.25, robot.plan.block, out,
-               robots_at_the_block(ctx, robot, robot.plan.block))) {
+  if (navigate(ctx, robot, g.ready, 0.25, robot.plan.block, out, robot.at_the_block)) {
     robot.phase = PushPhase::align;
     reset_navigation(robot);
   }

@@ -214,6 +214,12 @@ bool trade_lanes(RobotRuntime& robot, const CoalitionPlan& coalition, const Push
   if (robot.command.role != coord::ExecutionRole::leader || g.lanes < 2 ||
       g.lanes < robot.command.coalition_size || coalition.spacer >= 0)
     return false;
+  // Called every sub-step: nothing to trade while nobody is jammed.
+  const bool any_jammed =
+      (robot.phase == PushPhase::approach && robot.nav.jams > 0) ||
+      std::any_of(robot.command.partners.begin(), robot.command.partners.end(),
+                  [](const coord::PartnerNews& news) { return news.status.jammed; });
+  if (!any_jammed) return false;
   std::vector<int>& lanes = robot.formation.lanes;
   std::vector<int> order(static_cast<std::size_t>(g.lanes));
   if (lanes.size() == order.size()) {

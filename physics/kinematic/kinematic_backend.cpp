@@ -43,6 +43,7 @@
 #include "cobuild/physics/backend.hpp"
 #include "kinematic/block_search.hpp"
 #include "kinematic/kinematic_body.hpp"
+#include "kinematic/push_motion.hpp"
 
 namespace cobuild::physics {
 namespace {
@@ -379,24 +380,6 @@ class KinematicBackend final : public WorldBackend {
     }
   }
 
-  Vec2 push_pose(const Body& body, ObjectId object, Vec2 block_position) const {
-    const Vec2 slot = slot_position(object);
-    double dx = slot.x - block_position.x;
-    double dy = slot.y - block_position.y;
-    const double norm = std::sqrt(dx * dx + dy * dy);
-    if (norm > 1e-9) {
-      dx /= norm;
-      dy /= norm;
-    } else {
-      dx = 1.0;
-      dy = 0.0;
-    }
-    const Vec2 half = blocks_[object].half_extent;
-    const double back = std::max(half.x, half.y) + body.radius;
-    const double side = 2.0 * body.radius * (body.coalition_rank - 0.5 * (body.coalition_size - 1));
-    return {block_position.x - dx * back - dy * side, block_position.y - dy * back + dx * side};
-  }
-
   void advance_push(Body& body, const coord::Task& task, double budget) {
     const Block& block = blocks_[task.object];
     if (block.placed && sees(body, block)) {
@@ -426,7 +409,8 @@ class KinematicBackend final : public WorldBackend {
       kinematic::search_for_block(body, task.object, block, budget, search_limits(), distance_);
       return;
     }
-    const Vec2 pose = push_pose(body, task.object, believed);
+    const Vec2 pose = kinematic::push_pose(slot_position(task.object), believed, block.half_extent,
+                                           body.radius, body.coalition_rank, body.coalition_size);
     move_toward(body, pose, budget);
     const bool arrived = distance({body.pose.x, body.pose.y}, pose) <= kArrived;
     if (!arrived) {
@@ -516,7 +500,7 @@ class KinematicBackend final : public WorldBackend {
                               : site.tolerance + std::max(block.half_extent.x, block.half_extent.y);
       const double travel = std::min(world_.params.push_speed * dt, std::max(0.0, gap - hold));
       if (travel > 0.0 && gap > 1e-12) {
-        turn_toward_slot(block, slot_spec, site.tolerance, gap, travel);
+        kinematic::turn_toward_slot(block, slot_spec, site.tolerance, gap, travel);
         const double dx = (slot.x - block.position.x) / gap * travel;
         const double dy = (slot.y - block.position.y) / gap * travel;
         block.position.x += dx;
@@ -526,7 +510,7 @@ class KinematicBackend final : public WorldBackend {
           bodies_[id].pose.y += dy;
           distance_ += travel;
         }
-        record_progress(task.id, pushers);
+        kinematic::record_progress(progress_, task.id, pushers);
       }
       if (hold == 0.0 && pose_in_slot(site, slot_spec, block.half_extent,
                                       {block.position.x, block.position.y, block.angle})) {
@@ -542,31 +526,6 @@ class KinematicBackend final : public WorldBackend {
         }
       }
     }
-  }
-
-  // The coalition turns its block as it pushes it, so that it has the slot's orientation (modulo
-  // its symmetry) by the time it is within the site's tolerance of the slot.
-  static void turn_toward_slot(Block& block, const SlotSpec& slot, double tolerance, double gap,
-                               double travel) {
-    const double error = slot_angle_error(block.half_extent, block.angle, slot.angle);
-    if (error == 0.0) return;
-    const double left = gap - tolerance;
-    block.angle += left <= travel ? error : error * travel / left;
-  }
-
-  void record_progress(TaskId task, const std::vector<RobotId>& pushers) {
-    for (PushProgress& progress : progress_) {
-      if (progress.task != task) continue;
-      for (RobotId id : pushers) {
-        if (std::find(progress.pushers.begin(), progress.pushers.end(), id) ==
-            progress.pushers.end()) {
-          progress.pushers.push_back(id);
-        }
-      }
-      std::sort(progress.pushers.begin(), progress.pushers.end());
-      return;
-    }
-    progress_.push_back({task, pushers});
   }
 
   WorldSnapshot snapshot_at(double time) const {
